@@ -1,0 +1,155 @@
+cmake_minimum_required(VERSION 3.16)
+project(ins_ndt_fdie)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+# ---------------------------------------------------------------------------------------------
+# Dependencies
+# ---------------------------------------------------------------------------------------------
+find_package(catkin REQUIRED COMPONENTS
+  roscpp rosbag_storage std_msgs sensor_msgs geometry_msgs nav_msgs diagnostic_msgs
+  nodelet pluginlib tf2 tf2_ros tf2_eigen pcl_conversions)
+find_package(Eigen3 REQUIRED)
+foreach(mrpt_module core rtti system containers io serialization obs poses math)
+  find_package(mrpt-${mrpt_module} REQUIRED)
+endforeach()
+list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
+find_package(GeographicLib REQUIRED)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES ins_ndt_fdie_core ins_ndt_fdie_io
+  CATKIN_DEPENDS rosbag_storage sensor_msgs geometry_msgs std_msgs)
+
+# ---------------------------------------------------------------------------------------------
+# House rule (DESIGN.md section 2): ROS-free code never includes ROS headers.
+# ---------------------------------------------------------------------------------------------
+file(GLOB_RECURSE ros_free_sources
+  ${PROJECT_SOURCE_DIR}/src/core/* ${PROJECT_SOURCE_DIR}/src/io/* ${PROJECT_SOURCE_DIR}/src/sim/*
+  ${PROJECT_SOURCE_DIR}/plugins/* ${PROJECT_SOURCE_DIR}/include/*)
+foreach(source_file ${ros_free_sources})
+  file(STRINGS ${source_file} ros_includes REGEX "#include *[<\"](ros/|nodelet/|pluginlib/|tf2_ros/)")
+  if(ros_includes)
+    message(FATAL_ERROR "ROS header in ROS-free code ${source_file}: ${ros_includes}")
+  endif()
+endforeach()
+
+set(PLUGIN_DIR_AT_BUILD ${CATKIN_DEVEL_PREFIX}/lib)
+set(PLUGIN_DIR_INSTALLED ${CMAKE_INSTALL_PREFIX}/lib)
+
+# ---------------------------------------------------------------------------------------------
+# ROS-free core: types, geodesy, config, plugin kernel, pipeline, trajectories, evaluation
+# ---------------------------------------------------------------------------------------------
+add_library(ins_ndt_fdie_core SHARED
+  src/core/attitude.cpp
+  src/core/config.cpp
+  src/core/evaluation.cpp
+  src/core/evaluation_report.cpp
+  src/core/geodesy.cpp
+  src/core/pipeline.cpp
+  src/core/pipeline_config.cpp
+  src/core/plugin_base.cpp
+  src/core/plugin_loader.cpp
+  src/core/sensor_source.cpp
+  src/core/trajectory.cpp
+  src/core/types.cpp)
+target_include_directories(ins_ndt_fdie_core PUBLIC include ${EIGEN3_INCLUDE_DIR}
+  ${GeographicLib_INCLUDE_DIRS})
+target_link_libraries(ins_ndt_fdie_core PUBLIC mrpt::core mrpt::rtti mrpt::system
+  mrpt::containers ${GeographicLib_LIBRARIES})
+target_compile_definitions(ins_ndt_fdie_core PRIVATE
+  INS_NDT_FDIE_PLUGIN_DIR_AT_BUILD="${PLUGIN_DIR_AT_BUILD}"
+  INS_NDT_FDIE_PLUGIN_DIR_INSTALLED="${PLUGIN_DIR_INSTALLED}")
+
+# ---------------------------------------------------------------------------------------------
+# Data sources: rosbag (storage API only, no master) and MRPT rawlog
+# ---------------------------------------------------------------------------------------------
+add_library(ins_ndt_fdie_io SHARED
+  src/io/bag_source.cpp
+  src/io/pointcloud2_decoding.cpp
+  src/io/rawlog_source.cpp
+  src/io/velodyne_decoding.cpp)
+target_include_directories(ins_ndt_fdie_io PUBLIC include PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(ins_ndt_fdie_io PUBLIC ins_ndt_fdie_core
+  PRIVATE mrpt::obs mrpt::io mrpt::serialization mrpt::poses ${catkin_LIBRARIES})
+
+# ---------------------------------------------------------------------------------------------
+# Plugin modules (loaded at run time with mrpt::system::loadPluginModule)
+# ---------------------------------------------------------------------------------------------
+function(ins_ndt_fdie_plugin name)
+  add_library(ins_ndt_fdie_${name} SHARED ${ARGN})
+  target_link_libraries(ins_ndt_fdie_${name} PRIVATE ins_ndt_fdie_core)
+  set_target_properties(ins_ndt_fdie_${name} PROPERTIES
+    LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/lib)
+  install(TARGETS ins_ndt_fdie_${name} LIBRARY DESTINATION lib)
+endfunction()
+
+ins_ndt_fdie_plugin(gnss_only
+  plugins/gnss_only/gnss_only.cpp
+  plugins/gnss_only/register.cpp)
+
+# ---------------------------------------------------------------------------------------------
+# Command-line program: ins_ndt_fdie run | eval
+# ---------------------------------------------------------------------------------------------
+add_executable(ins_ndt_fdie
+  src/apps/main.cpp
+  src/apps/command_line.cpp
+  src/apps/eval_command.cpp
+  src/apps/run_command.cpp)
+target_link_libraries(ins_ndt_fdie PRIVATE ins_ndt_fdie_core ins_ndt_fdie_io)
+set_target_properties(ins_ndt_fdie PROPERTIES
+  RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+
+install(TARGETS ins_ndt_fdie_core ins_ndt_fdie_io
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+install(TARGETS ins_ndt_fdie RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY include/ins_ndt_fdie/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(DIRECTORY launch_cfg maps DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+# ---------------------------------------------------------------------------------------------
+# Tests (gtest without ROS; python checks; rostest later)
+# ---------------------------------------------------------------------------------------------
+if(CATKIN_ENABLE_TESTING)
+  # The real path: the workspace reaches the sources through a symlink, and ../shared is
+  # beside the real repository folder.
+  get_filename_component(real_source_dir ${PROJECT_SOURCE_DIR} REALPATH)
+  set(test_definitions
+    INS_NDT_FDIE_SOURCE_DIR="${real_source_dir}"
+    INS_NDT_FDIE_PROGRAM="${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}/ins_ndt_fdie")
+
+  catkin_add_gtest(test_core
+    test/unit/test_config.cpp
+    test/unit/test_evaluation.cpp
+    test/unit/test_geodesy.cpp
+    test/unit/test_sensor_source.cpp
+    test/unit/test_trajectory.cpp)
+  target_link_libraries(test_core ins_ndt_fdie_core gtest_main)
+  target_compile_definitions(test_core PRIVATE ${test_definitions})
+
+  catkin_add_gtest(test_plugin_kernel test/unit/test_plugin_kernel.cpp test/unit/echo_plugin.cpp)
+  target_link_libraries(test_plugin_kernel ins_ndt_fdie_core gtest_main)
+  target_compile_definitions(test_plugin_kernel PRIVATE ${test_definitions})
+  add_dependencies(test_plugin_kernel ins_ndt_fdie_gnss_only)
+
+  catkin_add_gtest(test_io test/unit/test_bag_source.cpp test/unit/test_rawlog_source.cpp)
+  target_include_directories(test_io PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_io ins_ndt_fdie_io ${catkin_LIBRARIES} mrpt::obs gtest_main)
+  target_compile_definitions(test_io PRIVATE ${test_definitions})
+
+  catkin_add_gtest(test_pipeline test/unit/test_pipeline.cpp)
+  target_include_directories(test_pipeline PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_pipeline ins_ndt_fdie_io ${catkin_LIBRARIES} gtest_main)
+  target_compile_definitions(test_pipeline PRIVATE ${test_definitions})
+  add_dependencies(test_pipeline ins_ndt_fdie_gnss_only ins_ndt_fdie)
+
+  # Python checks (independent recomputation of results, house rules), with JUnit output.
+  catkin_run_tests_target(pytest python_checks pytest-python_checks.xml
+    # One string: run_tests.py runs each list item as a command of its own.
+    COMMAND "${PROJECT_SOURCE_DIR}/test/python/run_checks ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-python_checks.xml ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}/ins_ndt_fdie"
+    DEPENDENCIES ins_ndt_fdie ins_ndt_fdie_gnss_only)
+endif()

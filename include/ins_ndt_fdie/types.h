@@ -1,0 +1,99 @@
+/** @brief Plain-data sensor samples and navigation states shared by every plugin (no ROS). */
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace ins_ndt_fdie {
+
+/** Time in seconds (UTC or bag time); never wall-clock inside algorithms. */
+using Time = double;
+
+/** One IMU sample in the body frame FLU (x forward, y left, z up), as in ROS messages. */
+struct ImuSample {
+  Time t = 0.0;
+  Eigen::Vector3d specific_force_mps2 = Eigen::Vector3d::Zero();  ///< incl. gravity (+g on z level)
+  Eigen::Vector3d angular_rate_radps = Eigen::Vector3d::Zero();
+  bool has_orientation = false;                                   ///< AHRS quaternion present
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  ///< body FLU -> ENU
+};
+
+/** Receiver fix quality, ordered from worst to best. */
+enum class GnssFixStatus : int8_t {
+  kNoFix = -1,
+  kSingle = 0,
+  kSbas = 1,
+  kDgnss = 2,
+  kRtkFloat = 3,
+  kRtkFixed = 4,
+};
+
+const char* toString(GnssFixStatus status);
+
+/** A geodetic GNSS position fix with its reported covariance (ENU, m²). */
+struct GnssFix {
+  Time t = 0.0;
+  double latitude_deg = 0.0;
+  double longitude_deg = 0.0;
+  double height_m = 0.0;  ///< above the WGS84 ellipsoid
+  GnssFixStatus status = GnssFixStatus::kNoFix;
+  bool covariance_known = false;
+  Eigen::Matrix3d covariance_enu_m2 = Eigen::Matrix3d::Identity();
+  bool isValid() const { return status != GnssFixStatus::kNoFix; }
+};
+
+/** GNSS velocity in the local ENU frame. */
+struct GnssVelocity {
+  Time t = 0.0;
+  Eigen::Vector3d velocity_enu_mps = Eigen::Vector3d::Zero();
+  bool covariance_known = false;
+  Eigen::Matrix3d covariance_enu_m2ps2 = Eigen::Matrix3d::Identity();
+};
+
+/** Vehicle (odometer / CAN) forward speed. */
+struct WheelSpeed {
+  Time t = 0.0;
+  double speed_mps = 0.0;
+  double variance_m2ps2 = -1.0;  ///< < 0: unknown
+};
+
+/** One LiDAR return in the sensor frame. */
+struct LidarPoint {
+  float x = 0.f, y = 0.f, z = 0.f;  ///< [m]
+  float intensity = 0.f;
+  uint16_t ring = 0;
+  float time_offset_s = 0.f;  ///< from the scan start
+};
+
+/** One LiDAR sweep; `t` is the scan start. */
+struct LidarScan {
+  Time t = 0.0;
+  std::string frame_id;
+  bool has_point_time = false;  ///< false: treat the sweep as one instant
+  std::vector<LidarPoint> points;
+};
+
+/** Estimated state of the vehicle body in the local `map` ENU frame. */
+struct NavState {
+  Time t = 0.0;
+  Eigen::Vector3d position_enu_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d velocity_enu_mps = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond attitude = Eigen::Quaterniond::Identity();  ///< body FLU -> ENU
+  /** Covariance of [position(3) velocity(3) attitude-error(3)] in ENU; < 0 on the diagonal: unknown. */
+  Eigen::Matrix<double, 9, 9> covariance = Eigen::Matrix<double, 9, 9>::Identity() * -1.0;
+};
+
+/** A navigation solution: a NavState labelled with the solution it belongs to. */
+struct NavSolution {
+  std::string solution;  ///< e.g. "gnss_only", "ins_gnss", "rts"
+  NavState state;
+  bool has_velocity = false;
+  bool has_attitude = false;
+};
+
+}  // namespace ins_ndt_fdie

@@ -1,0 +1,204 @@
+/** @brief `ins_ndt_fdie run`: a pipeline over a bag or rawlog, trajectories and a report out. */
+#include "command_line.h"
+
+#include <ins_ndt_fdie/bag_source.h>
+#include <ins_ndt_fdie/evaluation.h>
+#include <ins_ndt_fdie/pipeline.h>
+#include <ins_ndt_fdie/rawlog_source.h>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <set>
+#include <sstream>
+
+namespace ins_ndt_fdie::apps {
+namespace {
+
+namespace fs = std::filesystem;
+
+const char* kRunUsage =
+    "usage: ins_ndt_fdie run --pipeline P.yaml (--bag B.bag | --rawlog R.rawlog)\n"
+    "                        [--reference R.csv] [--topic ROLE=/topic ...] --out DIR [--quiet]\n"
+    "  with --rawlog, --topic ROLE=SENSOR_LABEL keeps only the named sensors (all by default)\n"
+    "  writes DIR/trajectory.csv (primary solution), DIR/trajectory.tum,\n"
+    "  DIR/trajectory_<solution>.csv for every other solution, DIR/run_summary.txt and, with a\n"
+    "  reference, DIR/report.md, DIR/report.json and DIR/errors_<solution>.csv\n";
+
+/** Prints progress to stderr: a bar on a terminal, a line every 10% otherwise (CI logs). */
+class ProgressPrinter {
+ public:
+  explicit ProgressPrinter(bool quiet) : quiet_(quiet), tty_(isatty(STDERR_FILENO)) {}
+  void operator()(double fraction) {
+    if (quiet_) return;
+    const int percent = static_cast<int>(std::floor(std::clamp(fraction, 0.0, 1.0) * 100.0));
+    if (tty_) {
+      if (percent == last_percent_) return;
+      const int filled = percent / 4;
+      std::cerr << "\r[" << std::string(filled, '#') << std::string(25 - filled, ' ') << "] "
+                << percent << "%" << (percent == 100 ? "\n" : "") << std::flush;
+    } else if (percent / 10 != last_percent_ / 10) {
+      std::cerr << "progress: " << percent << "%\n";
+    }
+    last_percent_ = percent;
+  }
+
+ private:
+  bool quiet_, tty_;
+  int last_percent_ = -1;
+};
+
+void applyTopicOverrides(const std::vector<std::string>& overrides, TopicMap& topics) {
+  for (const auto& o : overrides) {
+    const size_t eq = o.find('=');
+    if (eq == std::string::npos) throw UsageError("run: --topic needs ROLE=/topic, got '" + o + "'");
+    const std::string role = o.substr(0, eq);
+    const auto& roles = TopicMap::knownRoles();
+    if (std::find(roles.begin(), roles.end(), role) == roles.end())
+      throw UsageError("run: --topic: unknown role '" + role + "'");
+    topics.topic_by_role[role] = o.substr(eq + 1);
+  }
+}
+
+/** Primary first, then the others by name. */
+std::vector<std::string> solutionOrder(const Pipeline& pipeline) {
+  std::vector<std::string> names = {pipeline.config().primary_solution};
+  for (const auto& [name, epochs] : pipeline.recorder().solutions())
+    if (name != names.front()) names.push_back(name);
+  return names;
+}
+
+/** Writes every solution's trajectory; returns name -> trajectory of the written ones. */
+std::vector<std::pair<std::string, Trajectory>> writeTrajectories(const Pipeline& pipeline,
+                                                                  const fs::path& out) {
+  std::vector<std::pair<std::string, Trajectory>> written;
+  const Datum& datum = pipeline.context().datum;
+  for (const auto& name : solutionOrder(pipeline)) {
+    Trajectory t = pipeline.recorder().trajectory(name, datum);
+    if (t.empty()) {
+      std::cerr << "warning: solution '" << name << "' has no epochs\n";
+      continue;
+    }
+    const bool primary = name == pipeline.config().primary_solution;
+    const std::string stem = primary ? "trajectory" : "trajectory_" + name;
+    writeTrajectoryCsv((out / (stem + ".csv")).string(), t, "solution: " + name);
+    writeTrajectoryTum((out / (stem + ".tum")).string(), t, datum);
+    written.emplace_back(name, std::move(t));
+  }
+  return written;
+}
+
+void writeSummary(const Pipeline& pipeline, const SensorSource& source, const fs::path& out,
+                  const std::string& error) {
+  std::ostringstream s;
+  s << "pipeline: " << pipeline.config().name << " (" << pipeline.config().path << ")\n";
+  s << source.stats().summary() << "\n";
+  for (const auto& plugin : pipeline.plugins()) {
+    const HealthReport h = plugin->health();
+    s << "plugin " << plugin->name() << ": " << toString(h.level) << " (" << h.reason << ")";
+    for (const auto& [key, value] : h.values) s << " " << key << "=" << value;
+    s << "\n";
+  }
+  for (const auto& [name, epochs] : pipeline.recorder().solutions())
+    s << "solution " << name << ": " << epochs.size() << " epochs\n";
+  if (!error.empty()) s << "ERROR: " << error << "\n";
+  std::cerr << s.str();
+  std::ofstream((out / "run_summary.txt").string()) << s.str();
+}
+
+/** Passes only the listed streams (rawlogs name streams by sensorLabel, not by topic). */
+class StreamFilterSource : public SensorSource {
+ public:
+  StreamFilterSource(std::unique_ptr<SensorSource> inner, std::set<std::string> streams)
+      : inner_(std::move(inner)), streams_(std::move(streams)) {}
+  std::optional<SensorMessage> next() override {
+    while (auto m = inner_->next())
+      if (streams_.count(m->stream)) return m;
+    return std::nullopt;
+  }
+  std::pair<Time, Time> timeSpan() const override { return inner_->timeSpan(); }
+  const InputStats& stats() const override { return inner_->stats(); }
+
+ private:
+  std::unique_ptr<SensorSource> inner_;
+  std::set<std::string> streams_;
+};
+
+std::unique_ptr<SensorSource> openSource(const CommandLine& cl, const TopicMap& topics) {
+  if (cl.has("bag") == cl.has("rawlog")) throw UsageError("run: give exactly one of --bag, --rawlog");
+  if (cl.has("bag")) return std::make_unique<BagSource>(cl.get("bag"), topics);
+  RawlogSourceOptions options;
+  options.reorder_window_s = topics.reorder_window_s;
+  auto rawlog = std::make_unique<RawlogSource>(cl.get("rawlog"), options);
+  if (cl.getAll("topic").empty()) return rawlog;  // every sensor of the rawlog
+  std::set<std::string> streams;
+  for (const auto& o : cl.getAll("topic")) streams.insert(o.substr(o.find('=') + 1));
+  return std::make_unique<StreamFilterSource>(std::move(rawlog), streams);
+}
+
+int runPipeline(const CommandLine& cl) {
+  PipelineConfig config = PipelineConfig::fromFile(cl.get("pipeline"));
+  applyTopicOverrides(cl.getAll("topic"), config.topics);
+  const fs::path out = cl.get("out");
+  fs::create_directories(out);
+  Trajectory reference;
+  if (cl.has("reference")) reference = readTrajectoryCsv(cl.get("reference"));  // fail early
+  std::unique_ptr<SensorSource> source = openSource(cl, config.topics);
+  Pipeline pipeline(config);
+  ProgressPrinter progress(cl.has("quiet"));
+  std::string error;
+  try {
+    pipeline.run(*source, [&](double f) { progress(f); });
+  } catch (const std::exception& e) {
+    error = e.what();  // keep what was computed: outputs are still written below
+  }
+  const auto written = writeTrajectories(pipeline, out);
+  writeSummary(pipeline, *source, out, error);
+  if (!reference.empty() && !written.empty()) {
+    EvaluationReport report;
+    report.title = config.name;
+    report.reference_path = cl.get("reference");
+    report.baseline = config.baseline_solution.empty() ? written.front().first : config.baseline_solution;
+    for (const auto& [name, trajectory] : written)
+      report.solutions.push_back(evaluateSolution(name, reference, trajectory));
+    writeReport(report, out.string());
+    std::cout << reportMarkdown(report);
+  }
+  if (!error.empty()) {
+    std::cerr << "ins_ndt_fdie run: " << error << "\n";
+    return 1;
+  }
+  if (written.empty()) {
+    std::cerr << "ins_ndt_fdie run: no solution was produced (see run_summary.txt)\n";
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace
+
+int runCommand(const std::vector<std::string>& args) {
+  CommandLine cl("run", kRunUsage);
+  cl.option("pipeline", true).option("bag", false).option("rawlog", false);
+  cl.option("reference", false).option("topic", false, true).option("out", true).flag("quiet");
+  try {
+    if (!args.empty() && (args[0] == "--help" || args[0] == "-h")) {
+      std::cout << kRunUsage;
+      return 0;
+    }
+    cl.parse(args);
+    return runPipeline(cl);
+  } catch (const UsageError& e) {
+    std::cerr << e.what() << "\n" << kRunUsage;
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "ins_ndt_fdie run: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+}  // namespace ins_ndt_fdie::apps

@@ -1,0 +1,121 @@
+/** @brief Parsing and validation of pipeline files (launch_cfg/pipelines/*.yaml). */
+#include <ins_ndt_fdie/config.h>
+#include <ins_ndt_fdie/pipeline.h>
+
+#include <algorithm>
+#include <filesystem>
+
+namespace ins_ndt_fdie {
+namespace {
+
+using mrpt::containers::yaml;
+namespace fs = std::filesystem;
+
+void requireKnownKeys(const yaml& node, const std::vector<std::string>& allowed,
+                      const std::string& where) {
+  if (!node.isMap()) throw ConfigError(where + ": expected a map");
+  for (const auto& [key_node, value] : node.asMap()) {
+    const std::string key = key_node.as<std::string>();
+    if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
+      std::string known;
+      for (const auto& a : allowed) known += (known.empty() ? "" : ", ") + a;
+      throw ConfigError(where + ": unknown key '" + key + "'; known keys: {" + known + "}");
+    }
+  }
+}
+
+std::string requiredText(const yaml& node, const std::string& key, const std::string& where) {
+  if (!node.has(key) || !node[key].isScalar())
+    throw ConfigError(where + ": key '" + key + "' is required (a string)");
+  return node[key].as<std::string>();
+}
+
+std::string optionalText(const yaml& node, const std::string& key, const std::string& fallback) {
+  return node.has(key) ? node[key].as<std::string>() : fallback;
+}
+
+TopicMap parseInputs(const yaml& node, const std::string& where) {
+  TopicMap topics;
+  requireKnownKeys(node, {"topics", "required", "reorder_window_s"}, where);
+  if (node.has("topics")) {
+    requireKnownKeys(node["topics"], TopicMap::knownRoles(), where + ".topics");
+    for (const auto& [role, topic] : node["topics"].asMap())
+      topics.topic_by_role[role.as<std::string>()] = topic.as<std::string>();
+  }
+  if (node.has("required")) {
+    if (!node["required"].isSequence())
+      throw ConfigError(where + ".required: expected a list of roles");
+    for (const auto& role : node["required"].asSequence()) {
+      const std::string r = role.as<std::string>();
+      if (!topics.topic_by_role.count(r))
+        throw ConfigError(where + ".required: role '" + r + "' has no entry in topics");
+      topics.required_roles.push_back(r);
+    }
+  }
+  ParamLoader loader(node, where);  // keys were checked above; only the number is read here
+  loader.number("reorder_window_s", topics.reorder_window_s, 0.0, 60.0);
+  return topics;
+}
+
+PluginSpec parsePlugin(const yaml& node, const std::string& where, const fs::path& config_dir) {
+  requireKnownKeys(node, {"module", "class_name", "name", "params"}, where);
+  PluginSpec spec;
+  spec.module = optionalText(node, "module", "");
+  spec.class_name = requiredText(node, "class_name", where);
+  spec.name = optionalText(node, "name", spec.class_name);
+  if (!node.has("params")) return spec;
+  yaml params(node["params"].node());  // a copy: the file key is removed below
+  if (params.isNullNode()) return spec;
+  if (!params.isMap()) throw ConfigError(where + ".params: expected a map");
+  yaml base = yaml::Map();
+  if (params.has("file")) {
+    const fs::path file = config_dir / params["file"].as<std::string>();
+    base = loadYamlFile(file.lexically_normal().string());
+    params.asMap().erase(yaml::node_t(std::string("file")));
+  }
+  spec.params = mergeYamlMaps(base, params);
+  return spec;
+}
+
+}  // namespace
+
+PipelineConfig PipelineConfig::fromFile(const std::string& path) {
+  return fromYaml(loadYamlFile(path), path);
+}
+
+PipelineConfig PipelineConfig::fromYaml(const yaml& y, const std::string& path) {
+  PipelineConfig c;
+  c.path = path;
+  const fs::path config_dir = fs::path(path).parent_path();
+  requireKnownKeys(y, {"name", "datum", "solutions", "inputs", "plugins"}, path);
+  c.name = requiredText(y, "name", path);
+  if (y.has("datum")) {
+    requireKnownKeys(y["datum"], {"source", "file"}, path + ": datum");
+    c.datum_source = optionalText(y["datum"], "source", "first_fix");
+    if (c.datum_source != "first_fix" && c.datum_source != "file")
+      throw ConfigError(path + ": datum.source: expected first_fix or file, got '" +
+                        c.datum_source + "'");
+    if (c.datum_source == "file") {
+      c.datum_file = (config_dir / requiredText(y["datum"], "file", path + ": datum"))
+                         .lexically_normal().string();
+    }
+  }
+  if (y.has("solutions")) {
+    requireKnownKeys(y["solutions"], {"primary", "baseline"}, path + ": solutions");
+    c.primary_solution = optionalText(y["solutions"], "primary", "");
+    c.baseline_solution = optionalText(y["solutions"], "baseline", "");
+  }
+  if (c.primary_solution.empty())
+    throw ConfigError(path + ": key 'solutions.primary' is required (the solution written as "
+                             "trajectory.csv)");
+  if (y.has("inputs")) c.topics = parseInputs(y["inputs"], path + ": inputs");
+  if (!y.has("plugins") || !y["plugins"].isSequence() || y["plugins"].asSequence().empty())
+    throw ConfigError(path + ": key 'plugins' is required (a non-empty list)");
+  const auto& plugins = y["plugins"].asSequence();
+  for (size_t i = 0; i < plugins.size(); ++i)
+    c.plugins.push_back(parsePlugin(yaml(plugins[i]),
+                                    path + ": plugins[" + std::to_string(i) + "]", config_dir));
+  return c;
+}
+
+}  // namespace ins_ndt_fdie

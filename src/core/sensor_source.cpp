@@ -1,0 +1,130 @@
+/** @brief Input hygiene shared by all sources: counted skips and stamp ordering. */
+#include <ins_ndt_fdie/sensor_source.h>
+
+#include <cmath>
+#include <sstream>
+
+namespace ins_ndt_fdie {
+namespace {
+
+template <class Matrix>
+bool allFinite(const Matrix& m) {
+  return m.allFinite();
+}
+
+struct StampVisitor {
+  Time operator()(const ImuSample& s) const { return s.t; }
+  Time operator()(const GnssFix& s) const { return s.t; }
+  Time operator()(const GnssVelocity& s) const { return s.t; }
+  Time operator()(const WheelSpeed& s) const { return s.t; }
+  Time operator()(const std::shared_ptr<const LidarScan>& s) const { return s ? s->t : NAN; }
+};
+
+struct FiniteVisitor {
+  bool operator()(const ImuSample& s) const {
+    return std::isfinite(s.t) && allFinite(s.specific_force_mps2) &&
+           allFinite(s.angular_rate_radps) && (!s.has_orientation || allFinite(s.orientation.coeffs()));
+  }
+  bool operator()(const GnssFix& s) const {
+    return std::isfinite(s.t) && std::isfinite(s.latitude_deg) && std::isfinite(s.longitude_deg) &&
+           std::isfinite(s.height_m) && (!s.covariance_known || allFinite(s.covariance_enu_m2));
+  }
+  bool operator()(const GnssVelocity& s) const {
+    return std::isfinite(s.t) && allFinite(s.velocity_enu_mps) &&
+           (!s.covariance_known || allFinite(s.covariance_enu_m2ps2));
+  }
+  bool operator()(const WheelSpeed& s) const {
+    return std::isfinite(s.t) && std::isfinite(s.speed_mps);
+  }
+  // Scans: non-finite points are dropped (and counted) by the decoder; the stamp must be finite.
+  bool operator()(const std::shared_ptr<const LidarScan>& s) const {
+    return s && std::isfinite(s->t);
+  }
+};
+
+}  // namespace
+
+Time stampOf(const SensorPayload& payload) { return std::visit(StampVisitor{}, payload); }
+
+bool isFinite(const SensorPayload& payload) { return std::visit(FiniteVisitor{}, payload); }
+
+const std::vector<std::string>& TopicMap::knownRoles() {
+  static const std::vector<std::string> roles = {"imu", "gnss_fix", "gnss_velocity", "wheel_speed",
+                                                 "lidar"};
+  return roles;
+}
+
+size_t InputStats::accepted(const std::string& stream) const {
+  auto it = accepted_.find(stream);
+  return it == accepted_.end() ? 0 : it->second;
+}
+
+size_t InputStats::skipped(const std::string& stream, const std::string& reason) const {
+  auto it = skipped_.find(stream + ": " + reason);
+  return it == skipped_.end() ? 0 : it->second;
+}
+
+size_t InputStats::totalSkipped() const {
+  size_t n = 0;
+  for (const auto& [key, count] : skipped_) n += count;
+  return n;
+}
+
+std::string InputStats::summary() const {
+  std::ostringstream s;
+  s << "input accepted:";
+  for (const auto& [stream, count] : accepted_) s << "\n  " << stream << ": " << count;
+  if (skipped_.empty()) {
+    s << "\ninput skipped: none";
+  } else {
+    s << "\ninput skipped (" << totalSkipped() << "):";
+    for (const auto& [key, count] : skipped_) s << "\n  " << key << ": " << count;
+  }
+  return s.str();
+}
+
+TimeOrderingBuffer::TimeOrderingBuffer(double window_s, InputStats* stats)
+    : window_s_(window_s), stats_(stats) {}
+
+void TimeOrderingBuffer::push(SensorMessage msg) {
+  if (!isFinite(msg.payload)) {
+    stats_->countSkip(msg.stream, "non_finite");
+    return;
+  }
+  const Time t = stampOf(msg.payload);
+  auto last = last_stamp_by_stream_.find(msg.stream);
+  if (last != last_stamp_by_stream_.end()) {
+    if (t == last->second) {
+      stats_->countSkip(msg.stream, "duplicate_stamp");
+      return;
+    }
+    if (t < last->second) {
+      stats_->countSkip(msg.stream, "stamp_backwards");
+      return;
+    }
+  }
+  if (t < last_popped_) {  // arrived later than the reorder window allows
+    stats_->countSkip(msg.stream, "out_of_order");
+    return;
+  }
+  last_stamp_by_stream_[msg.stream] = t;
+  newest_ = std::max(newest_, t);
+  queue_.emplace(t, std::move(msg));
+}
+
+std::optional<SensorMessage> TimeOrderingBuffer::popReady() {
+  if (queue_.empty() || queue_.begin()->first > newest_ - window_s_) return std::nullopt;
+  return popAny();
+}
+
+std::optional<SensorMessage> TimeOrderingBuffer::popAny() {
+  if (queue_.empty()) return std::nullopt;
+  auto it = queue_.begin();
+  last_popped_ = it->first;
+  SensorMessage msg = std::move(it->second);
+  queue_.erase(it);
+  stats_->countAccepted(msg.stream);
+  return msg;
+}
+
+}  // namespace ins_ndt_fdie

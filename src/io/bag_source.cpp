@@ -1,0 +1,210 @@
+/** @brief BagSource: sensor messages from a ROS 1 bag through the rosbag storage API. */
+#include <ins_ndt_fdie/bag_source.h>
+
+#include "pointcloud2_decoding.h"
+
+#include <geometry_msgs/TwistStamped.h>
+#include <geometry_msgs/TwistWithCovarianceStamped.h>
+#include <rosbag/bag.h>
+#include <rosbag/view.h>
+#include <sensor_msgs/Imu.h>
+#include <sensor_msgs/NavSatFix.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <sstream>
+
+namespace ins_ndt_fdie {
+namespace {
+
+const std::map<std::string, std::vector<std::string>>& acceptedTypesByRole() {
+  static const std::map<std::string, std::vector<std::string>> types = {
+      {"imu", {"sensor_msgs/Imu"}},
+      {"gnss_fix", {"sensor_msgs/NavSatFix"}},
+      {"gnss_velocity",
+       {"geometry_msgs/TwistWithCovarianceStamped", "geometry_msgs/TwistStamped"}},
+      {"wheel_speed", {"geometry_msgs/TwistStamped", "geometry_msgs/TwistWithCovarianceStamped"}},
+      {"lidar", {"sensor_msgs/PointCloud2"}},
+  };
+  return types;
+}
+
+GnssFixStatus statusFromRos(int8_t status) {
+  switch (status) {
+    case sensor_msgs::NavSatStatus::STATUS_FIX: return GnssFixStatus::kSingle;
+    case sensor_msgs::NavSatStatus::STATUS_SBAS_FIX: return GnssFixStatus::kSbas;
+    case sensor_msgs::NavSatStatus::STATUS_GBAS_FIX: return GnssFixStatus::kDgnss;
+    default: return GnssFixStatus::kNoFix;
+  }
+}
+
+ImuSample decodeImu(const sensor_msgs::Imu& m) {
+  ImuSample s;
+  s.t = m.header.stamp.toSec();
+  s.specific_force_mps2 = {m.linear_acceleration.x, m.linear_acceleration.y, m.linear_acceleration.z};
+  s.angular_rate_radps = {m.angular_velocity.x, m.angular_velocity.y, m.angular_velocity.z};
+  const Eigen::Quaterniond q(m.orientation.w, m.orientation.x, m.orientation.y, m.orientation.z);
+  // REP-145: orientation_covariance[0] == -1 means "no orientation".
+  s.has_orientation = m.orientation_covariance[0] != -1.0 && std::abs(q.norm() - 1.0) < 1e-3;
+  if (s.has_orientation) s.orientation = q.normalized();
+  return s;
+}
+
+GnssFix decodeFix(const sensor_msgs::NavSatFix& m) {
+  GnssFix f;
+  f.t = m.header.stamp.toSec();
+  f.latitude_deg = m.latitude;
+  f.longitude_deg = m.longitude;
+  f.height_m = m.altitude;
+  f.status = statusFromRos(m.status.status);
+  f.covariance_known = m.position_covariance_type != sensor_msgs::NavSatFix::COVARIANCE_TYPE_UNKNOWN;
+  for (int i = 0; i < 9; ++i) f.covariance_enu_m2(i / 3, i % 3) = m.position_covariance[i];
+  return f;
+}
+
+GnssVelocity decodeVelocity(const geometry_msgs::Twist& twist, const double* covariance6x6) {
+  GnssVelocity v;
+  v.velocity_enu_mps = {twist.linear.x, twist.linear.y, twist.linear.z};
+  if (covariance6x6) {
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) v.covariance_enu_m2ps2(r, c) = covariance6x6[r * 6 + c];
+    v.covariance_known = v.covariance_enu_m2ps2.diagonal().minCoeff() > 0.0;
+  }
+  return v;
+}
+
+}  // namespace
+
+struct BagSource::Impl {
+  rosbag::Bag bag;
+  std::unique_ptr<rosbag::View> view;
+  rosbag::View::iterator it;
+  std::map<std::string, std::string> role_by_topic;
+  InputStats stats;
+  TimeOrderingBuffer buffer{0.5, &stats};
+  Time begin = NAN, end = NAN;
+  std::string path;
+
+  void decode(const rosbag::MessageInstance& m);
+};
+
+std::vector<BagTopicInfo> BagSource::listTopics(const std::string& path) {
+  if (!std::filesystem::exists(path)) throw std::runtime_error(path + ": bag file does not exist");
+  rosbag::Bag bag;
+  try {
+    bag.open(path, rosbag::bagmode::Read);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(path + ": cannot read the bag (truncated or not a bag?): " + e.what());
+  }
+  std::map<std::string, BagTopicInfo> by_topic;
+  rosbag::View all(bag);
+  for (const rosbag::ConnectionInfo* c : all.getConnections()) {
+    by_topic[c->topic].topic = c->topic;
+    by_topic[c->topic].datatype = c->datatype;
+  }
+  for (auto& [topic, info] : by_topic) info.message_count = rosbag::View(bag, rosbag::TopicQuery(topic)).size();
+  std::vector<BagTopicInfo> out;
+  for (auto& [topic, info] : by_topic) out.push_back(info);
+  return out;
+}
+
+std::string BagSource::describeTopics(const std::vector<BagTopicInfo>& topics) {
+  std::ostringstream s;
+  for (const auto& t : topics) s << "\n  " << t.topic << " (" << t.datatype << ", " << t.message_count << " msgs)";
+  if (topics.empty()) s << "\n  (none)";
+  return s.str();
+}
+
+BagSource::BagSource(const std::string& path, const TopicMap& topics) : impl_(std::make_unique<Impl>()) {
+  impl_->path = path;
+  impl_->buffer = TimeOrderingBuffer(topics.reorder_window_s, &impl_->stats);
+  const std::vector<BagTopicInfo> available = listTopics(path);
+  std::map<std::string, std::string> type_by_topic;
+  for (const auto& t : available) type_by_topic[t.topic] = t.datatype;
+  std::vector<std::string> wanted;
+  for (const auto& [role, topic] : topics.topic_by_role) {
+    auto found = type_by_topic.find(topic);
+    const bool required =
+        std::find(topics.required_roles.begin(), topics.required_roles.end(), role) != topics.required_roles.end();
+    if (found == type_by_topic.end()) {
+      if (required)
+        throw std::runtime_error(path + ": required topic '" + topic + "' (" + role +
+                                 ") is not in the bag; the bag has:" + describeTopics(available));
+      continue;
+    }
+    const auto& accepted = acceptedTypesByRole().at(role);
+    if (std::find(accepted.begin(), accepted.end(), found->second) == accepted.end())
+      throw std::runtime_error(path + ": topic '" + topic + "' has type " + found->second +
+                               ", but role '" + role + "' needs " + accepted.front());
+    impl_->role_by_topic[topic] = role;
+    wanted.push_back(topic);
+  }
+  impl_->bag.open(path, rosbag::bagmode::Read);
+  impl_->view = std::make_unique<rosbag::View>(impl_->bag, rosbag::TopicQuery(wanted));
+  impl_->it = impl_->view->begin();
+  if (impl_->view->size() > 0) {
+    impl_->begin = impl_->view->getBeginTime().toSec();
+    impl_->end = impl_->view->getEndTime().toSec();
+  }
+}
+
+BagSource::~BagSource() = default;
+
+void BagSource::Impl::decode(const rosbag::MessageInstance& m) {
+  const std::string& topic = m.getTopic();
+  const std::string& role = role_by_topic.at(topic);
+  const std::string& type = m.getDataType();
+  if (role == "imu") {
+    buffer.push({topic, decodeImu(*m.instantiate<sensor_msgs::Imu>())});
+  } else if (role == "gnss_fix") {
+    const GnssFix fix = decodeFix(*m.instantiate<sensor_msgs::NavSatFix>());
+    if (!fix.isValid()) return stats.countSkip(topic, "no_fix_status");
+    buffer.push({topic, fix});
+  } else if (role == "gnss_velocity" || role == "wheel_speed") {
+    GnssVelocity v;
+    Time t;
+    if (type == "geometry_msgs/TwistWithCovarianceStamped") {
+      auto msg = m.instantiate<geometry_msgs::TwistWithCovarianceStamped>();
+      v = decodeVelocity(msg->twist.twist, msg->twist.covariance.data());
+      t = msg->header.stamp.toSec();
+    } else {
+      auto msg = m.instantiate<geometry_msgs::TwistStamped>();
+      v = decodeVelocity(msg->twist, nullptr);
+      t = msg->header.stamp.toSec();
+    }
+    v.t = t;
+    if (role == "gnss_velocity") return buffer.push({topic, v});
+    WheelSpeed w;
+    w.t = t;
+    w.speed_mps = v.velocity_enu_mps.x();  // linear.x = forward speed
+    buffer.push({topic, w});
+  } else if (role == "lidar") {
+    PointCloud2Decoding d = decodePointCloud2(*m.instantiate<sensor_msgs::PointCloud2>());
+    if (!d.error.empty()) return stats.countSkip(topic, "undecodable_cloud");
+    if (d.non_finite_points) stats.countSkip(topic, "non_finite_points", d.non_finite_points);
+    if (!d.has_time_field) stats.countSkip(topic, "no_point_time");
+    if (d.scan.points.empty()) return stats.countSkip(topic, "empty_cloud");
+    buffer.push({topic, std::make_shared<const LidarScan>(std::move(d.scan))});
+  }
+}
+
+std::optional<SensorMessage> BagSource::next() {
+  while (true) {
+    if (auto ready = impl_->buffer.popReady()) return ready;
+    if (impl_->it == impl_->view->end()) return impl_->buffer.popAny();
+    try {
+      impl_->decode(*impl_->it);
+      ++impl_->it;
+    } catch (const std::exception& e) {
+      throw std::runtime_error(impl_->path + ": the bag could not be read to the end: " + e.what());
+    }
+  }
+}
+
+std::pair<Time, Time> BagSource::timeSpan() const { return {impl_->begin, impl_->end}; }
+
+const InputStats& BagSource::stats() const { return impl_->stats; }
+
+}  // namespace ins_ndt_fdie

@@ -1,0 +1,343 @@
+/** @brief MRPT rawlog reader: IMU, NMEA GGA/RMC and Velodyne observations -> SensorMessages. */
+#include <ins_ndt_fdie/rawlog_source.h>
+
+#include "velodyne_decoding.h"
+
+#include <mrpt/core/Clock.h>
+#include <mrpt/io/CFileGZInputStream.h>
+#include <mrpt/obs/CActionCollection.h>
+#include <mrpt/obs/CObservationGPS.h>
+#include <mrpt/obs/CObservationIMU.h>
+#include <mrpt/obs/CObservationVelodyneScan.h>
+#include <mrpt/obs/CRawlog.h>
+#include <mrpt/obs/CSensoryFrame.h>
+#include <mrpt/serialization/CArchive.h>
+
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <stdexcept>
+
+namespace ins_ndt_fdie {
+namespace {
+
+using mrpt::obs::CObservationGPS;
+using mrpt::obs::CObservationIMU;
+using mrpt::obs::CObservationVelodyneScan;
+using GgaFields = mrpt::obs::gnss::Message_NMEA_GGA::content_t;
+using RmcFields = mrpt::obs::gnss::Message_NMEA_RMC::content_t;
+
+constexpr double kKnotsToMps = 1852.0 / 3600.0;
+constexpr double kDegToRad = M_PI / 180.0;
+const char* const kFileStream = "rawlog";  ///< stream of file-level skips (cut-off entry, ...)
+/** GGA and RMC of one receiver share its stamps: separate streams, or the stamp check of the
+ *  TimeOrderingBuffer would drop one of the two as a duplicate. */
+const char* const kVelocityStreamSuffix = "/velocity";
+
+/** The stream of an observation: its sensorLabel, or its class name when it has none. */
+std::string streamOf(const mrpt::obs::CObservation& observation) {
+  return observation.sensorLabel.empty() ? observation.GetRuntimeClass()->className
+                                         : observation.sensorLabel;
+}
+
+/**
+ * NMEA GGA fix quality -> status. 3 (PPS, the military service) counts as single; 6 (dead
+ * reckoning), 7 (manual input), 8 (simulator) and unknown codes are no GNSS fix; 9 (SBAS, an
+ * NMEA 2.3 extension of several receivers) is SBAS.
+ */
+GnssFixStatus statusOfGgaQuality(uint8_t quality) {
+  switch (quality) {
+    case 1: return GnssFixStatus::kSingle;
+    case 2: return GnssFixStatus::kDgnss;
+    case 3: return GnssFixStatus::kSingle;
+    case 4: return GnssFixStatus::kRtkFixed;
+    case 5: return GnssFixStatus::kRtkFloat;
+    case 9: return GnssFixStatus::kSbas;
+    default: return GnssFixStatus::kNoFix;
+  }
+}
+
+/**
+ * Horizontal 1-sigma error per unit of HDOP [m] for a GGA quality: the defaults (epe_quality*)
+ * of the usual ROS nmea_navsat_driver, so rawlogs get the covariance that bags recorded through
+ * that driver carry. PPS (3) takes the single-point value. 0: no covariance for this quality.
+ */
+double errorPerHdopM(uint8_t quality) {
+  switch (quality) {
+    case 1: return 4.0;
+    case 2: return 0.1;
+    case 3: return 4.0;
+    case 4: return 0.02;
+    case 5: return 4.0;
+    case 9: return 3.0;
+    default: return 0.0;
+  }
+}
+
+GnssFix fixFromGga(const GgaFields& gga, Time t) {
+  GnssFix fix;
+  fix.t = t;
+  fix.latitude_deg = gga.latitude_degrees;
+  fix.longitude_deg = gga.longitude_degrees;
+  // GGA altitude is above the geoid; plus the undulation it is above the ellipsoid. Receivers
+  // (and old rawlogs) that leave the undulation empty give 0 here: then this is orthometric.
+  fix.height_m = gga.altitude_meters + gga.geoidal_distance;
+  fix.status = statusOfGgaQuality(gga.fix_quality);
+  // Old rawlogs (MRPT's test_rtk_path) carry the HDOP with thereis_HDOP unset, so a plausible
+  // value is used whatever the flag says; 0 and NMEA's 99.9 both mean "unknown".
+  const double hdop = gga.HDOP;
+  const double error_per_hdop_m = errorPerHdopM(gga.fix_quality);
+  if (std::isfinite(hdop) && hdop > 0.0 && hdop < 99.0 && error_per_hdop_m > 0.0) {
+    const double sigma_horizontal_m = hdop * error_per_hdop_m;
+    const double sigma_vertical_m = 4.0 * sigma_horizontal_m;  // the driver: 2 x (2 x epe)
+    fix.covariance_known = true;
+    fix.covariance_enu_m2 = Eigen::Vector3d(sigma_horizontal_m * sigma_horizontal_m,
+                                            sigma_horizontal_m * sigma_horizontal_m,
+                                            sigma_vertical_m * sigma_vertical_m)
+                                .asDiagonal();
+  }
+  return fix;
+}
+
+/** RMC speed over ground and course (clockwise from true north) -> ENU; RMC has no climb. */
+GnssVelocity velocityFromRmc(const RmcFields& rmc, Time t) {
+  GnssVelocity velocity;
+  velocity.t = t;
+  const double speed_mps = rmc.speed_knots * kKnotsToMps;
+  const double course_rad = rmc.direction_degrees * kDegToRad;
+  velocity.velocity_enu_mps =
+      Eigen::Vector3d(speed_mps * std::sin(course_rad), speed_mps * std::cos(course_rad), 0.0);
+  velocity.covariance_known = false;
+  return velocity;
+}
+
+/** The message of a class, or null (MRPT 2.5.8's const getMsgByClassPtr() does not compile). */
+template <class Message>
+const Message* messageOf(const CObservationGPS& gps) {
+  const auto it =
+      gps.messages.find(static_cast<mrpt::obs::gnss::gnss_message_type_t>(Message::msg_type));
+  return it == gps.messages.end() ? nullptr : dynamic_cast<const Message*>(it->second.get());
+}
+
+bool hasAccelerationAndRate(const CObservationIMU& imu) {
+  using namespace mrpt::obs;
+  for (auto index : {IMU_X_ACC, IMU_Y_ACC, IMU_Z_ACC, IMU_WX, IMU_WY, IMU_WZ}) {
+    if (!imu.has(index)) return false;
+  }
+  return true;
+}
+
+/**
+ * MRPT's IMU fields are accelerometer (specific force, +g up when level) and gyro readings in
+ * the IMU's own axes; sensorPose is the IMU on the vehicle, whose MRPT axes are x forward,
+ * y left, z up (yaw = IMU_WZ about +z). Rotating by it gives body FLU, as MOLA does. The lever
+ * arm is not applied. The quaternion fields are not used: MRPT does not define their
+ * navigation frame (Xsens firmwares differ: ENU or NWU).
+ */
+ImuSample imuSampleOf(const CObservationIMU& imu, Time t) {
+  using namespace mrpt::obs;
+  const Eigen::Matrix3d imu_to_body = imu.sensorPose.getRotationMatrix().asEigen();
+  const auto& raw = imu.rawMeasurements;
+  ImuSample sample;
+  sample.t = t;
+  sample.specific_force_mps2 =
+      imu_to_body * Eigen::Vector3d(raw[IMU_X_ACC], raw[IMU_Y_ACC], raw[IMU_Z_ACC]);
+  sample.angular_rate_radps = imu_to_body * Eigen::Vector3d(raw[IMU_WX], raw[IMU_WY], raw[IMU_WZ]);
+  return sample;
+}
+
+}  // namespace
+
+struct RawlogSource::Impl {
+  Impl(const std::string& rawlog_path, const RawlogSourceOptions& source_options);
+  void open();
+  bool readEntry();
+  void noteEndOfData(uint64_t position_before);
+  void handleObservation(const mrpt::obs::CObservation& observation);
+  void handleGps(const CObservationGPS& gps, const std::string& stream, Time t);
+  void handleVelodyne(const CObservationVelodyneScan& velodyne, const std::string& stream);
+  void push(std::string stream, SensorPayload payload);
+
+  std::string path;
+  RawlogSourceOptions options;
+  mrpt::obs::VelodyneCalibration calibration;  ///< empty: each scan's embedded calibration
+  mrpt::io::CFileGZInputStream file;
+  mrpt::serialization::CArchive::UniquePtr archive;
+  InputStats stats;
+  TimeOrderingBuffer buffer;
+  size_t entry_counter = 0;  ///< MRPT's running entry index
+  size_t entries_read = 0;
+  size_t messages_pushed = 0;
+  bool end_of_data = false;
+  Time first_stamp = std::numeric_limits<double>::quiet_NaN();
+};
+
+RawlogSource::Impl::Impl(const std::string& rawlog_path, const RawlogSourceOptions& source_options)
+    : path(rawlog_path), options(source_options), buffer(source_options.reorder_window_s, &stats) {
+  try {
+    calibration = loadVelodyneCalibration(options.velodyne_calibration);
+  } catch (const VelodyneCalibrationError& error) {
+    throw std::runtime_error("RawlogSource '" + path + "': " + error.what());
+  }
+  open();
+}
+
+void RawlogSource::Impl::open() {
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(path, error)) {
+    throw std::runtime_error("RawlogSource: no such rawlog file: '" + path + "'");
+  }
+  if (std::filesystem::file_size(path, error) == 0) {
+    throw std::runtime_error("RawlogSource: rawlog file is empty: '" + path + "'");
+  }
+  std::string open_error;
+  if (!file.open(path, open_error)) {
+    throw std::runtime_error("RawlogSource: cannot open '" + path + "': " + open_error);
+  }
+  archive = mrpt::serialization::archiveUniquePtrFrom(file);
+  // Read up to the first message: this validates the file and gives timeSpan() its start.
+  while (messages_pushed == 0 && readEntry()) {
+  }
+  if (entries_read == 0) {
+    throw std::runtime_error("RawlogSource: '" + path +
+                             "' is not a readable MRPT rawlog (its first entry cannot be read)");
+  }
+}
+
+/** Reads one rawlog entry (an observation, or an action + sensory frame pair). */
+bool RawlogSource::Impl::readEntry() {
+  if (end_of_data) return false;
+  const uint64_t position_before = file.getPosition();
+  mrpt::obs::CActionCollection::Ptr actions;
+  mrpt::obs::CSensoryFrame::Ptr frame;
+  mrpt::obs::CObservation::Ptr observation;
+  if (!mrpt::obs::CRawlog::getActionObservationPairOrObservation(*archive, actions, frame,
+                                                                  observation, entry_counter)) {
+    noteEndOfData(position_before);
+    return false;
+  }
+  ++entries_read;
+  if (actions) {
+    for (const auto& action : *actions) {
+      stats.countSkip(action->GetRuntimeClass()->className, "unsupported_action");
+    }
+  }
+  if (observation) handleObservation(*observation);
+  if (frame) {
+    for (const auto& frame_observation : *frame) {
+      if (frame_observation) handleObservation(*frame_observation);
+    }
+  }
+  return true;
+}
+
+/**
+ * MRPT answers `false` alike at the end of data, on an entry cut off by the end of the file and
+ * on one it cannot deserialize (an unregistered class, garbage): tell them apart by whether the
+ * failed read consumed bytes and whether it reached the end of the file.
+ */
+void RawlogSource::Impl::noteEndOfData(uint64_t position_before) {
+  end_of_data = true;
+  const bool consumed = file.getPosition() != position_before;
+  const bool at_end = file.checkEOF();
+  if (!consumed && at_end) return;  // a clean end between two entries
+  stats.countSkip(kFileStream, at_end ? "truncated" : "unreadable_entry");
+}
+
+void RawlogSource::Impl::handleObservation(const mrpt::obs::CObservation& observation) {
+  const std::string stream = streamOf(observation);
+  const auto* imu = dynamic_cast<const CObservationIMU*>(&observation);
+  const auto* gps = dynamic_cast<const CObservationGPS*>(&observation);
+  const auto* velodyne = dynamic_cast<const CObservationVelodyneScan*>(&observation);
+  if (imu == nullptr && gps == nullptr && velodyne == nullptr) {
+    stats.countSkip(stream, "unsupported_observation");
+    return;
+  }
+  if (observation.timestamp == INVALID_TIMESTAMP) {
+    stats.countSkip(stream, "invalid_stamp");
+    return;
+  }
+  const Time t = mrpt::Clock::toDouble(observation.timestamp);
+  if (imu != nullptr) {
+    if (!hasAccelerationAndRate(*imu)) {
+      stats.countSkip(stream, "missing_fields");
+      return;
+    }
+    push(stream, imuSampleOf(*imu, t));
+  } else if (gps != nullptr) {
+    handleGps(*gps, stream, t);
+  } else {
+    handleVelodyne(*velodyne, stream);
+  }
+}
+
+void RawlogSource::Impl::handleGps(const CObservationGPS& gps, const std::string& stream, Time t) {
+  const auto* gga = messageOf<mrpt::obs::gnss::Message_NMEA_GGA>(gps);
+  const auto* rmc = messageOf<mrpt::obs::gnss::Message_NMEA_RMC>(gps);
+  if (gga == nullptr && rmc == nullptr) {
+    stats.countSkip(stream, "no_gga_or_rmc");  // e.g. only Novatel/Topcon binary messages
+    return;
+  }
+  if (gga != nullptr) push(stream, fixFromGga(gga->fields, t));
+  if (rmc != nullptr) {
+    const std::string velocity_stream = stream + kVelocityStreamSuffix;
+    if (rmc->fields.validity_char != 'A') {
+      stats.countSkip(velocity_stream, "invalid_rmc");
+    } else {
+      push(velocity_stream, velocityFromRmc(rmc->fields, t));
+    }
+  }
+}
+
+void RawlogSource::Impl::handleVelodyne(const CObservationVelodyneScan& velodyne,
+                                        const std::string& stream) {
+  VelodyneDecodeStats dropped;
+  std::shared_ptr<LidarScan> scan;
+  try {
+    scan = std::make_shared<LidarScan>(decodeVelodyneScan(velodyne, calibration, {}, &dropped));
+  } catch (const VelodyneCalibrationError& error) {
+    // Every scan would fail the same way: a configuration error, not a bad scan.
+    throw std::runtime_error("RawlogSource '" + path + "': " + error.what());
+  } catch (const std::exception&) {
+    stats.countSkip(stream, "decode_error");
+    return;
+  }
+  // Counted per point (the scan itself is kept): these reasons name points, not messages.
+  for (size_t i = 0; i < dropped.non_finite_points; ++i) {
+    stats.countSkip(stream, "non_finite_point");
+  }
+  for (size_t i = 0; i < dropped.late_points; ++i) stats.countSkip(stream, "bad_point_time");
+  if (scan->points.empty()) {
+    stats.countSkip(stream, "empty_scan");
+    return;
+  }
+  push(stream, std::shared_ptr<const LidarScan>(std::move(scan)));
+}
+
+void RawlogSource::Impl::push(std::string stream, SensorPayload payload) {
+  const Time t = stampOf(payload);
+  if (std::isfinite(t) && !(t >= first_stamp)) first_stamp = t;  // the earliest (NaN: none yet)
+  buffer.push(SensorMessage{std::move(stream), std::move(payload)});
+  ++messages_pushed;
+}
+
+RawlogSource::RawlogSource(const std::string& path, const RawlogSourceOptions& options)
+    : impl_(std::make_unique<Impl>(path, options)) {}
+
+RawlogSource::~RawlogSource() = default;
+
+std::optional<SensorMessage> RawlogSource::next() {
+  while (true) {
+    if (auto message = impl_->buffer.popReady()) return message;
+    if (!impl_->readEntry()) return impl_->buffer.popAny();
+  }
+}
+
+/** Rawlogs have no index, so the end is unknown (NaN) until the file has been read. */
+std::pair<Time, Time> RawlogSource::timeSpan() const {
+  return {impl_->first_stamp, std::numeric_limits<double>::quiet_NaN()};
+}
+
+const InputStats& RawlogSource::stats() const { return impl_->stats; }
+
+}  // namespace ins_ndt_fdie

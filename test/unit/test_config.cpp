@@ -1,0 +1,115 @@
+/** @brief Strict parameter loading: unknown keys, types, ranges; shipped YAML equals defaults. */
+#include <gtest/gtest.h>
+#include <ins_ndt_fdie/config.h>
+
+#include "../../plugins/gnss_only/gnss_only.h"
+
+using ins_ndt_fdie::ConfigError;
+using ins_ndt_fdie::loadParams;
+using mrpt::containers::yaml;
+
+namespace {
+
+struct ExampleParams {
+  double max_range_m = 100.0;
+  int max_iterations = 30;
+  bool enabled = true;
+  std::string mode = "fast";
+  std::vector<double> lever_arm_m = {0.0, 0.0, 0.0};
+  template <class V>
+  void visit(V& v) {
+    v.number("max_range_m", max_range_m, 0.5, 300.0);
+    v.integer("max_iterations", max_iterations, 1, 1000);
+    v.boolean("enabled", enabled);
+    v.choice("mode", mode, {"fast", "accurate"});
+    v.vector("lever_arm_m", lever_arm_m, 3);
+  }
+};
+
+std::string errorOf(const std::string& text) {
+  try {
+    loadParams<ExampleParams>(yaml::FromText(text), "example.yaml");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(ConfigLoading, ReadsEveryKindOfField) {
+  const auto p = loadParams<ExampleParams>(
+      yaml::FromText("max_range_m: 50.5\nmax_iterations: 7\nenabled: false\nmode: accurate\n"
+                     "lever_arm_m: [0.1, -0.2, 1.5]\n"),
+      "example.yaml");
+  EXPECT_DOUBLE_EQ(p.max_range_m, 50.5);
+  EXPECT_EQ(p.max_iterations, 7);
+  EXPECT_FALSE(p.enabled);
+  EXPECT_EQ(p.mode, "accurate");
+  EXPECT_EQ(p.lever_arm_m, (std::vector<double>{0.1, -0.2, 1.5}));
+}
+
+TEST(ConfigLoading, MissingKeysKeepDefaults) {
+  const auto p = loadParams<ExampleParams>(yaml::FromText("max_iterations: 3\n"), "example.yaml");
+  EXPECT_DOUBLE_EQ(p.max_range_m, 100.0);
+  EXPECT_EQ(p.max_iterations, 3);
+}
+
+TEST(ConfigLoading, UnknownKeyNamesFileAndKey) {
+  const std::string e = errorOf("max_rnge_m: 3\n");
+  EXPECT_NE(e.find("example.yaml"), std::string::npos) << e;
+  EXPECT_NE(e.find("max_rnge_m"), std::string::npos) << e;
+  EXPECT_NE(e.find("max_range_m"), std::string::npos) << "lists the known keys: " << e;
+}
+
+TEST(ConfigLoading, WrongTypesAndRangesAreRejectedWithTheExpectedForm) {
+  EXPECT_NE(errorOf("max_range_m: abc\n").find("expected a number in [0.5, 300]"), std::string::npos);
+  EXPECT_NE(errorOf("max_range_m: 1000\n").find("max_range_m"), std::string::npos);
+  EXPECT_NE(errorOf("max_iterations: 2.5\n").find("an integer"), std::string::npos);
+  EXPECT_NE(errorOf("enabled: maybe\n").find("true or false"), std::string::npos);
+  EXPECT_NE(errorOf("mode: slow\n").find("one of {fast, accurate}"), std::string::npos);
+  EXPECT_NE(errorOf("lever_arm_m: [1, 2]\n").find("a list of 3 numbers"), std::string::npos);
+  EXPECT_NE(errorOf("lever_arm_m: 1\n").find("a list of 3 numbers"), std::string::npos);
+  EXPECT_NE(errorOf("max_range_m: [1, 2]\n").find("a single value"), std::string::npos);
+}
+
+TEST(ConfigLoading, MissingFileAndSyntaxErrorNameTheFile) {
+  try {
+    ins_ndt_fdie::loadYamlFile("/nonexistent/params.yaml");
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/params.yaml"), std::string::npos);
+  }
+}
+
+TEST(ConfigLoading, WriterRoundTripsThroughLoader) {
+  ExampleParams changed;
+  changed.max_range_m = 42.0;
+  changed.mode = "accurate";
+  changed.lever_arm_m = {1, 2, 3};
+  const yaml written = ins_ndt_fdie::paramsToYaml(changed);
+  const auto reloaded = loadParams<ExampleParams>(written, "written");
+  EXPECT_DOUBLE_EQ(reloaded.max_range_m, 42.0);
+  EXPECT_EQ(reloaded.mode, "accurate");
+  EXPECT_EQ(reloaded.lever_arm_m, changed.lever_arm_m);
+}
+
+/** DESIGN.md: defaults live in the Params struct; the shipped YAML must equal them. */
+template <class Params>
+void expectShippedParamsEqualDefaults(const std::string& relative_path) {
+  const std::string path = std::string(INS_NDT_FDIE_SOURCE_DIR) + "/" + relative_path;
+  const yaml file = ins_ndt_fdie::loadYamlFile(path);
+  Params loaded;
+  ins_ndt_fdie::ParamLoader loader(file, path);
+  loaded.visit(loader);
+  loader.finish();
+  EXPECT_TRUE(loader.missingKeys().empty()) << path << " lacks key " << loader.missingKeys().front();
+  std::ostringstream from_file, defaults;
+  ins_ndt_fdie::paramsToYaml(loaded).printAsYAML(from_file);
+  ins_ndt_fdie::paramsToYaml(Params{}).printAsYAML(defaults);
+  EXPECT_EQ(from_file.str(), defaults.str()) << path << " differs from the defaults in code";
+}
+
+TEST(ShippedParams, GnssOnlyEqualsDefaults) {
+  expectShippedParamsEqualDefaults<ins_ndt_fdie::GnssOnlyParams>("launch_cfg/params/gnss_only.yaml");
+}
