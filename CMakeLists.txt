@@ -15,6 +15,7 @@ find_package(catkin REQUIRED COMPONENTS
   roscpp rosbag_storage std_msgs sensor_msgs geometry_msgs nav_msgs diagnostic_msgs
   nodelet pluginlib tf2 tf2_ros tf2_eigen pcl_conversions)
 find_package(Eigen3 REQUIRED)
+find_package(OpenMP REQUIRED)
 foreach(mrpt_module core rtti system containers io serialization obs poses math)
   find_package(mrpt-${mrpt_module} REQUIRED)
 endforeach()
@@ -53,6 +54,7 @@ add_library(ins_ndt_fdie_core SHARED
   src/core/geodesy.cpp
   src/core/pipeline.cpp
   src/core/pipeline_config.cpp
+  src/core/pose_timeline.cpp
   src/core/plugin_base.cpp
   src/core/plugin_loader.cpp
   src/core/sensor_source.cpp
@@ -71,12 +73,35 @@ target_compile_definitions(ins_ndt_fdie_core PRIVATE
 # ---------------------------------------------------------------------------------------------
 add_library(ins_ndt_fdie_io SHARED
   src/io/bag_source.cpp
+  src/io/pcd_file.cpp
   src/io/pointcloud2_decoding.cpp
   src/io/rawlog_source.cpp
   src/io/velodyne_decoding.cpp)
 target_include_directories(ins_ndt_fdie_io PUBLIC include PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(ins_ndt_fdie_io PUBLIC ins_ndt_fdie_core
   PRIVATE mrpt::obs mrpt::io mrpt::serialization mrpt::poses ${catkin_LIBRARIES})
+
+# ---------------------------------------------------------------------------------------------
+# Scenario simulator: procedural world, route, VLP-16 ray casting (ROS-free)
+# ---------------------------------------------------------------------------------------------
+add_library(ins_ndt_fdie_sim SHARED
+  src/sim/ground.cpp
+  src/sim/kinematic_trajectory.cpp
+  src/sim/primitives.cpp
+  src/sim/ray_caster.cpp
+  src/sim/ray_ground.cpp
+  src/sim/route.cpp
+  src/sim/route_path.cpp
+  src/sim/route_trajectory.cpp
+  src/sim/scenario.cpp
+  src/sim/simulation.cpp
+  src/sim/speed_profile.cpp
+  src/sim/street_furniture.cpp
+  src/sim/vlp16.cpp
+  src/sim/world.cpp
+  src/sim/world_builder.cpp)
+target_link_libraries(ins_ndt_fdie_sim PUBLIC ins_ndt_fdie_core)
+target_compile_options(ins_ndt_fdie_sim PRIVATE -O3)
 
 # ---------------------------------------------------------------------------------------------
 # Plugin modules (loaded at run time with mrpt::system::loadPluginModule)
@@ -93,6 +118,26 @@ ins_ndt_fdie_plugin(gnss_only
   plugins/gnss_only/gnss_only.cpp
   plugins/gnss_only/register.cpp)
 
+# NDT registration algorithms (P2D-NDT, sliding window, IDM, selection rule, preprocessing):
+# a library of their own so that tests and benchmarks link them without the plugin.
+add_library(ins_ndt_fdie_ndt SHARED
+  plugins/ndt_matcher/more_thuente.cpp
+  plugins/ndt_matcher/ndt_voxel_map.cpp
+  plugins/ndt_matcher/p2d_ndt.cpp
+  plugins/ndt_matcher/p2d_ndt_derivatives.cpp
+  plugins/ndt_matcher/scan_analysis.cpp
+  plugins/ndt_matcher/scan_preprocessing.cpp
+  plugins/ndt_matcher/sliding_window_ndt.cpp
+  plugins/ndt_matcher/voxel_filter.cpp)
+target_include_directories(ins_ndt_fdie_ndt PUBLIC plugins/ndt_matcher)
+target_link_libraries(ins_ndt_fdie_ndt PUBLIC ins_ndt_fdie_core OpenMP::OpenMP_CXX)
+target_compile_options(ins_ndt_fdie_ndt PRIVATE -O3)
+
+ins_ndt_fdie_plugin(ndt_matcher
+  plugins/ndt_matcher/ndt_matcher.cpp
+  plugins/ndt_matcher/register.cpp)
+target_link_libraries(ins_ndt_fdie_ndt_matcher PRIVATE ins_ndt_fdie_ndt)
+
 # ---------------------------------------------------------------------------------------------
 # Command-line program: ins_ndt_fdie run | eval
 # ---------------------------------------------------------------------------------------------
@@ -100,12 +145,13 @@ add_executable(ins_ndt_fdie
   src/apps/main.cpp
   src/apps/command_line.cpp
   src/apps/eval_command.cpp
+  src/apps/params_command.cpp
   src/apps/run_command.cpp)
 target_link_libraries(ins_ndt_fdie PRIVATE ins_ndt_fdie_core ins_ndt_fdie_io)
 set_target_properties(ins_ndt_fdie PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
 
-install(TARGETS ins_ndt_fdie_core ins_ndt_fdie_io
+install(TARGETS ins_ndt_fdie_core ins_ndt_fdie_io ins_ndt_fdie_ndt ins_ndt_fdie_sim
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(TARGETS ins_ndt_fdie RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/ins_ndt_fdie/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
@@ -130,6 +176,7 @@ if(CATKIN_ENABLE_TESTING)
     test/unit/test_trajectory.cpp)
   target_link_libraries(test_core ins_ndt_fdie_core gtest_main)
   target_compile_definitions(test_core PRIVATE ${test_definitions})
+  add_dependencies(test_core ins_ndt_fdie_gnss_only ins_ndt_fdie_ndt_matcher)
 
   catkin_add_gtest(test_plugin_kernel test/unit/test_plugin_kernel.cpp test/unit/echo_plugin.cpp)
   target_link_libraries(test_plugin_kernel ins_ndt_fdie_core gtest_main)
@@ -146,6 +193,15 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_pipeline ins_ndt_fdie_io ${catkin_LIBRARIES} gtest_main)
   target_compile_definitions(test_pipeline PRIVATE ${test_definitions})
   add_dependencies(test_pipeline ins_ndt_fdie_gnss_only ins_ndt_fdie)
+
+  catkin_add_gtest(test_ndt test/unit/test_ndt_matcher_plugin.cpp test/unit/echo_plugin.cpp)
+  target_link_libraries(test_ndt ins_ndt_fdie_ndt ins_ndt_fdie_io gtest_main)
+  target_compile_definitions(test_ndt PRIVATE ${test_definitions})
+  add_dependencies(test_ndt ins_ndt_fdie_ndt_matcher)
+
+  catkin_add_gtest(test_simulator test/unit/test_simulator.cpp)
+  target_link_libraries(test_simulator ins_ndt_fdie_sim gtest_main)
+  target_compile_definitions(test_simulator PRIVATE ${test_definitions})
 
   # Python checks (independent recomputation of results, house rules), with JUnit output.
   catkin_run_tests_target(pytest python_checks pytest-python_checks.xml

@@ -44,6 +44,21 @@ class ParamLoader {
   /** A list of numbers of a fixed length (e.g. a lever arm [x, y, z]). */
   void vector(const std::string& key, std::vector<double>& value, size_t length);
 
+  /** A nested map of parameters (its own Params struct with a visit()). */
+  template <class SubParams>
+  void section(const std::string& key, SubParams& sub) {
+    consumed_.insert(key);
+    if (!node_.has(key)) {
+      missing_.push_back(key);
+      return;
+    }
+    ParamLoader child(mrpt::containers::yaml(node_.asMap().at(mrpt::containers::yaml::node_t(key))),
+                      context_ + ": " + key);
+    sub.visit(child);
+    child.finish();
+    for (const auto& m : child.missing_) missing_.push_back(key + "." + m);
+  }
+
   /** Throws ConfigError if the map has keys no field consumed. */
   void finish() const;
   /** Keys the params declare that the YAML did not contain (their defaults were kept). */
@@ -69,6 +84,12 @@ class ParamWriter {
   void text(const std::string& key, std::string& value);
   void choice(const std::string& key, std::string& value, const std::vector<std::string>&);
   void vector(const std::string& key, std::vector<double>& value, size_t);
+  template <class SubParams>
+  void section(const std::string& key, SubParams& sub) {
+    ParamWriter child;
+    sub.visit(child);
+    out_.asMap()[mrpt::containers::yaml::node_t(key)] = child.out_.node();
+  }
   const mrpt::containers::yaml& yaml() const { return out_; }
 
  private:

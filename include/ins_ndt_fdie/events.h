@@ -55,6 +55,14 @@ struct NavSolutionEvent : public TimedEvent {
   NavSolution solution;
 };
 
+/** The result of one scan registration (NDT matcher -> arbitrator, recorder, CSV). */
+struct ScanMatchEvent : public TimedEvent {
+  ScanMatchEvent(const std::string& source_name, const ScanMatch& m)
+      : TimedEvent(m.t), source(source_name), match(m) {}
+  std::string source;
+  ScanMatch match;
+};
+
 /** Sent once after the last sensor event: offline solutions (e.g. RTS) are published then. */
 struct EndOfDataEvent : public TimedEvent {
   explicit EndOfDataEvent(Time last_stamp) : TimedEvent(last_stamp) {}

@@ -55,7 +55,8 @@ using ProgressCallback = std::function<void(double fraction)>;
 class Pipeline {
  public:
   /** Loads modules, creates and initializes every plugin; throws on any error. */
-  explicit Pipeline(const PipelineConfig& config);
+  /** @param output_dir given to plugins for their own files (e.g. per-scan CSV); "" = none. */
+  explicit Pipeline(const PipelineConfig& config, const std::string& output_dir = "");
   ~Pipeline();
 
   /** Feeds every message of `source` through the plugins, then an EndOfDataEvent. */

@@ -29,6 +29,7 @@ struct HealthReport {
 struct PipelineContext {
   Datum datum;                 ///< one origin shared by all plugins
   std::string config_dir;      ///< folder of the pipeline file, for relative paths
+  std::string output_dir;      ///< where plugins may write per-plugin files ("" = nowhere)
 };
 
 /**
@@ -48,6 +49,8 @@ class PluginBase : public mrpt::rtti::CObject,
   /** Reads params (a YAML map; unknown keys are errors) and prepares the plugin. */
   virtual void initialize(const mrpt::containers::yaml& params, const PipelineContext& context) = 0;
   virtual HealthReport health() const = 0;
+  /** The defaults of the plugin's Params as YAML (what `ins_ndt_fdie params` prints). */
+  virtual mrpt::containers::yaml defaultParams() const = 0;
 
   /** The instance name in logs and outputs (defaults to the class name). */
   const std::string& name() const { return name_; }
@@ -63,6 +66,7 @@ class PluginBase : public mrpt::rtti::CObject,
   virtual void onLidarScan(const LidarScanEvent&) {}
   virtual void onNavState(const NavStateEvent&) {}
   virtual void onNavSolution(const NavSolutionEvent&) {}
+  virtual void onScanMatch(const ScanMatchEvent&) {}
   /** End of input: offline solutions (e.g. an RTS smoother) publish here. */
   virtual void onEndOfData(const EndOfDataEvent&) {}
 

@@ -96,4 +96,24 @@ struct NavSolution {
   bool has_attitude = false;
 };
 
+/** The outcome of registering one LiDAR scan against the map (plain data for events/CSV). */
+struct ScanMatch {
+  Time t = 0.0;                                           ///< scan start (the pose's time)
+  Eigen::Isometry3d body_in_map = Eigen::Isometry3d::Identity();  ///< registered body pose
+  Eigen::Isometry3d prior_body_in_map = Eigen::Isometry3d::Identity();
+  Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Identity();  ///< [v w]
+  bool matched = false;    ///< registration ran (false for the first scan / empty map)
+  bool converged = false;
+  std::string reason;      ///< converged | max_iterations | too_few_points | ... | first_scan
+  bool used_idm = false;
+  std::string selection_reason;
+  int cluster_count = 0;
+  double along_track_share = 0.0;
+  double score = 0.0, nvtl = 0.0, overlap_ratio = 0.0;
+  double min_hessian_eigenvalue = 0.0;
+  int iterations = 0;
+  int points_in = 0, points_used = 0;
+  double match_ms = 0.0, total_ms = 0.0;
+};
+
 }  // namespace ins_ndt_fdie

@@ -60,4 +60,6 @@ HealthReport GnssOnly::health() const {
   return h;
 }
 
+mrpt::containers::yaml GnssOnly::defaultParams() const { return paramsToYaml(GnssOnlyParams{}); }
+
 }  // namespace ins_ndt_fdie

@@ -34,6 +34,7 @@ class GnssOnly : public PluginBase {
  public:
   void initialize(const mrpt::containers::yaml& params, const PipelineContext& context) override;
   HealthReport health() const override;
+  mrpt::containers::yaml defaultParams() const override;
 
  protected:
   void onGnssFix(const GnssFixEvent& e) override;

@@ -45,5 +45,6 @@ class CommandLine {
 /** Subcommand entry points; each returns the process exit code. */
 int runCommand(const std::vector<std::string>& args);
 int evalCommand(const std::vector<std::string>& args);
+int paramsCommand(const std::vector<std::string>& args);
 
 }  // namespace ins_ndt_fdie::apps

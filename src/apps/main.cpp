@@ -12,6 +12,7 @@ const char* kUsage =
     "        [--topic ROLE=/topic ...] --out DIR      run a pipeline offline\n"
     "  eval  --reference R.csv --estimate [NAME=]E.csv [...] [--baseline NAME] --out DIR\n"
     "                                                  evaluate trajectories\n"
+    "  params --class CLASS [--module libX.so]         print a plugin's default parameters\n"
     "run 'ins_ndt_fdie <command> --help' for the options of a command\n";
 
 }  // namespace
@@ -25,6 +26,7 @@ int main(int argc, char** argv) {
   const std::vector<std::string> args(argv + 2, argv + argc);
   if (command == "run") return ins_ndt_fdie::apps::runCommand(args);
   if (command == "eval") return ins_ndt_fdie::apps::evalCommand(args);
+  if (command == "params") return ins_ndt_fdie::apps::paramsCommand(args);
   std::cerr << "ins_ndt_fdie: unknown command '" << command << "'\n" << kUsage;
   return 2;
 }

@@ -148,7 +148,7 @@ int runPipeline(const CommandLine& cl) {
   Trajectory reference;
   if (cl.has("reference")) reference = readTrajectoryCsv(cl.get("reference"));  // fail early
   std::unique_ptr<SensorSource> source = openSource(cl, config.topics);
-  Pipeline pipeline(config);
+  Pipeline pipeline(config, out.string());
   ProgressPrinter progress(cl.has("quiet"));
   std::string error;
   try {

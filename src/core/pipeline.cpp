@@ -36,8 +36,9 @@ Trajectory SolutionRecorder::trajectory(const std::string& solution, const Datum
   return out;
 }
 
-Pipeline::Pipeline(const PipelineConfig& config) : config_(config) {
+Pipeline::Pipeline(const PipelineConfig& config, const std::string& output_dir) : config_(config) {
   context_.config_dir = std::filesystem::path(config.path).parent_path().string();
+  context_.output_dir = output_dir;
   if (config.datum_source == "file") context_.datum = Datum::fromFile(config.datum_file);
   for (const PluginSpec& spec : config.plugins) {
     PluginBase::Ptr plugin = createPlugin(spec.class_name, spec.module);

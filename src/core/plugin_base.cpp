@@ -30,6 +30,7 @@ void PluginBase::OnEvent(const mrpt::system::mrptEvent& e) {
   if (auto* scan = e.getAs<LidarScanEvent>()) return onLidarScan(*scan);
   if (auto* state = e.getAs<NavStateEvent>()) return onNavState(*state);
   if (auto* solution = e.getAs<NavSolutionEvent>()) return onNavSolution(*solution);
+  if (auto* match = e.getAs<ScanMatchEvent>()) return onScanMatch(*match);
   if (auto* end = e.getAs<EndOfDataEvent>()) return onEndOfData(*end);
 }
 

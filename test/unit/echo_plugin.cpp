@@ -37,4 +37,6 @@ void Echo::onImu(const ImuEvent& e) {
 
 void Echo::onEndOfData(const EndOfDataEvent&) { end_of_data_seen = true; }
 
+mrpt::containers::yaml Echo::defaultParams() const { return paramsToYaml(EchoParams{}); }
+
 }  // namespace ins_ndt_fdie_test

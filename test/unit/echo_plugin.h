@@ -23,6 +23,7 @@ class Echo : public ins_ndt_fdie::PluginBase {
   void initialize(const mrpt::containers::yaml& params,
                   const ins_ndt_fdie::PipelineContext& context) override;
   ins_ndt_fdie::HealthReport health() const override;
+  mrpt::containers::yaml defaultParams() const override;
   std::vector<double> stamps_seen;
   bool end_of_data_seen = false;
 

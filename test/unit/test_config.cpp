@@ -1,6 +1,7 @@
 /** @brief Strict parameter loading: unknown keys, types, ranges; shipped YAML equals defaults. */
 #include <gtest/gtest.h>
 #include <ins_ndt_fdie/config.h>
+#include <ins_ndt_fdie/plugin_loader.h>
 
 #include "../../plugins/gnss_only/gnss_only.h"
 
@@ -108,6 +109,51 @@ void expectShippedParamsEqualDefaults(const std::string& relative_path) {
   ins_ndt_fdie::paramsToYaml(loaded).printAsYAML(from_file);
   ins_ndt_fdie::paramsToYaml(Params{}).printAsYAML(defaults);
   EXPECT_EQ(from_file.str(), defaults.str()) << path << " differs from the defaults in code";
+}
+
+/** Numbers compare as numbers ("0.25" == 0.25), maps by key, sequences by element. */
+bool sameYaml(const yaml::node_t& a, const yaml::node_t& b, std::string& where) {
+  if (a.isMap() != b.isMap() || a.isSequence() != b.isSequence()) return false;
+  if (a.isMap()) {
+    if (a.asMap().size() != b.asMap().size()) return false;
+    for (const auto& [key, value] : a.asMap()) {
+      auto it = b.asMap().find(key);
+      where = key.as<std::string>();
+      if (it == b.asMap().end() || !sameYaml(value, it->second, where)) return false;
+    }
+    return true;
+  }
+  if (a.isSequence()) {
+    if (a.asSequence().size() != b.asSequence().size()) return false;
+    for (size_t i = 0; i < a.asSequence().size(); ++i)
+      if (!sameYaml(a.asSequence()[i], b.asSequence()[i], where)) return false;
+    return true;
+  }
+  const std::string sa = a.as<std::string>(), sb = b.as<std::string>();
+  if (sa == sb) return true;
+  try {
+    return std::stod(sa) == std::stod(sb);
+  } catch (const std::exception&) {
+    return (sa == "''" && sb.empty()) || (sb == "''" && sa.empty());
+  }
+}
+
+TEST(ShippedParams, EveryPluginsShippedFileEqualsItsDefaults) {
+  const std::vector<std::array<std::string, 3>> plugins = {
+      {"libins_ndt_fdie_gnss_only.so", "ins_ndt_fdie::GnssOnly", "gnss_only.yaml"},
+      {"libins_ndt_fdie_ndt_matcher.so", "ins_ndt_fdie::NdtMatcher", "ndt_matcher.yaml"},
+  };
+  for (const auto& [module, class_name, file] : plugins) {
+    const auto plugin = ins_ndt_fdie::createPlugin(class_name, module);
+    const std::string path = std::string(INS_NDT_FDIE_SOURCE_DIR) + "/launch_cfg/params/" + file;
+    const yaml shipped = ins_ndt_fdie::loadYamlFile(path);
+    std::string where;
+    EXPECT_TRUE(sameYaml(shipped.node(), plugin->defaultParams().node(), where))
+        << path << " differs from the defaults of " << class_name << " at '" << where
+        << "'; regenerate it with `ins_ndt_fdie params --class " << class_name << "`";
+    // and the plugin accepts it
+    EXPECT_NO_THROW(plugin->initialize(shipped, ins_ndt_fdie::PipelineContext{})) << path;
+  }
 }
 
 TEST(ShippedParams, GnssOnlyEqualsDefaults) {

@@ -1,0 +1,227 @@
+/** @brief NdtMatcher plugin implementation: the per-scan pipeline of paper §2.3. */
+#include "ndt_matcher.h"
+
+#include <ins_ndt_fdie/config.h>
+
+#include "voxel_filter.h"
+
+#include <chrono>
+#include <filesystem>
+
+namespace ins_ndt_fdie {
+
+IMPLEMENTS_MRPT_OBJECT(NdtMatcher, PluginBase, ins_ndt_fdie)
+
+namespace {
+
+double sweepEnd(const LidarScan& scan) {
+  float max_dt = 0.f;
+  if (scan.has_point_time)
+    for (const LidarPoint& p : scan.points) max_dt = std::max(max_dt, p.time_offset_s);
+  return scan.t + max_dt;
+}
+
+double millisecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+      .count();
+}
+
+const char* kCsvHeader =
+    "time_s,matched,converged,reason,used_idm,selection_reason,cluster_count,along_track_share,"
+    "score,nvtl,overlap_ratio,min_hessian_eigenvalue,iterations,points_in,points_used,"
+    "x_m,y_m,z_m,prior_x_m,prior_y_m,prior_z_m,std_x_m,std_y_m,std_z_m,match_ms,total_ms";
+
+}  // namespace
+
+void NdtMatcher::initialize(const mrpt::containers::yaml& params, const PipelineContext& context) {
+  params_ = loadParams<NdtMatcherParams>(params, name() + ".params");
+  for (const std::string& problem : {params_.preprocessing.check(), params_.matcher.check()})
+    if (!problem.empty()) throw ConfigError(name() + ".params: " + problem);
+  sensor_in_body_ = mountingTransform(params_.lever_arm_body_to_lidar_m,
+                                      params_.boresight_body_to_lidar_rpy_deg);
+  window_ = std::make_unique<SlidingWindowNdt>(params_.matcher);
+  if (params_.write_per_scan_csv && !context.output_dir.empty()) {
+    std::filesystem::create_directories(context.output_dir);
+    const auto path = std::filesystem::path(context.output_dir) /
+                      ("ndt_scans_" + params_.solution_name + ".csv");
+    csv_ = std::make_unique<std::ofstream>(path);
+    if (!*csv_) throw std::runtime_error("cannot write " + path.string());
+    *csv_ << kCsvHeader << "\n";
+  }
+}
+
+void NdtMatcher::onNavState(const NavStateEvent& e) {
+  if (!params_.prior_source.empty() && e.source != params_.prior_source) return;
+  Eigen::Isometry3d body = Eigen::Isometry3d::Identity();
+  body.linear() = e.state.attitude.normalized().toRotationMatrix();
+  body.translation() = e.state.position_enu_m;
+  nav_states_.add(e.state.t, body);
+  processReadyScans(false);
+}
+
+void NdtMatcher::onLidarScan(const LidarScanEvent& e) {
+  ++scans_in_;
+  pending_.push_back(e.scan);
+  if (pending_.size() > static_cast<size_t>(params_.max_pending_scans)) {
+    pending_.pop_front();
+    ++scans_dropped_;
+    logStr(mrpt::system::LVL_WARN, "too many scans waiting for priors: dropped the oldest");
+  }
+  processReadyScans(false);
+}
+
+void NdtMatcher::onEndOfData(const EndOfDataEvent&) { processReadyScans(true); }
+
+void NdtMatcher::processReadyScans(bool flush) {
+  while (!pending_.empty()) {
+    const LidarScan& scan = *pending_.front();
+    const bool covered = params_.prior == "constant_velocity" ||
+                         nav_states_.newest() >= sweepEnd(scan) ||
+                         nav_states_.newest() >= scan.t + params_.max_scan_wait_s;
+    if (!covered && !flush) return;
+    processScan(scan);
+    pending_.pop_front();
+  }
+}
+
+std::optional<Eigen::Isometry3d> NdtMatcher::priorBodyPose(Time t) const {
+  if (params_.prior == "nav_state") return nav_states_.at(t);
+  if (registered_.size() < 2) return registered_.at(t);
+  return registered_.at(t);  // extrapolates the last registered motion (constant velocity)
+}
+
+SensorPoseAt NdtMatcher::sensorPoseAt() const {
+  return [this](Time t) -> std::optional<Eigen::Isometry3d> {
+    const auto body = priorBodyPose(t);
+    if (!body) return std::nullopt;
+    return sensorInMap(*body, sensor_in_body_);
+  };
+}
+
+void NdtMatcher::processScan(const LidarScan& scan) {
+  const auto start = std::chrono::steady_clock::now();
+  ScanMatch m;
+  m.t = scan.t;
+  m.points_in = static_cast<int>(scan.points.size());
+  std::optional<Eigen::Isometry3d> prior = priorBodyPose(scan.t);
+  if (!prior && params_.prior == "constant_velocity" && registered_.empty())
+    prior = Eigen::Isometry3d::Identity();  // odometry starts at the map origin
+  if (!prior) {
+    ++scans_without_prior_;
+    logFmt(mrpt::system::LVL_WARN, "scan at %.3f skipped: no prior pose", scan.t);
+    return;
+  }
+  m.prior_body_in_map = *prior;
+  // 1. deskew, 2. region of interest, 3. voxel filter
+  DeskewOutcome deskewed;
+  if (params_.preprocessing.deskew) {
+    deskewed = deskewScan(scan, sensorPoseAt());
+    if (!deskewed.deskewed) ++scans_not_deskewed_;
+  } else {
+    deskewed.points = scanPoints(scan);
+  }
+  const PointCloudXYZ roi = extractRegionOfInterest(deskewed.points, params_.preprocessing);
+  const double leaf = params_.preprocessing.voxel_leaf_m;
+  const PointCloudXYZ points = leaf > 0.0 ? voxelDownsample(roi, leaf) : roi;
+  m.points_used = static_cast<int>(points.size());
+  // 4. select pure / IDM NDT, 5. align to the window
+  const Eigen::Isometry3d sensor_prior = sensorInMap(*prior, sensor_in_body_);
+  Eigen::Isometry3d sensor_pose = sensor_prior;
+  if (window_->scanCount() == 0) {
+    m.reason = "first_scan";
+  } else {
+    bool use_idm = params_.selection == "idm";
+    m.selection_reason = "selection: " + params_.selection;
+    if (params_.selection == "auto") {
+      PointCloudXYZ vehicle_frame(points.size());
+      const Eigen::Isometry3f to_body = sensor_in_body_.cast<float>();
+      for (size_t i = 0; i < points.size(); ++i) vehicle_frame[i] = to_body * points[i];
+      const ScanAnalysis analysis = analyzeScan(vehicle_frame, params_.selection_rule);
+      use_idm = analysis.use_idm;
+      m.selection_reason = analysis.reason;
+      m.cluster_count = analysis.cluster_count;
+      m.along_track_share = analysis.along_track_share;
+    }
+    const NdtResult r = window_->align(points, sensor_prior, use_idm);
+    m.matched = true;
+    m.used_idm = use_idm;
+    m.converged = r.converged;
+    m.reason = r.reason;
+    m.score = r.score, m.nvtl = r.nvtl, m.overlap_ratio = r.overlap_ratio;
+    m.min_hessian_eigenvalue = r.hessian_eigenvalues[0];
+    m.iterations = r.iterations;
+    m.match_ms = r.time_ms;
+    if (r.converged) {
+      sensor_pose = r.pose;
+      m.covariance = r.covariance;
+    }
+  }
+  // 6. update the window with the scan at its (registered or prior) pose, 7. publish
+  if (!points.empty()) window_->addScan(points, sensor_pose);
+  m.body_in_map = sensor_pose * sensor_in_body_.inverse();
+  registered_.add(scan.t, m.body_in_map);
+  m.total_ms = millisecondsSince(start);
+  publish(m);
+}
+
+void NdtMatcher::publish(const ScanMatch& m) {
+  scans_matched_ += m.matched;
+  scans_converged_ += m.converged;
+  scans_idm_ += m.used_idm;
+  last_total_ms_ = m.total_ms;
+  last_reason_ = m.reason;
+  writeCsvRow(m);
+  publishEvent(ScanMatchEvent(name(), m));
+  NavSolution s;
+  s.solution = params_.solution_name;
+  s.state.t = m.t;
+  s.state.position_enu_m = m.body_in_map.translation();
+  s.state.attitude = Eigen::Quaterniond(m.body_in_map.linear());
+  s.has_attitude = true;
+  if (m.converged) {
+    s.state.covariance.topLeftCorner<3, 3>() = m.covariance.topLeftCorner<3, 3>();
+    s.state.covariance.bottomRightCorner<3, 3>() = m.covariance.bottomRightCorner<3, 3>();
+  }
+  publishEvent(NavSolutionEvent(s));
+}
+
+void NdtMatcher::writeCsvRow(const ScanMatch& m) {
+  if (!csv_) return;
+  const Eigen::Vector3d p = m.body_in_map.translation(), q = m.prior_body_in_map.translation();
+  const Eigen::Vector3d sd = m.covariance.diagonal().head<3>().cwiseMax(0.0).cwiseSqrt();
+  char line[1024];
+  std::snprintf(line, sizeof(line),
+                "%.4f,%d,%d,%s,%d,\"%s\",%d,%.4f,%.3f,%.5f,%.4f,%.4g,%d,%d,%d,%.4f,%.4f,%.4f,"
+                "%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.3f,%.3f\n",
+                m.t, m.matched, m.converged, m.reason.c_str(), m.used_idm,
+                m.selection_reason.c_str(), m.cluster_count, m.along_track_share, m.score, m.nvtl,
+                m.overlap_ratio, m.min_hessian_eigenvalue, m.iterations, m.points_in,
+                m.points_used, p.x(), p.y(), p.z(), q.x(), q.y(), q.z(), sd.x(), sd.y(), sd.z(),
+                m.match_ms, m.total_ms);
+  *csv_ << line;
+}
+
+HealthReport NdtMatcher::health() const {
+  HealthReport h;
+  h.values["scans_in"] = std::to_string(scans_in_);
+  h.values["scans_matched"] = std::to_string(scans_matched_);
+  h.values["scans_converged"] = std::to_string(scans_converged_);
+  h.values["scans_idm"] = std::to_string(scans_idm_);
+  h.values["scans_without_prior"] = std::to_string(scans_without_prior_);
+  h.values["scans_dropped_waiting"] = std::to_string(scans_dropped_);
+  h.values["scans_not_deskewed"] = std::to_string(scans_not_deskewed_);
+  h.values["last_total_ms"] = std::to_string(last_total_ms_);
+  h.values["last_reason"] = last_reason_;
+  if (scans_matched_ > 0 && scans_converged_ < 0.8 * scans_matched_) {
+    h.level = HealthLevel::kWarn;
+    h.reason = "fewer than 80% of the registrations converged";
+  } else if (scans_without_prior_ + scans_dropped_ > 0) {
+    h.level = HealthLevel::kWarn;
+    h.reason = "scans were skipped (no prior or too many waiting)";
+  }
+  return h;
+}
+
+mrpt::containers::yaml NdtMatcher::defaultParams() const { return paramsToYaml(NdtMatcherParams{}); }
+
+}  // namespace ins_ndt_fdie

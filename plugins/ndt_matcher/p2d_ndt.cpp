@@ -1,0 +1,248 @@
+/** @brief P2dNdt::align: Newton iterations, Moré–Thuente steps, convergence and health checks. */
+// GCC 12 reports a false -Wmaybe-uninitialized inside Eigen's 6x6 SelfAdjointEigenSolver;
+// it is raised where Eigen/Core is included, so it is silenced for this file.
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include "p2d_ndt.h"
+
+#include "more_thuente.h"
+
+#include <Eigen/Eigenvalues>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+namespace ins_ndt_fdie {
+
+struct P2dNdt::NewtonOutcome {
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();  // chart centre: the initial sensor origin
+  NdtDerivatives at_pose;                            // with Hessian, chart about `center`
+  int iterations = 0;
+  std::string reason, detail;
+
+  /** Ends the run: records why and returns false (for `return out->stop(...)`). */
+  bool stop(const char* why, const std::string& explanation) {
+    reason = why;
+    detail = explanation;
+    return false;
+  }
+};
+
+namespace {
+
+// Curvatures below this fraction of the largest are raised to it: keeps the solve bounded.
+constexpr double kMinCurvatureRatio = 1e-6;
+
+std::string format(const char* fmt, double a, double b = 0.0, double c = 0.0) {
+  char text[200];
+  std::snprintf(text, sizeof(text), fmt, a, b, c);
+  return text;
+}
+
+Eigen::Matrix3d skew(const Eigen::Vector3d& r) {
+  Eigen::Matrix3d k;
+  k << 0.0, -r.z(), r.y(), r.z(), 0.0, -r.x(), -r.y(), r.x(), 0.0;
+  return k;
+}
+
+/**
+ * Newton step -H^-1 g for f = -score with H made positive definite: eigenvalues replaced by
+ * max(|lambda|, 1e-6 max|lambda|), so saddle directions are descended, not climbed.
+ */
+bool newtonStep(const Matrix6d& hessian_f, const Vector6d& gradient_f, Vector6d* step) {
+  Eigen::SelfAdjointEigenSolver<Matrix6d> solver(hessian_f);
+  Vector6d curvature = solver.eigenvalues().cwiseAbs();
+  const double largest = curvature.maxCoeff();
+  if (!(largest > 0.0) || !std::isfinite(largest)) return false;
+  curvature = curvature.cwiseMax(kMinCurvatureRatio * largest);
+  const Matrix6d& v = solver.eigenvectors();
+  *step = -(v * curvature.cwiseInverse().asDiagonal() * v.transpose()) * gradient_f;
+  return step->allFinite();
+}
+
+double rotationAngle(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
+  return Eigen::AngleAxisd(a * b.transpose()).angle();
+}
+
+
+}  // namespace
+
+P2dNdt::P2dNdt(const P2dNdtParams& params)
+    : params_(params), mode_(neighbourModeFromName(params.neighbour_search)) {}
+
+int P2dNdt::setSource(const PointCloudXYZ& source_sensor) {
+  points_.clear();
+  points_.reserve(source_sensor.size());
+  for (const Eigen::Vector3f& p : source_sensor) {
+    // Sensor ranges are < 1 km; larger values are corrupt fields, not geometry.
+    if (p.allFinite() && p.cwiseAbs().maxCoeff() < 1e4f) points_.push_back(p);
+  }
+  return static_cast<int>(points_.size());
+}
+
+void P2dNdt::groupSourceByVoxel(const NdtVoxelMap& map, const Eigen::Isometry3d& pose) {
+  // A counting sort by the voxel each point falls in at `pose`, in order of first appearance:
+  // deterministic, O(n), and the pose moves little during the alignment.
+  group_index_.clear();
+  group_index_.reserve(points_.size() / 4 + 16);
+  std::vector<int> group_of(points_.size()), group_sizes;
+  for (size_t i = 0; i < points_.size(); ++i) {
+    uint64_t key = ~0ull;  // points outside the key range form one group
+    map.keyOf(pose * points_[i].cast<double>(), &key);
+    bool inserted = false;
+    group_of[i] = group_index_.findOrInsert(key, static_cast<int32_t>(group_sizes.size()), &inserted);
+    if (inserted) group_sizes.push_back(0);
+    ++group_sizes[group_of[i]];
+  }
+  std::vector<int> next(group_sizes.size(), 0);
+  for (size_t g = 1; g < group_sizes.size(); ++g) next[g] = next[g - 1] + group_sizes[g - 1];
+  grouped_.resize(points_.size());
+  for (size_t i = 0; i < points_.size(); ++i) grouped_[next[group_of[i]]++] = points_[i];
+  points_.swap(grouped_);
+}
+
+NdtResult P2dNdt::align(const NdtVoxelMap& map, const PointCloudXYZ& source_sensor,
+                        const Eigen::Isometry3d& initial_guess) {
+  const auto start = std::chrono::steady_clock::now();
+  NdtResult result;
+  result.pose = initial_guess;
+  result.valid_points = setSource(source_sensor);
+  if (result.valid_points < params_.min_valid_points) {
+    result.reason = "too_few_points";
+    result.detail = format("%.0f finite points < min_valid_points %.0f", result.valid_points,
+                           params_.min_valid_points);
+  } else if (map.usableVoxelCount() == 0) {
+    result.reason = "no_correspondences";
+    result.detail = "the map has no usable voxel";
+  } else if (!initial_guess.matrix().allFinite()) {
+    result.reason = "diverged";
+    result.detail = "the initial guess is not finite";
+  } else {
+    groupSourceByVoxel(map, initial_guess);
+    finish(map, runNewton(map, initial_guess), &result);
+  }
+  result.levels = {{map.resolution(), result.iterations, result.reason}};
+  result.time_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+P2dNdt::NewtonOutcome P2dNdt::runNewton(const NdtVoxelMap& map,
+                                        const Eigen::Isometry3d& guess) {
+  NewtonOutcome out;
+  out.pose = guess;
+  out.center = guess.translation();
+  out.at_pose = evaluateAndKeepNeighbours(map, guess, out.center, true);
+  while (newtonIteration(map, guess, &out)) {
+  }
+  return out;
+}
+
+bool P2dNdt::newtonIteration(const NdtVoxelMap& map, const Eigen::Isometry3d& guess,
+                             NewtonOutcome* out) {
+  const NdtDerivatives& d = out->at_pose;
+  const double min_matched = std::max(1.0, params_.min_overlap_ratio * points_.size());
+  if (d.matched_points < min_matched) {
+    return out->stop("no_correspondences",
+                format("%.0f of %.0f points near a usable voxel (min ratio %.2f)",
+                       d.matched_points, points_.size(), params_.min_overlap_ratio));
+  }
+  Vector6d step;
+  if (!newtonStep(-d.hessian, -d.gradient, &step)) {
+    return out->stop("not_positive_definite", "the Hessian has no usable curvature");
+  }
+  const double step_m = step.head<3>().norm(), step_rad = step.tail<3>().norm();
+  if (step_m < params_.translation_epsilon_m && step_rad < params_.rotation_epsilon_rad) {
+    return out->stop("converged", format("Newton step %.2g m, %.2g rad", step_m, step_rad));
+  }
+  if (out->iterations >= params_.max_iterations) {
+    return out->stop("max_iterations",
+                format("last Newton step %.2g m, %.2g rad", step_m, step_rad));
+  }
+  // Long steps (flat or degenerate directions) are shortened, keeping their direction.
+  step *= std::min({1.0, params_.max_step_translation_m / std::max(step_m, 1e-12),
+                    params_.max_step_rotation_rad / std::max(step_rad, 1e-12)});
+  const double length = searchStepLength(*out, step);
+  if (!(length > 0.0)) {
+    const bool tiny = step_m < 10.0 * params_.translation_epsilon_m &&
+                      step_rad < 10.0 * params_.rotation_epsilon_rad;
+    return out->stop(tiny ? "converged" : "diverged",
+                format("no decrease along a Newton step of %.2g m, %.2g rad", step_m, step_rad));
+  }
+  out->pose = applyIncrement(out->pose, length * step, out->center);
+  out->at_pose = evaluateAndKeepNeighbours(map, out->pose, out->center, true);  // re-associate
+  ++out->iterations;
+  const double moved_m = (out->pose.translation() - guess.translation()).norm();
+  const double turned_rad = rotationAngle(out->pose.linear(), guess.linear());
+  if (moved_m > params_.max_correction_m || turned_rad > params_.max_correction_rad) {
+    return out->stop("diverged",
+                format("moved %.2f m, %.3f rad from the initial guess", moved_m, turned_rad));
+  }
+  return true;
+}
+
+double P2dNdt::searchStepLength(const NewtonOutcome& out, const Vector6d& step) const {
+  // phi(a) = -score(exp(a step) pose), phi'(a) = -gradient . step in the same chart, with
+  // the neighbour voxels kept from the current pose: smooth in a, as the line search assumes.
+  auto phi = [&](double a) {
+    const NdtDerivatives trial = evaluateWithKeptNeighbours(
+        applyIncrement(out.pose, a * step, out.center), out.center, false);
+    return LineSample{a, -trial.score, -trial.gradient.dot(step)};
+  };
+  MoreThuenteParams line_params;
+  line_params.max_evaluations = params_.max_line_search_evaluations;
+  const LineSample at_zero{0.0, -out.at_pose.score, -out.at_pose.gradient.dot(step)};
+  return moreThuenteSearch(phi, at_zero, 1.0, line_params).accepted.step;
+}
+
+void P2dNdt::finish(const NdtVoxelMap& map, const NewtonOutcome& outcome,
+                    NdtResult* result) const {
+  const NdtDerivatives& d = outcome.at_pose;
+  result->pose = outcome.pose;
+  result->pose.linear() = Eigen::Quaterniond(outcome.pose.linear()).normalized().matrix();
+  result->iterations = outcome.iterations;
+  result->score = d.score;
+  result->transformation_probability = d.score / result->valid_points;
+  result->matched_points = d.matched_points;
+  result->overlap_ratio = static_cast<double>(d.matched_points) / result->valid_points;
+  result->nvtl = d.matched_points > 0 ? d.best_likelihood_sum / d.matched_points : 0.0;
+  result->reason = outcome.reason;
+  result->detail = outcome.detail;
+
+  // Re-express the Hessian of -score about the final sensor origin c' (the chart of the
+  // result): increments map as delta' = A delta with A = [I, -[c'-c]x; 0, I].
+  Matrix6d a_inverse = Matrix6d::Identity();
+  a_inverse.topRightCorner<3, 3>() = skew(outcome.pose.translation() - outcome.center);
+  const Matrix6d hessian = a_inverse.transpose() * (-d.hessian) * a_inverse;
+  result->covariance = Matrix6d::Identity() * 1e4;  // "unknown" unless the Hessian is PD
+  if (!std::isfinite(d.score) || !hessian.allFinite()) {
+    result->reason = "diverged";
+    result->detail = "non-finite score or Hessian";
+    result->converged = false;
+    return;
+  }
+  Eigen::SelfAdjointEigenSolver<Matrix6d> solver(hessian);
+  result->hessian_eigenvalues = solver.eigenvalues();
+  const double largest = solver.eigenvalues()(5), smallest = solver.eigenvalues()(0);
+  const bool optimised = result->reason == "converged" || result->reason == "max_iterations";
+  if (optimised && result->nvtl < params_.min_nvtl) {
+    // A local optimum in the wrong place looks converged; its fit is much poorer.
+    result->reason = "low_score";
+    result->detail = format("NVTL %.3f < min_nvtl %.3f", result->nvtl, params_.min_nvtl);
+  }
+  if (!(smallest > 1e-12 * largest) || !(largest > 0.0)) {
+    if (optimised) {
+      result->reason = "not_positive_definite";
+      result->detail = format("Hessian eigenvalues %.3g .. %.3g", smallest, largest);
+    }
+  } else {
+    const NdtScoreConstants k = NdtScoreConstants::make(params_.outlier_ratio, map.resolution());
+    const Matrix6d& v = solver.eigenvectors();
+    result->covariance = params_.covariance_scale * std::abs(k.d1) * k.d2 *
+                         (v * solver.eigenvalues().cwiseInverse().asDiagonal() * v.transpose());
+  }
+  result->converged = result->reason == "converged";
+}
+
+}  // namespace ins_ndt_fdie

@@ -1,0 +1,179 @@
+/** @brief P2D-NDT registration (Magnusson 2009, ch. 6): Newton + Moré–Thuente, OpenMP, no PCL. */
+#pragma once
+
+#include "ndt_voxel_map.h"
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <string>
+#include <vector>
+
+namespace ins_ndt_fdie {
+
+using Vector6d = Eigen::Matrix<double, 6, 1>;
+using Matrix6d = Eigen::Matrix<double, 6, 6>;
+
+struct P2dNdtParams {
+  double outlier_ratio = 0.55;              ///< uniform share of the score mixture (thesis, PCL)
+  std::string neighbour_search = "direct7";  ///< direct1 | direct7 | direct27 voxels per point
+  int max_iterations = 30;
+  /** Converged when the Newton step is below both (after the line search it is not clipped). */
+  double translation_epsilon_m = 1e-3;  ///< [m]
+  double rotation_epsilon_rad = 1e-4;   ///< [rad] (0.006 deg)
+  double max_step_translation_m = 1.0;  ///< [m] a longer Newton step is scaled down
+  double max_step_rotation_rad = 0.2;   ///< [rad]
+  int max_line_search_evaluations = 8;
+  int num_threads = 1;
+  int min_valid_points = 50;        ///< fewer finite source points: too_few_points
+  double min_overlap_ratio = 0.3;   ///< share of points near a usable voxel, else no_correspondences
+  double max_correction_m = 5.0;    ///< [m] farther from the initial guess: diverged
+  double max_correction_rad = 0.6;  ///< [rad] (34 deg)
+  double covariance_scale = 1.0;    ///< extra inflation of the Laplace covariance (see NdtResult)
+  /**
+   * A converged result with a lower NVTL is low_score: wrong local optima fit much worse.
+   * Outdoor pair, 1 m, direct7: right 1.06, wrong optima <= 0.49. NVTL scales with |d1|
+   * (resolution), so IDM-NDT applies it at the finest level only. 0 disables.
+   */
+  double min_nvtl = 0.7;
+
+  template <class V>
+  void visit(V& v) {
+    v.number("outlier_ratio", outlier_ratio, 0.01, 0.99);
+    v.choice("neighbour_search", neighbour_search, {"direct1", "direct7", "direct27"});
+    v.integer("max_iterations", max_iterations, 1, 1000);
+    v.number("translation_epsilon_m", translation_epsilon_m, 1e-7, 1.0);
+    v.number("rotation_epsilon_rad", rotation_epsilon_rad, 1e-8, 0.1);
+    v.number("max_step_translation_m", max_step_translation_m, 0.01, 100.0);
+    v.number("max_step_rotation_rad", max_step_rotation_rad, 0.001, 3.0);
+    v.integer("max_line_search_evaluations", max_line_search_evaluations, 1, 100);
+    v.integer("num_threads", num_threads, 1, 64);
+    v.integer("min_valid_points", min_valid_points, 6, 1000000);
+    v.number("min_overlap_ratio", min_overlap_ratio, 0.0, 1.0);
+    v.number("max_correction_m", max_correction_m, 0.0, 1000.0);
+    v.number("max_correction_rad", max_correction_rad, 0.0, 3.2);
+    v.number("covariance_scale", covariance_scale, 1e-6, 1e6);
+    v.number("min_nvtl", min_nvtl, 0.0, 100.0);
+  }
+};
+
+/** d1, d2 of the Gaussian + uniform score mixture (Magnusson 2009, eq. 6.8; PCL's gauss_d1/2). */
+struct NdtScoreConstants {
+  double d1 = 0.0;  ///< < 0
+  double d2 = 0.0;  ///< > 0
+  static NdtScoreConstants make(double outlier_ratio, double resolution_m);
+};
+
+/** One coarse-to-fine level of a registration (pure NDT has one). */
+struct NdtLevelSummary {
+  double resolution_m = 0.0;
+  int iterations = 0;
+  std::string reason;
+};
+
+/**
+ * The pose parameterisation everywhere (steps, gradient, Hessian, covariance) is a left
+ * increment about the sensor origin c, in map axes: delta = [v (m), w (rad)] moves a point
+ * y -> exp([w]x)(y - c) + c + v. So v is the sensor's translation and w a small rotation in
+ * the map frame, the attitude-error convention of INS filters; unlike eq. 17's Euler angles it
+ * has no singularity and, rotating about c instead of the map origin, it does not couple
+ * rotation with km-scale translations. The reported pose is a plain Isometry3d.
+ */
+struct NdtResult {
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  ///< source (sensor) -> map
+  /**
+   * Laplace approximation at the optimum: covariance = covariance_scale * |d1| d2 * H^-1 with
+   * H the Hessian of -score. Near a voxel mean -score = const + |d1| d2 / 2 * mahalanobis^2,
+   * so |d1| d2 H^-1 is the covariance the same points would give under a Gaussian likelihood.
+   * Points are treated as independent: expect it optimistic; covariance_scale inflates it.
+   */
+  Matrix6d covariance = Matrix6d::Identity();
+  Vector6d hessian_eigenvalues = Vector6d::Zero();  ///< of H, ascending; small: degenerate
+  double score = 0.0;  ///< eq. 18 with the mixture constants: sum of -d1 exp(-d2/2 m)
+  double transformation_probability = 0.0;  ///< score / valid points (PCL's definition)
+  /** Nearest-voxel transformation likelihood: mean over matched points of max -d1 exp(...). */
+  double nvtl = 0.0;
+  double overlap_ratio = 0.0;  ///< matched (near a usable voxel) / valid points
+  int valid_points = 0;
+  int matched_points = 0;
+  int iterations = 0;  ///< Newton steps taken (all levels for IDM-NDT)
+  bool converged = false;
+  /** converged | max_iterations | too_few_points | no_correspondences | diverged |
+   *  not_positive_definite | low_score */
+  std::string reason = "not_run";
+  std::string detail;  ///< human-readable explanation of the reason
+  double time_ms = 0.0;
+  std::vector<NdtLevelSummary> levels;
+};
+
+/** Score, gradient and Hessian of eq. 18 (of the score itself, not of -score). */
+struct NdtDerivatives {
+  double score = 0.0;
+  Vector6d gradient = Vector6d::Zero();
+  Matrix6d hessian = Matrix6d::Zero();
+  double best_likelihood_sum = 0.0;  ///< sum over matched points of the max voxel term (NVTL)
+  int matched_points = 0;
+};
+
+/** Neighbour voxels of a chunk of points, kept during a line search (internal to P2dNdt). */
+struct NdtNeighbourCache {
+  std::vector<const VoxelGaussian*> voxels;  ///< lists back to back
+  std::vector<int32_t> list_begin;           ///< list l is voxels[list_begin[l], list_begin[l+1])
+  std::vector<int32_t> list_of_point;        ///< per point of the chunk; -1: no neighbour
+};
+
+/** Applies the increment delta = [v, w] about `center` (see NdtResult) to `pose`. */
+Eigen::Isometry3d applyIncrement(const Eigen::Isometry3d& pose, const Vector6d& delta,
+                                 const Eigen::Vector3d& center);
+
+/**
+ * P2D-NDT of a source scan against an NdtVoxelMap. Not thread-safe per instance (it keeps the
+ * source points as scratch); the map is only read. Results do not depend on num_threads:
+ * points are summed in fixed chunks whose partial sums are added in chunk order.
+ */
+class P2dNdt {
+ public:
+  explicit P2dNdt(const P2dNdtParams& params = P2dNdtParams());
+  const P2dNdtParams& params() const { return params_; }
+
+  NdtResult align(const NdtVoxelMap& map, const PointCloudXYZ& source_sensor,
+                  const Eigen::Isometry3d& initial_guess);
+
+  /** Keeps the finite points of `source_sensor` for the evaluate functions; returns how many. */
+  int setSource(const PointCloudXYZ& source_sensor);
+  /** Derivatives at `pose` in the increment chart about `center` (neighbours looked up). */
+  NdtDerivatives evaluate(const NdtVoxelMap& map, const Eigen::Isometry3d& pose,
+                          const Eigen::Vector3d& center, bool with_hessian) const;
+  /** As evaluate(), and keeps each point's neighbour voxels for evaluateWithKeptNeighbours. */
+  NdtDerivatives evaluateAndKeepNeighbours(const NdtVoxelMap& map, const Eigen::Isometry3d& pose,
+                                           const Eigen::Vector3d& center, bool with_hessian);
+  /**
+   * Derivatives with the kept neighbour voxels: a smooth function of the pose (no point
+   * changes voxels), which the line search needs. The map must not change in between.
+   */
+  NdtDerivatives evaluateWithKeptNeighbours(const Eigen::Isometry3d& pose,
+                                            const Eigen::Vector3d& center,
+                                            bool with_hessian) const;
+
+ private:
+  struct NewtonOutcome;
+  NewtonOutcome runNewton(const NdtVoxelMap& map, const Eigen::Isometry3d& guess);
+  /** One Newton step with its line search; false (reason set) when the run ends. */
+  bool newtonIteration(const NdtVoxelMap& map, const Eigen::Isometry3d& guess,
+                       NewtonOutcome* out);
+  /** Moré–Thuente along `step` with the kept neighbours; <= 0 if nothing decreases. */
+  double searchStepLength(const NewtonOutcome& out, const Vector6d& step) const;
+  void finish(const NdtVoxelMap& map, const NewtonOutcome& outcome, NdtResult* result) const;
+  /** Reorders points_ so that points in the same voxel at `pose` are consecutive. */
+  void groupSourceByVoxel(const NdtVoxelMap& map, const Eigen::Isometry3d& pose);
+
+  P2dNdtParams params_;
+  NeighbourMode mode_;
+  PointCloudXYZ points_;   // finite source points
+  PointCloudXYZ grouped_;  // scratch of groupSourceByVoxel
+  VoxelHashIndex group_index_;
+  std::vector<NdtNeighbourCache> kept_;  // per chunk of points
+  NdtScoreConstants kept_constants_;
+};
+
+}  // namespace ins_ndt_fdie

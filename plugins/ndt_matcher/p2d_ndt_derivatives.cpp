@@ -1,0 +1,270 @@
+/** @brief P2D-NDT score (eq. 18), analytic gradient and Hessian, summed in fixed point chunks. */
+#include "p2d_ndt.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+namespace ins_ndt_fdie {
+namespace {
+
+// Fixed chunks make the summation order independent of the thread count (bitwise results).
+constexpr int kChunkPoints = 256;
+// A voxel term with d2/2 m beyond this is < exp(-25) = 1.4e-11 of one point: skipped.
+constexpr double kMaxExponent = 25.0;
+
+struct alignas(64) ChunkSums {  // one cache line apart: no false sharing between threads
+  Matrix6d hessian = Matrix6d::Zero();
+  Vector6d gradient = Vector6d::Zero();
+  double score = 0.0;
+  double best_likelihood_sum = 0.0;
+  int matched_points = 0;
+};
+
+/**
+ * exp(-x) for 0 <= x <= kMaxExponent, relative error < 2e-15: 2^-k exp(-r) with
+ * |r| <= ln2 / 2 and a degree-13 Taylor polynomial. About 4x faster than std::exp, which was
+ * a fifth of the evaluation time; plain arithmetic, so results stay reproducible.
+ */
+inline double expNegative(double x) {
+  const double k = std::nearbyint(x * 1.4426950408889634);  // x / ln2
+  const double r = (x - k * 0.693147180559945286226764) - k * 2.319046813846299558e-17;
+  const double t = -r;
+  double p = 1.0 / 6227020800.0;
+  for (const double c : {1.0 / 479001600.0, 1.0 / 39916800.0, 1.0 / 3628800.0, 1.0 / 362880.0,
+                         1.0 / 40320.0, 1.0 / 5040.0, 1.0 / 720.0, 1.0 / 120.0, 1.0 / 24.0,
+                         1.0 / 6.0, 0.5, 1.0, 1.0}) {
+    p = p * t + c;
+  }
+  const uint64_t bits = static_cast<uint64_t>(1023 - static_cast<int64_t>(k)) << 52;  // 2^-k
+  double scale;
+  std::memcpy(&scale, &bits, sizeof(scale));
+  return p * scale;
+}
+
+inline Eigen::Matrix3d skew(const Eigen::Vector3d& r) {
+  Eigen::Matrix3d k;
+  k << 0.0, -r.z(), r.y(), r.z(), 0.0, -r.x(), -r.y(), r.x(), 0.0;
+  return k;
+}
+
+/** A symmetric 3x3 matrix by its upper triangle. */
+struct Symmetric3 {
+  double xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0;
+  double operator()(int i, int j) const {
+    const double m[3][3] = {{xx, xy, xz}, {xy, yy, yz}, {xz, yz, zz}};
+    return m[i][j];
+  }
+};
+
+/**
+ * Adds J^T M J + Z(s) to the upper triangle of `h`, J = [I, -K], K = [r]x:
+ * blocks M, -M K and -K M K + Z(s), Z(s) = 1/2 (r s^T + s r^T) - (s.r) I. Written out because
+ * it runs once per point and Eigen's 3x3 products were not inlined.
+ */
+inline void addPointHessian(const Eigen::Vector3d& r, const Symmetric3& m,
+                            const Eigen::Vector3d& s, Matrix6d* h) {
+  const double rx = r.x(), ry = r.y(), rz = r.z();
+  double b[3][3];  // B = M K; column j of K is r x e_j
+  for (int i = 0; i < 3; ++i) {
+    b[i][0] = m(i, 1) * rz - m(i, 2) * ry;
+    b[i][1] = m(i, 2) * rx - m(i, 0) * rz;
+    b[i][2] = m(i, 0) * ry - m(i, 1) * rx;
+  }
+  const double sr = s.dot(r);
+  for (int i = 0; i < 3; ++i) {
+    for (int j = i; j < 3; ++j) (*h)(i, j) += m(i, j);
+    for (int j = 0; j < 3; ++j) (*h)(i, 3 + j) -= b[i][j];
+  }
+  for (int j = 0; j < 3; ++j) {
+    const double kb[3] = {-rz * b[1][j] + ry * b[2][j], rz * b[0][j] - rx * b[2][j],
+                          -ry * b[0][j] + rx * b[1][j]};  // (K B) column j
+    for (int i = 0; i <= j; ++i) {
+      (*h)(3 + i, 3 + j) += -kb[i] + 0.5 * (r[i] * s[j] + s[i] * r[j]) - (i == j ? sr : 0.0);
+    }
+  }
+}
+
+/**
+ * The derivatives of one point summed over its voxels. With x = y - mean, a = C x,
+ * m = x.a, e = exp(-d2/2 m), w = d1 d2 e and the point Jacobian J = [I, -[r]x] of the
+ * increment chart (r = y - center), Magnusson's eq. 6.12-6.13 become
+ *   score    += -d1 e
+ *   gradient += w J^T a                      = [s; r x s],       s = sum_voxels w a
+ *   Hessian  += w J^T (C - d2 a a^T) J + Z   = J^T M J + Z(s),   M = sum_voxels w (C - d2 a a^T)
+ * where Z(s) (rotation block only) = 1/2 (r s^T + s r^T) - (s.r) I is s^T d2y/dw_i dw_j from
+ * the second-order term 1/2 w x (w x r) of exp(w). J is shared by the voxels of a point, so
+ * the 6x6 work is paid once per point, not once per voxel. Only the upper triangle is summed.
+ */
+inline void addPoint(const Eigen::Vector3d& y, const Eigen::Vector3d& r,
+                     const VoxelGaussian* const* voxels, int voxel_count,
+                     const NdtScoreConstants& k, bool with_hessian, ChunkSums* sums) {
+  Eigen::Vector3d s = Eigen::Vector3d::Zero();
+  Symmetric3 m;
+  double best_term = 0.0;
+  for (int j = 0; j < voxel_count; ++j) {
+    const Eigen::Matrix3d& c = voxels[j]->inverse_covariance;
+    const Eigen::Vector3d x = y - voxels[j]->mean_m;
+    const Eigen::Vector3d a = c * x;
+    const double exponent = 0.5 * k.d2 * x.dot(a);
+    if (exponent > kMaxExponent) continue;
+    const double e = expNegative(exponent);
+    const double term = -k.d1 * e;
+    sums->score += term;
+    best_term = std::max(best_term, term);
+    const double w = k.d1 * k.d2 * e;
+    s += w * a;
+    if (!with_hessian) continue;
+    const double wd2 = w * k.d2;
+    m.xx += w * c(0, 0) - wd2 * a.x() * a.x();
+    m.xy += w * c(0, 1) - wd2 * a.x() * a.y();
+    m.xz += w * c(0, 2) - wd2 * a.x() * a.z();
+    m.yy += w * c(1, 1) - wd2 * a.y() * a.y();
+    m.yz += w * c(1, 2) - wd2 * a.y() * a.z();
+    m.zz += w * c(2, 2) - wd2 * a.z() * a.z();
+  }
+  ++sums->matched_points;
+  sums->best_likelihood_sum += best_term;
+  sums->gradient.head<3>() += s;
+  sums->gradient.tail<3>() += r.cross(s);
+  if (with_hessian) addPointHessian(r, m, s, &sums->hessian);
+}
+
+}  // namespace
+
+NdtScoreConstants NdtScoreConstants::make(double outlier_ratio, double resolution_m) {
+  // Gaussian + uniform mixture fitted by a Gaussian (Magnusson 2009, eq. 6.8), as in PCL.
+  const double c1 = 10.0 * (1.0 - outlier_ratio);
+  const double c2 = outlier_ratio / std::pow(resolution_m, 3);
+  const double d3 = -std::log(c2);
+  NdtScoreConstants k;
+  k.d1 = -std::log(c1 + c2) - d3;
+  k.d2 = -2.0 * std::log((-std::log(c1 * std::exp(-0.5) + c2) - d3) / k.d1);
+  return k;
+}
+
+Eigen::Isometry3d applyIncrement(const Eigen::Isometry3d& pose, const Vector6d& delta,
+                                 const Eigen::Vector3d& center) {
+  const Eigen::Vector3d w = delta.tail<3>();
+  const double angle = w.norm();
+  const Eigen::Matrix3d rotation =
+      angle > 1e-12 ? Eigen::AngleAxisd(angle, w / angle).toRotationMatrix()
+                    : Eigen::Matrix3d(Eigen::Matrix3d::Identity() + skew(w));
+  Eigen::Isometry3d result = Eigen::Isometry3d::Identity();
+  result.linear() = rotation * pose.linear();
+  result.translation() = rotation * (pose.translation() - center) + center + delta.head<3>();
+  return result;
+}
+
+namespace {
+
+/** What the summation does about each point's neighbour voxels. */
+enum class Lookup { kFresh, kFreshAndKeep, kKept };
+
+struct SumInputs {
+  const PointCloudXYZ* points;
+  const NdtVoxelMap* map;  // unused with Lookup::kKept
+  NeighbourMode mode;
+  NdtScoreConstants constants;
+  int threads;
+};
+
+/** Sums one chunk; `keep` receives (kFreshAndKeep) and `kept` provides (kKept) neighbours. */
+void sumChunk(const SumInputs& in, int chunk, const Eigen::Isometry3d& pose,
+              const Eigen::Vector3d& center, bool with_hessian, Lookup lookup,
+              NdtNeighbourCache* keep, const NdtNeighbourCache* kept, ChunkSums* sums) {
+  const int begin = chunk * kChunkPoints;
+  const int end = std::min(static_cast<int>(in.points->size()), begin + kChunkPoints);
+  if (lookup == Lookup::kFreshAndKeep) {
+    keep->voxels.clear();
+    keep->list_begin.assign(1, 0);
+    keep->list_of_point.assign(end - begin, -1);
+  }
+  const Eigen::Matrix3d rotation = pose.linear();
+  const Eigen::Vector3d translation = pose.translation();
+  const VoxelGaussian* near[27];
+  uint64_t cached_key = ~0ull;  // points come grouped by voxel: reuse the last lookup
+  int found = 0, cached_list = -1;
+  for (int i = begin; i < end; ++i) {
+    const Eigen::Vector3d y = rotation * (*in.points)[i].cast<double>() + translation;
+    const VoxelGaussian* const* voxels = near;
+    int count = 0;
+    if (lookup == Lookup::kKept) {
+      const int list = kept->list_of_point[i - begin];
+      if (list < 0) continue;
+      voxels = &kept->voxels[kept->list_begin[list]];
+      count = kept->list_begin[list + 1] - kept->list_begin[list];
+    } else {
+      uint64_t key = 0;
+      if (!in.map->keyOf(y, &key)) continue;
+      if (key != cached_key) {
+        found = in.map->neighboursOfKey(key, in.mode, near);
+        cached_key = key;
+        if (lookup == Lookup::kFreshAndKeep && found > 0) {
+          keep->voxels.insert(keep->voxels.end(), near, near + found);
+          keep->list_begin.push_back(static_cast<int32_t>(keep->voxels.size()));
+          cached_list = static_cast<int>(keep->list_begin.size()) - 2;
+        }
+      }
+      if (found == 0) continue;
+      if (lookup == Lookup::kFreshAndKeep) keep->list_of_point[i - begin] = cached_list;
+      count = found;
+    }
+    addPoint(y, y - center, voxels, count, in.constants, with_hessian, sums);
+  }
+}
+
+NdtDerivatives sumDerivatives(const SumInputs& in, const Eigen::Isometry3d& pose,
+                              const Eigen::Vector3d& center, bool with_hessian, Lookup lookup,
+                              std::vector<NdtNeighbourCache>* keep,
+                              const std::vector<NdtNeighbourCache>* kept) {
+  const int chunk_count = (static_cast<int>(in.points->size()) + kChunkPoints - 1) / kChunkPoints;
+  if (lookup == Lookup::kFreshAndKeep) keep->resize(chunk_count);
+  std::vector<ChunkSums> chunks(chunk_count);
+  // Dynamic: a thread preempted on a busy machine does not hold the others up. Any schedule
+  // gives the same sums, as each chunk is summed alone and chunks are added in order.
+#pragma omp parallel for num_threads(in.threads) schedule(dynamic, 2)
+  for (int chunk = 0; chunk < chunk_count; ++chunk) {
+    sumChunk(in, chunk, pose, center, with_hessian, lookup,
+             lookup == Lookup::kFreshAndKeep ? &(*keep)[chunk] : nullptr,
+             lookup == Lookup::kKept ? &(*kept)[chunk] : nullptr, &chunks[chunk]);
+  }
+  NdtDerivatives total;
+  for (const ChunkSums& sums : chunks) {  // chunk order: independent of the thread count
+    total.score += sums.score;
+    total.gradient += sums.gradient;
+    if (with_hessian) total.hessian += sums.hessian;  // upper triangles
+    total.best_likelihood_sum += sums.best_likelihood_sum;
+    total.matched_points += sums.matched_points;
+  }
+  if (with_hessian) total.hessian = total.hessian.selfadjointView<Eigen::Upper>();
+  return total;
+}
+
+}  // namespace
+
+NdtDerivatives P2dNdt::evaluate(const NdtVoxelMap& map, const Eigen::Isometry3d& pose,
+                                const Eigen::Vector3d& center, bool with_hessian) const {
+  const SumInputs in{&points_, &map, mode_,
+                     NdtScoreConstants::make(params_.outlier_ratio, map.resolution()),
+                     params_.num_threads};
+  return sumDerivatives(in, pose, center, with_hessian, Lookup::kFresh, nullptr, nullptr);
+}
+
+NdtDerivatives P2dNdt::evaluateAndKeepNeighbours(const NdtVoxelMap& map,
+                                                 const Eigen::Isometry3d& pose,
+                                                 const Eigen::Vector3d& center,
+                                                 bool with_hessian) {
+  kept_constants_ = NdtScoreConstants::make(params_.outlier_ratio, map.resolution());
+  const SumInputs in{&points_, &map, mode_, kept_constants_, params_.num_threads};
+  return sumDerivatives(in, pose, center, with_hessian, Lookup::kFreshAndKeep, &kept_, nullptr);
+}
+
+NdtDerivatives P2dNdt::evaluateWithKeptNeighbours(const Eigen::Isometry3d& pose,
+                                                  const Eigen::Vector3d& center,
+                                                  bool with_hessian) const {
+  const SumInputs in{&points_, nullptr, mode_, kept_constants_, params_.num_threads};
+  return sumDerivatives(in, pose, center, with_hessian, Lookup::kKept, nullptr, &kept_);
+}
+
+}  // namespace ins_ndt_fdie

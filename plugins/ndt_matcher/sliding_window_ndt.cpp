@@ -1,0 +1,73 @@
+/** @brief SlidingWindowNdt: per-resolution window maps, pure NDT and IDM-NDT registration. */
+#include "sliding_window_ndt.h"
+
+#include <chrono>
+
+namespace ins_ndt_fdie {
+
+std::string SlidingWindowNdtParams::check() const {
+  if (idm_resolutions_m.empty()) return "idm_resolutions_m: needs at least one resolution";
+  for (size_t i = 0; i < idm_resolutions_m.size(); ++i) {
+    const double r = idm_resolutions_m[i];
+    if (!(r >= 0.05 && r <= 16.0)) return "idm_resolutions_m: each must be in [0.05, 16] m";
+    if (i > 0 && !(r < idm_resolutions_m[i - 1])) {
+      return "idm_resolutions_m: must decrease (coarse to fine)";
+    }
+  }
+  return "";
+}
+
+SlidingWindowNdt::SlidingWindowNdt(const SlidingWindowNdtParams& params) : params_(params) {
+  const double finest = params.idm_resolutions_m.back();
+  for (double resolution : params.idm_resolutions_m) {
+    NdtVoxelMapParams map_params;
+    map_params.resolution_m = resolution;
+    map_params.window_scans = params.window_scans;
+    map_params.min_points_per_voxel = params.min_points_per_voxel;
+    map_params.min_eigenvalue_ratio = params.min_eigenvalue_ratio;
+    maps_.emplace_back(map_params);
+    P2dNdtParams level = params.ndt;
+    level.translation_epsilon_m *= resolution / finest;
+    level.rotation_epsilon_rad *= resolution / finest;
+    if (resolution != finest) level.min_nvtl = 0.0;  // NVTL scales with resolution
+    matchers_.emplace_back(level);
+  }
+}
+
+void SlidingWindowNdt::addScan(const PointCloudXYZ& points_sensor,
+                               const Eigen::Isometry3d& sensor_to_map) {
+  for (NdtVoxelMap& map : maps_) map.addScan(points_sensor, sensor_to_map);
+}
+
+void SlidingWindowNdt::clear() {
+  for (NdtVoxelMap& map : maps_) map.clear();
+}
+
+NdtResult SlidingWindowNdt::alignPure(const PointCloudXYZ& source_sensor,
+                                      const Eigen::Isometry3d& guess) {
+  return matchers_.back().align(maps_.back(), source_sensor, guess);
+}
+
+NdtResult SlidingWindowNdt::alignIdm(const PointCloudXYZ& source_sensor,
+                                     const Eigen::Isometry3d& guess) {
+  const auto start = std::chrono::steady_clock::now();
+  Eigen::Isometry3d pose = guess;
+  NdtResult result;
+  std::vector<NdtLevelSummary> levels;
+  int iterations = 0;
+  for (size_t level = 0; level < maps_.size(); ++level) {
+    result = matchers_[level].align(maps_[level], source_sensor, pose);
+    levels.push_back(result.levels.front());
+    iterations += result.iterations;
+    // A failed coarse level says nothing reliable about the pose: the next one starts as before.
+    if (result.reason == "converged" || result.reason == "max_iterations") pose = result.pose;
+    if (result.reason == "too_few_points") break;  // the same at every level
+  }
+  result.levels = levels;
+  result.iterations = iterations;
+  result.time_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+}  // namespace ins_ndt_fdie

@@ -1,0 +1,64 @@
+/** @brief Sliding-window NDT: one voxel map per resolution; pure NDT or coarse-to-fine IDM-NDT. */
+#pragma once
+
+#include "ndt_voxel_map.h"
+#include "p2d_ndt.h"
+
+#include <string>
+#include <vector>
+
+namespace ins_ndt_fdie {
+
+struct SlidingWindowNdtParams {
+  /** [m] IDM-NDT levels, coarse to fine (paper §2.3.3); the last one is pure NDT's. */
+  std::vector<double> idm_resolutions_m = {4.0, 2.0, 1.0};
+  int window_scans = 5;  ///< scans in the map (paper §2.3.2)
+  int min_points_per_voxel = 6;
+  double min_eigenvalue_ratio = 0.01;
+  P2dNdtParams ndt;
+
+  template <class V>
+  void visit(V& v) {
+    v.vector("idm_resolutions_m", idm_resolutions_m, 3);
+    v.integer("window_scans", window_scans, 1, 1000);
+    v.integer("min_points_per_voxel", min_points_per_voxel, 4, 1000);
+    v.number("min_eigenvalue_ratio", min_eigenvalue_ratio, 1e-4, 1.0);
+    ndt.visit(v);
+  }
+  /** "" if valid, else a message naming the key (ranges the visitor cannot express). */
+  std::string check() const;
+};
+
+/**
+ * The fixed map of the last `window_scans` scans at every IDM resolution, and the two ways to
+ * register a scan against it. IDM-NDT runs each level from the previous level's pose; a level
+ * that fails (anything but converged / max_iterations) is skipped, and the final level's
+ * status is the result's. Coarse levels stop at epsilons scaled by resolution / finest: they
+ * only need to bring the pose into the next level's basin.
+ */
+class SlidingWindowNdt {
+ public:
+  explicit SlidingWindowNdt(const SlidingWindowNdtParams& params = SlidingWindowNdtParams());
+
+  /** Adds a scan (sensor frame, sensor->map pose) to every level; drops the oldest if full. */
+  void addScan(const PointCloudXYZ& points_sensor, const Eigen::Isometry3d& sensor_to_map);
+  void clear();
+
+  NdtResult alignPure(const PointCloudXYZ& source_sensor, const Eigen::Isometry3d& guess);
+  NdtResult alignIdm(const PointCloudXYZ& source_sensor, const Eigen::Isometry3d& guess);
+  NdtResult align(const PointCloudXYZ& source_sensor, const Eigen::Isometry3d& guess,
+                  bool use_idm) {
+    return use_idm ? alignIdm(source_sensor, guess) : alignPure(source_sensor, guess);
+  }
+
+  size_t scanCount() const { return maps_.back().scanCount(); }
+  const NdtVoxelMap& finestMap() const { return maps_.back(); }
+  const std::vector<NdtVoxelMap>& maps() const { return maps_; }
+
+ private:
+  SlidingWindowNdtParams params_;
+  std::vector<NdtVoxelMap> maps_;   // coarse -> fine
+  std::vector<P2dNdt> matchers_;    // one per level (level-scaled epsilons)
+};
+
+}  // namespace ins_ndt_fdie
