@@ -13,14 +13,16 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 # ---------------------------------------------------------------------------------------------
 find_package(catkin REQUIRED COMPONENTS
   roscpp rosbag_storage std_msgs sensor_msgs geometry_msgs nav_msgs diagnostic_msgs
-  nodelet pluginlib tf2 tf2_ros tf2_eigen pcl_conversions)
+  nodelet pluginlib tf2 tf2_ros tf2_eigen pcl_conversions tf2_msgs)
 find_package(Eigen3 REQUIRED)
 find_package(OpenMP REQUIRED)
+find_package(PCL 1.13 REQUIRED COMPONENTS common io registration filters search kdtree)
 foreach(mrpt_module core rtti system containers io serialization obs poses math)
   find_package(mrpt-${mrpt_module} REQUIRED)
 endforeach()
 list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
 find_package(GeographicLib REQUIRED)
+find_package(octomap REQUIRED)
 
 catkin_package(
   INCLUDE_DIRS include
@@ -73,6 +75,7 @@ target_compile_definitions(ins_ndt_fdie_core PRIVATE
 # ---------------------------------------------------------------------------------------------
 add_library(ins_ndt_fdie_io SHARED
   src/io/bag_source.cpp
+  src/io/bag_writer.cpp
   src/io/pcd_file.cpp
   src/io/pointcloud2_decoding.cpp
   src/io/rawlog_source.cpp
@@ -85,7 +88,12 @@ target_link_libraries(ins_ndt_fdie_io PUBLIC ins_ndt_fdie_core
 # Scenario simulator: procedural world, route, VLP-16 ray casting (ROS-free)
 # ---------------------------------------------------------------------------------------------
 add_library(ins_ndt_fdie_sim SHARED
+  src/sim/gnss_generator.cpp
+  src/sim/gnss_sky_model.cpp
+  src/sim/gnss_generator.cpp
   src/sim/ground.cpp
+  src/sim/imu_generator.cpp
+  src/sim/imu_generator.cpp
   src/sim/kinematic_trajectory.cpp
   src/sim/primitives.cpp
   src/sim/ray_caster.cpp
@@ -94,6 +102,7 @@ add_library(ins_ndt_fdie_sim SHARED
   src/sim/route_path.cpp
   src/sim/route_trajectory.cpp
   src/sim/scenario.cpp
+  src/sim/sim_source.cpp
   src/sim/simulation.cpp
   src/sim/speed_profile.cpp
   src/sim/street_furniture.cpp
@@ -117,6 +126,30 @@ endfunction()
 ins_ndt_fdie_plugin(gnss_only
   plugins/gnss_only/gnss_only.cpp
   plugins/gnss_only/register.cpp)
+
+# INS/GNSS filter algorithms (strapdown, 21-state error-state EKF, updates, RTS smoother).
+add_library(ins_ndt_fdie_ins SHARED
+  plugins/ins_gnss_filter/chi2.cpp
+  plugins/ins_gnss_filter/error_dynamics.cpp
+  plugins/ins_gnss_filter/error_state_ekf.cpp
+  plugins/ins_gnss_filter/frame_boundary.cpp
+  plugins/ins_gnss_filter/initial_alignment.cpp
+  plugins/ins_gnss_filter/ins_gnss_core.cpp
+  plugins/ins_gnss_filter/ins_gnss_core_alignment.cpp
+  plugins/ins_gnss_filter/ins_gnss_core_updates.cpp
+  plugins/ins_gnss_filter/ins_state.cpp
+  plugins/ins_gnss_filter/measurement_models.cpp
+  plugins/ins_gnss_filter/rts_smoother.cpp
+  plugins/ins_gnss_filter/stationarity_detector.cpp
+  plugins/ins_gnss_filter/strapdown.cpp)
+target_include_directories(ins_ndt_fdie_ins PUBLIC plugins/ins_gnss_filter)
+target_link_libraries(ins_ndt_fdie_ins PUBLIC ins_ndt_fdie_core)
+target_compile_options(ins_ndt_fdie_ins PRIVATE -O3)
+
+ins_ndt_fdie_plugin(ins_gnss_filter
+  plugins/ins_gnss_filter/ins_gnss_filter.cpp
+  plugins/ins_gnss_filter/register.cpp)
+target_link_libraries(ins_ndt_fdie_ins_gnss_filter PRIVATE ins_ndt_fdie_ins)
 
 # NDT registration algorithms (P2D-NDT, sliding window, IDM, selection rule, preprocessing):
 # a library of their own so that tests and benchmarks link them without the plugin.
@@ -146,14 +179,36 @@ add_executable(ins_ndt_fdie
   src/apps/command_line.cpp
   src/apps/eval_command.cpp
   src/apps/params_command.cpp
-  src/apps/run_command.cpp)
-target_link_libraries(ins_ndt_fdie PRIVATE ins_ndt_fdie_core ins_ndt_fdie_io)
+  src/apps/bench_command.cpp
+  src/apps/run_command.cpp
+  src/apps/sim_command.cpp)
+target_link_libraries(ins_ndt_fdie PRIVATE ins_ndt_fdie_core ins_ndt_fdie_io ins_ndt_fdie_sim
+  ${OCTOMAP_LIBRARIES})
+target_include_directories(ins_ndt_fdie PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 set_target_properties(ins_ndt_fdie PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
 
-install(TARGETS ins_ndt_fdie_core ins_ndt_fdie_io ins_ndt_fdie_ndt ins_ndt_fdie_sim
+install(TARGETS ins_ndt_fdie_core ins_ndt_fdie_io ins_ndt_fdie_ndt ins_ndt_fdie_sim ins_ndt_fdie_ins
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(TARGETS ins_ndt_fdie RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
+# ---------------------------------------------------------------------------------------------
+# Benchmarks: programs beside ins_ndt_fdie, run as `ins_ndt_fdie bench NAME` (not by the tests)
+# ---------------------------------------------------------------------------------------------
+function(ins_ndt_fdie_bench name)
+  add_executable(ins_ndt_fdie_bench_${name} ${ARGN})
+  set_target_properties(ins_ndt_fdie_bench_${name} PROPERTIES
+    RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+endfunction()
+ins_ndt_fdie_bench(ins_throughput bench/ins_gnss_filter_throughput.cpp)
+target_link_libraries(ins_ndt_fdie_bench_ins_throughput PRIVATE ins_ndt_fdie_ins ins_ndt_fdie_sim)
+ins_ndt_fdie_bench(ins_consistency bench/ins_gnss_filter_consistency.cpp)
+target_link_libraries(ins_ndt_fdie_bench_ins_consistency PRIVATE ins_ndt_fdie_ins ins_ndt_fdie_sim)
+ins_ndt_fdie_bench(ndt bench/ndt_bench.cpp bench/ndt_bench_report.cpp)
+target_include_directories(ins_ndt_fdie_bench_ndt PRIVATE ${PCL_INCLUDE_DIRS})
+target_link_libraries(ins_ndt_fdie_bench_ndt PRIVATE ins_ndt_fdie_ndt ${PCL_LIBRARIES})
+ins_ndt_fdie_bench(sim bench/sim_bench.cpp)
+target_link_libraries(ins_ndt_fdie_bench_sim PRIVATE ins_ndt_fdie_sim)
 install(DIRECTORY include/ins_ndt_fdie/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY launch_cfg maps DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
@@ -176,7 +231,7 @@ if(CATKIN_ENABLE_TESTING)
     test/unit/test_trajectory.cpp)
   target_link_libraries(test_core ins_ndt_fdie_core gtest_main)
   target_compile_definitions(test_core PRIVATE ${test_definitions})
-  add_dependencies(test_core ins_ndt_fdie_gnss_only ins_ndt_fdie_ndt_matcher)
+  add_dependencies(test_core ins_ndt_fdie_gnss_only ins_ndt_fdie_ndt_matcher ins_ndt_fdie_ins_gnss_filter)
 
   catkin_add_gtest(test_plugin_kernel test/unit/test_plugin_kernel.cpp test/unit/echo_plugin.cpp)
   target_link_libraries(test_plugin_kernel ins_ndt_fdie_core gtest_main)
@@ -194,7 +249,8 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_pipeline PRIVATE ${test_definitions})
   add_dependencies(test_pipeline ins_ndt_fdie_gnss_only ins_ndt_fdie)
 
-  catkin_add_gtest(test_ndt test/unit/test_ndt_matcher_plugin.cpp test/unit/echo_plugin.cpp)
+  catkin_add_gtest(test_ndt test/unit/test_ndt_matcher.cpp test/unit/test_ndt_matcher_plugin.cpp
+    test/unit/echo_plugin.cpp)
   target_link_libraries(test_ndt ins_ndt_fdie_ndt ins_ndt_fdie_io gtest_main)
   target_compile_definitions(test_ndt PRIVATE ${test_definitions})
   add_dependencies(test_ndt ins_ndt_fdie_ndt_matcher)
@@ -202,6 +258,16 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_simulator test/unit/test_simulator.cpp)
   target_link_libraries(test_simulator ins_ndt_fdie_sim gtest_main)
   target_compile_definitions(test_simulator PRIVATE ${test_definitions})
+
+  catkin_add_gtest(test_sim_outputs test/unit/test_sim_outputs.cpp)
+  target_include_directories(test_sim_outputs PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_sim_outputs ins_ndt_fdie_sim ins_ndt_fdie_io gtest_main)
+  target_compile_definitions(test_sim_outputs PRIVATE ${test_definitions})
+  add_dependencies(test_sim_outputs ins_ndt_fdie ins_ndt_fdie_gnss_only)
+
+  catkin_add_gtest(test_ins_gnss_filter test/unit/test_ins_gnss_filter.cpp)
+  target_link_libraries(test_ins_gnss_filter ins_ndt_fdie_ins ins_ndt_fdie_sim gtest_main)
+  target_compile_definitions(test_ins_gnss_filter PRIVATE ${test_definitions})
 
   # Python checks (independent recomputation of results, house rules), with JUnit output.
   catkin_run_tests_target(pytest python_checks pytest-python_checks.xml

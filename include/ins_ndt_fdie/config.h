@@ -20,7 +20,7 @@ class ConfigError : public std::runtime_error {
 /** Reads a YAML file; throws ConfigError naming the file on a missing file or a syntax error. */
 mrpt::containers::yaml loadYamlFile(const std::string& path);
 
-/** Returns a copy of `base` with every top-level key of `overrides` replacing or adding a value. */
+/** A copy of `base` with the keys of `overrides` replacing or adding values (maps merge by key). */
 mrpt::containers::yaml mergeYamlMaps(const mrpt::containers::yaml& base,
                                      const mrpt::containers::yaml& overrides);
 

@@ -36,8 +36,7 @@ double nextStep(Interval& in, double stp, double fp, double dp, double stpmin, d
     const double stpc = cubicStep(in.stx, in.fx, in.dx, stp, fp, dp);
     const double stpq =
         in.stx + ((in.dx / ((in.fx - fp) / (stp - in.stx) + in.dx)) / 2.0) * (stp - in.stx);
-    stpf = std::abs(stpc - in.stx) < std::abs(stpq - in.stx) ? stpc
-                                                              : stpc + (stpq - stpc) / 2.0;
+    stpf = std::abs(stpc - in.stx) < std::abs(stpq - in.stx) ? stpc : stpc + (stpq - stpc) / 2.0;
     in.bracketed = true;
   } else if (sgnd < 0.0) {  // case 2: lower value, derivatives of opposite sign
     const double stpc = cubicStep(stp, fp, dp, in.stx, in.fx, in.dx);
@@ -47,8 +46,7 @@ double nextStep(Interval& in, double stp, double fp, double dp, double stpmin, d
   } else if (std::abs(dp) < std::abs(in.dx)) {  // case 3: derivative decreases in magnitude
     const double theta = 3.0 * (in.fx - fp) / (stp - in.stx) + in.dx + dp;
     const double s = max3(std::abs(theta), std::abs(in.dx), std::abs(dp));
-    double gamma =
-        s * std::sqrt(std::max(0.0, (theta / s) * (theta / s) - (in.dx / s) * (dp / s)));
+    double gamma = s * std::sqrt(std::max(0.0, (theta / s) * (theta / s) - (in.dx / s) * (dp / s)));
     if (stp > in.stx) gamma = -gamma;
     const double p = (gamma - dp) + theta;
     const double q = (gamma + (in.dx - dp)) + gamma;
@@ -114,17 +112,18 @@ LineSearchOutcome moreThuenteSearch(const std::function<LineSample(double)>& eva
       return outcome;
     }
     if (stp == stpmin && (!decreased_enough || s.slope >= gtest)) break;
-    if (in.bracketed && (stp <= stmin || stp >= stmax ||
-                         stmax - stmin <= params.interval_tolerance * stmax)) {
+    if (in.bracketed &&
+        (stp <= stmin || stp >= stmax || stmax - stmin <= params.interval_tolerance * stmax)) {
       break;  // rounding errors or a bracket narrower than the tolerance
     }
     if (stage1 && s.value <= in.fx && s.value > ftest) {
       // Modified function psi(a) = phi(a) - phi(0) - mu a phi'(0) until a decrease is found.
-      Interval m{in.stx, in.fx - in.stx * gtest, in.dx - gtest,
-                 in.sty, in.fy - in.sty * gtest, in.dy - gtest, in.bracketed};
+      Interval m{in.stx,      in.fx - in.stx * gtest, in.dx - gtest,
+                 in.sty,      in.fy - in.sty * gtest, in.dy - gtest,
+                 in.bracketed};
       stp = nextStep(m, stp, s.value - stp * gtest, s.slope - gtest, stmin, stmax);
-      in = {m.stx, m.fx + m.stx * gtest, m.dx + gtest,
-            m.sty, m.fy + m.sty * gtest, m.dy + gtest, m.bracketed};
+      in = {m.stx,        m.fx + m.stx * gtest, m.dx + gtest, m.sty, m.fy + m.sty * gtest,
+            m.dy + gtest, m.bracketed};
     } else {
       stp = nextStep(in, stp, s.value, s.slope, stmin, stmax);
     }
@@ -139,8 +138,8 @@ LineSearchOutcome moreThuenteSearch(const std::function<LineSample(double)>& eva
       stmax = stp + 4.0 * (stp - in.stx);
     }
     stp = std::clamp(stp, stpmin, stpmax);
-    if (in.bracketed && (stp <= stmin || stp >= stmax ||
-                         stmax - stmin <= params.interval_tolerance * stmax)) {
+    if (in.bracketed &&
+        (stp <= stmin || stp >= stmax || stmax - stmin <= params.interval_tolerance * stmax)) {
       stp = in.stx;
     }
   }

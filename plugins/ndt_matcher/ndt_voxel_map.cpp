@@ -16,8 +16,8 @@ constexpr double kDegenerateEigenvalueM2 = 1e-12;
 struct Offset {
   int dx, dy, dz;
 };
-constexpr Offset kOffsets7[7] = {{0, 0, 0},  {-1, 0, 0}, {1, 0, 0}, {0, -1, 0},
-                                 {0, 1, 0},  {0, 0, -1}, {0, 0, 1}};
+constexpr Offset kOffsets7[7] = {{0, 0, 0}, {-1, 0, 0}, {1, 0, 0}, {0, -1, 0},
+                                 {0, 1, 0}, {0, 0, -1}, {0, 0, 1}};
 
 std::array<Offset, 27> makeOffsets27() {
   std::array<Offset, 27> offsets{};

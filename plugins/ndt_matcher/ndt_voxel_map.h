@@ -1,4 +1,5 @@
-/** @brief NDT voxel map of exact integer point sums: a sliding window of scans, added and removed. */
+/** @brief NDT voxel map of exact integer point sums: a sliding window of scans, added and removed.
+ */
 #pragma once
 
 #include "voxel_hash.h"

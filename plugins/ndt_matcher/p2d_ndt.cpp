@@ -1,4 +1,4 @@
-/** @brief P2dNdt::align: Newton iterations, Moré–Thuente steps, convergence and health checks. */
+/** @brief P2dNdt::align: Newton iterations, Moré–Thuente steps, convergence, health checks. */
 // GCC 12 reports a false -Wmaybe-uninitialized inside Eigen's 6x6 SelfAdjointEigenSolver;
 // it is raised where Eigen/Core is included, so it is silenced for this file.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
@@ -65,7 +65,6 @@ double rotationAngle(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
   return Eigen::AngleAxisd(a * b.transpose()).angle();
 }
 
-
 }  // namespace
 
 P2dNdt::P2dNdt(const P2dNdtParams& params)
@@ -91,7 +90,8 @@ void P2dNdt::groupSourceByVoxel(const NdtVoxelMap& map, const Eigen::Isometry3d&
     uint64_t key = ~0ull;  // points outside the key range form one group
     map.keyOf(pose * points_[i].cast<double>(), &key);
     bool inserted = false;
-    group_of[i] = group_index_.findOrInsert(key, static_cast<int32_t>(group_sizes.size()), &inserted);
+    group_of[i] =
+        group_index_.findOrInsert(key, static_cast<int32_t>(group_sizes.size()), &inserted);
     if (inserted) group_sizes.push_back(0);
     ++group_sizes[group_of[i]];
   }
@@ -128,8 +128,7 @@ NdtResult P2dNdt::align(const NdtVoxelMap& map, const PointCloudXYZ& source_sens
   return result;
 }
 
-P2dNdt::NewtonOutcome P2dNdt::runNewton(const NdtVoxelMap& map,
-                                        const Eigen::Isometry3d& guess) {
+P2dNdt::NewtonOutcome P2dNdt::runNewton(const NdtVoxelMap& map, const Eigen::Isometry3d& guess) {
   NewtonOutcome out;
   out.pose = guess;
   out.center = guess.translation();
@@ -145,8 +144,8 @@ bool P2dNdt::newtonIteration(const NdtVoxelMap& map, const Eigen::Isometry3d& gu
   const double min_matched = std::max(1.0, params_.min_overlap_ratio * points_.size());
   if (d.matched_points < min_matched) {
     return out->stop("no_correspondences",
-                format("%.0f of %.0f points near a usable voxel (min ratio %.2f)",
-                       d.matched_points, points_.size(), params_.min_overlap_ratio));
+                     format("%.0f of %.0f points near a usable voxel (min ratio %.2f)",
+                            d.matched_points, points_.size(), params_.min_overlap_ratio));
   }
   Vector6d step;
   if (!newtonStep(-d.hessian, -d.gradient, &step)) {
@@ -158,7 +157,7 @@ bool P2dNdt::newtonIteration(const NdtVoxelMap& map, const Eigen::Isometry3d& gu
   }
   if (out->iterations >= params_.max_iterations) {
     return out->stop("max_iterations",
-                format("last Newton step %.2g m, %.2g rad", step_m, step_rad));
+                     format("last Newton step %.2g m, %.2g rad", step_m, step_rad));
   }
   // Long steps (flat or degenerate directions) are shortened, keeping their direction.
   step *= std::min({1.0, params_.max_step_translation_m / std::max(step_m, 1e-12),
@@ -167,8 +166,9 @@ bool P2dNdt::newtonIteration(const NdtVoxelMap& map, const Eigen::Isometry3d& gu
   if (!(length > 0.0)) {
     const bool tiny = step_m < 10.0 * params_.translation_epsilon_m &&
                       step_rad < 10.0 * params_.rotation_epsilon_rad;
-    return out->stop(tiny ? "converged" : "diverged",
-                format("no decrease along a Newton step of %.2g m, %.2g rad", step_m, step_rad));
+    return out->stop(
+        tiny ? "converged" : "diverged",
+        format("no decrease along a Newton step of %.2g m, %.2g rad", step_m, step_rad));
   }
   out->pose = applyIncrement(out->pose, length * step, out->center);
   out->at_pose = evaluateAndKeepNeighbours(map, out->pose, out->center, true);  // re-associate
@@ -177,7 +177,7 @@ bool P2dNdt::newtonIteration(const NdtVoxelMap& map, const Eigen::Isometry3d& gu
   const double turned_rad = rotationAngle(out->pose.linear(), guess.linear());
   if (moved_m > params_.max_correction_m || turned_rad > params_.max_correction_rad) {
     return out->stop("diverged",
-                format("moved %.2f m, %.3f rad from the initial guess", moved_m, turned_rad));
+                     format("moved %.2f m, %.3f rad from the initial guess", moved_m, turned_rad));
   }
   return true;
 }
@@ -196,8 +196,7 @@ double P2dNdt::searchStepLength(const NewtonOutcome& out, const Vector6d& step) 
   return moreThuenteSearch(phi, at_zero, 1.0, line_params).accepted.step;
 }
 
-void P2dNdt::finish(const NdtVoxelMap& map, const NewtonOutcome& outcome,
-                    NdtResult* result) const {
+void P2dNdt::finish(const NdtVoxelMap& map, const NewtonOutcome& outcome, NdtResult* result) const {
   const NdtDerivatives& d = outcome.at_pose;
   result->pose = outcome.pose;
   result->pose.linear() = Eigen::Quaterniond(outcome.pose.linear()).normalized().matrix();

@@ -1,4 +1,4 @@
-/** @brief P2D-NDT registration (Magnusson 2009, ch. 6): Newton + Moré–Thuente, OpenMP, no PCL. */
+/** @brief P2D-NDT registration (Magnusson 2009, ch. 6): Newton + Moré–Thuente, OpenMP. */
 #pragma once
 
 #include "ndt_voxel_map.h"
@@ -15,7 +15,7 @@ using Vector6d = Eigen::Matrix<double, 6, 1>;
 using Matrix6d = Eigen::Matrix<double, 6, 6>;
 
 struct P2dNdtParams {
-  double outlier_ratio = 0.55;              ///< uniform share of the score mixture (thesis, PCL)
+  double outlier_ratio = 0.55;               ///< uniform share of the score mixture (thesis, PCL)
   std::string neighbour_search = "direct7";  ///< direct1 | direct7 | direct27 voxels per point
   int max_iterations = 30;
   /** Converged when the Newton step is below both (after the line search it is not clipped). */
@@ -25,9 +25,9 @@ struct P2dNdtParams {
   double max_step_rotation_rad = 0.2;   ///< [rad]
   int max_line_search_evaluations = 8;
   int num_threads = 1;
-  int min_valid_points = 50;        ///< fewer finite source points: too_few_points
-  double min_overlap_ratio = 0.3;   ///< share of points near a usable voxel, else no_correspondences
-  double max_correction_m = 5.0;    ///< [m] farther from the initial guess: diverged
+  int min_valid_points = 50;       ///< fewer finite source points: too_few_points
+  double min_overlap_ratio = 0.3;  ///< share of points near a usable voxel, else no_correspondences
+  double max_correction_m = 5.0;   ///< [m] farther from the initial guess: diverged
   double max_correction_rad = 0.6;  ///< [rad] (34 deg)
   double covariance_scale = 1.0;    ///< extra inflation of the Laplace covariance (see NdtResult)
   /**
@@ -127,9 +127,18 @@ Eigen::Isometry3d applyIncrement(const Eigen::Isometry3d& pose, const Vector6d& 
                                  const Eigen::Vector3d& center);
 
 /**
- * P2D-NDT of a source scan against an NdtVoxelMap. Not thread-safe per instance (it keeps the
- * source points as scratch); the map is only read. Results do not depend on num_threads:
- * points are summed in fixed chunks whose partial sums are added in chunk order.
+ * P2D-NDT of a source scan against an NdtVoxelMap (maximises eq. 18 = minimises -score).
+ * Each iteration: look up every point's neighbour voxels at the current pose, compute score,
+ * gradient and Hessian, take the Newton step (Hessian made positive definite, long steps
+ * scaled to max_step_*), and run Moré–Thuente along it with those neighbours kept fixed: the
+ * score with fresh look-ups jumps whenever a point crosses a voxel face, which is larger than
+ * the decrease of a mm step and would stall any line search.
+ * Stops: converged when the Newton step is below both epsilons (so never merely because a
+ * step was short), max_iterations, no_correspondences (overlap below min_overlap_ratio),
+ * diverged (moved beyond max_correction_*, non-finite, or no descent along a long step),
+ * not_positive_definite (final Hessian), low_score (NVTL below min_nvtl).
+ * Not thread-safe per instance (scratch buffers); the map is only read. Results do not depend
+ * on num_threads: points are summed in fixed chunks whose sums are added in chunk order.
  */
 class P2dNdt {
  public:
@@ -152,15 +161,13 @@ class P2dNdt {
    * changes voxels), which the line search needs. The map must not change in between.
    */
   NdtDerivatives evaluateWithKeptNeighbours(const Eigen::Isometry3d& pose,
-                                            const Eigen::Vector3d& center,
-                                            bool with_hessian) const;
+                                            const Eigen::Vector3d& center, bool with_hessian) const;
 
  private:
   struct NewtonOutcome;
   NewtonOutcome runNewton(const NdtVoxelMap& map, const Eigen::Isometry3d& guess);
   /** One Newton step with its line search; false (reason set) when the run ends. */
-  bool newtonIteration(const NdtVoxelMap& map, const Eigen::Isometry3d& guess,
-                       NewtonOutcome* out);
+  bool newtonIteration(const NdtVoxelMap& map, const Eigen::Isometry3d& guess, NewtonOutcome* out);
   /** Moré–Thuente along `step` with the kept neighbours; <= 0 if nothing decreases. */
   double searchStepLength(const NewtonOutcome& out, const Vector6d& step) const;
   void finish(const NdtVoxelMap& map, const NewtonOutcome& outcome, NdtResult* result) const;

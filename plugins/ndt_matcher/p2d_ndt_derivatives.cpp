@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 
 namespace ins_ndt_fdie {
 namespace {
@@ -20,27 +19,6 @@ struct alignas(64) ChunkSums {  // one cache line apart: no false sharing betwee
   double best_likelihood_sum = 0.0;
   int matched_points = 0;
 };
-
-/**
- * exp(-x) for 0 <= x <= kMaxExponent, relative error < 2e-15: 2^-k exp(-r) with
- * |r| <= ln2 / 2 and a degree-13 Taylor polynomial. About 4x faster than std::exp, which was
- * a fifth of the evaluation time; plain arithmetic, so results stay reproducible.
- */
-inline double expNegative(double x) {
-  const double k = std::nearbyint(x * 1.4426950408889634);  // x / ln2
-  const double r = (x - k * 0.693147180559945286226764) - k * 2.319046813846299558e-17;
-  const double t = -r;
-  double p = 1.0 / 6227020800.0;
-  for (const double c : {1.0 / 479001600.0, 1.0 / 39916800.0, 1.0 / 3628800.0, 1.0 / 362880.0,
-                         1.0 / 40320.0, 1.0 / 5040.0, 1.0 / 720.0, 1.0 / 120.0, 1.0 / 24.0,
-                         1.0 / 6.0, 0.5, 1.0, 1.0}) {
-    p = p * t + c;
-  }
-  const uint64_t bits = static_cast<uint64_t>(1023 - static_cast<int64_t>(k)) << 52;  // 2^-k
-  double scale;
-  std::memcpy(&scale, &bits, sizeof(scale));
-  return p * scale;
-}
 
 inline Eigen::Matrix3d skew(const Eigen::Vector3d& r) {
   Eigen::Matrix3d k;
@@ -62,8 +40,8 @@ struct Symmetric3 {
  * blocks M, -M K and -K M K + Z(s), Z(s) = 1/2 (r s^T + s r^T) - (s.r) I. Written out because
  * it runs once per point and Eigen's 3x3 products were not inlined.
  */
-inline void addPointHessian(const Eigen::Vector3d& r, const Symmetric3& m,
-                            const Eigen::Vector3d& s, Matrix6d* h) {
+inline void addPointHessian(const Eigen::Vector3d& r, const Symmetric3& m, const Eigen::Vector3d& s,
+                            Matrix6d* h) {
   const double rx = r.x(), ry = r.y(), rz = r.z();
   double b[3][3];  // B = M K; column j of K is r x e_j
   for (int i = 0; i < 3; ++i) {
@@ -108,7 +86,7 @@ inline void addPoint(const Eigen::Vector3d& y, const Eigen::Vector3d& r,
     const Eigen::Vector3d a = c * x;
     const double exponent = 0.5 * k.d2 * x.dot(a);
     if (exponent > kMaxExponent) continue;
-    const double e = expNegative(exponent);
+    const double e = std::exp(-exponent);
     const double term = -k.d1 * e;
     sums->score += term;
     best_term = std::max(best_term, term);
@@ -147,9 +125,9 @@ Eigen::Isometry3d applyIncrement(const Eigen::Isometry3d& pose, const Vector6d& 
                                  const Eigen::Vector3d& center) {
   const Eigen::Vector3d w = delta.tail<3>();
   const double angle = w.norm();
-  const Eigen::Matrix3d rotation =
-      angle > 1e-12 ? Eigen::AngleAxisd(angle, w / angle).toRotationMatrix()
-                    : Eigen::Matrix3d(Eigen::Matrix3d::Identity() + skew(w));
+  const Eigen::Matrix3d rotation = angle > 1e-12
+                                       ? Eigen::AngleAxisd(angle, w / angle).toRotationMatrix()
+                                       : Eigen::Matrix3d(Eigen::Matrix3d::Identity() + skew(w));
   Eigen::Isometry3d result = Eigen::Isometry3d::Identity();
   result.linear() = rotation * pose.linear();
   result.translation() = rotation * (pose.translation() - center) + center + delta.head<3>();
@@ -253,8 +231,7 @@ NdtDerivatives P2dNdt::evaluate(const NdtVoxelMap& map, const Eigen::Isometry3d&
 
 NdtDerivatives P2dNdt::evaluateAndKeepNeighbours(const NdtVoxelMap& map,
                                                  const Eigen::Isometry3d& pose,
-                                                 const Eigen::Vector3d& center,
-                                                 bool with_hessian) {
+                                                 const Eigen::Vector3d& center, bool with_hessian) {
   kept_constants_ = NdtScoreConstants::make(params_.outlier_ratio, map.resolution());
   const SumInputs in{&points_, &map, mode_, kept_constants_, params_.num_threads};
   return sumDerivatives(in, pose, center, with_hessian, Lookup::kFreshAndKeep, &kept_, nullptr);

@@ -42,8 +42,8 @@ struct CellGrid {
   std::vector<Eigen::Vector3f> box_min, box_max;
 };
 
-CellGrid buildCellGrid(const PointCloudXYZ& points, const std::vector<int>& indices,
-                       double cell_m, std::vector<int>* cell_of_entry) {
+CellGrid buildCellGrid(const PointCloudXYZ& points, const std::vector<int>& indices, double cell_m,
+                       std::vector<int>* cell_of_entry) {
   CellGrid grid;
   grid.index.reserve(indices.size() / 4 + 16);
   cell_of_entry->assign(indices.size(), -1);
@@ -170,7 +170,8 @@ std::vector<int> euclideanClusterLabels(const PointCloudXYZ& points,
       for (int dy = -2; dy <= 2; ++dy)
         for (int dz = -2; dz <= 2; ++dz) {
           uint64_t key = 0;
-          if (!packVoxelKey(int64_t{c.x} + dx, int64_t{c.y} + dy, int64_t{c.z} + dz, &key)) continue;
+          if (!packVoxelKey(int64_t{c.x} + dx, int64_t{c.y} + dy, int64_t{c.z} + dz, &key))
+            continue;
           const int b = grid.index.find(key);
           if (b <= a || sets.find(a) == sets.find(b)) continue;  // each pair once
           if (cellsTouch(grid, points, indices, a, b, tolerance2)) sets.join(a, b);

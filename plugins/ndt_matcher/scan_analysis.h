@@ -10,7 +10,7 @@
 namespace ins_ndt_fdie {
 
 struct ScanAnalysisParams {
-  double ground_cell_m = 1.0;       ///< [m] xy grid cell of the lowest-point ground test
+  double ground_cell_m = 1.0;        ///< [m] xy grid cell of the lowest-point ground test
   double ground_tolerance_m = 0.25;  ///< [m] points this close above their cell's lowest are ground
   /** [m] a cell whose lowest point is higher than this above the scan's ground level (its
    *  10th height percentile) sees no ground (a car roof, a wall top): none of it is ground. */
@@ -36,8 +36,9 @@ struct ScanAnalysisParams {
 /** Which registration the selection rule chose for a scan, and why. */
 struct ScanAnalysis {
   bool use_idm = false;
-  int cluster_count = 0;          ///< clusters with >= cluster_min_points
-  double along_track_share = 0.0;  ///< clustered points with |x| > |y| (|azimuth| < 45 or > 135 deg)
+  int cluster_count = 0;  ///< clusters with >= cluster_min_points
+  double along_track_share =
+      0.0;  ///< clustered points with |x| > |y| (|azimuth| < 45 or > 135 deg)
   std::string reason;
   int ground_points = 0;
   int non_ground_points = 0;

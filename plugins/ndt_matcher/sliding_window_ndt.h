@@ -57,8 +57,8 @@ class SlidingWindowNdt {
 
  private:
   SlidingWindowNdtParams params_;
-  std::vector<NdtVoxelMap> maps_;   // coarse -> fine
-  std::vector<P2dNdt> matchers_;    // one per level (level-scaled epsilons)
+  std::vector<NdtVoxelMap> maps_;  // coarse -> fine
+  std::vector<P2dNdt> matchers_;   // one per level (level-scaled epsilons)
 };
 
 }  // namespace ins_ndt_fdie

@@ -46,5 +46,7 @@ class CommandLine {
 int runCommand(const std::vector<std::string>& args);
 int evalCommand(const std::vector<std::string>& args);
 int paramsCommand(const std::vector<std::string>& args);
+int benchCommand(const std::vector<std::string>& args);
+int simCommand(const std::vector<std::string>& args);
 
 }  // namespace ins_ndt_fdie::apps

@@ -1,4 +1,4 @@
-/** @brief `ins_ndt_fdie` program: dispatches to the run / eval subcommands. */
+/** @brief `ins_ndt_fdie` program: dispatches to the run / eval / params / sim subcommands. */
 #include "command_line.h"
 
 #include <iostream>
@@ -8,11 +8,13 @@ namespace {
 const char* kUsage =
     "usage: ins_ndt_fdie <command> [options]\n"
     "commands:\n"
-    "  run   --pipeline P.yaml (--bag B.bag | --rawlog R.rawlog) [--reference R.csv]\n"
-    "        [--topic ROLE=/topic ...] --out DIR      run a pipeline offline\n"
+    "  run   --pipeline P.yaml (--bag B.bag | --rawlog R.rawlog | --scenario S.yaml)\n"
+    "        [--reference R.csv] [--topic ROLE=/topic ...] --out DIR   run a pipeline offline\n"
     "  eval  --reference R.csv --estimate [NAME=]E.csv [...] [--baseline NAME] --out DIR\n"
     "                                                  evaluate trajectories\n"
     "  params --class CLASS [--module libX.so]         print a plugin's default parameters\n"
+    "  bench NAME [ARGS...]                            run a benchmark (ndt, ins_throughput, ...)\n"
+    "  sim   --scenario S.yaml --out DIR              simulate a drive: bag, truth, world\n"
     "run 'ins_ndt_fdie <command> --help' for the options of a command\n";
 
 }  // namespace
@@ -27,6 +29,8 @@ int main(int argc, char** argv) {
   if (command == "run") return ins_ndt_fdie::apps::runCommand(args);
   if (command == "eval") return ins_ndt_fdie::apps::evalCommand(args);
   if (command == "params") return ins_ndt_fdie::apps::paramsCommand(args);
+  if (command == "bench") return ins_ndt_fdie::apps::benchCommand(args);
+  if (command == "sim") return ins_ndt_fdie::apps::simCommand(args);
   std::cerr << "ins_ndt_fdie: unknown command '" << command << "'\n" << kUsage;
   return 2;
 }

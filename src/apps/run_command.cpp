@@ -1,5 +1,7 @@
-/** @brief `ins_ndt_fdie run`: a pipeline over a bag or rawlog, trajectories and a report out. */
+/** @brief `ins_ndt_fdie run`: a pipeline over a bag, rawlog or scenario; trajectories and a report. */
 #include "command_line.h"
+
+#include "../sim/sim_source.h"
 
 #include <ins_ndt_fdie/bag_source.h>
 #include <ins_ndt_fdie/evaluation.h>
@@ -22,9 +24,11 @@ namespace {
 namespace fs = std::filesystem;
 
 const char* kRunUsage =
-    "usage: ins_ndt_fdie run --pipeline P.yaml (--bag B.bag | --rawlog R.rawlog)\n"
+    "usage: ins_ndt_fdie run --pipeline P.yaml (--bag B.bag | --rawlog R.rawlog | --scenario S.yaml)\n"
     "                        [--reference R.csv] [--topic ROLE=/topic ...] --out DIR [--quiet]\n"
     "  with --rawlog, --topic ROLE=SENSOR_LABEL keeps only the named sensors (all by default)\n"
+    "  with --scenario, the simulator is the live source (only the pipeline's topics are\n"
+    "  generated) and, without --reference, its truth is the reference (DIR/reference.csv)\n"
     "  writes DIR/trajectory.csv (primary solution), DIR/trajectory.tum,\n"
     "  DIR/trajectory_<solution>.csv for every other solution, DIR/run_summary.txt and, with a\n"
     "  reference, DIR/report.md, DIR/report.json and DIR/errors_<solution>.csv\n";
@@ -128,9 +132,25 @@ class StreamFilterSource : public SensorSource {
   std::set<std::string> streams_;
 };
 
+/** The simulator as a source of the pipeline's topics (roles it does not use are not made). */
+std::unique_ptr<SensorSource> openScenario(const std::string& path, const TopicMap& topics) {
+  const auto topic = [&topics](const std::string& role) {
+    const auto found = topics.topic_by_role.find(role);
+    return found == topics.topic_by_role.end() ? std::string() : found->second;
+  };
+  sim::SimSourceOptions options;
+  options.imu_topic = topic("imu");
+  options.gnss_fix_topic = topic("gnss_fix");
+  options.gnss_velocity_topic = topic("gnss_velocity");
+  options.lidar_topic = topic("lidar");
+  return sim::SimSource::fromFile(path, options);
+}
+
 std::unique_ptr<SensorSource> openSource(const CommandLine& cl, const TopicMap& topics) {
-  if (cl.has("bag") == cl.has("rawlog")) throw UsageError("run: give exactly one of --bag, --rawlog");
+  const int kinds = cl.has("bag") + cl.has("rawlog") + cl.has("scenario");
+  if (kinds != 1) throw UsageError("run: give exactly one of --bag, --rawlog, --scenario");
   if (cl.has("bag")) return std::make_unique<BagSource>(cl.get("bag"), topics);
+  if (cl.has("scenario")) return openScenario(cl.get("scenario"), topics);
   RawlogSourceOptions options;
   options.reorder_window_s = topics.reorder_window_s;
   auto rawlog = std::make_unique<RawlogSource>(cl.get("rawlog"), options);
@@ -140,14 +160,27 @@ std::unique_ptr<SensorSource> openSource(const CommandLine& cl, const TopicMap& 
   return std::make_unique<StreamFilterSource>(std::move(rawlog), streams);
 }
 
+/** With a scenario and no --reference, the simulator's truth (also written to DIR). */
+Trajectory scenarioTruth(const SensorSource& source, const fs::path& out, std::string& path) {
+  const auto* simulated = dynamic_cast<const sim::SimSource*>(&source);
+  if (!simulated) return {};
+  constexpr double kTruthRate_hz = 100.0;
+  Trajectory truth = sim::truthReference(simulated->simulation(), kTruthRate_hz);
+  path = (out / "reference.csv").string();
+  writeTrajectoryCsv(path, truth, "truth of the simulated scenario (body frame)");
+  return truth;
+}
+
 int runPipeline(const CommandLine& cl) {
   PipelineConfig config = PipelineConfig::fromFile(cl.get("pipeline"));
   applyTopicOverrides(cl.getAll("topic"), config.topics);
   const fs::path out = cl.get("out");
   fs::create_directories(out);
   Trajectory reference;
-  if (cl.has("reference")) reference = readTrajectoryCsv(cl.get("reference"));  // fail early
+  std::string reference_path = cl.getOr("reference", "");
+  if (!reference_path.empty()) reference = readTrajectoryCsv(reference_path);  // fail early
   std::unique_ptr<SensorSource> source = openSource(cl, config.topics);
+  if (reference_path.empty()) reference = scenarioTruth(*source, out, reference_path);
   Pipeline pipeline(config, out.string());
   ProgressPrinter progress(cl.has("quiet"));
   std::string error;
@@ -161,7 +194,7 @@ int runPipeline(const CommandLine& cl) {
   if (!reference.empty() && !written.empty()) {
     EvaluationReport report;
     report.title = config.name;
-    report.reference_path = cl.get("reference");
+    report.reference_path = reference_path;
     report.baseline = config.baseline_solution.empty() ? written.front().first : config.baseline_solution;
     for (const auto& [name, trajectory] : written)
       report.solutions.push_back(evaluateSolution(name, reference, trajectory));
@@ -183,7 +216,7 @@ int runPipeline(const CommandLine& cl) {
 
 int runCommand(const std::vector<std::string>& args) {
   CommandLine cl("run", kRunUsage);
-  cl.option("pipeline", true).option("bag", false).option("rawlog", false);
+  cl.option("pipeline", true).option("bag", false).option("rawlog", false).option("scenario", false);
   cl.option("reference", false).option("topic", false, true).option("out", true).flag("quiet");
   try {
     if (!args.empty() && (args[0] == "--help" || args[0] == "-h")) {

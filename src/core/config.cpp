@@ -59,7 +59,15 @@ yaml mergeYamlMaps(const yaml& base, const yaml& overrides) {
   yaml merged = yaml::Map();
   if (base.isMap()) merged = base;
   if (!overrides.isMap()) return merged;
-  for (const auto& [key, value] : overrides.asMap()) merged.asMap()[key] = value;
+  for (const auto& [key, value] : overrides.asMap()) {
+    auto existing = merged.asMap().find(key);
+    // Nested maps (parameter sections) merge key by key; anything else is replaced.
+    if (existing != merged.asMap().end() && existing->second.isMap() && value.isMap()) {
+      existing->second = mergeYamlMaps(yaml(existing->second), yaml(value)).node();
+    } else {
+      merged.asMap()[key] = value;
+    }
+  }
   return merged;
 }
 

@@ -1,4 +1,5 @@
-/** @brief Synthetic scenes for the NDT matcher tests: ground, walls, a box and poles, with noise. */
+/** @brief Synthetic scenes for the NDT matcher tests: ground, walls, a box and poles, with noise.
+ */
 #pragma once
 
 #include "../../plugins/ndt_matcher/voxel_hash.h"
@@ -39,7 +40,8 @@ class SurfaceSampler {
   /** Points in a ball (a compact cluster). */
   void blob(const Eigen::Vector3d& center, double radius, int n, PointCloudXYZ* out) {
     for (int i = 0; i < n;) {
-      const Eigen::Vector3d d(2 * uniform_(rng_) - 1, 2 * uniform_(rng_) - 1, 2 * uniform_(rng_) - 1);
+      const Eigen::Vector3d d(2 * uniform_(rng_) - 1, 2 * uniform_(rng_) - 1,
+                              2 * uniform_(rng_) - 1);
       if (d.norm() > 1.0) continue;
       out->push_back((center + radius * d).cast<float>());
       ++i;

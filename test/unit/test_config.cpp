@@ -142,6 +142,7 @@ TEST(ShippedParams, EveryPluginsShippedFileEqualsItsDefaults) {
   const std::vector<std::array<std::string, 3>> plugins = {
       {"libins_ndt_fdie_gnss_only.so", "ins_ndt_fdie::GnssOnly", "gnss_only.yaml"},
       {"libins_ndt_fdie_ndt_matcher.so", "ins_ndt_fdie::NdtMatcher", "ndt_matcher.yaml"},
+      {"libins_ndt_fdie_ins_gnss_filter.so", "ins_ndt_fdie::InsGnssFilter", "ins_gnss_filter.yaml"},
   };
   for (const auto& [module, class_name, file] : plugins) {
     const auto plugin = ins_ndt_fdie::createPlugin(class_name, module);
@@ -158,4 +159,13 @@ TEST(ShippedParams, EveryPluginsShippedFileEqualsItsDefaults) {
 
 TEST(ShippedParams, GnssOnlyEqualsDefaults) {
   expectShippedParamsEqualDefaults<ins_ndt_fdie::GnssOnlyParams>("launch_cfg/params/gnss_only.yaml");
+}
+
+TEST(ConfigLoading, MergeOverridesKeysAndMergesNestedSections) {
+  const yaml base = yaml::FromText("a: 1\nsection: {x: 1, y: 2}\n");
+  const yaml merged = ins_ndt_fdie::mergeYamlMaps(base, yaml::FromText("b: 3\nsection: {y: 5}\n"));
+  EXPECT_EQ(merged["a"].as<int>(), 1);
+  EXPECT_EQ(merged["b"].as<int>(), 3);
+  EXPECT_EQ(merged["section"]["x"].as<int>(), 1);
+  EXPECT_EQ(merged["section"]["y"].as<int>(), 5);
 }

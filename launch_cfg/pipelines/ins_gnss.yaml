@@ -1,0 +1,17 @@
+# INS/GNSS loosely coupled EKF without fault isolation (paper Table 4, left column).
+#   ins_ndt_fdie run --pipeline launch_cfg/pipelines/ins_gnss.yaml --bag B --reference R --out DIR
+name: ins_gnss
+datum: {source: first_fix}
+solutions: {primary: ins_gnss}
+inputs:
+  topics: {imu: /imu/data, gnss_fix: /gnss/fix, gnss_velocity: /gnss/vel, wheel_speed: /vehicle/speed}
+  required: [imu, gnss_fix]
+  reorder_window_s: 0.5
+plugins:
+  - module: libins_ndt_fdie_ins_gnss_filter.so
+    class_name: ins_ndt_fdie::InsGnssFilter
+    name: ins_gnss
+    params:
+      file: ../params/ins_gnss_filter.yaml
+      solution_name: ins_gnss
+      filter: {fault_isolation_enabled: false}

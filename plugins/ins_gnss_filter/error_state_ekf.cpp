@@ -1,0 +1,223 @@
+/** @brief Error-state EKF propagation, gated Joseph-form update and closed-loop feedback. */
+#include "error_state_ekf.h"
+
+#include "chi2.h"
+
+#include <Eigen/Cholesky>
+
+#include <cmath>
+
+namespace ins_ndt_fdie::ins {
+
+const char* toString(UpdateKind kind) {
+  switch (kind) {
+    case UpdateKind::kGnssPosition:
+      return "gnss_position";
+    case UpdateKind::kGnssVelocity:
+      return "gnss_velocity";
+    case UpdateKind::kZupt:
+      return "zupt";
+    case UpdateKind::kZihr:
+      return "zihr";
+    case UpdateKind::kNhc:
+      return "nhc";
+    case UpdateKind::kVehicleSpeed:
+      return "vehicle_speed";
+    case UpdateKind::kPose:
+      return "pose";
+    default:
+      return "unknown";
+  }
+}
+
+const char* toString(DecisionReason reason) {
+  switch (reason) {
+    case DecisionReason::kAccepted:
+      return "accepted";
+    case DecisionReason::kAcceptedUngated:
+      return "accepted_ungated";
+    case DecisionReason::kRejectedChi2:
+      return "rejected_chi2";
+    case DecisionReason::kReadmittedAfterLockout:
+      return "readmitted_after_lockout";
+    case DecisionReason::kRejectedInvalid:
+      return "rejected_invalid";
+    case DecisionReason::kRejectedNumerical:
+      return "rejected_numerical";
+    default:
+      return "unknown";
+  }
+}
+
+Measurement::Measurement(UpdateKind k, int dim)
+    : kind(k),
+      innovation(Vector::Zero(dim)),
+      jacobian(Jacobian::Zero(dim, kStateCount)),
+      noise_covariance(Noise::Zero(dim, dim)) {}
+
+ErrorStateEkf::ErrorStateEkf(const ProcessNoise& noise, const InnovationGateParams& gate)
+    : noise_(noise),
+      gate_(gate),
+      continuous_noise_(continuousNoiseDiagonal(noise)),
+      accumulator_(noise) {
+  thresholds_[0] = 0.0;
+  for (int dim = 1; dim <= kMaxMeasurementDim; ++dim) {
+    thresholds_[dim] = chi2Quantile(gate_.probability, dim);
+  }
+}
+
+CovarianceMatrix multiplyTransitions(const CovarianceMatrix& later,
+                                     const CovarianceMatrix& earlier) {
+  // [A1 B1; 0 D1] [A2 B2; 0 D2] = [A1 A2, A1 B2 + B1 D2; 0, D1 D2] with D diagonal.
+  constexpr int kNav = StateIndex::kAccelBias;
+  constexpr int kSensor = kStateCount - kNav;
+  const auto a1 = later.topLeftCorner<kNav, kNav>();
+  const auto b1 = later.topRightCorner<kNav, kSensor>();
+  const auto a2 = earlier.topLeftCorner<kNav, kNav>();
+  const auto b2 = earlier.topRightCorner<kNav, kSensor>();
+  const Eigen::Matrix<double, kSensor, 1> d1 = later.diagonal().tail<kSensor>();
+  const Eigen::Matrix<double, kSensor, 1> d2 = earlier.diagonal().tail<kSensor>();
+  CovarianceMatrix out = CovarianceMatrix::Zero();
+  out.topLeftCorner<kNav, kNav>() = a1.lazyProduct(a2);
+  out.topRightCorner<kNav, kSensor>() = a1.lazyProduct(b2) + b1 * d2.asDiagonal();
+  out.diagonal().tail<kSensor>() = d1.cwiseProduct(d2);
+  return out;
+}
+
+CovarianceMatrix transitionSandwich(const CovarianceMatrix& phi, const CovarianceMatrix& p) {
+  // Phi = [A B; 0 D] with D diagonal: sensor errors only decay, so their rows of F, and of
+  // every product of (I + F dt + ...), are diagonal. Blockwise this costs ~6k multiply-adds
+  // instead of 2 x 22³ for the dense product.
+  constexpr int kNav = StateIndex::kAccelBias;  // position, velocity, attitude
+  constexpr int kSensor = kStateCount - kNav;
+  const auto a = phi.topLeftCorner<kNav, kNav>();
+  const auto b = phi.topRightCorner<kNav, kSensor>();
+  const Eigen::Matrix<double, kSensor, 1> d = phi.diagonal().tail<kSensor>();
+  const auto p11 = p.topLeftCorner<kNav, kNav>();
+  const auto p12 = p.topRightCorner<kNav, kSensor>();
+  const auto p22 = p.bottomRightCorner<kSensor, kSensor>();
+  const Eigen::Matrix<double, kNav, kNav> top_left_left =
+      a.lazyProduct(p11) + b.lazyProduct(p12.transpose());
+  const Eigen::Matrix<double, kNav, kSensor> top_right = a.lazyProduct(p12) + b.lazyProduct(p22);
+  CovarianceMatrix out;
+  out.topLeftCorner<kNav, kNav>() =
+      top_left_left.lazyProduct(a.transpose()) + top_right.lazyProduct(b.transpose());
+  out.topRightCorner<kNav, kSensor>() = top_right * d.asDiagonal();
+  out.bottomLeftCorner<kSensor, kNav>() = out.topRightCorner<kNav, kSensor>().transpose();
+  out.bottomRightCorner<kSensor, kSensor>() = d.asDiagonal() * p22 * d.asDiagonal();
+  return 0.5 * (out + out.transpose());
+}
+
+void ErrorStateEkf::setCovariance(const CovarianceMatrix& covariance) {
+  covariance_ = 0.5 * (covariance + covariance.transpose());
+}
+
+void ErrorStateEkf::accumulateStep(const InsState& state, const StrapdownStepInfo& step) {
+  accumulator_.addStep(state, step);
+}
+
+CovarianceMatrix ErrorStateEkf::propagateCovariance() {
+  const CovarianceMatrix phi = accumulator_.phi();
+  const double duration_s = accumulator_.durationSeconds();
+  accumulator_.reset();
+  if (!(duration_s > 0.0)) return CovarianceMatrix::Identity();
+  // Trapezoidal discrete noise: Qd ~ (Phi Qc Phi^T + Qc) T / 2, folded into one product.
+  const ErrorVector half_q = 0.5 * duration_s * continuous_noise_;
+  CovarianceMatrix p_plus_q = covariance_;
+  p_plus_q.diagonal() += half_q;
+  covariance_ = transitionSandwich(phi, p_plus_q);
+  covariance_.diagonal() += half_q;
+  return phi;
+}
+
+DecisionReason ErrorStateEkf::gateDecision(UpdateKind kind, bool gated, double lambda,
+                                           double threshold, double predicted_trace,
+                                           double& r_inflation) {
+  LockoutState& lock = lockout_[static_cast<int>(kind)];
+  r_inflation = 1.0;
+  if (!gated) return DecisionReason::kAcceptedUngated;
+  if (lambda <= threshold) {
+    lock.consecutive_rejections = 0;
+    return DecisionReason::kAccepted;
+  }
+  if (lock.consecutive_rejections++ == 0) lock.predicted_trace_at_first_rejection = predicted_trace;
+  const bool locked_out = lock.consecutive_rejections >= gate_.lockout_rejection_count &&
+                          predicted_trace >= gate_.lockout_covariance_growth_ratio *
+                                                 lock.predicted_trace_at_first_rejection;
+  if (!locked_out) return DecisionReason::kRejectedChi2;
+  // Re-admit: inflate R so that this innovation sits at about the gate; the pull of a gross
+  // outlier stays bounded (K ~ P / (lambda R)) while a drifted INS is reconciled.
+  r_inflation = std::max(gate_.lockout_min_r_inflation, lambda / threshold);
+  lock.consecutive_rejections = 0;
+  return DecisionReason::kReadmittedAfterLockout;
+}
+
+UpdateDecision ErrorStateEkf::update(const Measurement& m, Time t, bool gated, InsState& state) {
+  UpdateDecision decision;
+  decision.t = t;
+  decision.kind = m.kind;
+  decision.dim = m.dim();
+  decision.threshold = thresholds_[decision.dim];
+  if (!m.innovation.allFinite() || !m.jacobian.allFinite() || !m.noise_covariance.allFinite()) {
+    decision.reason = DecisionReason::kRejectedInvalid;
+    decision.lambda = std::numeric_limits<double>::quiet_NaN();
+    return decision;
+  }
+  // Small products: coefficient-based (lazyProduct) beats Eigen's blocked GEMM here.
+  const Eigen::Matrix<double, Eigen::Dynamic, kStateCount, 0, kMaxMeasurementDim, kStateCount> hp =
+      m.jacobian.lazyProduct(covariance_);
+  const Measurement::Noise hpht = hp.lazyProduct(m.jacobian.transpose());
+  Measurement::Noise s = hpht + m.noise_covariance;
+  Eigen::LLT<Measurement::Noise> llt(s);
+  if (llt.info() != Eigen::Success) {
+    decision.reason = DecisionReason::kRejectedNumerical;
+    return decision;
+  }
+  decision.lambda = m.innovation.dot(llt.solve(m.innovation));
+  decision.reason = gateDecision(m.kind, gated, decision.lambda, decision.threshold, hpht.trace(),
+                                 decision.r_inflation);
+  if (decision.reason == DecisionReason::kRejectedChi2) return decision;
+  if (decision.r_inflation != 1.0) {
+    s = hpht + decision.r_inflation * m.noise_covariance;
+    llt.compute(s);
+    if (llt.info() != Eigen::Success) {
+      decision.reason = DecisionReason::kRejectedNumerical;
+      return decision;
+    }
+  }
+  decision.accepted = true;
+
+  // K = P H^T S^-1 = (S^-1 H P)^T.
+  const Eigen::Matrix<double, kStateCount, Eigen::Dynamic, 0, kStateCount, kMaxMeasurementDim>
+      gain = llt.solve(hp).transpose();
+  const ErrorVector correction = gain.lazyProduct(m.innovation);
+  // Joseph form P+ = (I - KH) P (I - KH)^T + K R K^T, valid for any gain (also the inflated
+  // re-admission), evaluated expanded as P - K(HP) - (K(HP))^T + K S K^T: O(n² m) instead of
+  // two dense n³ products, symmetric by construction.
+  const CovarianceMatrix khp = gain.lazyProduct(hp);
+  const Eigen::Matrix<double, kStateCount, Eigen::Dynamic, 0, kStateCount, kMaxMeasurementDim>
+      gain_s = gain.lazyProduct(s);
+  CovarianceMatrix updated = covariance_ - khp - khp.transpose();
+  updated += gain_s.lazyProduct(gain.transpose());
+  covariance_ = 0.5 * (updated + updated.transpose());
+  injectErrorState(correction, state);
+  return decision;
+}
+
+bool ErrorStateEkf::covarianceLooksSane() const {
+  return covariance_.allFinite() && (covariance_.diagonal().array() >= 0.0).all();
+}
+
+bool ErrorStateEkf::covarianceHealthy() const {
+  if (!covariance_.allFinite()) return false;
+  if ((covariance_.diagonal().array() < 0.0).any()) return false;
+  // Zero-variance states (e.g. a fixed speed scale) are allowed: test the positive block.
+  CovarianceMatrix regularized = covariance_;
+  regularized.diagonal().array() += 1e-18;
+  Eigen::LLT<CovarianceMatrix> llt(regularized);
+  return llt.info() == Eigen::Success;
+}
+
+void ErrorStateEkf::resetGate() { lockout_.fill(LockoutState{}); }
+
+}  // namespace ins_ndt_fdie::ins

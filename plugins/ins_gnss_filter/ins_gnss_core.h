@@ -1,0 +1,186 @@
+/** @brief ROS-free INS/GNSS filter core: strapdown, 21(+1)-state error-state EKF, updates. */
+#pragma once
+
+#include "error_state_ekf.h"
+#include "frame_boundary.h"
+#include "initial_alignment.h"
+#include "ins_gnss_params.h"
+#include "rts_smoother.h"
+#include "stationarity_detector.h"
+
+#include <deque>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace ins_ndt_fdie::ins {
+
+/** Counted (never silent) input problems and filter events. */
+struct FilterCounters {
+  long imu_samples = 0;
+  long imu_nonfinite_skipped = 0;
+  long imu_backwards_skipped = 0;  ///< stamp earlier than or equal to the previous one
+  long imu_gaps = 0;               ///< step longer than imu_max_gap_s (propagated anyway)
+  long fixes_received = 0;
+  long fixes_without_status_ignored = 0;
+  long fixes_nonfinite_skipped = 0;
+  long fixes_default_covariance = 0;  ///< covariance unknown: the parameter was used
+  long velocities_nonfinite_skipped = 0;
+  long speeds_nonfinite_skipped = 0;
+  long poses_invalid_skipped = 0;
+  long measurements_before_initialization = 0;  ///< pose / speed before alignment: not used
+  long measurements_too_old_dropped = 0;
+  long updates_accepted = 0;
+  long updates_rejected = 0;
+  long lockout_readmissions = 0;
+  long divergences = 0;
+  long reinitializations = 0;
+  long decisions_dropped = 0;  ///< beyond max_decision_records
+};
+
+struct DivergenceReport {
+  Time t = 0.0;
+  std::string reason;      ///< "nonfinite_state" or "covariance_not_positive_definite"
+  bool recovered = false;  ///< true: restarted from the last healthy state
+};
+
+/** A measurement waiting for the IMU to reach its time stamp. */
+struct PendingMeasurement {
+  enum class Type { kGnssFix, kGnssVelocity, kVehicleSpeed, kPose };
+  Type type = Type::kGnssFix;
+  Time t = 0.0;
+  GnssFix fix;
+  GnssVelocity velocity;
+  WheelSpeed speed;
+  Eigen::Vector3d pose_position_enu_m = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond pose_q_enu_from_flu = Eigen::Quaterniond::Identity();
+  Eigen::Matrix<double, 6, 6> pose_covariance_map = Eigen::Matrix<double, 6, 6>::Identity();
+};
+
+/** Compact nominal state for stateAt(t) (88 bytes per IMU sample). */
+struct StateHistoryRecord {
+  Time t = 0.0;
+  double latitude_rad = 0.0, longitude_rad = 0.0, height_m = 0.0;
+  Eigen::Vector3d velocity_ned_mps = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond q_ned_from_frd = Eigen::Quaterniond::Identity();
+};
+
+/**
+ * The filter without ROS or MRPT: feed it IMU samples, GNSS fixes and velocities, vehicle speed
+ * and poses in time order; it aligns itself (or starts from a reference state), runs the
+ * strapdown at IMU rate, applies GNSS / ZUPT / ZIHR / NHC / speed / pose updates with chi²
+ * fault isolation, counts every bad input, recovers from divergence, keeps a state history for
+ * stateAt(t) and (optionally) the forward pass for the RTS smoother. Measurements ahead of the
+ * IMU wait for it and are applied exactly at their stamp; late ones (up to
+ * max_measurement_latency_s) use the nominal state at their stamp for the innovation.
+ */
+class InsGnssCore {
+ public:
+  explicit InsGnssCore(const InsGnssParams& params);
+  ~InsGnssCore();
+
+  /** The map datum; without one, the first accepted fix becomes the datum. */
+  void setDatum(const Geodetic& origin);
+  bool hasDatum() const { return map_frame_ != nullptr; }
+  const Geodetic& datum() const { return datum_; }
+
+  /**
+   * initial_state_from_reference: the whole initial state, e.g. the reference's first epoch
+   * (needs a datum; propagation starts with the next IMU sample after nav.t). Uses
+   * nav.covariance when its diagonal is known, else the initial_* sigmas of the params.
+   */
+  void initializeFromReference(const NavState& nav);
+
+  void processImu(const ImuSample& sample);
+  void processGnssFix(const GnssFix& fix);
+  void processGnssVelocity(const GnssVelocity& velocity);
+  void processWheelSpeed(const WheelSpeed& speed);
+  /** LiDAR (or any) pose of the body frame in the map frame; covariance [position; rotation]
+   *  in map axes, rotation as a left (map-frame) small angle. Applied when the IMU reaches t. */
+  void fusePose(Time t, const Eigen::Vector3d& position_enu_m,
+                const Eigen::Quaterniond& q_enu_from_flu,
+                const Eigen::Matrix<double, 6, 6>& covariance_map);
+
+  bool isInitialized() const { return initialized_; }
+  std::optional<NavState> navState() const;
+  /** Interpolated from the state history (position/velocity linear, attitude slerp). */
+  std::optional<NavState> stateAt(Time t) const;
+  std::optional<InsState> insStateAt(Time t) const;
+  const InsState& insState() const { return state_; }
+  const CovarianceMatrix& covariance() const { return ekf_.covariance(); }
+  bool isStationary() const;
+
+  const FilterCounters& counters() const { return counters_; }
+  const std::vector<UpdateDecision>& decisions() const { return decisions_; }
+  std::vector<UpdateDecision> takeDecisions();
+  const ForwardPassStore& forwardPass() const { return forward_pass_; }
+  /** RTS over the stored forward pass (store_forward_pass must be on). */
+  std::vector<SmoothedEpoch> smooth() const { return smoothRts(forward_pass_.epochs()); }
+
+  /** Called on every detected divergence (after the recovery attempt). */
+  void setDivergenceHook(std::function<void(const DivergenceReport&)> hook);
+  /** Direct access for tests of the divergence handling. */
+  InsState& nominalStateForTesting() { return state_; }
+
+ private:
+  using Pending = PendingMeasurement;
+
+  // IMU path (ins_gnss_core.cpp).
+  bool acceptImuSample(const ImuSample& sample);
+  void integrateTo(Time t_target);
+  void flushCovariance();
+  void checkDivergence();
+  void handleDivergence(const std::string& reason);
+  void recordHistory();
+  void startFilter(const InsState& state, const CovarianceMatrix& covariance);
+
+  // Measurements (ins_gnss_core_updates.cpp).
+  void queue(Pending pending);
+  void applyDueMeasurements(Time up_to);
+  void applyMeasurement(const Pending& pending);
+  UpdateDecision fuse(const Measurement& m, Time t, bool gate_this_kind);
+  void constraintUpdates();
+  bool gnssPositionCovariance(const GnssFix& fix, Eigen::Matrix3d& covariance_ned) const;
+  Eigen::Matrix3d gnssVelocityCovariance(const GnssVelocity& velocity) const;
+  void tryAlignment();
+  void recordDecision(const UpdateDecision& decision);
+
+  InsGnssParams params_;
+  ProcessNoise noise_;
+  ErrorStateEkf ekf_;
+  StationarityDetector stationarity_;
+  VehicleMounting mounting_;
+  Eigen::Vector3d lever_arm_imu_to_gnss_frd_m_;
+  Geodetic datum_;
+  std::unique_ptr<MapFrame> map_frame_;
+
+  bool initialized_ = false;
+  InsState state_;
+  InsState last_healthy_state_;
+  bool has_healthy_state_ = false;
+  bool have_imu_ = false;
+  ImuSampleInterpolator imu_samples_;  ///< the last three accepted IMU samples (raw, FRD)
+  Time last_imu_t_ = 0.0;              ///< stamp of the latest accepted sample
+  ImuRatesFrd current_raw_;            ///< raw rates at state_.t (interpolated)
+
+  std::deque<Pending> pending_;
+  std::optional<GnssFix> alignment_fix_;
+  std::optional<GnssFix> alignment_previous_fix_;
+  std::optional<GnssVelocity> alignment_velocity_;
+  std::optional<RollPitch> static_leveling_;
+
+  Time last_full_covariance_check_t_ = -1e300;
+  Time last_nhc_t_ = -1e300, last_zupt_t_ = -1e300, last_speed_update_t_ = -1e300;
+  bool was_stationary_ = false;
+  double zihr_reference_heading_rad_ = 0.0;
+
+  std::deque<StateHistoryRecord> history_;
+  ForwardPassStore forward_pass_;
+  FilterCounters counters_;
+  std::vector<UpdateDecision> decisions_;
+  std::function<void(const DivergenceReport&)> divergence_hook_;
+};
+
+}  // namespace ins_ndt_fdie::ins

@@ -1,0 +1,258 @@
+/** @brief INS/GNSS core: measurement intake, initial alignment, updates and constraints. */
+#include "ins_gnss_core.h"
+
+#include "earth_model.h"
+
+#include <cmath>
+
+namespace ins_ndt_fdie::ins {
+namespace {
+
+/** Raises every variance to at least min_sigma². */
+Eigen::Matrix3d withVarianceFloor(Eigen::Matrix3d covariance, double min_sigma) {
+  for (int i = 0; i < 3; ++i) covariance(i, i) = std::max(covariance(i, i), min_sigma * min_sigma);
+  return covariance;
+}
+
+bool usableCovariance(bool known, const Eigen::Matrix3d& covariance) {
+  return known && covariance.allFinite() && (covariance.diagonal().array() > 0.0).all();
+}
+
+}  // namespace
+
+void InsGnssCore::processGnssFix(const GnssFix& fix) {
+  ++counters_.fixes_received;
+  if (!fix.isValid()) {
+    ++counters_.fixes_without_status_ignored;
+    return;
+  }
+  if (!std::isfinite(fix.t) || !std::isfinite(fix.latitude_deg) ||
+      !std::isfinite(fix.longitude_deg) || !std::isfinite(fix.height_m) ||
+      std::abs(fix.latitude_deg) >= 90.0) {
+    ++counters_.fixes_nonfinite_skipped;
+    return;
+  }
+  if (!map_frame_) setDatum({fix.latitude_deg, fix.longitude_deg, fix.height_m});
+  if (!initialized_) {
+    alignment_previous_fix_ = alignment_fix_;
+    alignment_fix_ = fix;
+    tryAlignment();
+    return;
+  }
+  Pending p;
+  p.type = Pending::Type::kGnssFix;
+  p.t = fix.t;
+  p.fix = fix;
+  queue(p);
+}
+
+void InsGnssCore::processGnssVelocity(const GnssVelocity& velocity) {
+  if (!std::isfinite(velocity.t) || !velocity.velocity_enu_mps.allFinite()) {
+    ++counters_.velocities_nonfinite_skipped;
+    return;
+  }
+  if (!initialized_) {
+    alignment_velocity_ = velocity;
+    tryAlignment();
+    return;
+  }
+  if (!params_.use_gnss_velocity) return;
+  Pending p;
+  p.type = Pending::Type::kGnssVelocity;
+  p.t = velocity.t;
+  p.velocity = velocity;
+  queue(p);
+}
+
+void InsGnssCore::processWheelSpeed(const WheelSpeed& speed) {
+  if (!std::isfinite(speed.t) || !std::isfinite(speed.speed_mps)) {
+    ++counters_.speeds_nonfinite_skipped;
+    return;
+  }
+  stationarity_.addVehicleSpeed(speed.t, speed.speed_mps);
+  if (!params_.use_vehicle_speed) return;
+  if (!initialized_) {
+    ++counters_.measurements_before_initialization;
+    return;
+  }
+  if (speed.t - last_speed_update_t_ < params_.vehicle_speed_update_interval_s) return;
+  last_speed_update_t_ = speed.t;
+  Pending p;
+  p.type = Pending::Type::kVehicleSpeed;
+  p.t = speed.t;
+  p.speed = speed;
+  queue(p);
+}
+
+void InsGnssCore::fusePose(Time t, const Eigen::Vector3d& position_enu_m,
+                           const Eigen::Quaterniond& q_enu_from_flu,
+                           const Eigen::Matrix<double, 6, 6>& covariance_map) {
+  if (!std::isfinite(t) || !position_enu_m.allFinite() || !q_enu_from_flu.coeffs().allFinite() ||
+      q_enu_from_flu.norm() < 1e-6 || !covariance_map.allFinite()) {
+    ++counters_.poses_invalid_skipped;
+    return;
+  }
+  if (!initialized_ || !map_frame_) {
+    ++counters_.measurements_before_initialization;
+    return;
+  }
+  Pending p;
+  p.type = Pending::Type::kPose;
+  p.t = t;
+  p.pose_position_enu_m = position_enu_m;
+  p.pose_q_enu_from_flu = q_enu_from_flu.normalized();
+  p.pose_covariance_map = covariance_map;
+  queue(p);
+}
+
+void InsGnssCore::queue(Pending pending) {
+  if (pending.t < state_.t - params_.max_measurement_latency_s) {
+    ++counters_.measurements_too_old_dropped;
+    return;
+  }
+  if (pending.t <= state_.t) {  // late but recent: the innovation uses the state at its time
+    applyMeasurement(pending);
+    return;
+  }
+  auto it = pending_.end();
+  while (it != pending_.begin() && (it - 1)->t > pending.t) --it;
+  pending_.insert(it, std::move(pending));
+}
+
+void InsGnssCore::applyDueMeasurements(Time up_to) {
+  while (initialized_ && !pending_.empty() && pending_.front().t <= up_to) {
+    const Pending p = pending_.front();
+    pending_.pop_front();
+    integrateTo(p.t);
+    if (initialized_) applyMeasurement(p);
+  }
+}
+
+bool InsGnssCore::gnssPositionCovariance(const GnssFix& fix, Eigen::Matrix3d& cov_ned) const {
+  const bool known = usableCovariance(fix.covariance_known, fix.covariance_enu_m2);
+  if (known) {
+    cov_ned = nedFromEnuCovariance(fix.covariance_enu_m2) * params_.gnss_covariance_scale;
+  } else {
+    const double h = params_.gnss_default_horizontal_sigma_m;
+    const double v = params_.gnss_default_vertical_sigma_m;
+    cov_ned = Eigen::Vector3d(h * h, h * h, v * v).asDiagonal();
+  }
+  cov_ned = withVarianceFloor(cov_ned, params_.gnss_min_sigma_m);
+  return known;
+}
+
+Eigen::Matrix3d InsGnssCore::gnssVelocityCovariance(const GnssVelocity& velocity) const {
+  Eigen::Matrix3d cov_ned;
+  if (usableCovariance(velocity.covariance_known, velocity.covariance_enu_m2ps2)) {
+    cov_ned = nedFromEnuCovariance(velocity.covariance_enu_m2ps2);
+  } else {
+    const double h2 = std::pow(params_.gnss_velocity_default_sigma_mps, 2);
+    cov_ned = Eigen::Vector3d(h2, h2, std::pow(params_.gnss_velocity_default_vertical_sigma_mps, 2))
+                  .asDiagonal();
+  }
+  return withVarianceFloor(cov_ned, params_.gnss_velocity_min_sigma_mps);
+}
+
+void InsGnssCore::applyMeasurement(const Pending& p) {
+  flushCovariance();
+  if (!initialized_) return;
+  // Late measurements: innovation and Jacobian from the nominal state at their time stamp.
+  InsState at = state_;
+  if (p.t < state_.t) {
+    if (const std::optional<InsState> past = insStateAt(p.t)) at = *past;
+  }
+  switch (p.type) {
+    case Pending::Type::kGnssFix: {
+      Eigen::Matrix3d cov_ned;
+      if (!gnssPositionCovariance(p.fix, cov_ned)) ++counters_.fixes_default_covariance;
+      const GeodeticRad fix =
+          geodeticRadFromDeg(p.fix.latitude_deg, p.fix.longitude_deg, p.fix.height_m);
+      fuse(gnssPositionMeasurement(at, fix, cov_ned, lever_arm_imu_to_gnss_frd_m_), p.t,
+           params_.gate_gnss_position);
+      break;
+    }
+    case Pending::Type::kGnssVelocity:
+      fuse(gnssVelocityMeasurement(at, nedFromEnu(p.velocity.velocity_enu_mps),
+                                   gnssVelocityCovariance(p.velocity), lever_arm_imu_to_gnss_frd_m_,
+                                   current_raw_),
+           p.t, params_.gate_gnss_velocity);
+      break;
+    case Pending::Type::kVehicleSpeed: {
+      const double variance = p.speed.variance_m2ps2 > 0.0
+                                  ? p.speed.variance_m2ps2
+                                  : std::pow(params_.vehicle_speed_sigma_mps, 2);
+      fuse(vehicleSpeedMeasurement(at, mounting_, current_raw_, p.speed.speed_mps, variance), p.t,
+           params_.gate_vehicle_speed);
+      break;
+    }
+    case Pending::Type::kPose:
+      fuse(map_frame_->poseMeasurementFromMap(at, p.pose_position_enu_m, p.pose_q_enu_from_flu,
+                                              p.pose_covariance_map),
+           p.t, params_.gate_pose);
+      break;
+  }
+}
+
+UpdateDecision InsGnssCore::fuse(const Measurement& m, Time t, bool gate_this_kind) {
+  const bool gated = params_.fault_isolation_enabled && gate_this_kind;
+  std::optional<InsState> before;
+  std::optional<CovarianceMatrix> covariance_before;
+  if (params_.store_forward_pass) {
+    before = state_;
+    covariance_before = ekf_.covariance();
+  }
+  const UpdateDecision decision = ekf_.update(m, t, gated, state_);
+  recordDecision(decision);
+  if (!decision.accepted) {
+    ++counters_.updates_rejected;
+    return decision;
+  }
+  ++counters_.updates_accepted;
+  if (decision.reason == DecisionReason::kReadmittedAfterLockout) ++counters_.lockout_readmissions;
+  if (params_.store_forward_pass) {
+    forward_pass_.beforeUpdate(*before, *covariance_before);
+    forward_pass_.afterUpdate(state_, ekf_.covariance());
+  }
+  // Full Cholesky check at the next covariance propagation; here only the cheap one.
+  if (!isFinite(state_)) {
+    handleDivergence("nonfinite_state");
+  } else if (!ekf_.covarianceLooksSane()) {
+    handleDivergence("covariance_not_positive_definite");
+  }
+  return decision;
+}
+
+void InsGnssCore::constraintUpdates() {
+  const Time t = state_.t;
+  // An IMU-only detector cannot tell a smooth cruise from a stop: trust it only at low speed.
+  const bool stationary = stationarity_.isStationary(t, state_.imu_errors.gyro_bias_frd_radps) &&
+                          (stationarity_.usesVehicleSpeed(t) ||
+                           state_.velocity_ned_mps.norm() <= params_.zupt_max_filter_speed_mps);
+  if (stationary && !was_stationary_)
+    zihr_reference_heading_rad_ = headingRad(state_.q_ned_from_frd);
+  was_stationary_ = stationary;
+  if (stationary) {
+    if (t - last_zupt_t_ < params_.zupt_update_interval_s) return;
+    last_zupt_t_ = t;
+    flushCovariance();
+    if (params_.use_zupt)
+      fuse(zuptMeasurement(state_, params_.zupt_sigma_mps), t, params_.gate_constraints);
+    if (params_.use_zihr && initialized_) {
+      fuse(zihrMeasurement(state_, zihr_reference_heading_rad_, params_.zihr_sigma_deg * kDegToRad),
+           t, params_.gate_constraints);
+    }
+    return;
+  }
+  if (!params_.use_nhc || t - last_nhc_t_ < params_.nhc_update_interval_s) return;
+  const double forward_speed =
+      constraintPointVelocityVehicleFrame(state_, mounting_, current_raw_).x();
+  if (std::abs(forward_speed) < params_.nhc_min_speed_mps) return;
+  last_nhc_t_ = t;
+  flushCovariance();
+  if (!initialized_) return;
+  fuse(nhcMeasurement(state_, mounting_, current_raw_, params_.nhc_sigma_lateral_mps,
+                      params_.nhc_sigma_vertical_mps),
+       t, params_.gate_constraints);
+}
+
+}  // namespace ins_ndt_fdie::ins

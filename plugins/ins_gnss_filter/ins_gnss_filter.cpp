@@ -1,0 +1,178 @@
+/** @brief InsGnssFilter plugin implementation: event adapters around InsGnssCore. */
+#include "ins_gnss_filter.h"
+
+#include <ins_ndt_fdie/attitude.h>
+#include <ins_ndt_fdie/config.h>
+#include <ins_ndt_fdie/trajectory.h>
+
+#include <filesystem>
+
+namespace ins_ndt_fdie {
+
+IMPLEMENTS_MRPT_OBJECT(InsGnssFilter, PluginBase, ins_ndt_fdie)
+
+namespace fs = std::filesystem;
+
+void InsGnssFilter::initialize(const mrpt::containers::yaml& params,
+                               const PipelineContext& context) {
+  params_ = loadParams<InsGnssFilterParams>(params, name() + ".params");
+  if (!params_.rts_solution_name.empty()) params_.filter.store_forward_pass = true;
+  core_ = std::make_unique<ins::InsGnssCore>(params_.filter);
+  datum_ = context.datum;
+  if (datum_.isSet()) core_->setDatum(datum_.origin());
+  if (!params_.initial_state_from_reference.empty()) {
+    fs::path path = params_.initial_state_from_reference;
+    if (path.is_relative()) path = fs::path(context.config_dir) / path;
+    initializeFromReferenceFile(path.string());
+  }
+  if (params_.write_decisions_csv && !context.output_dir.empty()) {
+    fs::create_directories(context.output_dir);
+    const fs::path path =
+        fs::path(context.output_dir) / ("fault_isolation_" + params_.solution_name + ".csv");
+    decisions_csv_ = std::make_unique<std::ofstream>(path);
+    if (!*decisions_csv_) throw std::runtime_error("cannot write " + path.string());
+    *decisions_csv_ << "time_s,update,dim,lambda,threshold,accepted,reason,r_inflation\n";
+  }
+}
+
+void InsGnssFilter::initializeFromReferenceFile(const std::string& path) {
+  const Trajectory reference = readTrajectoryCsv(path);
+  if (reference.empty()) throw ConfigError(path + ": the reference has no epoch");
+  const TrajectoryRecord& first = reference.front();
+  ensureDatum(first.position);
+  NavState nav;
+  nav.t = first.time_s;
+  nav.position_enu_m = datum_.toEnu(first.position);
+  nav.velocity_enu_mps = {first.vel_east_mps, first.vel_north_mps, first.vel_up_mps};
+  nav.attitude = enuFluFromEulerNed({first.roll_deg, first.pitch_deg, first.heading_deg});
+  if (!nav.velocity_enu_mps.allFinite() || !nav.attitude.coeffs().allFinite())
+    throw ConfigError(path + ": the first epoch needs velocity and attitude");
+  core_->initializeFromReference(nav);
+  logFmt(mrpt::system::LVL_INFO, "initial state from the reference epoch %.3f of %s", nav.t,
+         path.c_str());
+}
+
+void InsGnssFilter::ensureDatum(const Geodetic& candidate) {
+  if (core_->hasDatum()) return;
+  datum_.setIfUnset(candidate);  // the pipeline's shared datum, unless another plugin set it
+  core_->setDatum(datum_.origin());
+}
+
+void InsGnssFilter::onImu(const ImuEvent& e) {
+  core_->processImu(e.sample);
+  publishOutputs(e.sample.t);
+}
+
+void InsGnssFilter::onGnssFix(const GnssFixEvent& e) {
+  if (e.fix.isValid() && std::isfinite(e.fix.latitude_deg) && std::abs(e.fix.latitude_deg) <= 90.0)
+    ensureDatum({e.fix.latitude_deg, e.fix.longitude_deg, e.fix.height_m});
+  core_->processGnssFix(e.fix);
+  writeDecisions();
+}
+
+void InsGnssFilter::onGnssVelocity(const GnssVelocityEvent& e) {
+  core_->processGnssVelocity(e.velocity);
+}
+
+void InsGnssFilter::onWheelSpeed(const WheelSpeedEvent& e) { core_->processWheelSpeed(e.speed); }
+
+void InsGnssFilter::onScanMatch(const ScanMatchEvent& e) {
+  if (!params_.fuse_lidar_pose || !e.match.converged) return;
+  if (!params_.lidar_pose_source.empty() && e.source != params_.lidar_pose_source) return;
+  Eigen::Matrix<double, 6, 6> covariance = e.match.covariance;
+  const double min_var_m = std::pow(params_.lidar_pose_min_sigma_m, 2);
+  const double min_var_rad = std::pow(params_.lidar_pose_min_sigma_deg * M_PI / 180.0, 2);
+  for (int i = 0; i < 6; ++i) covariance(i, i) = std::max(covariance(i, i), i < 3 ? min_var_m : min_var_rad);
+  core_->fusePose(e.match.t, e.match.body_in_map.translation(),
+                  Eigen::Quaterniond(e.match.body_in_map.linear()), covariance);
+  ++lidar_poses_fused_;
+}
+
+void InsGnssFilter::publishOutputs(Time t) {
+  if (!core_->isInitialized()) return;
+  const bool nav_due = params_.nav_state_rate_hz <= 0.0 ||
+                       t - last_nav_state_t_ >= 1.0 / params_.nav_state_rate_hz - 1e-9;
+  const bool solution_due = t - last_solution_t_ >= 1.0 / params_.solution_rate_hz - 1e-9;
+  if (!nav_due && !solution_due) return;
+  const std::optional<NavState> nav = core_->navState();
+  if (!nav) return;
+  if (nav_due) {
+    last_nav_state_t_ = t;
+    publishEvent(NavStateEvent(name(), *nav));
+  }
+  if (solution_due) {
+    last_solution_t_ = t;
+    NavSolution s;
+    s.solution = params_.solution_name;
+    s.state = *nav;
+    s.has_velocity = s.has_attitude = true;
+    ++solutions_published_;
+    publishEvent(NavSolutionEvent(s));
+  }
+}
+
+void InsGnssFilter::writeDecisions() {
+  const std::vector<ins::UpdateDecision> decisions = core_->takeDecisions();
+  if (!decisions_csv_) return;
+  for (const auto& d : decisions) {
+    char line[256];
+    std::snprintf(line, sizeof(line), "%.4f,%s,%d,%.4f,%.4f,%d,%s,%.3f\n", d.t, ins::toString(d.kind),
+                  d.dim, d.lambda, d.threshold, d.accepted ? 1 : 0, ins::toString(d.reason),
+                  d.r_inflation);
+    *decisions_csv_ << line;
+  }
+}
+
+void InsGnssFilter::onEndOfData(const EndOfDataEvent&) {
+  writeDecisions();
+  if (!params_.rts_solution_name.empty() && core_->isInitialized()) publishSmoothed();
+}
+
+void InsGnssFilter::publishSmoothed() {
+  const std::vector<ins::SmoothedEpoch> smoothed = core_->smooth();
+  const ins::MapFrame map_frame(datum_.origin());
+  Time last_t = -1e300;
+  for (const ins::SmoothedEpoch& epoch : smoothed) {
+    if (epoch.t - last_t < 1.0 / params_.solution_rate_hz - 1e-9) continue;
+    last_t = epoch.t;
+    NavSolution s;
+    s.solution = params_.rts_solution_name;
+    s.state = map_frame.toNavState(epoch.state, epoch.covariance);
+    s.state.t = epoch.t;
+    s.has_velocity = s.has_attitude = true;
+    publishEvent(NavSolutionEvent(s));
+  }
+  logFmt(mrpt::system::LVL_INFO, "RTS smoother: %zu epochs", smoothed.size());
+}
+
+std::optional<NavState> InsGnssFilter::stateAt(Time t) const { return core_->stateAt(t); }
+
+HealthReport InsGnssFilter::health() const {
+  HealthReport h;
+  const ins::FilterCounters& c = core_->counters();
+  h.values["initialized"] = core_->isInitialized() ? "true" : "false";
+  h.values["imu_samples"] = std::to_string(c.imu_samples);
+  h.values["imu_gaps"] = std::to_string(c.imu_gaps);
+  h.values["imu_skipped"] = std::to_string(c.imu_nonfinite_skipped + c.imu_backwards_skipped);
+  h.values["fixes_received"] = std::to_string(c.fixes_received);
+  h.values["updates_accepted"] = std::to_string(c.updates_accepted);
+  h.values["updates_rejected"] = std::to_string(c.updates_rejected);
+  h.values["lockout_readmissions"] = std::to_string(c.lockout_readmissions);
+  h.values["divergences"] = std::to_string(c.divergences);
+  h.values["lidar_poses_fused"] = std::to_string(lidar_poses_fused_);
+  h.values["stationary"] = core_->isStationary() ? "true" : "false";
+  if (!core_->isInitialized()) {
+    h.level = HealthLevel::kWarn;
+    h.reason = "not aligned yet";
+  } else if (c.divergences > 0) {
+    h.level = HealthLevel::kWarn;
+    h.reason = "the filter diverged and was re-initialized";
+  }
+  return h;
+}
+
+mrpt::containers::yaml InsGnssFilter::defaultParams() const {
+  return paramsToYaml(InsGnssFilterParams{});
+}
+
+}  // namespace ins_ndt_fdie

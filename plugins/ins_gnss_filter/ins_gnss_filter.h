@@ -1,0 +1,84 @@
+/** @brief InsGnssFilter plugin: the 21-state INS/GNSS EKF (paper §2.1) on the plugin kernel. */
+#pragma once
+
+#include <ins_ndt_fdie/plugin_base.h>
+
+#include "ins_gnss_core.h"
+
+#include <fstream>
+#include <memory>
+#include <optional>
+
+namespace ins_ndt_fdie {
+
+struct InsGnssFilterParams {
+  std::string solution_name = "ins_gnss_fi";  ///< forward (real-time) solution
+  std::string rts_solution_name = "";         ///< non-empty: RTS-smoothed solution at the end
+  double solution_rate_hz = 10.0;             ///< [Hz] NavSolution output rate
+  double nav_state_rate_hz = 50.0;            ///< [Hz] NavStateEvent (prior) rate, 0 = every IMU
+  /** Reference CSV whose first epoch is the whole initial state (paper: "reliable reference for
+   *  the first epoch"); relative to the pipeline file. "" = align from GNSS. */
+  std::string initial_state_from_reference = "";
+  bool fuse_lidar_pose = false;   ///< ScanMatch poses fed back as measurements (beyond the paper)
+  std::string lidar_pose_source = "";  ///< ScanMatchEvent source to fuse ("" = any)
+  double lidar_pose_min_sigma_m = 0.05;  ///< [m] floor of the fused position sigma
+  double lidar_pose_min_sigma_deg = 0.1;  ///< [deg] floor of the fused attitude sigma
+  bool write_decisions_csv = true;  ///< fault_isolation_<solution>.csv in the output folder
+  ins::InsGnssParams filter;
+
+  template <class V>
+  void visit(V& v) {
+    v.text("solution_name", solution_name);
+    v.text("rts_solution_name", rts_solution_name);
+    v.number("solution_rate_hz", solution_rate_hz, 0.1, 1000.0);
+    v.number("nav_state_rate_hz", nav_state_rate_hz, 0.0, 1000.0);
+    v.text("initial_state_from_reference", initial_state_from_reference);
+    v.boolean("fuse_lidar_pose", fuse_lidar_pose);
+    v.text("lidar_pose_source", lidar_pose_source);
+    v.number("lidar_pose_min_sigma_m", lidar_pose_min_sigma_m, 0.0, 100.0);
+    v.number("lidar_pose_min_sigma_deg", lidar_pose_min_sigma_deg, 0.0, 90.0);
+    v.boolean("write_decisions_csv", write_decisions_csv);
+    v.section("filter", filter);
+  }
+};
+
+/**
+ * Feeds IMU, GNSS, vehicle speed (and optionally LiDAR poses) to InsGnssCore; publishes
+ * NavStateEvent priors (for deskew and NDT) and NavSolution epochs; at the end of data the
+ * RTS-smoothed solution. Every fault-isolation decision is written to a CSV.
+ */
+class InsGnssFilter : public PluginBase {
+  DEFINE_MRPT_OBJECT(InsGnssFilter, ins_ndt_fdie)
+
+ public:
+  void initialize(const mrpt::containers::yaml& params, const PipelineContext& context) override;
+  HealthReport health() const override;
+  mrpt::containers::yaml defaultParams() const override;
+  /** The filter's state at any time of the processed span (deskew, priors). */
+  std::optional<NavState> stateAt(Time t) const;
+  const ins::InsGnssCore& core() const { return *core_; }
+
+ protected:
+  void onImu(const ImuEvent& e) override;
+  void onGnssFix(const GnssFixEvent& e) override;
+  void onGnssVelocity(const GnssVelocityEvent& e) override;
+  void onWheelSpeed(const WheelSpeedEvent& e) override;
+  void onScanMatch(const ScanMatchEvent& e) override;
+  void onEndOfData(const EndOfDataEvent& e) override;
+
+ private:
+  void ensureDatum(const Geodetic& candidate);
+  void initializeFromReferenceFile(const std::string& path);
+  void publishOutputs(Time t);
+  void writeDecisions();
+  void publishSmoothed();
+
+  InsGnssFilterParams params_;
+  Datum datum_;
+  std::unique_ptr<ins::InsGnssCore> core_;
+  std::unique_ptr<std::ofstream> decisions_csv_;
+  Time last_nav_state_t_ = -1e300, last_solution_t_ = -1e300;
+  size_t solutions_published_ = 0, lidar_poses_fused_ = 0;
+};
+
+}  // namespace ins_ndt_fdie

@@ -1,0 +1,179 @@
+/** @brief Parameters of the INS/GNSS filter core (units in the names; one visit() list). */
+#pragma once
+
+#include "error_dynamics.h"
+#include "error_state_ekf.h"
+#include "imu_grades.h"
+#include "stationarity_detector.h"
+
+#include <string>
+#include <vector>
+
+namespace ins_ndt_fdie::ins {
+
+/**
+ * Everything the ROS-free filter core needs. Vectors given in the ROS convention (body FLU,
+ * tf-style mounting angles); the core converts them to FRD once (frame_boundary.h).
+ * `imu_grade`: "tactical" (paper Table 2) or "consumer" take the preset of imu_grades.h and
+ * ignore the custom_* figures; "custom" uses them.
+ */
+struct InsGnssParams {
+  // IMU error model.
+  std::string imu_grade = "tactical";
+  std::string sensor_error_process = "gauss_markov";  ///< or random_walk (same Q, no decay)
+  ImuGrade custom = tacticalGradePwrPak7();
+
+  // Propagation.
+  double covariance_propagation_interval_s = 0.05;  ///< Phi accumulated over this span
+  double imu_max_gap_s = 0.05;                      ///< larger steps: propagated, counted
+  double imu_max_step_s = 0.02;                     ///< long gaps split into such steps
+  std::string imu_rate_interpolation = "linear";    ///< or quadratic (strapdown.h)
+
+  // Initial alignment and uncertainty.
+  double alignment_min_speed_mps = 3.0;  ///< heading from GNSS course above this speed
+  double alignment_max_fix_age_s = 1.0;
+  double initial_velocity_sigma_mps = 0.5;
+  double initial_roll_pitch_sigma_deg = 2.0;
+  double initial_heading_sigma_deg = 5.0;
+  double initial_position_sigma_m = 5.0;  ///< for initial_state_from_reference without covariance
+
+  // GNSS.
+  std::vector<double> lever_arm_imu_to_gnss_m = {0.0, 0.0, 0.0};  ///< body FLU
+  double gnss_default_horizontal_sigma_m = 2.0;  ///< used when a fix has no covariance
+  double gnss_default_vertical_sigma_m = 4.0;
+  double gnss_covariance_scale = 1.0;  ///< multiplies the reported covariance
+  double gnss_min_sigma_m = 0.02;
+  bool use_gnss_velocity = true;
+  double gnss_velocity_default_sigma_mps = 0.2;  ///< horizontal, when no covariance is given
+  /** NMEA-derived velocities (RMC) carry no vertical component (up = 0): weak by default. */
+  double gnss_velocity_default_vertical_sigma_mps = 1.0;
+  double gnss_velocity_min_sigma_mps = 0.02;
+
+  // Vehicle constraints and speed.
+  std::vector<double> imu_mounting_rpy_deg = {0.0, 0.0, 0.0};  ///< imu_link in base_link (FLU)
+  std::vector<double> lever_arm_imu_to_rear_axle_m = {0.0, 0.0, 0.0};  ///< body FLU
+  bool use_nhc = true;
+  double nhc_sigma_lateral_mps = 0.1;
+  double nhc_sigma_vertical_mps = 0.1;
+  double nhc_update_interval_s = 0.1;
+  double nhc_min_speed_mps = 0.5;  ///< below: stationary updates take over
+  bool use_zupt = true;
+  double zupt_sigma_mps = 0.02;
+  double zupt_update_interval_s = 0.1;
+  double zupt_max_filter_speed_mps = 1.0;  ///< IMU-detected stops above this speed are ignored
+  bool use_zihr = true;
+  double zihr_sigma_deg = 0.1;
+  bool use_vehicle_speed = true;
+  double vehicle_speed_sigma_mps = 0.1;  ///< when the message has no variance
+  double vehicle_speed_update_interval_s = 0.1;
+  /** "estimate": scale-factor state 21 (random walk); "fixed": vehicle_speed_scale stays put. */
+  std::string vehicle_speed_scale_mode = "estimate";
+  double vehicle_speed_scale_initial = 0.0;  ///< measured = (1 + k) * true
+  double vehicle_speed_scale_sigma = 0.02;
+  double vehicle_speed_scale_random_walk_per_sqrt_s = 0.0;
+
+  StationarityParams stationarity;
+
+  // Fault isolation (paper eq. 9-12).
+  bool fault_isolation_enabled = true;
+  InnovationGateParams gate;
+  bool gate_gnss_position = true;
+  bool gate_gnss_velocity = true;
+  bool gate_vehicle_speed = true;
+  bool gate_constraints = false;  ///< ZUPT / ZIHR / NHC
+  bool gate_pose = true;
+
+  // Bookkeeping.
+  double max_measurement_latency_s = 0.2;  ///< older measurements are dropped and counted
+  double state_history_s = 3600.0;         ///< span kept for stateAt(t)
+  bool store_forward_pass = false;         ///< for the RTS smoother
+  int max_decision_records = 1000000;
+
+  template <class V>
+  void visit(V& v) {
+    v.choice("imu_grade", imu_grade, {"tactical", "consumer", "custom"});
+    v.choice("sensor_error_process", sensor_error_process, {"gauss_markov", "random_walk"});
+    v.number("custom_accel_bias_instability_mg", custom.accel_bias_instability_mg, 0.0, 100.0);
+    v.number("custom_gyro_bias_instability_degph", custom.gyro_bias_instability_degph, 0.0, 1e5);
+    v.number("custom_accel_random_walk_mps_per_sqrt_h", custom.accel_random_walk_mps_per_sqrt_h,
+             0.0, 10.0);
+    v.number("custom_gyro_random_walk_deg_per_sqrt_h", custom.gyro_random_walk_deg_per_sqrt_h, 0.0,
+             100.0);
+    v.number("custom_accel_bias_correlation_time_s", custom.accel_bias_correlation_time_s, 1.0,
+             1e7);
+    v.number("custom_gyro_bias_correlation_time_s", custom.gyro_bias_correlation_time_s, 1.0, 1e7);
+    v.number("custom_accel_turn_on_bias_mg", custom.accel_turn_on_bias_mg, 0.0, 1000.0);
+    v.number("custom_gyro_turn_on_bias_degph", custom.gyro_turn_on_bias_degph, 0.0, 1e6);
+    v.number("custom_accel_scale_factor_ppm", custom.accel_scale_factor_ppm, 0.0, 1e5);
+    v.number("custom_gyro_scale_factor_ppm", custom.gyro_scale_factor_ppm, 0.0, 1e5);
+    v.number("custom_scale_factor_correlation_time_s", custom.scale_factor_correlation_time_s, 1.0,
+             1e7);
+    v.number("covariance_propagation_interval_s", covariance_propagation_interval_s, 0.0, 1.0);
+    v.number("imu_max_gap_s", imu_max_gap_s, 1e-4, 10.0);
+    v.number("imu_max_step_s", imu_max_step_s, 1e-4, 1.0);
+    v.choice("imu_rate_interpolation", imu_rate_interpolation, {"linear", "quadratic"});
+    v.number("alignment_min_speed_mps", alignment_min_speed_mps, 0.1, 100.0);
+    v.number("alignment_max_fix_age_s", alignment_max_fix_age_s, 0.0, 60.0);
+    v.number("initial_velocity_sigma_mps", initial_velocity_sigma_mps, 1e-4, 100.0);
+    v.number("initial_roll_pitch_sigma_deg", initial_roll_pitch_sigma_deg, 1e-4, 90.0);
+    v.number("initial_heading_sigma_deg", initial_heading_sigma_deg, 1e-4, 180.0);
+    v.number("initial_position_sigma_m", initial_position_sigma_m, 1e-4, 1e5);
+    v.vector("lever_arm_imu_to_gnss_m", lever_arm_imu_to_gnss_m, 3);
+    v.number("gnss_default_horizontal_sigma_m", gnss_default_horizontal_sigma_m, 1e-3, 1e4);
+    v.number("gnss_default_vertical_sigma_m", gnss_default_vertical_sigma_m, 1e-3, 1e4);
+    v.number("gnss_covariance_scale", gnss_covariance_scale, 1e-3, 1e4);
+    v.number("gnss_min_sigma_m", gnss_min_sigma_m, 0.0, 100.0);
+    v.boolean("use_gnss_velocity", use_gnss_velocity);
+    v.number("gnss_velocity_default_sigma_mps", gnss_velocity_default_sigma_mps, 1e-4, 100.0);
+    v.number("gnss_velocity_default_vertical_sigma_mps", gnss_velocity_default_vertical_sigma_mps,
+             1e-4, 100.0);
+    v.number("gnss_velocity_min_sigma_mps", gnss_velocity_min_sigma_mps, 0.0, 100.0);
+    v.vector("imu_mounting_rpy_deg", imu_mounting_rpy_deg, 3);
+    v.vector("lever_arm_imu_to_rear_axle_m", lever_arm_imu_to_rear_axle_m, 3);
+    v.boolean("use_nhc", use_nhc);
+    v.number("nhc_sigma_lateral_mps", nhc_sigma_lateral_mps, 1e-4, 100.0);
+    v.number("nhc_sigma_vertical_mps", nhc_sigma_vertical_mps, 1e-4, 100.0);
+    v.number("nhc_update_interval_s", nhc_update_interval_s, 0.0, 10.0);
+    v.number("nhc_min_speed_mps", nhc_min_speed_mps, 0.0, 100.0);
+    v.boolean("use_zupt", use_zupt);
+    v.number("zupt_sigma_mps", zupt_sigma_mps, 1e-5, 10.0);
+    v.number("zupt_update_interval_s", zupt_update_interval_s, 0.0, 10.0);
+    v.number("zupt_max_filter_speed_mps", zupt_max_filter_speed_mps, 0.0, 100.0);
+    v.boolean("use_zihr", use_zihr);
+    v.number("zihr_sigma_deg", zihr_sigma_deg, 1e-5, 90.0);
+    v.boolean("use_vehicle_speed", use_vehicle_speed);
+    v.number("vehicle_speed_sigma_mps", vehicle_speed_sigma_mps, 1e-4, 100.0);
+    v.number("vehicle_speed_update_interval_s", vehicle_speed_update_interval_s, 0.0, 10.0);
+    v.choice("vehicle_speed_scale_mode", vehicle_speed_scale_mode, {"estimate", "fixed"});
+    v.number("vehicle_speed_scale_initial", vehicle_speed_scale_initial, -0.5, 0.5);
+    v.number("vehicle_speed_scale_sigma", vehicle_speed_scale_sigma, 0.0, 0.5);
+    v.number("vehicle_speed_scale_random_walk_per_sqrt_s",
+             vehicle_speed_scale_random_walk_per_sqrt_s, 0.0, 0.1);
+    v.number("stationary_window_s", stationarity.window_s, 0.01, 10.0);
+    v.number("stationary_max_accel_std_mps2", stationarity.max_accel_std_mps2, 0.0, 10.0);
+    v.number("stationary_max_gyro_std_radps", stationarity.max_gyro_std_radps, 0.0, 10.0);
+    v.number("stationary_max_gyro_mean_radps", stationarity.max_gyro_mean_radps, 0.0, 10.0);
+    v.number("stationary_max_speed_mps", stationarity.max_speed_mps, 0.0, 10.0);
+    v.number("stationary_speed_timeout_s", stationarity.speed_timeout_s, 0.0, 60.0);
+    v.boolean("fault_isolation_enabled", fault_isolation_enabled);
+    v.number("fault_isolation_probability", gate.probability, 0.5, 0.999999);
+    v.integer("lockout_rejection_count", gate.lockout_rejection_count, 1, 100000);
+    v.number("lockout_covariance_growth_ratio", gate.lockout_covariance_growth_ratio, 1.0, 1e6);
+    v.number("lockout_min_r_inflation", gate.lockout_min_r_inflation, 1.0, 1e6);
+    v.boolean("gate_gnss_position", gate_gnss_position);
+    v.boolean("gate_gnss_velocity", gate_gnss_velocity);
+    v.boolean("gate_vehicle_speed", gate_vehicle_speed);
+    v.boolean("gate_constraints", gate_constraints);
+    v.boolean("gate_pose", gate_pose);
+    v.number("max_measurement_latency_s", max_measurement_latency_s, 0.0, 10.0);
+    v.number("state_history_s", state_history_s, 0.0, 1e6);
+    v.boolean("store_forward_pass", store_forward_pass);
+    v.integer("max_decision_records", max_decision_records, 0, 100000000);
+  }
+};
+
+/** The effective IMU grade (preset or custom) and the process noise it implies. */
+ImuGrade effectiveImuGrade(const InsGnssParams& params);
+ProcessNoise processNoiseFromParams(const InsGnssParams& params);
+
+}  // namespace ins_ndt_fdie::ins

@@ -1,0 +1,71 @@
+/** @brief Measurement models (nu, H, R): GNSS, ZUPT, ZIHR, NHC, vehicle speed, pose. */
+#pragma once
+
+#include "error_state_ekf.h"
+#include "strapdown.h"
+
+namespace ins_ndt_fdie::ins {
+
+/** Geodetic position in radians (internal form). */
+struct GeodeticRad {
+  double latitude_rad = 0.0;
+  double longitude_rad = 0.0;
+  double height_m = 0.0;
+};
+
+/** How the IMU sits in the vehicle (body FRD axes, internal form). */
+struct VehicleMounting {
+  Eigen::Matrix3d c_vehicle_from_imu = Eigen::Matrix3d::Identity();  ///< boresight
+  Eigen::Vector3d lever_arm_imu_to_constraint_point_frd_m = Eigen::Vector3d::Zero();
+};
+
+/** Antenna position fix: nu = fix - (r_imu + C l) in NED metres; H_r = I, H_phi = -[C l x]. */
+Measurement gnssPositionMeasurement(const InsState& state, const GeodeticRad& fix,
+                                    const Eigen::Matrix3d& covariance_ned_m2,
+                                    const Eigen::Vector3d& lever_arm_imu_to_gnss_frd_m);
+
+/**
+ * Antenna velocity: v + C (w_ib x l) - w_in x (C l), with w_ib the compensated gyro rate of
+ * `raw_rates` (so the gyro bias and scale columns of H are populated).
+ */
+Measurement gnssVelocityMeasurement(const InsState& state, const Eigen::Vector3d& velocity_ned_mps,
+                                    const Eigen::Matrix3d& covariance_ned_m2ps2,
+                                    const Eigen::Vector3d& lever_arm_imu_to_gnss_frd_m,
+                                    const ImuRatesFrd& raw_rates);
+
+/** Zero velocity: nu = -v^n. */
+Measurement zuptMeasurement(const InsState& state, double sigma_mps);
+
+/** Heading of the body FRD x axis from north [rad]. */
+double headingRad(const Eigen::Quaterniond& q_ned_from_frd);
+
+/** Zero integrated heading rate: heading equals the heading at the start of the stop. */
+Measurement zihrMeasurement(const InsState& state, double reference_heading_rad, double sigma_rad);
+
+/** Vehicle-frame velocity of the constraint point (rear axle): C_vb (C^T v + w x l). */
+Eigen::Vector3d constraintPointVelocityVehicleFrame(const InsState& state,
+                                                    const VehicleMounting& mounting,
+                                                    const ImuRatesFrd& raw_rates);
+
+/** Non-holonomic constraint: lateral and vertical vehicle velocity are zero (2 rows). */
+Measurement nhcMeasurement(const InsState& state, const VehicleMounting& mounting,
+                           const ImuRatesFrd& raw_rates, double sigma_lateral_mps,
+                           double sigma_vertical_mps);
+
+/** Vehicle speed: measured = (1 + k) * forward vehicle velocity of the constraint point. */
+Measurement vehicleSpeedMeasurement(const InsState& state, const VehicleMounting& mounting,
+                                    const ImuRatesFrd& raw_rates, double speed_mps,
+                                    double variance_m2ps2);
+
+/**
+ * Pose of the body (IMU) frame: nu = [position NED m; Log(C_meas C^T)]; H = [I, J_r^-1(nu_rot)]
+ * in the position and attitude columns. Covariance: NED position and NED small-angle rotation.
+ */
+Measurement poseMeasurement(const InsState& state, const GeodeticRad& position,
+                            const Eigen::Quaterniond& q_ned_from_frd,
+                            const Eigen::Matrix<double, 6, 6>& covariance_ned);
+
+/** NED metres from `from` to `to` (local radii at `from`). */
+Eigen::Vector3d nedDifference_m(const GeodeticRad& from, const GeodeticRad& to);
+
+}  // namespace ins_ndt_fdie::ins

@@ -1,0 +1,1012 @@
+/** @brief Unit tests of the INS/GNSS filter: mechanization, Jacobians, gate, RTS, bad input. */
+#include "../../plugins/ins_gnss_filter/chi2.h"
+#include "../../plugins/ins_gnss_filter/earth_model.h"
+#include "../../plugins/ins_gnss_filter/error_dynamics.h"
+#include "../../plugins/ins_gnss_filter/error_state_ekf.h"
+#include "../../plugins/ins_gnss_filter/frame_boundary.h"
+#include "../../plugins/ins_gnss_filter/imu_grades.h"
+#include "../../plugins/ins_gnss_filter/initial_alignment.h"
+#include "../../plugins/ins_gnss_filter/ins_gnss_core.h"
+#include "../../plugins/ins_gnss_filter/measurement_models.h"
+#include "../../plugins/ins_gnss_filter/rts_smoother.h"
+#include "../../plugins/ins_gnss_filter/strapdown.h"
+#include "../../src/sim/gnss_generator.h"
+#include "../../src/sim/imu_generator.h"
+#include "../../src/sim/kinematic_trajectory.h"
+
+#include <gtest/gtest.h>
+#include <GeographicLib/NormalGravity.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <map>
+#include <set>
+#include <string>
+
+namespace ins_ndt_fdie {
+namespace {
+
+using ins::CovarianceMatrix;
+using ins::ErrorVector;
+using ins::InsState;
+using ins::kDegToRad;
+using ins::kStateCount;
+using ins::StateIndex;
+
+const Geodetic kDatum{37.7210, -122.4723, 31.6};
+
+// ------------------------------------------------------------------------------------------
+// Helpers
+// ------------------------------------------------------------------------------------------
+
+InsState truthState(const ins::MapFrame& map, const sim::TrajectorySample& truth) {
+  return map.fromNavState(truth.navState(), InsState{});
+}
+
+/** Integrates the generator's noise-free IMU from the true state; returns the largest error. */
+double noiseFreeDrift_m(const sim::KinematicTrajectory& trajectory, double rate_hz,
+                        double duration_s, bool quadratic = false) {
+  const ins::MapFrame map(kDatum);
+  const sim::ImuGenerator generator(kDatum, sim::ImuGeneratorParams::noiseFree(rate_hz));
+  const Time t0 = trajectory.startTime();
+  InsState state = truthState(map, trajectory.at(t0));
+  ins::ImuSampleInterpolator samples;
+  samples.quadratic = quadratic;
+  samples.push(ins::imuRatesFromSample(generator.idealSample(trajectory.at(t0))));
+  double max_error_m = 0.0;
+  const long count = std::lround(duration_s * rate_hz);
+  for (long k = 1; k <= count; ++k) {
+    const sim::TrajectorySample truth = trajectory.at(t0 + k / rate_hz);
+    samples.push(ins::imuRatesFromSample(generator.idealSample(truth)));
+    ins::strapdownStep(samples.step(state.t, truth.t), state);
+    max_error_m = std::max(max_error_m, (map.positionEnu(state) - truth.position_enu_m).norm());
+  }
+  return max_error_m;
+}
+
+/** A generic nominal state away from every singular or trivial configuration. */
+InsState genericState() {
+  InsState s;
+  s.t = 100.0;
+  s.latitude_rad = 37.0 * kDegToRad;
+  s.longitude_rad = -122.0 * kDegToRad;
+  s.height_m = 45.0;
+  s.velocity_ned_mps = Eigen::Vector3d(10.0, -3.0, 0.2);
+  s.q_ned_from_frd =
+      ins::quaternionFromEulerNed(3.0 * kDegToRad, -2.0 * kDegToRad, 40.0 * kDegToRad);
+  s.imu_errors.accel_bias_frd_mps2 = Eigen::Vector3d(0.01, -0.02, 0.005);
+  s.imu_errors.gyro_bias_frd_radps = Eigen::Vector3d(1e-4, -2e-4, 5e-5);
+  s.imu_errors.accel_scale = Eigen::Vector3d(1e-4, -2e-4, 3e-4);
+  s.imu_errors.gyro_scale = Eigen::Vector3d(-1e-4, 2e-4, 1e-4);
+  s.vehicle_speed_scale = 0.01;
+  return s;
+}
+
+ins::ImuRatesFrd genericRawRates() {
+  ins::ImuRatesFrd raw;
+  raw.t = 100.0;
+  raw.specific_force_frd_mps2 = Eigen::Vector3d(0.8, -0.4, -9.7);
+  raw.angular_rate_frd_radps = Eigen::Vector3d(0.05, -0.02, 0.3);
+  return raw;
+}
+
+/** Scale of the perturbation of each error-state element for numeric differentiation. */
+double perturbationScale(int index) {
+  if (index < StateIndex::kVelocity) return 1e-2;
+  if (index < StateIndex::kAttitude) return 1e-3;
+  if (index < StateIndex::kAccelBias) return 1e-6;
+  if (index < StateIndex::kGyroBias) return 1e-4;
+  if (index < StateIndex::kAccelScale) return 1e-6;
+  return 1e-5;
+}
+
+/** H = d nu(x (+) dx) / d dx * (-1), by central differences. */
+Eigen::MatrixXd numericJacobian(const InsState& x,
+                                const std::function<ins::Measurement(const InsState&)>& model) {
+  const int dim = model(x).dim();
+  Eigen::MatrixXd h(dim, kStateCount);
+  for (int j = 0; j < kStateCount; ++j) {
+    const double eps = perturbationScale(j);
+    ErrorVector dx = ErrorVector::Zero();
+    dx(j) = eps;
+    InsState plus = x, minus = x;
+    ins::injectErrorState(dx, plus);
+    ins::injectErrorState(-dx, minus);
+    Eigen::VectorXd nu_plus = model(plus).innovation, nu_minus = model(minus).innovation;
+    h.col(j) = -(nu_plus - nu_minus) / (2.0 * eps);
+  }
+  return h;
+}
+
+void expectJacobianMatchesNumeric(const std::function<ins::Measurement(const InsState&)>& model) {
+  const InsState x = genericState();
+  const ins::Measurement m = model(x);
+  const Eigen::MatrixXd numeric = numericJacobian(x, model);
+  const Eigen::MatrixXd analytic = m.jacobian;
+  ASSERT_EQ(numeric.rows(), analytic.rows());
+  const double scale = std::max(1.0, analytic.cwiseAbs().maxCoeff());
+  for (int r = 0; r < analytic.rows(); ++r) {
+    for (int c = 0; c < kStateCount; ++c) {
+      EXPECT_NEAR(analytic(r, c), numeric(r, c), 2e-5 * scale + 2e-3 * std::abs(numeric(r, c)))
+          << ins::toString(m.kind) << " row " << r << " col " << c;
+    }
+  }
+}
+
+ins::VehicleMounting genericMounting() {
+  ins::VehicleMounting mounting;
+  mounting.c_vehicle_from_imu = ins::vehicleFromImuFrd({1.0, -0.5, 2.0});
+  mounting.lever_arm_imu_to_constraint_point_frd_m = Eigen::Vector3d(-1.5, 0.2, 0.4);
+  return mounting;
+}
+
+ins::InsGnssParams tacticalParams() {
+  ins::InsGnssParams params;
+  params.imu_grade = "tactical";
+  return params;
+}
+
+/** IMU samples and GNSS epochs delivered in time order (GNSS first on equal stamps). */
+void feedInOrder(ins::InsGnssCore& core, const std::vector<ImuSample>& imu,
+                 const std::vector<sim::GnssEpoch>& gnss, bool with_velocity,
+                 const std::function<void(const ImuSample&)>& after_imu = nullptr) {
+  size_t g = 0;
+  for (const ImuSample& sample : imu) {
+    while (g < gnss.size() && gnss[g].fix.t <= sample.t) {
+      core.processGnssFix(gnss[g].fix);
+      if (with_velocity) core.processGnssVelocity(gnss[g].velocity);
+      ++g;
+    }
+    core.processImu(sample);
+    if (after_imu) after_imu(sample);
+  }
+}
+
+// ------------------------------------------------------------------------------------------
+// Strapdown mechanization
+// ------------------------------------------------------------------------------------------
+
+TEST(StrapdownTest, NormalGravityMatchesGeographicLib) {
+  const GeographicLib::NormalGravity& wgs84 = GeographicLib::NormalGravity::WGS84();
+  for (double lat_deg : {0.0, 22.3, 37.7, 60.0, 85.0}) {
+    for (double h : {0.0, 100.0, 1000.0}) {
+      double g_north = 0.0, g_up = 0.0;
+      wgs84.Gravity(lat_deg, h, g_north, g_up);
+      EXPECT_NEAR(ins::normalGravity_mps2(lat_deg * kDegToRad, h), std::hypot(g_north, g_up), 2e-6)
+          << lat_deg << " deg, " << h << " m";
+    }
+  }
+}
+
+TEST(StrapdownTest, StaticStaysPutOver60And600Seconds) {
+  const sim::StraightLineTrajectory still(0.0, 700.0, {5.0, -3.0, 1.0}, 0.3, 0.05, -0.03, 0.0, 0.0);
+  const double drift_60_m = noiseFreeDrift_m(still, 100.0, 60.0);
+  const double drift_600_m = noiseFreeDrift_m(still, 100.0, 600.0);
+  std::printf("[ measured ] static noise-free drift: 60 s %.3e m, 600 s %.3e m\n", drift_60_m,
+              drift_600_m);
+  EXPECT_LT(drift_60_m, 1e-3);
+  EXPECT_LT(drift_600_m, 1e-2);
+}
+
+TEST(StrapdownTest, StraightLineWithin1cmOver60Seconds) {
+  const sim::StraightLineTrajectory line(0.0, 100.0, {0.0, 0.0, 0.0}, 0.7, -0.02, 0.01, 15.0, 0.3);
+  const double drift_m = noiseFreeDrift_m(line, 100.0, 60.0);
+  std::printf("[ measured ] straight line noise-free drift 60 s: %.3e m\n", drift_m);
+  EXPECT_LT(drift_m, 0.01);
+}
+
+TEST(StrapdownTest, ConstantRateTurnWithin1cmOver60Seconds) {
+  const sim::ConstantRateTurnTrajectory turn(0.0, 100.0, {0.0, 0.0, 0.0}, 50.0, 10.0, 0.0, true);
+  const double linear_m = noiseFreeDrift_m(turn, 100.0, 60.0);
+  const double quadratic_m = noiseFreeDrift_m(turn, 100.0, 60.0, true);
+  std::printf("[ measured ] turn noise-free drift 60 s: linear %.3e m, quadratic %.3e m\n",
+              linear_m, quadratic_m);
+  EXPECT_LT(linear_m, 0.01);
+  EXPECT_LT(quadratic_m, 0.01);
+}
+
+TEST(StrapdownTest, TurnAndSplineLoopWithinHalfMetreOver600Seconds) {
+  const sim::ConstantRateTurnTrajectory turn(0.0, 700.0, {0.0, 0.0, 0.0}, 50.0, 10.0, 0.0, false);
+  const sim::SplineTrajectory loop =
+      sim::SplineTrajectory::rectangleLoop(0.0, 400.0, 200.0, 12.0, 8);
+  const double turn_m = noiseFreeDrift_m(turn, 100.0, 600.0);
+  const double loop_60_m = noiseFreeDrift_m(loop, 100.0, 60.0);
+  const double loop_600_m = noiseFreeDrift_m(loop, 100.0, 600.0);
+  std::printf(
+      "[ measured ] noise-free drift 600 s: turn %.3e m; spline loop 60 s %.3e m, 600 s %.3e m\n",
+      turn_m, loop_60_m, loop_600_m);
+  EXPECT_LT(turn_m, 0.5);
+  EXPECT_LT(loop_60_m, 0.01);
+  EXPECT_LT(loop_600_m, 0.5);
+}
+
+TEST(StrapdownTest, LevelingRecoversRollAndPitch) {
+  const ins::MapFrame map(kDatum);
+  const sim::StraightLineTrajectory still(0.0, 10.0, {0.0, 0.0, 0.0}, 1.1, 0.04, -0.06, 0.0, 0.0);
+  const sim::ImuGenerator generator(kDatum, sim::ImuGeneratorParams::noiseFree(100.0));
+  const ins::ImuRatesFrd raw = ins::imuRatesFromSample(generator.idealSample(still.at(1.0)));
+  const ins::RollPitch level = ins::levelingFromSpecificForce(raw.specific_force_frd_mps2);
+  const InsState truth = truthState(map, still.at(1.0));
+  const Eigen::Matrix3d c = truth.q_ned_from_frd.toRotationMatrix();
+  EXPECT_NEAR(level.roll_rad, std::atan2(c(2, 1), c(2, 2)), 1e-9);
+  EXPECT_NEAR(level.pitch_rad, -std::asin(c(2, 0)), 1e-9);
+}
+
+TEST(StrapdownTest, FrameBoundaryRoundTrips) {
+  const ins::MapFrame map(kDatum);
+  NavState nav;
+  nav.t = 3.0;
+  nav.position_enu_m = Eigen::Vector3d(1500.0, -800.0, 12.0);
+  nav.velocity_enu_mps = Eigen::Vector3d(3.0, 9.0, -0.3);
+  nav.attitude = sim::quaternionFromYawPitchRollEnu(0.4, -0.05, 0.02);
+  const InsState s = map.fromNavState(nav, InsState{});
+  const NavState back = map.toNavState(s, CovarianceMatrix::Identity());
+  EXPECT_LT((back.position_enu_m - nav.position_enu_m).norm(), 1e-6);
+  EXPECT_LT((back.velocity_enu_mps - nav.velocity_enu_mps).norm(), 1e-9);
+  EXPECT_LT(back.attitude.angularDistance(nav.attitude), 1e-9);
+  // Level, facing north in ENU/FLU = heading 0 in NED/FRD.
+  const Eigen::Quaterniond north_enu = sim::quaternionFromYawPitchRollEnu(M_PI / 2, 0.0, 0.0);
+  EXPECT_LT(ins::nedFrdFromEnuFlu(north_enu).angularDistance(Eigen::Quaterniond::Identity()),
+            1e-12);
+  EXPECT_LT(
+      ins::enuFluFromNedFrd(ins::nedFrdFromEnuFlu(nav.attitude)).angularDistance(nav.attitude),
+      1e-12);
+}
+
+// ------------------------------------------------------------------------------------------
+// Error-state EKF: transition matrix and measurement Jacobians vs numeric differentiation
+// ------------------------------------------------------------------------------------------
+
+TEST(ErrorStateEkfTest, TransitionMatrixMatchesNumericPropagation) {
+  // As the filter does it: S accumulated over 5 IMU steps, Phi = I + S + S²/2 per interval,
+  // intervals chained; compared with propagating perturbed nominal states for 1 s.
+  const InsState start = genericState();
+  ins::ProcessNoise noise;
+  ins::TransitionAccumulator accumulator(noise);
+  CovarianceMatrix phi = CovarianceMatrix::Identity();
+  ins::ImuRatesFrd raw0 = genericRawRates(), raw1 = raw0;
+  const double dt = 0.01;
+  const int steps = 100;
+  auto propagate = [&](InsState s, bool accumulate) {
+    for (int k = 0; k < steps; ++k) {
+      raw0.t = start.t + k * dt;
+      raw1.t = raw0.t + dt;
+      const ins::ImuStep step =
+          ins::compensateImuStep(ins::linearImuStep(raw0, raw1), s.imu_errors);
+      const ins::StrapdownStepInfo info = ins::strapdownStep(step, s);
+      if (!accumulate) continue;
+      accumulator.addStep(s, info);
+      if (accumulator.stepCount() == 5) {
+        phi = ins::multiplyTransitions(accumulator.phi(), phi);
+        accumulator.reset();
+      }
+    }
+    return s;
+  };
+  const InsState nominal_end = propagate(start, true);
+  for (int j = 0; j < kStateCount - 1; ++j) {
+    const double eps = perturbationScale(j) * 10.0;
+    ErrorVector dx = ErrorVector::Zero();
+    dx(j) = eps;
+    InsState plus = start, minus = start;
+    ins::injectErrorState(dx, plus);
+    ins::injectErrorState(-dx, minus);
+    const ErrorVector column = (ins::errorStateBetween(nominal_end, propagate(plus, false)) -
+                                ins::errorStateBetween(nominal_end, propagate(minus, false))) /
+                               (2.0 * eps);
+    const double norm = std::max(1e-3, column.norm());
+    EXPECT_LT((phi.col(j) - column).norm(), 1e-2 * norm)
+        << "column " << j << "\nphi " << phi.col(j).transpose() << "\nnum " << column.transpose();
+  }
+}
+
+TEST(ErrorStateEkfTest, GnssPositionJacobianMatchesNumeric) {
+  const ins::GeodeticRad fix{37.00001 * kDegToRad, -121.99999 * kDegToRad, 44.0};
+  expectJacobianMatchesNumeric([&](const InsState& x) {
+    return ins::gnssPositionMeasurement(x, fix, Eigen::Matrix3d::Identity(),
+                                        Eigen::Vector3d(0.5, -0.3, -1.2));
+  });
+}
+
+TEST(ErrorStateEkfTest, GnssVelocityJacobianMatchesNumeric) {
+  expectJacobianMatchesNumeric([&](const InsState& x) {
+    return ins::gnssVelocityMeasurement(x, Eigen::Vector3d(10.1, -2.9, 0.1),
+                                        Eigen::Matrix3d::Identity(),
+                                        Eigen::Vector3d(0.5, -0.3, -1.2), genericRawRates());
+  });
+}
+
+TEST(ErrorStateEkfTest, ZuptAndZihrJacobiansMatchNumeric) {
+  expectJacobianMatchesNumeric([](const InsState& x) { return ins::zuptMeasurement(x, 0.02); });
+  expectJacobianMatchesNumeric(
+      [](const InsState& x) { return ins::zihrMeasurement(x, 40.1 * kDegToRad, 0.001); });
+}
+
+TEST(ErrorStateEkfTest, NhcJacobianWithBoresightAndLeverArmMatchesNumeric) {
+  const ins::VehicleMounting mounting = genericMounting();
+  expectJacobianMatchesNumeric([&](const InsState& x) {
+    return ins::nhcMeasurement(x, mounting, genericRawRates(), 0.1, 0.1);
+  });
+}
+
+TEST(ErrorStateEkfTest, VehicleSpeedJacobianWithScaleFactorMatchesNumeric) {
+  const ins::VehicleMounting mounting = genericMounting();
+  expectJacobianMatchesNumeric([&](const InsState& x) {
+    return ins::vehicleSpeedMeasurement(x, mounting, genericRawRates(), 10.5, 0.01);
+  });
+}
+
+TEST(ErrorStateEkfTest, PoseJacobianMatchesNumeric) {
+  const ins::GeodeticRad position{37.000002 * kDegToRad, -122.000001 * kDegToRad, 45.3};
+  const Eigen::Quaterniond q =
+      ins::quaternionFromRotationVector(Eigen::Vector3d(1e-3, -2e-3, 5e-4)) *
+      genericState().q_ned_from_frd;
+  expectJacobianMatchesNumeric([&](const InsState& x) {
+    return ins::poseMeasurement(x, position, q, Eigen::Matrix<double, 6, 6>::Identity());
+  });
+}
+
+TEST(ErrorStateEkfTest, JosephUpdateKeepsCovarianceSymmetricPositiveDefinite) {
+  ins::ErrorStateEkf ekf(ins::ProcessNoise{}, ins::InnovationGateParams{});
+  CovarianceMatrix p = CovarianceMatrix::Identity();
+  p.diagonal().segment<3>(StateIndex::kGyroBias).setConstant(1e-10);
+  ekf.setCovariance(p);
+  InsState state = genericState();
+  for (int i = 0; i < 50; ++i) {
+    const ins::Measurement m = ins::gnssPositionMeasurement(
+        state, {state.latitude_rad, state.longitude_rad, state.height_m},
+        Eigen::Matrix3d::Identity() * 1e-6, Eigen::Vector3d(0.5, -0.3, -1.2));
+    ekf.update(m, 100.0, false, state);
+  }
+  EXPECT_TRUE(ekf.covarianceHealthy());
+  EXPECT_LT((ekf.covariance() - ekf.covariance().transpose()).cwiseAbs().maxCoeff(), 1e-15);
+}
+
+// ------------------------------------------------------------------------------------------
+// Chi² quantiles and gate decisions
+// ------------------------------------------------------------------------------------------
+
+TEST(Chi2Test, KnownQuantiles) {
+  // Reference values from standard chi-square tables.
+  const struct {
+    double p;
+    int dof;
+    double x;
+  } table[] = {{0.95, 1, 3.841459},   {0.99, 1, 6.634897}, {0.95, 2, 5.991465},
+               {0.99, 2, 9.210340},   {0.95, 3, 7.814728}, {0.99, 3, 11.344867},
+               {0.999, 3, 16.266236}, {0.90, 4, 7.779440}, {0.95, 6, 12.591587},
+               {0.999, 6, 22.457744}, {0.5, 2, 1.386294},  {0.01, 5, 0.554298}};
+  for (const auto& row : table) {
+    EXPECT_NEAR(ins::chi2Quantile(row.p, row.dof), row.x, 2e-6 * row.x) << row.p << " " << row.dof;
+    EXPECT_NEAR(ins::chi2Cdf(row.x, row.dof), row.p, 1e-6);
+  }
+}
+
+TEST(Chi2Test, GateAcceptsBelowAndRejectsAboveThreshold) {
+  ins::InnovationGateParams gate;
+  gate.probability = 0.99;
+  ins::ErrorStateEkf ekf(ins::ProcessNoise{}, gate);
+  CovarianceMatrix p = CovarianceMatrix::Identity() * 1e-6;
+  p(0, 0) = 3.0;  // S = 3 + 1 = 4 for a 1-D position-north measurement with R = 1
+  ekf.setCovariance(p);
+  const double threshold = ins::chi2Quantile(0.99, 1);
+  EXPECT_DOUBLE_EQ(ekf.gateThreshold(1), threshold);
+  auto measurement = [](double innovation) {
+    ins::Measurement m(ins::UpdateKind::kGnssPosition, 1);
+    m.innovation(0) = innovation;
+    m.jacobian(0, 0) = 1.0;
+    m.noise_covariance(0, 0) = 1.0;
+    return m;
+  };
+  InsState state = genericState();
+  const InsState before = state;
+  const double just_above = std::sqrt(4.0 * threshold) * 1.001;
+  const ins::UpdateDecision rejected = ekf.update(measurement(just_above), 1.0, true, state);
+  EXPECT_FALSE(rejected.accepted);
+  EXPECT_EQ(rejected.reason, ins::DecisionReason::kRejectedChi2);
+  EXPECT_NEAR(rejected.lambda, just_above * just_above / 4.0, 1e-12);
+  EXPECT_EQ(state.latitude_rad, before.latitude_rad);  // the prediction is kept
+  EXPECT_EQ(ekf.covariance()(0, 0), 3.0);
+  const double just_below = std::sqrt(4.0 * threshold) * 0.999;
+  const ins::UpdateDecision accepted = ekf.update(measurement(just_below), 2.0, true, state);
+  EXPECT_TRUE(accepted.accepted);
+  EXPECT_EQ(accepted.reason, ins::DecisionReason::kAccepted);
+  EXPECT_NE(state.latitude_rad, before.latitude_rad);
+}
+
+TEST(Chi2Test, LockoutGuardReadmitsWithInflatedR) {
+  ins::InnovationGateParams gate;
+  gate.lockout_rejection_count = 3;
+  gate.lockout_covariance_growth_ratio = 1.5;
+  ins::ErrorStateEkf ekf(ins::ProcessNoise{}, gate);
+  InsState state = genericState();
+  auto measurement = [](double innovation) {
+    ins::Measurement m(ins::UpdateKind::kGnssPosition, 1);
+    m.innovation(0) = innovation;
+    m.jacobian(0, 0) = 1.0;
+    m.noise_covariance(0, 0) = 1.0;
+    return m;
+  };
+  std::vector<ins::UpdateDecision> decisions;
+  for (int i = 0; i < 3; ++i) {
+    CovarianceMatrix p = CovarianceMatrix::Identity() * 1e-6;
+    p(0, 0) = 1.0 + i;  // the predicted covariance grows while the filter rejects
+    ekf.setCovariance(p);
+    decisions.push_back(ekf.update(measurement(50.0), i, true, state));
+  }
+  EXPECT_EQ(decisions[0].reason, ins::DecisionReason::kRejectedChi2);
+  EXPECT_EQ(decisions[1].reason, ins::DecisionReason::kRejectedChi2);
+  EXPECT_EQ(decisions[2].reason, ins::DecisionReason::kReadmittedAfterLockout);
+  EXPECT_TRUE(decisions[2].accepted);
+  EXPECT_GT(decisions[2].r_inflation, 4.0);
+  // Without covariance growth (e.g. one persistent outlier), nothing is re-admitted.
+  ins::ErrorStateEkf steady(ins::ProcessNoise{}, gate);
+  CovarianceMatrix p = CovarianceMatrix::Identity() * 1e-6;
+  p(0, 0) = 1.0;
+  steady.setCovariance(p);
+  for (int i = 0; i < 10; ++i) {
+    EXPECT_FALSE(steady.update(measurement(50.0), i, true, state).accepted);
+  }
+}
+
+// ------------------------------------------------------------------------------------------
+// Filter core on simulated data: alignment, fault isolation, bad input
+// ------------------------------------------------------------------------------------------
+
+struct SimulatedDrive {
+  std::vector<ImuSample> imu;
+  std::vector<sim::GnssEpoch> gnss;
+};
+
+SimulatedDrive simulateLoop(double duration_s, uint64_t seed, double gnss_rate_hz,
+                            const sim::GnssGeneratorParams& gnss_template,
+                            const sim::SplineTrajectory& loop) {
+  sim::ImuGeneratorParams imu_params;
+  imu_params.seed = seed;
+  sim::ImuGenerator imu(kDatum, imu_params);
+  sim::GnssGeneratorParams gnss_params = gnss_template;
+  gnss_params.rate_hz = gnss_rate_hz;
+  gnss_params.seed = seed + 1000;
+  sim::GnssGenerator gnss(kDatum, gnss_params);
+  SimulatedDrive drive;
+  drive.imu = imu.generate(loop, 0.0, duration_s);
+  drive.gnss = gnss.generate(loop, 0.0, duration_s);
+  return drive;
+}
+
+TEST(ErrorStateEkfAlignmentTest, LevelsWhenStaticThenTakesHeadingFromGnssCourse) {
+  const Eigen::Vector3d start(0.0, 0.0, 0.0);
+  const double yaw = 0.9, pitch = -0.02, roll = 0.03;
+  const sim::StraightLineTrajectory still(0.0, 5.0, start, yaw, pitch, roll, 0.0, 0.0);
+  const sim::StraightLineTrajectory moving(5.0, 20.0, start, yaw, pitch, roll, 0.0, 1.0);
+  const sim::ImuGenerator generator(kDatum, sim::ImuGeneratorParams::noiseFree(100.0));
+  sim::GnssGeneratorParams gnss_params;
+  gnss_params.white_sigma_horizontal_m = gnss_params.white_sigma_vertical_m = 0.0;
+  gnss_params.velocity_white_sigma_mps = 0.0;
+  sim::GnssGenerator gnss(kDatum, gnss_params);
+  ins::InsGnssCore core(tacticalParams());
+  core.setDatum(kDatum);
+  std::vector<sim::GnssEpoch> epochs = gnss.generate(still, 0.0, 4.95);
+  const std::vector<sim::GnssEpoch> moving_epochs = gnss.generate(moving, 5.0, 20.0);
+  epochs.insert(epochs.end(), moving_epochs.begin(), moving_epochs.end());
+  std::vector<ImuSample> imu;
+  for (int k = 0; k <= 2000; ++k) {
+    const double t = k * 0.01;
+    imu.push_back(generator.idealSample(t < 5.0 ? still.at(t) : moving.at(t)));
+  }
+  feedInOrder(core, imu, epochs, true);
+  ASSERT_TRUE(core.isInitialized());
+  const std::optional<NavState> nav = core.navState();
+  ASSERT_TRUE(nav.has_value());
+  const sim::TrajectorySample truth = moving.at(nav->t);
+  EXPECT_LT(nav->attitude.angularDistance(truth.q_enu_from_flu), 0.2 * kDegToRad);
+  EXPECT_LT((nav->position_enu_m - truth.position_enu_m).norm(), 0.5);
+}
+
+sim::GnssGeneratorParams nominalGnss() {
+  sim::GnssGeneratorParams p;
+  p.white_sigma_horizontal_m = 1.0;
+  p.white_sigma_vertical_m = 2.0;
+  p.reported_sigma_horizontal_m = 1.0;
+  p.reported_sigma_vertical_m = 2.0;
+  p.velocity_white_sigma_mps = 0.05;
+  p.reported_velocity_sigma_mps = 0.05;
+  return p;
+}
+
+TEST(ErrorStateEkfBadInputTest, FarAwayFixIsIsolatedNotFused) {
+  const sim::SplineTrajectory loop =
+      sim::SplineTrajectory::rectangleLoop(0.0, 300.0, 150.0, 10.0, 2);
+  SimulatedDrive drive = simulateLoop(60.0, 7, 1.0, nominalGnss(), loop);
+  // Epoch 30 s: 1000 km to the north (about 9 degrees of latitude).
+  for (sim::GnssEpoch& e : drive.gnss) {
+    if (std::abs(e.fix.t - 30.0) < 1e-9) e.fix.latitude_deg += 1000e3 / 111e3;
+  }
+  ins::InsGnssCore core(tacticalParams());
+  core.setDatum(kDatum);
+  core.initializeFromReference(loop.at(0.0).navState());
+  double jump_m = 0.0;
+  Eigen::Vector3d before_fix = Eigen::Vector3d::Zero();
+  feedInOrder(core, drive.imu, drive.gnss, true, [&](const ImuSample& s) {
+    if (std::abs(s.t - 29.99) < 1e-6) before_fix = core.navState()->position_enu_m;
+    if (std::abs(s.t - 30.01) < 1e-6)
+      jump_m = (core.navState()->position_enu_m - before_fix).norm();
+  });
+  int far_rejected = 0, accepted_positions = 0;
+  for (const ins::UpdateDecision& d : core.decisions()) {
+    if (d.kind != ins::UpdateKind::kGnssPosition) continue;
+    if (std::abs(d.t - 30.0) < 1e-9) {
+      EXPECT_FALSE(d.accepted);
+      EXPECT_EQ(d.reason, ins::DecisionReason::kRejectedChi2);
+      EXPECT_GT(d.lambda, 1e6);
+      ++far_rejected;
+    } else if (d.accepted) {
+      ++accepted_positions;
+    }
+  }
+  EXPECT_EQ(far_rejected, 1);
+  EXPECT_GE(accepted_positions, 55);
+  EXPECT_LT(jump_m, 0.5);  // 20 ms of motion at 10 m/s, no jump toward the fault
+  const sim::TrajectorySample truth = loop.at(core.navState()->t);
+  EXPECT_LT((core.navState()->position_enu_m - truth.position_enu_m).norm(), 2.0);
+}
+
+TEST(ErrorStateEkfBadInputTest, ImuGapPropagatesWithWarningCount) {
+  const sim::StraightLineTrajectory line(0.0, 20.0, {0.0, 0.0, 0.0}, 0.2, 0.0, 0.0, 10.0, 0.0);
+  const sim::ImuGenerator generator(kDatum, sim::ImuGeneratorParams::noiseFree(100.0));
+  ins::InsGnssCore core(tacticalParams());
+  core.setDatum(kDatum);
+  core.initializeFromReference(line.at(0.0).navState());
+  for (int k = 1; k <= 1000; ++k) {
+    if (k > 400 && k < 450) continue;  // 0.5 s without IMU data
+    core.processImu(generator.idealSample(line.at(k * 0.01)));
+  }
+  EXPECT_EQ(core.counters().imu_gaps, 1);
+  ASSERT_TRUE(core.isInitialized());
+  EXPECT_NEAR(core.insState().t, 10.0, 1e-9);
+  EXPECT_LT((core.navState()->position_enu_m - line.at(10.0).position_enu_m).norm(), 0.05);
+}
+
+TEST(ErrorStateEkfBadInputTest, NanAndBackwardsSamplesSkippedAndCounted) {
+  const sim::StraightLineTrajectory still(0.0, 20.0, {0.0, 0.0, 0.0}, 0.2, 0.0, 0.0, 0.0, 0.0);
+  const sim::ImuGenerator generator(kDatum, sim::ImuGeneratorParams::noiseFree(100.0));
+  ins::InsGnssCore core(tacticalParams());
+  core.setDatum(kDatum);
+  core.initializeFromReference(still.at(0.0).navState());
+  for (int k = 1; k <= 500; ++k) {
+    ImuSample s = generator.idealSample(still.at(k * 0.01));
+    if (k == 100) s.specific_force_mps2.x() = std::numeric_limits<double>::quiet_NaN();
+    if (k == 200) s.angular_rate_radps.z() = std::numeric_limits<double>::infinity();
+    core.processImu(s);
+    if (k == 300) core.processImu(generator.idealSample(still.at(2.5)));   // backwards
+    if (k == 301) core.processImu(generator.idealSample(still.at(3.01)));  // duplicate
+  }
+  EXPECT_EQ(core.counters().imu_nonfinite_skipped, 2);
+  EXPECT_EQ(core.counters().imu_backwards_skipped, 2);
+  EXPECT_EQ(core.counters().imu_samples, 498);
+  EXPECT_TRUE(ins::isFinite(core.insState()));
+  EXPECT_LT((core.navState()->position_enu_m - still.at(5.0).position_enu_m).norm(), 0.01);
+}
+
+TEST(ErrorStateEkfBadInputTest, FixWithoutStatusIgnoredAndUnknownCovarianceUsesDefault) {
+  const sim::StraightLineTrajectory line(0.0, 20.0, {0.0, 0.0, 0.0}, 0.2, 0.0, 0.0, 10.0, 0.0);
+  const sim::ImuGenerator generator(kDatum, sim::ImuGeneratorParams::noiseFree(100.0));
+  sim::GnssGenerator gnss(kDatum, nominalGnss());
+  std::vector<sim::GnssEpoch> epochs = gnss.generate(line, 0.0, 5.0);
+  epochs[10].fix.status = GnssFixStatus::kNoFix;
+  epochs[20].fix.covariance_known = false;
+  epochs[30].fix.latitude_deg = std::numeric_limits<double>::quiet_NaN();
+  ins::InsGnssCore core(tacticalParams());
+  core.setDatum(kDatum);
+  core.initializeFromReference(line.at(0.0).navState());
+  std::vector<ImuSample> imu;
+  for (int k = 1; k <= 500; ++k) imu.push_back(generator.idealSample(line.at(k * 0.01)));
+  feedInOrder(core, imu, epochs, false);
+  EXPECT_EQ(core.counters().fixes_without_status_ignored, 1);
+  EXPECT_EQ(core.counters().fixes_default_covariance, 1);
+  EXPECT_EQ(core.counters().fixes_nonfinite_skipped, 1);
+  int position_decisions = 0;
+  for (const ins::UpdateDecision& d : core.decisions()) {
+    position_decisions += d.kind == ins::UpdateKind::kGnssPosition;
+  }
+  EXPECT_EQ(position_decisions, static_cast<int>(epochs.size()) - 2);
+}
+
+TEST(ErrorStateEkfBadInputTest, NanStateDetectedAndReinitialized) {
+  const sim::StraightLineTrajectory line(0.0, 20.0, {0.0, 0.0, 0.0}, 0.2, 0.0, 0.0, 10.0, 0.0);
+  const sim::ImuGenerator generator(kDatum, sim::ImuGeneratorParams::noiseFree(100.0));
+  ins::InsGnssCore core(tacticalParams());
+  core.setDatum(kDatum);
+  core.initializeFromReference(line.at(0.0).navState());
+  std::vector<ins::DivergenceReport> reports;
+  core.setDivergenceHook([&](const ins::DivergenceReport& r) { reports.push_back(r); });
+  for (int k = 1; k <= 300; ++k) {
+    if (k == 150) core.nominalStateForTesting().velocity_ned_mps.x() = std::nan("");
+    core.processImu(generator.idealSample(line.at(k * 0.01)));
+  }
+  ASSERT_EQ(reports.size(), 1u);
+  EXPECT_EQ(reports[0].reason, "nonfinite_state");
+  EXPECT_TRUE(reports[0].recovered);
+  EXPECT_EQ(core.counters().divergences, 1);
+  EXPECT_EQ(core.counters().reinitializations, 1);
+  EXPECT_TRUE(core.isInitialized());
+  EXPECT_TRUE(ins::isFinite(core.insState()));
+  EXPECT_TRUE(core.navState()->covariance.allFinite());
+}
+
+TEST(ErrorStateEkfConstraintsTest, ZuptAndZihrHoldAStaticConsumerImu) {
+  // A parked car with a noisy phone-grade IMU and no GNSS: the IMU detector finds the stop,
+  // ZUPT holds the velocity and ZIHR the heading (gyro turn-on bias ~1 deg/s).
+  const sim::StraightLineTrajectory parked(0.0, 130.0, {0.0, 0.0, 0.0}, 0.5, 0.01, -0.02, 0.0, 0.0);
+  sim::ImuGeneratorParams imu_params;
+  imu_params.grade = ins::consumerGradeMems();
+  imu_params.seed = 5;
+  sim::ImuGenerator generator(kDatum, imu_params);
+  ins::InsGnssParams params;
+  params.imu_grade = "consumer";
+  params.stationarity.max_accel_std_mps2 = 0.1;
+  params.stationarity.max_gyro_std_radps = 0.01;
+  ins::InsGnssCore core(params);
+  core.setDatum(kDatum);
+  core.initializeFromReference(parked.at(0.0).navState());
+  const double heading0 = ins::headingRad(core.insState().q_ned_from_frd);
+  for (const ImuSample& s : generator.generate(parked, 0.01, 120.0)) core.processImu(s);
+  int zupt = 0, zihr = 0;
+  for (const ins::UpdateDecision& d : core.decisions()) {
+    zupt += d.kind == ins::UpdateKind::kZupt && d.accepted;
+    zihr += d.kind == ins::UpdateKind::kZihr && d.accepted;
+  }
+  EXPECT_GT(zupt, 1000);
+  EXPECT_GT(zihr, 1000);
+  EXPECT_TRUE(core.isStationary());
+  const NavState nav = *core.navState();
+  std::printf(
+      "[ measured ] parked 120 s, consumer IMU: drift %.3f m, speed %.4f m/s, heading %.3f deg\n",
+      (nav.position_enu_m - parked.at(120.0).position_enu_m).norm(), nav.velocity_enu_mps.norm(),
+      (ins::headingRad(core.insState().q_ned_from_frd) - heading0) / kDegToRad);
+  EXPECT_LT((nav.position_enu_m - parked.at(120.0).position_enu_m).norm(), 0.5);
+  EXPECT_LT(nav.velocity_enu_mps.norm(), 0.05);
+  EXPECT_LT(std::abs(ins::headingRad(core.insState().q_ned_from_frd) - heading0), 0.5 * kDegToRad);
+}
+
+/** Max 2D error inside a GNSS outage for a consumer IMU with the given aids. */
+double outageMax2dError_m(bool nhc, bool speed) {
+  const sim::SplineTrajectory loop =
+      sim::SplineTrajectory::rectangleLoop(0.0, 300.0, 150.0, 10.0, 2);
+  sim::GnssGeneratorParams gnss_params = nominalGnss();
+  gnss_params.outages.push_back({70.0, 20.0});
+  sim::ImuGeneratorParams imu_params;
+  imu_params.grade = ins::consumerGradeMems();
+  imu_params.seed = 21;
+  sim::ImuGenerator imu(kDatum, imu_params);
+  sim::GnssGeneratorParams g = gnss_params;
+  g.rate_hz = 5.0;
+  sim::GnssGenerator gnss(kDatum, g);
+  const std::vector<ImuSample> samples = imu.generate(loop, 0.0, 100.0);
+  const std::vector<sim::GnssEpoch> epochs = gnss.generate(loop, 0.0, 100.0);
+  ins::InsGnssParams params;
+  params.imu_grade = "consumer";
+  params.use_nhc = nhc;
+  params.use_vehicle_speed = speed;
+  ins::InsGnssCore core(params);
+  core.setDatum(kDatum);
+  core.initializeFromReference(loop.at(0.0).navState());
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> noise(0.0, 0.05);
+  double max_error = 0.0;
+  feedInOrder(core, samples, epochs, true, [&](const ImuSample& s) {
+    const sim::TrajectorySample truth = loop.at(s.t);
+    if (std::lround(s.t * 100.0) % 2 == 0) {  // 50 Hz CAN speed, 1 % scale error
+      WheelSpeed w;
+      w.t = s.t;
+      w.speed_mps = 1.01 * truth.velocity_enu_mps.norm() + noise(rng);
+      core.processWheelSpeed(w);
+    }
+    if (s.t > 70.0 && s.t < 90.0) {
+      const Eigen::Vector3d e = core.navState()->position_enu_m - truth.position_enu_m;
+      max_error = std::max(max_error, e.head<2>().norm());
+    }
+  });
+  return max_error;
+}
+
+TEST(ErrorStateEkfConstraintsTest, NhcAndVehicleSpeedBoundTheOutageDrift) {
+  const double ins_only = outageMax2dError_m(false, false);
+  const double with_nhc = outageMax2dError_m(true, false);
+  const double with_nhc_speed = outageMax2dError_m(true, true);
+  std::printf(
+      "[ measured ] consumer IMU, 20 s outage, max 2D error: INS %.2f m, +NHC %.2f m, "
+      "+NHC+speed %.2f m\n",
+      ins_only, with_nhc, with_nhc_speed);
+  EXPECT_LT(with_nhc, ins_only);
+  EXPECT_LT(with_nhc_speed, with_nhc);
+  EXPECT_LT(with_nhc_speed, 3.0);
+}
+
+/** The IMU of a vehicle trajectory, mounted with rpy (tf-style, imu_link in base_link). */
+class MountedImuTrajectory : public sim::KinematicTrajectory {
+ public:
+  MountedImuTrajectory(const sim::KinematicTrajectory& vehicle, const Eigen::Vector3d& rpy_rad)
+      : vehicle_(vehicle),
+        q_base_from_imu_(
+            sim::quaternionFromYawPitchRollEnu(rpy_rad.z(), rpy_rad.y(), rpy_rad.x())) {}
+  sim::TrajectorySample at(Time t) const override {
+    sim::TrajectorySample s = vehicle_.at(t);
+    s.q_enu_from_flu = s.q_enu_from_flu * q_base_from_imu_;
+    s.angular_rate_flu_radps = q_base_from_imu_.conjugate() * s.angular_rate_flu_radps;
+    return s;
+  }
+  Time startTime() const override { return vehicle_.startTime(); }
+  Time endTime() const override { return vehicle_.endTime(); }
+
+ private:
+  const sim::KinematicTrajectory& vehicle_;
+  Eigen::Quaterniond q_base_from_imu_;
+};
+
+/** The largest NHC lambda over 10 s (the first update, before the filter rotates away). */
+double maxNhcLambda(const std::vector<double>& mounting_rpy_deg) {
+  const sim::SplineTrajectory car =
+      sim::SplineTrajectory::rectangleLoop(0.0, 300.0, 150.0, 10.0, 1);
+  const MountedImuTrajectory imu(car, Eigen::Vector3d(1.0, -2.0, 4.0) * kDegToRad);
+  const sim::ImuGenerator generator(kDatum, sim::ImuGeneratorParams::noiseFree(100.0));
+  ins::InsGnssParams params = tacticalParams();
+  params.imu_mounting_rpy_deg = mounting_rpy_deg;
+  params.initial_velocity_sigma_mps = 0.01;  // a well-known start: lambda ~ nu² / R
+  params.initial_roll_pitch_sigma_deg = params.initial_heading_sigma_deg = 0.01;
+  ins::InsGnssCore core(params);
+  core.setDatum(kDatum);
+  core.initializeFromReference(imu.at(20.0).navState());
+  for (int k = 1; k <= 1000; ++k) core.processImu(generator.idealSample(imu.at(20.0 + k * 0.01)));
+  double max_lambda = -1.0;
+  for (const ins::UpdateDecision& d : core.decisions()) {
+    if (d.kind == ins::UpdateKind::kNhc) max_lambda = std::max(max_lambda, d.lambda);
+  }
+  return max_lambda;
+}
+
+TEST(ErrorStateEkfConstraintsTest, NhcUsesTheImuMountingBoresight) {
+  const double right = maxNhcLambda({1.0, -2.0, 4.0});
+  const double wrong = maxNhcLambda({0.0, 0.0, 0.0});
+  std::printf("[ measured ] max NHC lambda: correct boresight %.3g, none %.3g\n", right, wrong);
+  EXPECT_GE(right, 0.0);
+  EXPECT_LT(right, 1e-3);
+  EXPECT_GT(wrong, 10.0);
+}
+
+TEST(ErrorStateEkfPoseTest, FusePoseCorrectsLateAndGatesFarPoses) {
+  const sim::StraightLineTrajectory line(0.0, 20.0, {0.0, 0.0, 0.0}, 0.2, 0.0, 0.0, 10.0, 0.0);
+  const sim::ImuGenerator generator(kDatum, sim::ImuGeneratorParams::noiseFree(100.0));
+  ins::InsGnssCore core(tacticalParams());
+  core.setDatum(kDatum);
+  NavState start = line.at(0.0).navState();
+  start.position_enu_m.x() += 2.0;  // 2 m wrong, within the 5 m initial sigma
+  core.initializeFromReference(start);
+  const Eigen::Matrix<double, 6, 6> covariance =
+      (Eigen::Matrix<double, 6, 1>() << 0.01, 0.01, 0.01, 1e-6, 1e-6, 1e-6).finished().asDiagonal();
+  for (int k = 1; k <= 300; ++k) {
+    core.processImu(generator.idealSample(line.at(k * 0.01)));
+    if (k == 100) {  // a LiDAR pose of 0.95 s arriving at 1.00 s (50 ms latency)
+      const sim::TrajectorySample truth = line.at(0.95);
+      core.fusePose(0.95, truth.position_enu_m, truth.q_enu_from_flu, covariance);
+    }
+    if (k == 200) {  // 100 m off: isolated
+      const sim::TrajectorySample truth = line.at(2.0);
+      core.fusePose(2.0, truth.position_enu_m + Eigen::Vector3d(100.0, 0.0, 0.0),
+                    truth.q_enu_from_flu, covariance);
+    }
+  }
+  std::vector<ins::UpdateDecision> poses;
+  for (const ins::UpdateDecision& d : core.decisions()) {
+    if (d.kind == ins::UpdateKind::kPose) poses.push_back(d);
+  }
+  ASSERT_EQ(poses.size(), 2u);
+  EXPECT_TRUE(poses[0].accepted);
+  EXPECT_EQ(poses[0].dim, 6);
+  EXPECT_FALSE(poses[1].accepted);
+  EXPECT_LT((core.navState()->position_enu_m - line.at(3.0).position_enu_m).norm(), 0.3);
+}
+
+/** Counts the fields a Params visit() lists and checks each default is inside its range. */
+struct CheckingVisitor {
+  std::set<std::string> keys;
+  std::vector<std::string> problems;
+  void note(const std::string& key) {
+    if (!keys.insert(key).second) problems.push_back("duplicate " + key);
+  }
+  void number(const std::string& key, double& value, double min_value, double max_value) {
+    note(key);
+    if (!(value >= min_value && value <= max_value)) problems.push_back("out of range " + key);
+  }
+  void integer(const std::string& key, int& value, int min_value, int max_value) {
+    note(key);
+    if (value < min_value || value > max_value) problems.push_back("out of range " + key);
+  }
+  void boolean(const std::string& key, bool&) { note(key); }
+  void text(const std::string& key, std::string&) { note(key); }
+  void choice(const std::string& key, std::string& value, const std::vector<std::string>& allowed) {
+    note(key);
+    if (std::find(allowed.begin(), allowed.end(), value) == allowed.end()) {
+      problems.push_back("bad choice " + key);
+    }
+  }
+  void vector(const std::string& key, std::vector<double>& value, size_t length) {
+    note(key);
+    if (value.size() != length) problems.push_back("bad length " + key);
+  }
+};
+
+TEST(ErrorStateEkfParamsTest, VisitListsEveryKeyOnceWithDefaultsInRange) {
+  ins::InsGnssParams params;
+  CheckingVisitor visitor;
+  params.visit(visitor);
+  EXPECT_TRUE(visitor.problems.empty()) << visitor.problems.front();
+  EXPECT_GE(visitor.keys.size(), 70u);
+  EXPECT_EQ(visitor.keys.count("fault_isolation_probability"), 1u);
+}
+
+// ------------------------------------------------------------------------------------------
+// RTS smoother
+// ------------------------------------------------------------------------------------------
+
+TEST(RtsSmootherTest, PackedCovarianceRoundTrips) {
+  CovarianceMatrix a = CovarianceMatrix::Random();
+  a = a * a.transpose();
+  a = 0.5 * (a + a.transpose()).eval();
+  EXPECT_EQ(ins::unpackCovariance(ins::packCovariance(a)), a);
+}
+
+TEST(RtsSmootherTest, SmoothedRmseBelowForwardRmseOnSimulatedDrive) {
+  const sim::SplineTrajectory loop =
+      sim::SplineTrajectory::rectangleLoop(0.0, 300.0, 150.0, 10.0, 2);
+  sim::GnssGeneratorParams gnss_params = nominalGnss();
+  gnss_params.outages.push_back({60.0, 30.0});  // 30 s outage
+  const SimulatedDrive drive = simulateLoop(150.0, 11, 1.0, gnss_params, loop);
+  ins::InsGnssParams params = tacticalParams();
+  params.store_forward_pass = true;
+  ins::InsGnssCore core(params);
+  core.setDatum(kDatum);
+  NavState start = loop.at(0.0).navState();
+  start.position_enu_m += Eigen::Vector3d(1.0, -1.0, 0.5);  // a wrong start the smoother fixes
+  core.initializeFromReference(start);
+  feedInOrder(core, drive.imu, drive.gnss, true);
+  const std::vector<ins::SmoothedEpoch> smoothed = core.smooth();
+  const std::vector<ins::ForwardEpoch>& forward = core.forwardPass().epochs();
+  ASSERT_EQ(smoothed.size(), forward.size());
+  ASSERT_GT(forward.size(), 500u);
+  const ins::MapFrame map(kDatum);
+  double forward_sq = 0.0, smoothed_sq = 0.0, forward_outage_max = 0.0, smoothed_outage_max = 0.0;
+  for (size_t k = 0; k < forward.size(); ++k) {
+    const Eigen::Vector3d truth = loop.at(forward[k].t).position_enu_m;
+    const double ef = (map.positionEnu(forward[k].updated) - truth).norm();
+    const double es = (map.positionEnu(smoothed[k].state) - truth).norm();
+    forward_sq += ef * ef;
+    smoothed_sq += es * es;
+    if (forward[k].t > 60.0 && forward[k].t < 90.0) {
+      forward_outage_max = std::max(forward_outage_max, ef);
+      smoothed_outage_max = std::max(smoothed_outage_max, es);
+    }
+  }
+  const double forward_rmse = std::sqrt(forward_sq / forward.size());
+  const double smoothed_rmse = std::sqrt(smoothed_sq / forward.size());
+  std::printf(
+      "[ measured ] 3D RMSE forward %.3f m, RTS %.3f m; max in 30 s outage forward %.3f m, RTS "
+      "%.3f m\n",
+      forward_rmse, smoothed_rmse, forward_outage_max, smoothed_outage_max);
+  EXPECT_LT(smoothed_rmse, 0.8 * forward_rmse);
+  EXPECT_LT(smoothed_outage_max, forward_outage_max);
+  // Between epochs the smoothed correction is interpolated onto the forward state.
+  const std::optional<InsState> mid = core.insStateAt(120.005);
+  ASSERT_TRUE(mid.has_value());
+  const InsState smoothed_mid = ins::smoothedStateAt(smoothed, *mid);
+  EXPECT_LT((map.positionEnu(smoothed_mid) - loop.at(120.005).position_enu_m).norm(), 1.5);
+}
+
+// ------------------------------------------------------------------------------------------
+// IMU and GNSS generators
+// ------------------------------------------------------------------------------------------
+
+TEST(ImuGeneratorTest, LevelStaticImuReadsGravityAndEarthRate) {
+  // Level, x forward pointing north: FLU reads +g up and the Earth rate on x (north) and z (up).
+  const sim::StraightLineTrajectory still(0.0, 1.0, {0.0, 0.0, 0.0}, M_PI / 2, 0.0, 0.0, 0.0, 0.0);
+  const sim::ImuGenerator generator(kDatum, sim::ImuGeneratorParams::noiseFree(100.0));
+  const ImuSample s = generator.idealSample(still.at(0.5));
+  const double lat = kDatum.latitude_deg * kDegToRad;
+  const double g = ins::normalGravity_mps2(lat, kDatum.height_m);
+  EXPECT_NEAR(s.specific_force_mps2.x(), 0.0, 1e-9);
+  EXPECT_NEAR(s.specific_force_mps2.y(), 0.0, 1e-9);
+  EXPECT_NEAR(s.specific_force_mps2.z(), g, 1e-9);
+  EXPECT_NEAR(s.angular_rate_radps.x(), ins::kEarthRotationRate_radps * std::cos(lat), 1e-12);
+  EXPECT_NEAR(s.angular_rate_radps.y(), 0.0, 1e-12);
+  EXPECT_NEAR(s.angular_rate_radps.z(), ins::kEarthRotationRate_radps * std::sin(lat), 1e-12);
+}
+
+TEST(ImuGeneratorTest, WhiteNoiseMatchesGradeAndSeedReproduces) {
+  const sim::StraightLineTrajectory still(0.0, 100.0, {0.0, 0.0, 0.0}, 0.0, 0.0, 0.0, 0.0, 0.0);
+  sim::ImuGeneratorParams params = sim::ImuGeneratorParams::noiseFree(100.0);
+  params.white_noise = true;
+  params.grade = ins::consumerGradeMems();
+  params.seed = 42;
+  sim::ImuGenerator a(kDatum, params), b(kDatum, params);
+  const sim::ImuGenerator ideal(kDatum, sim::ImuGeneratorParams::noiseFree(100.0));
+  const std::vector<ImuSample> sa = a.generate(still, 0.0, 99.99);
+  const std::vector<ImuSample> sb = b.generate(still, 0.0, 99.99);
+  ASSERT_EQ(sa.size(), 10000u);
+  double accel_sq = 0.0, gyro_sq = 0.0;
+  for (size_t k = 0; k < sa.size(); ++k) {
+    EXPECT_EQ(sa[k].specific_force_mps2, sb[k].specific_force_mps2);
+    const ImuSample truth = ideal.idealSample(still.at(sa[k].t));
+    accel_sq += (sa[k].specific_force_mps2 - truth.specific_force_mps2).squaredNorm() / 3.0;
+    gyro_sq += (sa[k].angular_rate_radps - truth.angular_rate_radps).squaredNorm() / 3.0;
+  }
+  const ins::ImuErrorSigmasSi si = ins::toSi(params.grade);
+  EXPECT_NEAR(std::sqrt(accel_sq / sa.size()), si.accel_noise_density_mps2_per_sqrt_hz * 10.0,
+              0.03 * si.accel_noise_density_mps2_per_sqrt_hz * 10.0);
+  EXPECT_NEAR(std::sqrt(gyro_sq / sa.size()), si.gyro_noise_density_radps_per_sqrt_hz * 10.0,
+              0.03 * si.gyro_noise_density_radps_per_sqrt_hz * 10.0);
+}
+
+TEST(ImuGeneratorTest, TacticalPresetIsTheTable2PwrPak7) {
+  const ins::ImuErrorSigmasSi si = ins::toSi(ins::tacticalGradePwrPak7());
+  EXPECT_NEAR(si.accel_bias_instability_mps2, 0.012e-3 * 9.80665, 1e-12);
+  EXPECT_NEAR(si.gyro_bias_instability_radps, 0.8 * M_PI / 180.0 / 3600.0, 1e-15);
+  EXPECT_NEAR(si.accel_noise_density_mps2_per_sqrt_hz, 0.025 / 60.0, 1e-15);
+  EXPECT_NEAR(si.gyro_noise_density_radps_per_sqrt_hz, 0.06 * M_PI / 180.0 / 60.0, 1e-15);
+}
+
+TEST(ImuGeneratorTest, SplineDerivativesAreConsistentAndSmooth) {
+  const sim::SplineTrajectory loop =
+      sim::SplineTrajectory::rectangleLoop(0.0, 300.0, 150.0, 10.0, 1);
+  const double h = 1e-4;
+  for (double t = 1.0; t < loop.endTime() - 1.0; t += 0.37) {
+    const sim::TrajectorySample s = loop.at(t), p = loop.at(t + h), m = loop.at(t - h);
+    EXPECT_LT(((p.position_enu_m - m.position_enu_m) / (2 * h) - s.velocity_enu_mps).norm(), 1e-6);
+    EXPECT_LT(
+        ((p.velocity_enu_mps - m.velocity_enu_mps) / (2 * h) - s.acceleration_enu_mps2).norm(),
+        1e-5);
+    const Eigen::Vector3d rotation =
+        ins::rotationVectorFromQuaternion(m.q_enu_from_flu.conjugate() * p.q_enu_from_flu);
+    EXPECT_LT((rotation / (2 * h) - s.angular_rate_flu_radps).norm(), 1e-6);
+    EXPECT_GT(s.velocity_enu_mps.norm(), 5.0);
+  }
+  // Across a knot (every 2 s) acceleration is continuous.
+  const sim::TrajectorySample before = loop.at(20.0 - 1e-7), after = loop.at(20.0 + 1e-7);
+  EXPECT_LT((before.acceleration_enu_mps2 - after.acceleration_enu_mps2).norm(), 1e-5);
+}
+
+TEST(ImuGeneratorGnssTest, OutagesNlosAndReportedCovariance) {
+  const sim::StraightLineTrajectory line(0.0, 100.0, {0.0, 0.0, 0.0}, 0.0, 0.0, 0.0, 10.0, 0.0);
+  sim::GnssGeneratorParams params;
+  params.rate_hz = 10.0;
+  params.white_sigma_horizontal_m = 0.3;
+  params.multipath_sigma_horizontal_m = 1.0;
+  params.multipath_time_constant_s = 20.0;
+  params.reported_sigma_horizontal_m = 0.3;  // overconfident: multipath is not reported
+  params.outages.push_back({20.0, 10.0});
+  params.scheduled_nlos.push_back({{50.0, 5.0}, Eigen::Vector3d(30.0, 0.0, 10.0)});
+  sim::GnssGenerator generator(kDatum, params);
+  const std::vector<sim::GnssEpoch> epochs = generator.generate(line, 0.0, 99.95);
+  EXPECT_EQ(epochs.size(), 900u);
+  const ins::MapFrame map(kDatum);
+  int nlos = 0;
+  for (const sim::GnssEpoch& e : epochs) {
+    EXPECT_FALSE(e.fix.t >= 20.0 && e.fix.t < 30.0);
+    EXPECT_NEAR(std::sqrt(e.fix.covariance_enu_m2(0, 0)), 0.3, 1e-12);
+    const ins::GeodeticRad g =
+        ins::geodeticRadFromDeg(e.fix.latitude_deg, e.fix.longitude_deg, e.fix.height_m);
+    InsState at;
+    at.latitude_rad = g.latitude_rad;
+    at.longitude_rad = g.longitude_rad;
+    at.height_m = g.height_m;
+    EXPECT_LT((map.positionEnu(at) - e.true_antenna_enu_m - e.position_error_enu_m).norm(), 1e-6);
+    if (e.nlos) {
+      ++nlos;
+      EXPECT_GT(e.position_error_enu_m.x(), 20.0);
+    }
+  }
+  EXPECT_EQ(nlos, 50);
+}
+
+}  // namespace
+}  // namespace ins_ndt_fdie
