@@ -28,6 +28,7 @@ filter:
   gnss_default_vertical_sigma_m: 4
   gnss_min_sigma_m: 0.02
   gnss_velocity_default_sigma_mps: 0.2
+  gnss_velocity_default_vertical_sigma_mps: 1
   gnss_velocity_min_sigma_mps: 0.02
   imu_grade: tactical
   imu_max_gap_s: 0.05

@@ -1,5 +1,6 @@
 # INS/GNSS loosely coupled EKF without fault isolation (paper Table 4, left column).
 #   ins_ndt_fdie run --pipeline launch_cfg/pipelines/ins_gnss.yaml --bag B --reference R --out DIR
+# Consumer-grade IMU preset, as the real recordings' IMUs (params default: tactical).
 name: ins_gnss
 datum: {source: first_fix}
 solutions: {primary: ins_gnss}
@@ -14,4 +15,4 @@ plugins:
     params:
       file: ../params/ins_gnss_filter.yaml
       solution_name: ins_gnss
-      filter: {fault_isolation_enabled: false}
+      filter: {fault_isolation_enabled: false, imu_grade: consumer}

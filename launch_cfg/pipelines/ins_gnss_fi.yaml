@@ -1,7 +1,8 @@
 # INS/GNSS with and without fault isolation, and the RTS-smoothed FI solution (paper Table 4).
 # trajectory.csv is the real-time INS/GNSS+FI solution; trajectory_ins_gnss.csv (no FI),
 # trajectory_rts.csv (smoothed, for mapping) and trajectory_gnss_only.csv the others.
-# NHC always; vehicle speed whenever the bag has /vehicle/speed.
+# Consumer-grade IMU preset (the real recordings' phone/MEMS IMUs; the tactical PwrPak7 preset
+# of the paper's Table 2 is the params default, used with the simulator). NHC always; vehicle speed whenever the bag has /vehicle/speed.
 #   ins_ndt_fdie run --pipeline launch_cfg/pipelines/ins_gnss_fi.yaml --bag B --reference R --out DIR
 name: ins_gnss_fi
 datum: {source: first_fix}
@@ -21,7 +22,7 @@ plugins:
     params:
       file: ../params/ins_gnss_filter.yaml
       solution_name: ins_gnss
-      filter: {fault_isolation_enabled: false}
+      filter: {fault_isolation_enabled: false, imu_grade: consumer}
   - module: libins_ndt_fdie_ins_gnss_filter.so
     class_name: ins_ndt_fdie::InsGnssFilter
     name: ins_gnss_fi
@@ -29,3 +30,4 @@ plugins:
       file: ../params/ins_gnss_filter.yaml
       solution_name: ins_gnss_fi
       rts_solution_name: rts
+      filter: {imu_grade: consumer}

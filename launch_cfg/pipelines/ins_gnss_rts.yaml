@@ -1,5 +1,6 @@
 # The offline (mapping) solution: INS/GNSS+FI forward pass, then the RTS smoother.
 #   ins_ndt_fdie run --pipeline launch_cfg/pipelines/ins_gnss_rts.yaml --bag B --reference R --out DIR
+# Consumer-grade IMU preset, as the real recordings' IMUs (params default: tactical).
 name: ins_gnss_rts
 datum: {source: first_fix}
 solutions: {primary: rts, baseline: ins_gnss_fi}
@@ -15,3 +16,4 @@ plugins:
       file: ../params/ins_gnss_filter.yaml
       solution_name: ins_gnss_fi
       rts_solution_name: rts
+      filter: {imu_grade: consumer}
