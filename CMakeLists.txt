@@ -207,6 +207,8 @@ target_link_libraries(ins_ndt_fdie_bench_ins_consistency PRIVATE ins_ndt_fdie_in
 ins_ndt_fdie_bench(ndt bench/ndt_bench.cpp bench/ndt_bench_report.cpp)
 target_include_directories(ins_ndt_fdie_bench_ndt PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(ins_ndt_fdie_bench_ndt PRIVATE ins_ndt_fdie_ndt ${PCL_LIBRARIES})
+ins_ndt_fdie_bench(ins_outage bench/ins_outage_bench.cpp)
+target_link_libraries(ins_ndt_fdie_bench_ins_outage PRIVATE ins_ndt_fdie_io)
 ins_ndt_fdie_bench(sim bench/sim_bench.cpp)
 target_link_libraries(ins_ndt_fdie_bench_sim PRIVATE ins_ndt_fdie_sim)
 install(DIRECTORY include/ins_ndt_fdie/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
