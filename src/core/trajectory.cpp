@@ -48,24 +48,38 @@ std::string formatNumber(double v, int decimals) {
   return buf;
 }
 
-}  // namespace
-
-Trajectory readTrajectoryCsv(const std::string& path) {
+/**
+ * Calls `row(values, where)` for every data line of a numeric text table with `fields`
+ * numbers per line; `where` ("file:line") prefixes any error the callback throws.
+ */
+template <class RowHandler>
+void forEachRow(const std::string& path, const char* what, char separator, size_t fields,
+                RowHandler row) {
   std::ifstream f(path);
-  if (!f) throw std::runtime_error(path + ": cannot open the trajectory file");
-  Trajectory out;
+  if (!f) throw std::runtime_error(path + ": cannot open the " + what);
   std::string line;
   for (size_t line_no = 1; std::getline(f, line); ++line_no) {
     if (isCommentOrBlank(line)) continue;
+    const std::string where = path + ":" + std::to_string(line_no);
     std::vector<double> v;
     try {
-      v = splitNumbers(line, ',');
+      v = splitNumbers(line, separator);
     } catch (const std::exception& e) {
-      throw std::runtime_error(path + ":" + std::to_string(line_no) + ": " + e.what());
+      throw std::runtime_error(where + ": " + e.what());
     }
-    if (v.size() != 10)
-      throw std::runtime_error(path + ":" + std::to_string(line_no) + ": expected 10 fields, got " +
+    if (v.size() != fields)
+      throw std::runtime_error(where + ": expected " + std::to_string(fields) + " fields, got " +
                                std::to_string(v.size()));
+    row(v, where);
+  }
+}
+
+}  // namespace
+
+Trajectory readTrajectoryCsv(const std::string& path) {
+  Trajectory out;
+  forEachRow(path, "trajectory file", ',', 10,
+             [&out](const std::vector<double>& v, const std::string& where) {
     TrajectoryRecord r;
     r.time_s = v[0];
     r.position = {v[1], v[2], v[3]};
@@ -73,13 +87,11 @@ Trajectory readTrajectoryCsv(const std::string& path) {
     r.roll_deg = v[7], r.pitch_deg = v[8], r.heading_deg = v[9];
     if (!std::isfinite(r.time_s) || !std::isfinite(r.position.latitude_deg) ||
         !std::isfinite(r.position.longitude_deg) || !std::isfinite(r.position.height_m))
-      throw std::runtime_error(path + ":" + std::to_string(line_no) +
-                               ": time and position must be finite");
+      throw std::runtime_error(where + ": time and position must be finite");
     if (!out.empty() && r.time_s <= out.back().time_s)
-      throw std::runtime_error(path + ":" + std::to_string(line_no) +
-                               ": time does not increase");
+      throw std::runtime_error(where + ": time does not increase");
     out.push_back(r);
-  }
+  });
   return out;
 }
 
@@ -122,27 +134,15 @@ void writeTrajectoryTum(const std::string& path, const Trajectory& trajectory,
 }
 
 Trajectory readTrajectoryTum(const std::string& path, const Datum& datum) {
-  std::ifstream f(path);
-  if (!f) throw std::runtime_error(path + ": cannot open the TUM file");
   Trajectory out;
-  std::string line;
-  for (size_t line_no = 1; std::getline(f, line); ++line_no) {
-    if (isCommentOrBlank(line)) continue;
-    std::vector<double> v;
-    try {
-      v = splitNumbers(line, ' ');
-    } catch (const std::exception& e) {
-      throw std::runtime_error(path + ":" + std::to_string(line_no) + ": " + e.what());
-    }
-    if (v.size() != 8)
-      throw std::runtime_error(path + ":" + std::to_string(line_no) + ": expected 8 fields");
+  forEachRow(path, "TUM file", ' ', 8, [&](const std::vector<double>& v, const std::string&) {
     TrajectoryRecord r;
     r.time_s = v[0];
     r.position = datum.toGeodetic(Eigen::Vector3d(v[1], v[2], v[3]));
     const EulerNedDeg e = eulerNedFromEnuFlu(Eigen::Quaterniond(v[7], v[4], v[5], v[6]));
     r.roll_deg = e.roll_deg, r.pitch_deg = e.pitch_deg, r.heading_deg = e.heading_deg;
     out.push_back(r);
-  }
+  });
   return out;
 }
 
