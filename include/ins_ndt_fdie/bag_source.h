@@ -34,6 +34,8 @@ class BagSource : public SensorSource {
   std::optional<SensorMessage> next() override;
   std::pair<Time, Time> timeSpan() const override;
   const InputStats& stats() const override;
+  /** The transforms of the bag's /tf_static (tf2_msgs/TFMessage), if it has that topic. */
+  std::vector<StaticTransform> staticTransforms() const override;
 
   /** Topics of the bag; throws std::runtime_error on a missing or unreadable bag. */
   static std::vector<BagTopicInfo> listTopics(const std::string& path);

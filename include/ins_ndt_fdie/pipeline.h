@@ -56,7 +56,8 @@ class Pipeline {
  public:
   /** Loads modules, creates and initializes every plugin; throws on any error. */
   /** @param output_dir given to plugins for their own files (e.g. per-scan CSV); "" = none. */
-  explicit Pipeline(const PipelineConfig& config, const std::string& output_dir = "");
+  explicit Pipeline(const PipelineConfig& config, const std::string& output_dir = "",
+                    const std::vector<StaticTransform>& static_transforms = {});
   ~Pipeline();
 
   /** Feeds every message of `source` through the plugins, then an EndOfDataEvent. */

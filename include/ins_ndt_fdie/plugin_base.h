@@ -3,6 +3,7 @@
 
 #include <ins_ndt_fdie/events.h>
 #include <ins_ndt_fdie/geodesy.h>
+#include <ins_ndt_fdie/sensor_source.h>
 
 #include <mrpt/containers/yaml.h>
 #include <mrpt/rtti/CObject.h>
@@ -30,6 +31,7 @@ struct PipelineContext {
   Datum datum;                 ///< one origin shared by all plugins
   std::string config_dir;      ///< folder of the pipeline file, for relative paths
   std::string output_dir;      ///< where plugins may write per-plugin files ("" = nowhere)
+  std::vector<StaticTransform> static_transforms;  ///< the data's extrinsics (bag /tf_static)
 };
 
 /**

@@ -55,6 +55,18 @@ struct TopicMap {
   static const std::vector<std::string>& knownRoles();
 };
 
+/** A fixed transform between two frames (tf convention: the pose of `child` in `parent`). */
+struct StaticTransform {
+  std::string parent;
+  std::string child;
+  Eigen::Isometry3d parent_from_child = Eigen::Isometry3d::Identity();
+};
+
+/** The pose of `child` in `parent` through their common root (nullopt if not connected). */
+std::optional<Eigen::Isometry3d> lookupStaticTransform(const std::vector<StaticTransform>& tree,
+                                                       const std::string& parent,
+                                                       const std::string& child);
+
 /** A source of sensor messages in non-decreasing time order. */
 class SensorSource {
  public:
@@ -64,6 +76,8 @@ class SensorSource {
   /** Time span of the data, for progress display ([start, end], NaN when unknown). */
   virtual std::pair<Time, Time> timeSpan() const = 0;
   virtual const InputStats& stats() const = 0;
+  /** Sensor extrinsics the data carries (a bag's /tf_static); empty if none. */
+  virtual std::vector<StaticTransform> staticTransforms() const { return {}; }
 };
 
 /**

@@ -84,6 +84,8 @@ filter:
   zupt_sigma_mps: 0.02
   zupt_update_interval_s: 0.1
 fuse_lidar_pose: false
+gnss_frame: gnss_link
+imu_frame: base_link
 initial_state_from_reference: ''
 lidar_pose_min_sigma_deg: 0.1
 lidar_pose_min_sigma_m: 0.05

@@ -1,6 +1,7 @@
 # NdtMatcher defaults (plugins/ndt_matcher/ndt_matcher.h); regenerate with
 #   ins_ndt_fdie params --class ins_ndt_fdie::NdtMatcher --module libins_ndt_fdie_ndt_matcher.so
 # Units are in the key names; see the Params structs for what each one does.
+base_frame: base_link
 boresight_body_to_lidar_rpy_deg:
   - 0
   - 0
@@ -9,6 +10,7 @@ lever_arm_body_to_lidar_m:
   - 0
   - 0
   - 1.8
+lidar_frame: velodyne
 matcher:
   covariance_scale: 1
   idm_resolutions_m:

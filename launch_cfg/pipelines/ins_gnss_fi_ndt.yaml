@@ -1,7 +1,8 @@
 # INS/GNSS+FI as the prior of P2D-NDT against the 5-scan sliding window (paper Table 5):
 # trajectory.csv is the NDT solution, trajectory_ins_gnss_fi.csv its prior; ndt_scans_ndt.csv
 # has every registration's fields (pure/IDM choice and why, score, iterations, timing).
-# Extrinsics are those of the simulator's default scenarios (launch_cfg/scenarios/*.yaml).
+# Extrinsics come from the data's /tf_static (base_link <- velodyne, base_link <- gnss_link),
+# else from the params' lever arms and boresight.
 #   ins_ndt_fdie run --pipeline launch_cfg/pipelines/ins_gnss_fi_ndt.yaml --scenario S.yaml --out DIR
 name: ins_gnss_fi_ndt
 datum: {source: first_fix}
@@ -18,7 +19,6 @@ plugins:
     params:
       file: ../params/ins_gnss_filter.yaml
       solution_name: ins_gnss_fi
-      filter: {lever_arm_imu_to_gnss_m: [-0.2, 0.0, 1.5]}   # the simulator's default antenna
   - module: libins_ndt_fdie_ndt_matcher.so
     class_name: ins_ndt_fdie::NdtMatcher
     name: ndt
@@ -27,5 +27,3 @@ plugins:
       solution_name: ndt
       prior: nav_state
       prior_source: ins_gnss_fi
-      lever_arm_body_to_lidar_m: [0.3, 0.0, 1.3]         # the simulator's default mounting
-      boresight_body_to_lidar_rpy_deg: [0.3, -0.2, 0.5]

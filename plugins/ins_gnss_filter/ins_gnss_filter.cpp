@@ -17,6 +17,15 @@ void InsGnssFilter::initialize(const mrpt::containers::yaml& params,
                                const PipelineContext& context) {
   params_ = loadParams<InsGnssFilterParams>(params, name() + ".params");
   if (!params_.rts_solution_name.empty()) params_.filter.store_forward_pass = true;
+  if (const auto from_tf = lookupStaticTransform(context.static_transforms, params_.imu_frame,
+                                                 params_.gnss_frame);
+      from_tf && !params_.gnss_frame.empty()) {
+    const Eigen::Vector3d lever_arm = from_tf->translation();
+    params_.filter.lever_arm_imu_to_gnss_m = {lever_arm.x(), lever_arm.y(), lever_arm.z()};
+    logFmt(mrpt::system::LVL_INFO, "GNSS lever arm from the data's %s <- %s: %.3f %.3f %.3f",
+           params_.imu_frame.c_str(), params_.gnss_frame.c_str(), lever_arm.x(), lever_arm.y(),
+           lever_arm.z());
+  }
   core_ = std::make_unique<ins::InsGnssCore>(params_.filter);
   datum_ = context.datum;
   if (datum_.isSet()) core_->setDatum(datum_.origin());

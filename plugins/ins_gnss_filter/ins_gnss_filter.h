@@ -24,6 +24,10 @@ struct InsGnssFilterParams {
   double lidar_pose_min_sigma_m = 0.05;  ///< [m] floor of the fused position sigma
   double lidar_pose_min_sigma_deg = 0.1;  ///< [deg] floor of the fused attitude sigma
   bool write_decisions_csv = true;  ///< fault_isolation_<solution>.csv in the output folder
+  /** tf frames: a static transform imu_frame <- gnss_frame in the data replaces the filter's
+   *  lever_arm_imu_to_gnss_m. */
+  std::string imu_frame = "base_link";
+  std::string gnss_frame = "gnss_link";
   ins::InsGnssParams filter;
 
   template <class V>
@@ -38,6 +42,8 @@ struct InsGnssFilterParams {
     v.number("lidar_pose_min_sigma_m", lidar_pose_min_sigma_m, 0.0, 100.0);
     v.number("lidar_pose_min_sigma_deg", lidar_pose_min_sigma_deg, 0.0, 90.0);
     v.boolean("write_decisions_csv", write_decisions_csv);
+    v.text("imu_frame", imu_frame);
+    v.text("gnss_frame", gnss_frame);
     v.section("filter", filter);
   }
 };

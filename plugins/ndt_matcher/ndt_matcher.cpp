@@ -39,6 +39,13 @@ void NdtMatcher::initialize(const mrpt::containers::yaml& params, const Pipeline
     if (!problem.empty()) throw ConfigError(name() + ".params: " + problem);
   sensor_in_body_ = mountingTransform(params_.lever_arm_body_to_lidar_m,
                                       params_.boresight_body_to_lidar_rpy_deg);
+  if (const auto from_tf = lookupStaticTransform(context.static_transforms, params_.base_frame,
+                                                 params_.lidar_frame);
+      from_tf && !params_.lidar_frame.empty()) {
+    sensor_in_body_ = *from_tf;
+    logFmt(mrpt::system::LVL_INFO, "LiDAR mounting from the data's %s <- %s transform",
+           params_.base_frame.c_str(), params_.lidar_frame.c_str());
+  }
   window_ = std::make_unique<SlidingWindowNdt>(params_.matcher);
   if (params_.write_per_scan_csv && !context.output_dir.empty()) {
     std::filesystem::create_directories(context.output_dir);

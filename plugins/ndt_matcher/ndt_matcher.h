@@ -22,6 +22,10 @@ struct NdtMatcherParams {
   std::string prior = "nav_state";
   std::string prior_source = "";       ///< NavStateEvent source to follow ("" = any)
   std::string selection = "auto";      ///< auto (paper rule) | pure | idm
+  /** tf frames: when the data has a static transform base_frame <- lidar_frame (a bag's
+   *  /tf_static, the simulator), it replaces the lever arm and boresight below. */
+  std::string base_frame = "base_link";
+  std::string lidar_frame = "velodyne";
   std::vector<double> lever_arm_body_to_lidar_m = {0.0, 0.0, 1.8};
   std::vector<double> boresight_body_to_lidar_rpy_deg = {0.0, 0.0, 0.0};
   double max_scan_wait_s = 0.5;        ///< [s] a scan waits at most this for priors past its end
@@ -83,6 +87,8 @@ void NdtMatcherParams::visit(V& v) {
   v.choice("prior", prior, {"nav_state", "constant_velocity"});
   v.text("prior_source", prior_source);
   v.choice("selection", selection, {"auto", "pure", "idm"});
+  v.text("base_frame", base_frame);
+  v.text("lidar_frame", lidar_frame);
   v.vector("lever_arm_body_to_lidar_m", lever_arm_body_to_lidar_m, 3);
   v.vector("boresight_body_to_lidar_rpy_deg", boresight_body_to_lidar_rpy_deg, 3);
   v.number("max_scan_wait_s", max_scan_wait_s, 0.0, 10.0);

@@ -126,6 +126,9 @@ class StreamFilterSource : public SensorSource {
   }
   std::pair<Time, Time> timeSpan() const override { return inner_->timeSpan(); }
   const InputStats& stats() const override { return inner_->stats(); }
+  std::vector<StaticTransform> staticTransforms() const override {
+    return inner_->staticTransforms();
+  }
 
  private:
   std::unique_ptr<SensorSource> inner_;
@@ -181,7 +184,7 @@ int runPipeline(const CommandLine& cl) {
   if (!reference_path.empty()) reference = readTrajectoryCsv(reference_path);  // fail early
   std::unique_ptr<SensorSource> source = openSource(cl, config.topics);
   if (reference_path.empty()) reference = scenarioTruth(*source, out, reference_path);
-  Pipeline pipeline(config, out.string());
+  Pipeline pipeline(config, out.string(), source->staticTransforms());
   ProgressPrinter progress(cl.has("quiet"));
   std::string error;
   try {

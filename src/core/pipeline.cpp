@@ -36,7 +36,10 @@ Trajectory SolutionRecorder::trajectory(const std::string& solution, const Datum
   return out;
 }
 
-Pipeline::Pipeline(const PipelineConfig& config, const std::string& output_dir) : config_(config) {
+Pipeline::Pipeline(const PipelineConfig& config, const std::string& output_dir,
+                   const std::vector<StaticTransform>& static_transforms)
+    : config_(config) {
+  context_.static_transforms = static_transforms;
   context_.config_dir = std::filesystem::path(config.path).parent_path().string();
   context_.output_dir = output_dir;
   if (config.datum_source == "file") context_.datum = Datum::fromFile(config.datum_file);

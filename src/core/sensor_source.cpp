@@ -1,6 +1,7 @@
 /** @brief Input hygiene shared by all sources: counted skips and stamp ordering. */
 #include <ins_ndt_fdie/sensor_source.h>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -43,6 +44,34 @@ struct FiniteVisitor {
 };
 
 }  // namespace
+
+namespace {
+
+/** The pose of `frame` in the root of its tree, and that root's name. */
+std::pair<std::string, Eigen::Isometry3d> rootFromFrame(const std::vector<StaticTransform>& tree,
+                                                        const std::string& frame) {
+  Eigen::Isometry3d root_from_frame = Eigen::Isometry3d::Identity();
+  std::string current = frame;
+  for (size_t depth = 0; depth <= tree.size(); ++depth) {
+    auto edge = std::find_if(tree.begin(), tree.end(),
+                             [&current](const StaticTransform& t) { return t.child == current; });
+    if (edge == tree.end()) return {current, root_from_frame};
+    root_from_frame = edge->parent_from_child * root_from_frame;
+    current = edge->parent;
+  }
+  return {"", root_from_frame};  // a cycle: no root
+}
+
+}  // namespace
+
+std::optional<Eigen::Isometry3d> lookupStaticTransform(const std::vector<StaticTransform>& tree,
+                                                       const std::string& parent,
+                                                       const std::string& child) {
+  const auto [parent_root, root_from_parent] = rootFromFrame(tree, parent);
+  const auto [child_root, root_from_child] = rootFromFrame(tree, child);
+  if (parent_root.empty() || parent_root != child_root) return std::nullopt;
+  return root_from_parent.inverse() * root_from_child;
+}
 
 Time stampOf(const SensorPayload& payload) { return std::visit(StampVisitor{}, payload); }
 

@@ -9,6 +9,7 @@
 #include <rosbag/view.h>
 #include <sensor_msgs/Imu.h>
 #include <sensor_msgs/NavSatFix.h>
+#include <tf2_msgs/TFMessage.h>
 
 #include <algorithm>
 #include <cmath>
@@ -75,6 +76,25 @@ GnssVelocity decodeVelocity(const geometry_msgs::Twist& twist, const double* cov
   return v;
 }
 
+std::vector<StaticTransform> readStaticTransforms(rosbag::Bag& bag) {
+  std::vector<StaticTransform> out;
+  rosbag::View view(bag, rosbag::TopicQuery("/tf_static"));
+  for (const rosbag::MessageInstance& m : view) {
+    auto message = m.instantiate<tf2_msgs::TFMessage>();
+    if (!message) continue;
+    for (const auto& t : message->transforms) {
+      StaticTransform s;
+      s.parent = t.header.frame_id, s.child = t.child_frame_id;
+      const auto& r = t.transform.rotation;
+      s.parent_from_child.linear() = Eigen::Quaterniond(r.w, r.x, r.y, r.z).normalized().toRotationMatrix();
+      s.parent_from_child.translation() = Eigen::Vector3d(
+          t.transform.translation.x, t.transform.translation.y, t.transform.translation.z);
+      out.push_back(s);
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 struct BagSource::Impl {
@@ -86,6 +106,7 @@ struct BagSource::Impl {
   TimeOrderingBuffer buffer{0.5, &stats};
   Time begin = NAN, end = NAN;
   std::string path;
+  std::vector<StaticTransform> static_transforms;
 
   void decode(const rosbag::MessageInstance& m);
 };
@@ -142,6 +163,8 @@ BagSource::BagSource(const std::string& path, const TopicMap& topics) : impl_(st
     wanted.push_back(topic);
   }
   impl_->bag.open(path, rosbag::bagmode::Read);
+  if (type_by_topic.count("/tf_static") && type_by_topic["/tf_static"] == "tf2_msgs/TFMessage")
+    impl_->static_transforms = readStaticTransforms(impl_->bag);
   impl_->view = std::make_unique<rosbag::View>(impl_->bag, rosbag::TopicQuery(wanted));
   impl_->it = impl_->view->begin();
   if (impl_->view->size() > 0) {
@@ -206,5 +229,7 @@ std::optional<SensorMessage> BagSource::next() {
 std::pair<Time, Time> BagSource::timeSpan() const { return {impl_->begin, impl_->end}; }
 
 const InputStats& BagSource::stats() const { return impl_->stats; }
+
+std::vector<StaticTransform> BagSource::staticTransforms() const { return impl_->static_transforms; }
 
 }  // namespace ins_ndt_fdie

@@ -256,4 +256,13 @@ void writeSegmentsCsv(const std::string& path, const Simulation& simulation) {
   if (!file) throw std::runtime_error(path + ": write failed");
 }
 
+std::vector<StaticTransform> SimSource::staticTransforms() const {
+  StaticTransform lidar{"base_link", simulation_.lidar().params().frame_id,
+                        simulation_.lidar().bodyToLidar()};
+  StaticTransform gnss{"base_link", "gnss_link", Eigen::Isometry3d::Identity()};
+  gnss.parent_from_child.translation() = Eigen::Vector3d(gnss_params_.lever_arm_body_to_gnss_m.data());
+  StaticTransform imu{"base_link", "imu_link", Eigen::Isometry3d::Identity()};
+  return {lidar, imu, gnss};
+}
+
 }  // namespace ins_ndt_fdie::sim

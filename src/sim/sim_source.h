@@ -76,6 +76,8 @@ class SimSource : public SensorSource {
   std::optional<SensorMessage> next() override;
   std::pair<Time, Time> timeSpan() const override;
   const InputStats& stats() const override { return stats_; }
+  /** base_link -> velodyne (LiDAR mounting), base_link -> gnss_link (antenna lever arm). */
+  std::vector<StaticTransform> staticTransforms() const override;
 
   const Simulation& simulation() const { return simulation_; }
   const ImuSimParams& imuParams() const { return imu_params_; }

@@ -6,6 +6,8 @@
 #include "bag_fixtures.h"
 #include "test_paths.h"
 
+#include <tf2_msgs/TFMessage.h>
+
 #include <filesystem>
 #include <fstream>
 
@@ -174,4 +176,27 @@ TEST(BagSource, LidarScansFromABag) {
   EXPECT_EQ(source.stats().skipped("/velodyne_points", "non_finite_points"), 1u);
   EXPECT_EQ(source.stats().skipped("/velodyne_points", "no_point_time"), 1u);
   EXPECT_EQ(source.stats().skipped("/velodyne_points", "empty_cloud"), 1u);
+}
+
+TEST(BagSource, ReadsStaticTransformsFromTfStatic) {
+  const std::string path = tempPath("tf_static.bag");
+  {
+    rosbag::Bag bag(path, rosbag::bagmode::Write);
+    tf2_msgs::TFMessage tf;
+    geometry_msgs::TransformStamped t;
+    t.header.frame_id = "base_link";
+    t.child_frame_id = "velodyne";
+    t.transform.translation.x = 0.3, t.transform.translation.z = 1.3;
+    t.transform.rotation.w = std::cos(0.25), t.transform.rotation.z = std::sin(0.25);  // 0.5 rad
+    tf.transforms.push_back(t);
+    bag.write("/tf_static", ros::Time(1.0), tf);
+    bag.write("/gnss/fix", ros::Time(1.0), test::makeFix(1.0, 22.3, 114.1, 5.0));
+  }
+  BagSource source(path, gnssTopics());
+  const auto transforms = source.staticTransforms();
+  ASSERT_EQ(transforms.size(), 1u);
+  const auto lidar = lookupStaticTransform(transforms, "base_link", "velodyne");
+  ASSERT_TRUE(lidar.has_value());
+  EXPECT_NEAR(lidar->translation().z(), 1.3, 1e-12);
+  EXPECT_NEAR(Eigen::AngleAxisd(lidar->linear()).angle(), 0.5, 1e-9);
 }

@@ -99,3 +99,27 @@ TEST(TimeOrderingBuffer, NonFiniteFixesAndScansAreSkipped) {
   EXPECT_EQ(stats.skipped("/lidar", "non_finite"), 1u);
   EXPECT_TRUE(buffer.empty());
 }
+
+TEST(StaticTransforms, LookupChainsThroughTheCommonRoot) {
+  auto translation = [](double x, double y, double z) {
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    t.translation() = Eigen::Vector3d(x, y, z);
+    return t;
+  };
+  Eigen::Isometry3d lidar = translation(0.3, 0.0, 1.3);
+  lidar.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const std::vector<StaticTransform> tree = {{"base_link", "velodyne", lidar},
+                                             {"base_link", "imu_link", translation(0, 0, 0.1)},
+                                             {"base_link", "gnss_link", translation(-0.2, 0, 1.5)}};
+  const auto direct = lookupStaticTransform(tree, "base_link", "velodyne");
+  ASSERT_TRUE(direct.has_value());
+  EXPECT_TRUE(direct->isApprox(lidar));
+  const auto across = lookupStaticTransform(tree, "imu_link", "gnss_link");
+  ASSERT_TRUE(across.has_value());
+  EXPECT_LT((across->translation() - Eigen::Vector3d(-0.2, 0, 1.4)).norm(), 1e-12);
+  const auto inverse = lookupStaticTransform(tree, "velodyne", "base_link");
+  ASSERT_TRUE(inverse.has_value());
+  EXPECT_TRUE((*inverse * lidar).isApprox(Eigen::Isometry3d::Identity()));
+  EXPECT_FALSE(lookupStaticTransform(tree, "base_link", "camera").has_value());
+  EXPECT_FALSE(lookupStaticTransform({}, "base_link", "velodyne").has_value());
+}
