@@ -12,6 +12,17 @@ namespace {
 
 Eigen::Vector3d vector3(const std::vector<double>& v) { return {v.at(0), v.at(1), v.at(2)}; }
 
+StateHistoryRecord toHistory(const InsState& s) {
+  StateHistoryRecord r;
+  r.t = s.t;
+  r.latitude_rad = s.latitude_rad;
+  r.longitude_rad = s.longitude_rad;
+  r.height_m = s.height_m;
+  r.velocity_ned_mps = s.velocity_ned_mps;
+  r.q_ned_from_frd = s.q_ned_from_frd;
+  return r;
+}
+
 InsState fromHistory(const StateHistoryRecord& r, const InsState& errors_from) {
   InsState s = errors_from;
   s.t = r.t;
@@ -195,14 +206,7 @@ void InsGnssCore::recordHistory() {
   if (!history_.empty() && history_.back().t >= state_.t) {
     while (!history_.empty() && history_.back().t >= state_.t) history_.pop_back();
   }
-  StateHistoryRecord r;
-  r.t = state_.t;
-  r.latitude_rad = state_.latitude_rad;
-  r.longitude_rad = state_.longitude_rad;
-  r.height_m = state_.height_m;
-  r.velocity_ned_mps = state_.velocity_ned_mps;
-  r.q_ned_from_frd = state_.q_ned_from_frd;
-  history_.push_back(r);
+  history_.push_back(toHistory(state_));
   while (history_.size() > 2 && history_.front().t < state_.t - params_.state_history_s) {
     history_.pop_front();
   }

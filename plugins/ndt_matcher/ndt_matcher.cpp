@@ -93,7 +93,6 @@ void NdtMatcher::processReadyScans(bool flush) {
 
 std::optional<Eigen::Isometry3d> NdtMatcher::priorBodyPose(Time t) const {
   if (params_.prior == "nav_state") return nav_states_.at(t);
-  if (registered_.size() < 2) return registered_.at(t);
   return registered_.at(t);  // extrapolates the last registered motion (constant velocity)
 }
 

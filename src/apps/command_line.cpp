@@ -2,6 +2,7 @@
 #include "command_line.h"
 
 #include <cstdlib>
+#include <iostream>
 
 namespace ins_ndt_fdie::apps {
 
@@ -64,6 +65,23 @@ double CommandLine::getNumber(const std::string& key, double fallback) const {
   if (text.empty() || *end != '\0')
     throw UsageError(command_ + ": option '--" + key + "' needs a number, got '" + text + "'");
   return v;
+}
+
+int runSubcommand(const std::string& command, const std::string& usage,
+                  const std::vector<std::string>& args, const std::function<int()>& body) {
+  try {
+    if (!args.empty() && (args[0] == "--help" || args[0] == "-h")) {
+      std::cout << usage;
+      return 0;
+    }
+    return body();
+  } catch (const UsageError& e) {
+    std::cerr << e.what() << "\n" << usage;
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "ins_ndt_fdie " << command << ": " << e.what() << "\n";
+    return 1;
+  }
 }
 
 }  // namespace ins_ndt_fdie::apps

@@ -1,6 +1,7 @@
 /** @brief Minimal argument parsing for the ins_ndt_fdie subcommands (--key value, repeatable keys). */
 #pragma once
 
+#include <functional>
 #include <map>
 #include <optional>
 #include <stdexcept>
@@ -41,6 +42,14 @@ class CommandLine {
   std::map<std::string, Spec> specs_;
   std::map<std::string, std::vector<std::string>> values_;
 };
+
+/**
+ * Runs a subcommand body with the conventions all subcommands share: --help / -h prints the
+ * usage (exit 0), a UsageError prints the message and the usage (exit 2), any other error
+ * prints "ins_ndt_fdie COMMAND: message" (exit 1); otherwise the body's exit code.
+ */
+int runSubcommand(const std::string& command, const std::string& usage,
+                  const std::vector<std::string>& args, const std::function<int()>& body);
 
 /** Subcommand entry points; each returns the process exit code. */
 int runCommand(const std::vector<std::string>& args);

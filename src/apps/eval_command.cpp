@@ -127,23 +127,13 @@ EvaluationReport evaluateAll(const EvalArguments& a) {
 }  // namespace
 
 int evalCommand(const std::vector<std::string>& args) {
-  try {
-    if (!args.empty() && (args[0] == "--help" || args[0] == "-h")) {
-      std::cout << kEvalUsage;
-      return 0;
-    }
+  return runSubcommand("eval", kEvalUsage, args, [&]() {
     const EvalArguments arguments = parseArguments(args);
     const EvaluationReport report = evaluateAll(arguments);
     writeReport(report, arguments.out_dir);
     std::cout << reportMarkdown(report);
     return 0;
-  } catch (const UsageError& e) {
-    std::cerr << e.what() << "\n" << kEvalUsage;
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "ins_ndt_fdie eval: " << e.what() << "\n";
-    return 1;
-  }
+  });
 }
 
 }  // namespace ins_ndt_fdie::apps

@@ -221,20 +221,10 @@ int runCommand(const std::vector<std::string>& args) {
   CommandLine cl("run", kRunUsage);
   cl.option("pipeline", true).option("bag", false).option("rawlog", false).option("scenario", false);
   cl.option("reference", false).option("topic", false, true).option("out", true).flag("quiet");
-  try {
-    if (!args.empty() && (args[0] == "--help" || args[0] == "-h")) {
-      std::cout << kRunUsage;
-      return 0;
-    }
+  return runSubcommand("run", kRunUsage, args, [&]() {
     cl.parse(args);
     return runPipeline(cl);
-  } catch (const UsageError& e) {
-    std::cerr << e.what() << "\n" << kRunUsage;
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "ins_ndt_fdie run: " << e.what() << "\n";
-    return 1;
-  }
+  });
 }
 
 }  // namespace ins_ndt_fdie::apps

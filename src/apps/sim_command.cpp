@@ -121,20 +121,10 @@ int simulate(const CommandLine& cl) {
 int simCommand(const std::vector<std::string>& args) {
   CommandLine cl("sim", kSimUsage);
   cl.option("scenario", true).option("out", true).flag("quiet");
-  try {
-    if (!args.empty() && (args[0] == "--help" || args[0] == "-h")) {
-      std::cout << kSimUsage;
-      return 0;
-    }
+  return runSubcommand("sim", kSimUsage, args, [&]() {
     cl.parse(args);
     return simulate(cl);
-  } catch (const UsageError& e) {
-    std::cerr << e.what() << "\n" << kSimUsage;
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "ins_ndt_fdie sim: " << e.what() << "\n";
-    return 1;
-  }
+  });
 }
 
 }  // namespace ins_ndt_fdie::apps
