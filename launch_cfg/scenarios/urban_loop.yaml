@@ -59,11 +59,12 @@ vehicle:
   vibration_frequency_hz: 1.6
 lidar:
   rate_hz: 10.0
-  azimuth_step_deg: 0.2
+  azimuth_step_deg: 0.4
   max_range_m: 100.0
   min_range_m: 1.0
   range_noise_std_m: 0.02
   dropout_probability: 0.01
+  range_at_10pct_reflectivity_m: 80.0
   intensity_noise_std: 2.0
   sweep_start_azimuth_deg: 180.0
   lever_arm_body_to_lidar_m: [0.3, 0.0, 1.3]

@@ -10,6 +10,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <filesystem>
 #include <iostream>
 #include <sstream>
@@ -32,8 +33,15 @@ constexpr double kOctomapResolution_m = 0.4;
 
 struct SimSummary {
   size_t messages = 0, world_points = 0;
-  double generation_s = 0.0;
+  double generation_s = 0.0;      ///< wall time of the bag generation
+  double generation_cpu_s = 0.0;  ///< CPU time of the same (this process is single-threaded)
 };
+
+double processCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
 
 /** Streams every message of the source into the bag, with a progress line every 10%. */
 void writeBag(sim::SimSource& source, const fs::path& bag_path, bool quiet, SimSummary& summary) {
@@ -83,8 +91,9 @@ std::string summaryText(const sim::SimSource& source, const fs::path& out,
   std::ostringstream s;
   s.precision(3);
   s << "scenario " << source.simulation().scenario().header.name << ": " << duration_s
-    << " s simulated in " << summary.generation_s << " s ("
-    << duration_s / std::max(summary.generation_s, 1e-9) << "x real time)\n"
+    << " s simulated in " << summary.generation_s << " s wall, " << summary.generation_cpu_s
+    << " s CPU (" << duration_s / std::max(summary.generation_s, 1e-9) << "x / "
+    << duration_s / std::max(summary.generation_cpu_s, 1e-9) << "x real time)\n"
     << "  lidar: " << source.sweepsEmitted() << " sweeps, " << source.pointsEmitted()
     << " points\n"
     << "  gnss: " << gnss.epochs << " epochs, " << gnss.fixes << " fixes, " << gnss.outages
@@ -99,6 +108,7 @@ int simulate(const CommandLine& cl) {
   const fs::path out = cl.get("out");
   fs::create_directories(out);
   const auto wall_start = std::chrono::steady_clock::now();
+  const double cpu_start = processCpuSeconds();
   sim::SimSourceOptions options;
   options.emit_no_fix = true;  // a receiver driver publishes NO_FIX during outages
   std::unique_ptr<sim::SimSource> source = sim::SimSource::fromFile(cl.get("scenario"), options);
@@ -106,6 +116,7 @@ int simulate(const CommandLine& cl) {
   writeBag(*source, out / "drive.bag", cl.has("quiet"), summary);
   summary.generation_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  summary.generation_cpu_s = processCpuSeconds() - cpu_start;
   const sim::Simulation& simulation = source->simulation();
   writeTrajectoryCsv((out / "reference.csv").string(),
                      sim::truthReference(simulation, kReferenceRate_hz),

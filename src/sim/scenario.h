@@ -158,6 +158,11 @@ struct LidarParams {
   double min_range_m = 1.0;          ///< [m] returns closer are dropped (own vehicle)
   double range_noise_std_m = 0.02;   ///< [m] Gaussian range noise
   double dropout_probability = 0.01;  ///< random no-return rate per ray
+  /** [m] Detection limit of a 10 %-reflectivity Lambertian target hit head-on. The echo power
+   *  falls as reflectivity x cos(incidence) / range^2, so a target of reflectivity rho seen at
+   *  incidence theta returns up to this x sqrt(rho cos(theta) / 0.1): dark far walls and
+   *  grazing far road give no echo, as on a real VLP-16. 0 disables the model. */
+  double range_at_10pct_reflectivity_m = 80.0;
   double intensity_noise_std = 2.0;  ///< on the 0..255 scale
   double sweep_start_azimuth_deg = 180.0;  ///< [deg] clockwise from forward (180 = behind)
   std::vector<double> lever_arm_body_to_lidar_m = {0.3, 0.0, 1.3};  ///< [m] in body FLU
@@ -172,6 +177,7 @@ struct LidarParams {
     v.number("min_range_m", min_range_m, 0.0, 5.0);
     v.number("range_noise_std_m", range_noise_std_m, 0.0, 1.0);
     v.number("dropout_probability", dropout_probability, 0.0, 1.0);
+    v.number("range_at_10pct_reflectivity_m", range_at_10pct_reflectivity_m, 0.0, 500.0);
     v.number("intensity_noise_std", intensity_noise_std, 0.0, 100.0);
     v.number("sweep_start_azimuth_deg", sweep_start_azimuth_deg, 0.0, 360.0);
     v.vector("lever_arm_body_to_lidar_m", lever_arm_body_to_lidar_m, 3);

@@ -9,6 +9,12 @@
 #include <sstream>
 
 namespace ins_ndt_fdie::sim {
+bool echoDetectable(double range_m, double reflectivity, double cos_incidence,
+                    double range_at_10pct_m) {
+  if (range_at_10pct_m <= 0.0) return true;
+  return range_m * range_m <= range_at_10pct_m * range_at_10pct_m * reflectivity * cos_incidence / 0.1;
+}
+
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
@@ -145,7 +151,7 @@ void Vlp16Simulator::emitReturn(const Ray& ray, const Eigen::Vector3d& dir_senso
   point.x = static_cast<float>(local.x());
   point.y = static_cast<float>(local.y());
   point.z = static_cast<float>(local.z());
-  point.intensity = static_cast<float>(std::clamp(intensity, 0.0, 255.0));
+  point.intensity = static_cast<float>(std::round(std::clamp(intensity, 0.0, 255.0)));  // 8 bit
   point.ring = vlp16RingOfLaser()[laser];
   point.time_offset_s = static_cast<float>(time_offset_s);
   out.scan.points.push_back(point);
@@ -209,6 +215,9 @@ SimulatedSweep Vlp16Simulator::sweep(size_t index, const Route& route,
                            dynamic_index[hit.primitive_id - RayCaster::kDynamicIdOffset];
       ++out.rays_cast;
       if (!hit.valid() || hit.t < params_.min_range_m) continue;  // no return: not written
+      if (!echoDetectable(hit.t, hit.reflectivity, std::abs(hit.normal.dot(ray.direction)),
+                          params_.range_at_10pct_reflectivity_m))
+        continue;
       const ReturnNoise noise = drawNoise(rng);
       if (noise.uniform < params_.dropout_probability) continue;
       emitReturn(ray, dir_sensor, hit, noise, laser, c * column_s + dt, start_inverse, out);

@@ -20,6 +20,14 @@ const std::array<uint16_t, 16>& vlp16RingOfLaser();
 /** The first 16 <vertCorrection_> values of an MRPT Velodyne calibration XML file. */
 std::vector<double> readMrptCalibrationElevationsDeg(const std::string& path);
 
+/**
+ * Whether an echo is strong enough to be detected: its power falls as reflectivity x
+ * cos(incidence) / range^2, and a 10 %-reflectivity target hit head-on is detected up to
+ * `range_at_10pct_m` (<= 0: every echo is detected).
+ */
+bool echoDetectable(double range_m, double reflectivity, double cos_incidence,
+                    double range_at_10pct_m);
+
 /** Random draws for one return (range and intensity Gaussians, a dropout uniform). */
 struct ReturnNoise {
   double range_normal = 0.0, intensity_normal = 0.0, uniform = 1.0;

@@ -368,9 +368,8 @@ TEST(SimCommand, WritesAllFiveOutputsAndASmallBag) {
   const fs::path& dir = smokeOutputs();
   for (const char* name : {"drive.bag", "reference.csv", "segments.csv", "world.pcd", "world.bt"})
     EXPECT_TRUE(fs::exists(dir / name)) << name;
-  // The issue asks for <= 30 MB; measured 72 MB (3.25 M returns x 22 bytes, lz4 gains ~1%).
-  // This guards against growth until the point budget or the compression is decided.
-  EXPECT_LE(fs::file_size(dir / "drive.bag"), 80u * 1000u * 1000u);
+  // The issue's budget for smoke.yaml (~13.5 s at 0.4 deg: ~1.3 M returns of 22 bytes).
+  EXPECT_LE(fs::file_size(dir / "drive.bag"), 30u * 1000u * 1000u);
   std::map<std::string, std::string> types;
   for (const auto& t : BagSource::listTopics((dir / "drive.bag").string()))
     types[t.topic] = t.datatype;

@@ -340,6 +340,34 @@ TEST(SimVlp16, BeamElevationsEqualTheMrptCalibration) {
     EXPECT_DOUBLE_EQ(vlp16ElevationsDeg()[i], -15.0 + 2.0 * vlp16RingOfLaser()[i]);
 }
 
+TEST(SimVlp16, EchoDetectionFollowsTheRangeSquaredLaw) {
+  // 10 % reflectivity head-on: detected exactly up to the configured range.
+  EXPECT_TRUE(echoDetectable(79.99, 0.1, 1.0, 80.0));
+  EXPECT_FALSE(echoDetectable(80.01, 0.1, 1.0, 80.0));
+  // 40 % reflectivity: twice the range (power x4); at 60 deg incidence sqrt(0.5) of that.
+  EXPECT_TRUE(echoDetectable(159.9, 0.4, 1.0, 80.0));
+  EXPECT_FALSE(echoDetectable(160.1, 0.4, 1.0, 80.0));
+  EXPECT_TRUE(echoDetectable(113.0, 0.4, 0.5, 80.0));
+  EXPECT_FALSE(echoDetectable(113.2, 0.4, 0.5, 80.0));
+  // Asphalt (0.18) seen by the -3 deg beam from 1.9 m: hit at 36 m, cos = sin 3 deg: no echo.
+  EXPECT_FALSE(echoDetectable(36.3, 0.18, std::sin(3.0 * M_PI / 180.0), 80.0));
+  EXPECT_TRUE(echoDetectable(1000.0, 0.01, 0.01, 0.0));  // model off
+}
+
+TEST(SimVlp16, WeakEchoesAreNotReturned) {
+  Scenario with = loadScenario(scenarioPath("smoke"));
+  Scenario without = with;
+  without.lidar.range_at_10pct_reflectivity_m = 0.0;
+  const SimulatedSweep a = Simulation(with).sweep(60), b = Simulation(without).sweep(60);
+  EXPECT_EQ(a.rays_cast, b.rays_cast);
+  EXPECT_LT(a.scan.points.size(), b.scan.points.size());
+  EXPECT_GT(a.scan.points.size(), b.scan.points.size() / 2);
+  double farthest_a = 0.0, farthest_b = 0.0;
+  for (const auto& p : a.scan.points) farthest_a = std::max(farthest_a, double(p.x * p.x + p.y * p.y));
+  for (const auto& p : b.scan.points) farthest_b = std::max(farthest_b, double(p.x * p.x + p.y * p.y));
+  EXPECT_LE(farthest_a, farthest_b);
+}
+
 TEST(SimVlp16, PointTimeIncreasesWithAzimuthAcrossOneSweep) {
   const Simulation sim = Simulation::fromFile(scenarioPath("smoke"));
   const SimulatedSweep sweep = sim.sweep(100);
