@@ -24,6 +24,7 @@ struct Options {
   std::string scenario;
   std::string json_path;
   size_t stride = 1;  // every stride-th sweep is generated
+  double azimuth_step_deg = 0.2;  // the figure: a VLP-16 at 10 Hz (0: the scenario's)
 };
 
 Options parseArgs(int argc, char** argv) {
@@ -36,6 +37,8 @@ Options parseArgs(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--stride") && i + 1 < argc) {
       o.stride = std::max(1, std::atoi(argv[++i]));
+    } else if (!std::strcmp(argv[i], "--azimuth-step") && i + 1 < argc) {
+      o.azimuth_step_deg = std::atof(argv[++i]);
     } else if (!std::strcmp(argv[i], "--json") && i + 1 < argc) {
       o.json_path = argv[++i];
     } else {
@@ -85,7 +88,9 @@ double rayRate(const Simulation& sim, size_t poses, bool brute_force, size_t max
 int main(int argc, char** argv) {
   const Options opt = parseArgs(argc, argv);
   double t = threadCpuSeconds();
-  const Simulation sim = Simulation::fromFile(opt.scenario);
+  Scenario scenario = loadScenario(opt.scenario);
+  if (opt.azimuth_step_deg > 0.0) scenario.lidar.azimuth_step_deg = opt.azimuth_step_deg;
+  const Simulation sim(scenario);
   const double build_s = threadCpuSeconds() - t;
 
   const double grid_rays_per_s = rayRate(sim, 60, false, 2000000);

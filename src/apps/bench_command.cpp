@@ -13,7 +13,8 @@ const char* kBenchUsage =
     "usage: ins_ndt_fdie bench NAME [ARGS...]\n"
     "  runs the benchmark program ins_ndt_fdie_bench_NAME installed beside this program, e.g.\n"
     "    bench ndt --target T.pcd --source S.pcd [--reference R.txt] --json OUT.json\n"
-    "    bench ins_throughput | ins_consistency [RUNS] [GRADE] | sim [SCENARIO]\n"
+    "    bench ins_throughput | ins_consistency [RUNS] [GRADE]\n"
+    "    bench sim [SCENARIO] [--azimuth-step DEG (0.2; 0: the scenario's)] [--stride N] [--json F]\n"
     "  benchmarks print Markdown tables and write JSON (see bench/results/)\n";
 }  // namespace
 
