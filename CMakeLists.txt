@@ -88,11 +88,10 @@ target_link_libraries(ins_ndt_fdie_io PUBLIC ins_ndt_fdie_core
 # Scenario simulator: procedural world, route, VLP-16 ray casting (ROS-free)
 # ---------------------------------------------------------------------------------------------
 add_library(ins_ndt_fdie_sim SHARED
+  src/sim/gnss_error_series.cpp
   src/sim/gnss_generator.cpp
   src/sim/gnss_sky_model.cpp
-  src/sim/gnss_generator.cpp
   src/sim/ground.cpp
-  src/sim/imu_generator.cpp
   src/sim/imu_generator.cpp
   src/sim/kinematic_trajectory.cpp
   src/sim/primitives.cpp

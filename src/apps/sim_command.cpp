@@ -97,7 +97,9 @@ std::string summaryText(const sim::SimSource& source, const fs::path& out,
     << "  lidar: " << source.sweepsEmitted() << " sweeps, " << source.pointsEmitted()
     << " points\n"
     << "  gnss: " << gnss.epochs << " epochs, " << gnss.fixes << " fixes, " << gnss.outages
-    << " outages, " << gnss.nlos << " NLOS\n"
+    << " outages, " << gnss.nlos << " NLOS"
+    << (gnss.replayed ? ", " + std::to_string(gnss.replayed) + " from the recorded series" : "")
+    << "\n"
     << "  bag: " << (out / "drive.bag").string() << " (" << summary.messages << " messages, "
     << fs::file_size(out / "drive.bag") / 1e6 << " MB)\n"
     << "  world: " << summary.world_points << " points (world.pcd, world.bt)\n";

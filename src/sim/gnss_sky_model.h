@@ -37,6 +37,12 @@ struct GnssSimParams {
   double reported_sigma_vertical_m = 0.8;    ///< [m]
   double velocity_sigma_mps = 0.05;          ///< [m/s] open-sky Doppler velocity noise
   double reported_velocity_sigma_mps = 0.1;  ///< [m/s]
+  /** A recorded real error series (CSV time_s,east_m,north_m,up_m: the errors_gnss_only.csv of
+   *  `ins_ndt_fdie run` on a real recording; relative to the scenario file) replayed instead
+   *  of the sky model's error on the segments labelled replay_on_segment; "" = off. */
+  std::string replay_error_series_csv;
+  std::string replay_on_segment = "canyon";  ///< segment label, or "all"
+  double replay_time_offset_s = 0.0;         ///< [s] series time at scenario time 0
   template <class V>
   void visit(V& v) {
     v.number("rate_hz", rate_hz, 1.0, 20.0);
@@ -58,6 +64,10 @@ struct GnssSimParams {
     v.number("reported_sigma_vertical_m", reported_sigma_vertical_m, 0.01, 100.0);
     v.number("velocity_sigma_mps", velocity_sigma_mps, 0.0, 5.0);
     v.number("reported_velocity_sigma_mps", reported_velocity_sigma_mps, 0.001, 5.0);
+    v.text("replay_error_series_csv", replay_error_series_csv);
+    v.choice("replay_on_segment", replay_on_segment,
+             {"canyon", "open_sky", "tunnel", "feature_poor", "intersection_dynamic", "all"});
+    v.number("replay_time_offset_s", replay_time_offset_s, 0.0, 1e6);
   }
 };
 

@@ -6,6 +6,7 @@
 #include <ins_ndt_fdie/attitude.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <stdexcept>
 
@@ -81,6 +82,17 @@ SimSource::SimSource(Simulation simulation, SimSourceOptions options)
   for (const auto& s : sky_) all_satellites.push_back(s.unitEnu());
   if (!dilutionOfPrecision(all_satellites, open_sky_hdop_, open_sky_vdop_))
     throw ConfigError(scenario.source + ": gnss: the satellite sky has no solvable geometry");
+  if (!gnss_params_.replay_error_series_csv.empty()) {
+    std::filesystem::path series = gnss_params_.replay_error_series_csv;
+    if (series.is_relative())
+      series = std::filesystem::path(scenario.source).parent_path() / series;
+    try {
+      replay_series_ = GnssErrorSeries::fromCsv(series.string());
+    } catch (const std::exception& e) {
+      throw ConfigError(scenario.source + ": gnss: replay_error_series_csv: " + e.what());
+    }
+    segments_ = simulation_.segments();
+  }
   const double duration_s = simulation_.duration();
   imu_count_ = sampleCount(duration_s, imu_params_.rate_hz);
   gnss_count_ = sampleCount(duration_s, gnss_params_.rate_hz);
@@ -176,6 +188,15 @@ SensorMessage SimSource::lidarMessage() {
   return SensorMessage{options_.lidar_topic, std::shared_ptr<const LidarScan>(std::move(scan))};
 }
 
+bool SimSource::replaysAt(double scenario_t) const {
+  if (!replay_series_) return false;
+  if (gnss_params_.replay_on_segment == "all") return true;
+  for (const Segment& s : segments_)
+    if (scenario_t >= s.t_start_s && scenario_t < s.t_end_s)
+      return s.label == gnss_params_.replay_on_segment;
+  return false;
+}
+
 SimGnssEpoch SimSource::gnssEpochAt(double scenario_t) {
   const VehicleState state = simulation_.route().stateAt(scenario_t);
   const TrajectorySample truth = toTrajectorySample(state, start_time_s_);
@@ -186,19 +207,36 @@ SimGnssEpoch SimSource::gnssEpochAt(double scenario_t) {
   out.sky = observeSky(simulation_.rayCaster(), out.true_antenna_enu_m, sky_, gnss_params_);
   ++gnss_counts_.epochs;
   out.fix.t = out.velocity.t = out.t;
+  std::optional<Eigen::Vector3d> replayed_error;
+  if (replaysAt(scenario_t)) {
+    out.replayed = true;
+    ++gnss_counts_.replayed;
+    replayed_error = replay_series_->at(gnss_params_.replay_time_offset_s + scenario_t);
+    // The recording decides availability (its gaps are the real receiver's outages), except
+    // under a roof, where no satellite at all is tracked.
+    out.sky.has_fix = replayed_error && out.sky.visible + out.sky.nlos > 0;
+  }
   if (!out.sky.has_fix) {
     ++gnss_counts_.outages;
     out.fix.status = GnssFixStatus::kNoFix;
     return out;
   }
   // Receiver noise grows with the dilution of precision of the satellites still tracked.
-  const double ratio_h = std::min(out.sky.hdop / open_sky_hdop_, gnss_params_.max_dop_ratio);
-  const double ratio_v = std::min(out.sky.vdop / open_sky_vdop_, gnss_params_.max_dop_ratio);
+  // (A replayed fix under a sky without a solvable geometry gets the largest ratio.)
+  const double max_ratio = gnss_params_.max_dop_ratio;
+  const double ratio_h =
+      out.sky.hdop > 0 ? std::min(out.sky.hdop / open_sky_hdop_, max_ratio) : max_ratio;
+  const double ratio_v =
+      out.sky.vdop > 0 ? std::min(out.sky.vdop / open_sky_vdop_, max_ratio) : max_ratio;
   const Eigen::Vector3d noise = open_sky.position_error_enu_m;
   const Eigen::Vector3d nlos_bias = limitNlosBias(out.sky.nlos_bias_enu_m, gnss_params_);
   out.error_enu_m = Eigen::Vector3d(ratio_h * noise.x(), ratio_h * noise.y(), ratio_v * noise.z()) +
                     nlos_bias;
   out.nlos = out.sky.nlos_bias_enu_m.norm() >= gnss_params_.nlos_min_jump_m;
+  if (replayed_error) {  // the recorded error holds noise, multipath and NLOS together
+    out.error_enu_m = *replayed_error;
+    out.nlos = replayed_error->head<2>().norm() >= gnss_params_.nlos_min_jump_m;
+  }
   out.has_fix = true;
   ++gnss_counts_.fixes;
   if (out.nlos) ++gnss_counts_.nlos;

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "gnss_generator.h"
+#include "gnss_error_series.h"
 #include "gnss_sky_model.h"
 #include "imu_generator.h"
 #include "simulation.h"
@@ -51,7 +52,8 @@ struct SimGnssEpoch {
   Time t = 0.0;  ///< UTC
   SkyObservation sky;
   bool has_fix = false;
-  bool nlos = false;  ///< a reflection bias >= nlos_min_jump_m
+  bool nlos = false;  ///< a reflection bias (or replayed error) >= nlos_min_jump_m
+  bool replayed = false;  ///< the error is the recorded series' (replay_error_series_csv)
   Eigen::Vector3d true_antenna_enu_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d error_enu_m = Eigen::Vector3d::Zero();  ///< measured - true antenna
   GnssFix fix;
@@ -60,6 +62,7 @@ struct SimGnssEpoch {
 
 struct GnssEpochCounts {
   size_t epochs = 0, fixes = 0, outages = 0, nlos = 0;
+  size_t replayed = 0;  ///< epochs (fix or outage) taken from the recorded error series
 };
 
 /**
@@ -99,6 +102,8 @@ class SimSource : public SensorSource {
   SensorMessage imuMessage(double scenario_t);
   std::optional<SensorMessage> gnssMessage(double scenario_t);
   SensorMessage lidarMessage();
+  /** Whether the recorded error series replaces the sky model's error at scenario time t. */
+  bool replaysAt(double scenario_t) const;
 
   Simulation simulation_;
   SimSourceOptions options_;
@@ -109,6 +114,8 @@ class SimSource : public SensorSource {
   std::unique_ptr<ImuGenerator> imu_;
   std::unique_ptr<GnssGenerator> gnss_;
   std::vector<SatelliteDirection> sky_;
+  std::optional<GnssErrorSeries> replay_series_;
+  std::vector<Segment> segments_;
   double open_sky_hdop_ = 1.0, open_sky_vdop_ = 1.0;
   size_t imu_count_ = 0, gnss_count_ = 0, sweep_count_ = 0;
   size_t imu_index_ = 0, gnss_index_ = 0, sweep_index_ = 0;

@@ -12,7 +12,8 @@ namespace ins_ndt_fdie::sim {
 bool echoDetectable(double range_m, double reflectivity, double cos_incidence,
                     double range_at_10pct_m) {
   if (range_at_10pct_m <= 0.0) return true;
-  return range_m * range_m <= range_at_10pct_m * range_at_10pct_m * reflectivity * cos_incidence / 0.1;
+  const double echo = reflectivity * cos_incidence / 0.1;  // relative to the 10 % target
+  return range_m * range_m <= range_at_10pct_m * range_at_10pct_m * echo;
 }
 
 namespace {

@@ -223,6 +223,88 @@ TEST(GnssSkyModel, GnssSectionIsStrict) {
   EXPECT_EQ(loadGnssSimParams(mrpt::containers::yaml::Map(), "t").rate_hz, 10.0);
 }
 
+TEST(GnssErrorSeries, InterpolatesWrapsAndKeepsTheRecordedGaps) {
+  const fs::path csv = scratchDir("error_series") / "errors.csv";
+  {
+    std::ofstream out(csv);
+    out << "time_s,east_m,north_m,up_m,horizontal_m\n";
+    for (int k : {0, 1, 2, 3, 8, 9, 10})  // no fix between 3 and 8 s
+      out << 1000 + k << "," << k << "," << -2.0 * k << ",0.5," << k << "\n";
+  }
+  const GnssErrorSeries series = GnssErrorSeries::fromCsv(csv.string());
+  EXPECT_EQ(series.size(), 7u);
+  EXPECT_DOUBLE_EQ(series.duration(), 10.0);
+  ASSERT_TRUE(series.at(1.25).has_value());
+  EXPECT_NEAR((*series.at(1.25) - Eigen::Vector3d(1.25, -2.5, 0.5)).norm(), 0.0, 1e-12);
+  EXPECT_FALSE(series.at(5.0).has_value());  // the receiver's outage is replayed
+  ASSERT_TRUE(series.at(11.5).has_value());   // wraps after 10 s: 1.5 s
+  EXPECT_NEAR(series.at(11.5)->x(), 1.5, 1e-12);
+  {
+    std::ofstream bad(csv);
+    bad << "time_s,east_m,north_m,up_m\n1,0,0,0\n2,0,x,0\n";
+  }
+  try {
+    GnssErrorSeries::fromCsv(csv.string());
+    FAIL() << "a bad row must throw";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("errors.csv:3"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(GnssErrorSeries::fromCsv((csv.parent_path() / "missing.csv").string()),
+               std::runtime_error);
+}
+
+TEST(GnssErrorSeries, ReplacesTheSkyModelOnTheChosenSegmentsOnly) {
+  const fs::path csv = scratchDir("error_series_replay") / "errors.csv";
+  {
+    std::ofstream out(csv);
+    out << "time_s,east_m,north_m,up_m\n";
+    for (int k = 0; k <= 60; ++k)
+      if (k < 3 || k > 4) out << k << "," << 10.0 + k << ",-3,2\n";  // no fix in (2, 5) s
+  }
+  Scenario scenario = loadScenario(scenarioPath("smoke"));
+  scenario.gnss_section = mrpt::containers::yaml::FromText(
+      "replay_error_series_csv: " + csv.string() + "\nreplay_on_segment: canyon\n");
+  SimSource source(Simulation(scenario), gnssOnly());
+  const auto segments = source.simulation().segments();
+  size_t replayed = 0, replayed_outages = 0, modelled = 0;
+  for (size_t k = 0; k < 120; ++k) {
+    const double t = 0.1 * k;
+    const SimGnssEpoch epoch = source.gnssEpochAt(t);
+    const bool in_canyon = t >= segments.front().t_start_s && t < segments.front().t_end_s;
+    ASSERT_EQ(segments.front().label, "canyon");
+    EXPECT_EQ(epoch.replayed, in_canyon) << t;
+    if (!in_canyon) {
+      modelled += epoch.has_fix && std::abs(epoch.error_enu_m.z() - 2.0) > 1e-9;
+      continue;
+    }
+    ++replayed;
+    if (t > 2.0 && t < 5.0) {
+      EXPECT_FALSE(epoch.has_fix) << t;
+      replayed_outages += !epoch.has_fix;
+    } else if (epoch.has_fix) {
+      EXPECT_NEAR((epoch.error_enu_m - Eigen::Vector3d(10.0 + t, -3.0, 2.0)).norm(), 0.0, 1e-9)
+          << t;
+      EXPECT_TRUE(epoch.nlos) << t;  // >= 10 m horizontal: an NLOS-sized error
+    }
+  }
+  EXPECT_GT(replayed, 50u);
+  EXPECT_GT(replayed_outages, 20u);
+  EXPECT_GT(modelled, 10u);
+  EXPECT_EQ(source.gnssCounts().replayed, replayed);
+  // The shipped scenario with the UrbanNav series loads (its path is relative to the file).
+  auto shipped = SimSource::fromFile(scenarioPath("canyon_urbannav"), gnssOnly());
+  size_t shipped_replayed = 0;
+  for (size_t k = 0; k < 50; ++k) shipped_replayed += shipped->gnssEpochAt(1.0 * k).replayed;
+  EXPECT_EQ(shipped_replayed, 50u);
+  scenario.gnss_section = mrpt::containers::yaml::FromText("replay_error_series_csv: none.csv\n");
+  try {
+    SimSource missing{Simulation(scenario), gnssOnly()};
+    FAIL() << "a missing series must throw";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("replay_error_series_csv"), std::string::npos);
+  }
+}
+
 /** Per segment label: epochs, outages, NLOS epochs, horizontal error RMS of fixes. */
 struct SegmentGnssStats {
   size_t epochs = 0, outages = 0, nlos = 0, fixes = 0, overconfident_nlos = 0;

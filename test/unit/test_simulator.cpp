@@ -363,8 +363,11 @@ TEST(SimVlp16, WeakEchoesAreNotReturned) {
   EXPECT_LT(a.scan.points.size(), b.scan.points.size());
   EXPECT_GT(a.scan.points.size(), b.scan.points.size() / 2);
   double farthest_a = 0.0, farthest_b = 0.0;
-  for (const auto& p : a.scan.points) farthest_a = std::max(farthest_a, double(p.x * p.x + p.y * p.y));
-  for (const auto& p : b.scan.points) farthest_b = std::max(farthest_b, double(p.x * p.x + p.y * p.y));
+  auto range2 = [](const ins_ndt_fdie::LidarPoint& p) {
+    return double(p.x) * p.x + double(p.y) * p.y;
+  };
+  for (const auto& p : a.scan.points) farthest_a = std::max(farthest_a, range2(p));
+  for (const auto& p : b.scan.points) farthest_b = std::max(farthest_b, range2(p));
   EXPECT_LE(farthest_a, farthest_b);
 }
 
