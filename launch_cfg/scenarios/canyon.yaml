@@ -18,3 +18,5 @@ route:
     - {to_m: [110.0, 220.0], type: canyon, max_speed_mps: 10.0}
     - {to_m: [110.0, 110.0], type: canyon, max_speed_mps: 10.0}
     - {to_m: [165.0, 110.0], type: canyon, max_speed_mps: 10.0}
+lidar:
+  azimuth_step_deg: 0.4      # the bag budget (0.2 deg: twice the points)

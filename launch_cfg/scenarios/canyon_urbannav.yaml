@@ -28,3 +28,5 @@ gnss:
   replay_error_series_csv: recorded/urbannav_hk_tst_ublox_errors.csv
   replay_on_segment: canyon
   replay_time_offset_s: 120.0   # into the drive, where the street narrows
+lidar:
+  azimuth_step_deg: 0.4      # the bag budget (0.2 deg: twice the points)

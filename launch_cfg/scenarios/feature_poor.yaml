@@ -11,3 +11,5 @@ route:
   closed: false
   legs:
     - {to_m: [700.0, 0.0], type: feature_poor, max_speed_mps: 15.0}
+lidar:
+  azimuth_step_deg: 0.4      # the bag budget (0.2 deg: twice the points)

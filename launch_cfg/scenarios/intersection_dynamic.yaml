@@ -16,3 +16,5 @@ route:
     - {to_m: [200.0, 100.0], type: intersection_dynamic, max_speed_mps: 10.0}
     - {to_m: [300.0, 100.0], type: intersection_dynamic, max_speed_mps: 10.0}
     - {to_m: [390.0, 100.0], type: intersection_dynamic, max_speed_mps: 10.0}
+lidar:
+  azimuth_step_deg: 0.4      # the bag budget (0.2 deg: twice the points)

@@ -17,3 +17,5 @@ route:
     - {to_m: [110.0, 0.0], type: open_sky, max_speed_mps: 12.0}
     - {to_m: [110.0, 110.0], type: open_sky, max_speed_mps: 12.0}
     - {to_m: [110.0, 330.0], type: tunnel, max_speed_mps: 12.0}
+lidar:
+  azimuth_step_deg: 0.4      # the bag budget (0.2 deg: twice the points)

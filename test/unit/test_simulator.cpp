@@ -72,7 +72,7 @@ Ray rayFrom(const Eigen::Vector3d& o, const Eigen::Vector3d& d) {
 }  // namespace
 
 TEST(SimWorldScenario, ShippedScenariosLoadAndBuild) {
-  for (const std::string name : {"urban_loop", "smoke", "canyon", "feature_poor",
+  for (const std::string name : {"urban_loop", "smoke", "canyon", "canyon_urbannav", "feature_poor",
                                  "intersection_dynamic", "tunnel_height"}) {
     SCOPED_TRACE(name);
     const Simulation sim = Simulation::fromFile(scenarioPath(name));
