@@ -98,6 +98,7 @@ add_library(ins_ndt_fdie_sim SHARED
   src/sim/primitives.cpp
   src/sim/ray_caster.cpp
   src/sim/ray_ground.cpp
+  src/sim/reference_trajectory.cpp
   src/sim/route.cpp
   src/sim/route_path.cpp
   src/sim/route_trajectory.cpp
@@ -257,7 +258,7 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_ndt PRIVATE ${test_definitions})
   add_dependencies(test_ndt ins_ndt_fdie_ndt_matcher)
 
-  catkin_add_gtest(test_simulator test/unit/test_simulator.cpp)
+  catkin_add_gtest(test_simulator test/unit/test_simulator.cpp test/unit/test_reference_trajectory.cpp)
   target_link_libraries(test_simulator ins_ndt_fdie_sim gtest_main)
   target_compile_definitions(test_simulator PRIVATE ${test_definitions})
 

@@ -13,6 +13,8 @@
 #include "../../src/sim/gnss_generator.h"
 #include "../../src/sim/imu_generator.h"
 #include "../../src/sim/kinematic_trajectory.h"
+#include "../../src/sim/reference_trajectory.h"
+#include "test_paths.h"
 
 #include <gtest/gtest.h>
 #include <GeographicLib/NormalGravity.hpp>
@@ -219,6 +221,23 @@ TEST(StrapdownTest, TurnAndSplineLoopWithinHalfMetreOver600Seconds) {
   EXPECT_LT(turn_m, 0.5);
   EXPECT_LT(loop_60_m, 0.01);
   EXPECT_LT(loop_600_m, 0.5);
+}
+
+TEST(StrapdownTest, ReferenceTrajectoryOfARealDriveWithin1cmOver60Seconds) {
+  // The UrbanNav SPAN-CPT epochs (1 Hz, stops, turns, real roll/pitch) through cubic splines:
+  // the IMU generated from them integrates back onto the splined trajectory. Cubic splines are
+  // C2 only: their jerk steps at every knot, which the linear interpolation of the rates
+  // between samples turns into a slow drift (0.6 m over 600 s, far below the fixes' errors).
+  const std::string path = test::sharedDataDir() + "/real/urbannav_hk_tst/reference.csv";
+  if (!test::exists(path)) GTEST_SKIP() << "shared data absent: " << path;
+  const Trajectory epochs = readTrajectoryCsv(path);
+  const sim::ReferenceTrajectory drive(epochs, Datum::fromOrigin(epochs.front().position));
+  const double drift_60_m = noiseFreeDrift_m(drive, 100.0, 60.0);
+  const double drift_600_m = noiseFreeDrift_m(drive, 100.0, 600.0);
+  std::printf("[ measured ] UrbanNav reference noise-free drift: 60 s %.3e m, 600 s %.3e m\n",
+              drift_60_m, drift_600_m);
+  EXPECT_LT(drift_60_m, 0.01);
+  EXPECT_LT(drift_600_m, 1.0);
 }
 
 TEST(StrapdownTest, LevelingRecoversRollAndPitch) {
