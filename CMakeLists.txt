@@ -140,6 +140,7 @@ add_library(ins_ndt_fdie_ins SHARED
   plugins/ins_gnss_filter/ins_gnss_core_updates.cpp
   plugins/ins_gnss_filter/ins_state.cpp
   plugins/ins_gnss_filter/measurement_models.cpp
+  plugins/ins_gnss_filter/noise_scale_estimator.cpp
   plugins/ins_gnss_filter/rts_smoother.cpp
   plugins/ins_gnss_filter/stationarity_detector.cpp
   plugins/ins_gnss_filter/strapdown.cpp)

@@ -27,6 +27,11 @@ filter:
   gnss_default_horizontal_sigma_m: 2
   gnss_default_vertical_sigma_m: 4
   gnss_min_sigma_m: 0.02
+  gnss_noise_scale_adaptive: false
+  gnss_noise_scale_max: 10000
+  gnss_noise_scale_min_epochs: 5
+  gnss_noise_scale_window_epochs: 30
+  gnss_position_test: joint
   gnss_velocity_default_sigma_mps: 0.2
   gnss_velocity_default_vertical_sigma_mps: 1
   gnss_velocity_min_sigma_mps: 0.02
@@ -37,6 +42,7 @@ filter:
     - 0
     - 0
     - 0
+  imu_mounting_sigma_deg: 0
   imu_rate_interpolation: linear
   initial_heading_sigma_deg: 5
   initial_position_sigma_m: 5
@@ -51,6 +57,7 @@ filter:
     - 0
     - 0
   lockout_covariance_growth_ratio: 1.5
+  lockout_inflate_covariance: true
   lockout_min_r_inflation: 4
   lockout_rejection_count: 5
   max_decision_records: 1000000
@@ -61,9 +68,12 @@ filter:
   nhc_update_interval_s: 0.1
   sensor_error_process: gauss_markov
   state_history_s: 3600
+  stationary_gnss_speed_timeout_s: 1.5
   stationary_max_accel_std_mps2: 0.05
+  stationary_max_gnss_speed_mps: 0.5
   stationary_max_gyro_mean_radps: 0.1
   stationary_max_gyro_std_radps: 0.005
+  stationary_max_horizontal_accel_mps2: 0.15
   stationary_max_speed_mps: 0.05
   stationary_speed_timeout_s: 0.5
   stationary_window_s: 0.5

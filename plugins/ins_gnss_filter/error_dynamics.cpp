@@ -142,6 +142,7 @@ CovarianceMatrix TransitionAccumulator::multiplyByIntegratedF(const CovarianceMa
   decay_rows(StateIndex::kAccelScale, noise_.scale_time_constant_s);
   decay_rows(StateIndex::kGyroScale, noise_.scale_time_constant_s);
   out.row(StateIndex::kSpeedScale).setZero();
+  out.middleRows<2>(StateIndex::kMounting).setZero();  // a constant boresight
   return out;
 }
 

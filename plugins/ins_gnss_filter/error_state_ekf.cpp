@@ -25,6 +25,10 @@ const char* toString(UpdateKind kind) {
       return "vehicle_speed";
     case UpdateKind::kPose:
       return "pose";
+    case UpdateKind::kGnssHorizontal:
+      return "gnss_horizontal";
+    case UpdateKind::kGnssVertical:
+      return "gnss_vertical";
     default:
       return "unknown";
   }
@@ -138,17 +142,24 @@ DecisionReason ErrorStateEkf::gateDecision(UpdateKind kind, bool gated, double l
   if (!gated) return DecisionReason::kAcceptedUngated;
   if (lambda <= threshold) {
     lock.consecutive_rejections = 0;
+    lock.reference_trace = predicted_trace;
     return DecisionReason::kAccepted;
   }
-  if (lock.consecutive_rejections++ == 0) lock.predicted_trace_at_first_rejection = predicted_trace;
-  const bool locked_out = lock.consecutive_rejections >= gate_.lockout_rejection_count &&
-                          predicted_trace >= gate_.lockout_covariance_growth_ratio *
-                                                 lock.predicted_trace_at_first_rejection;
+  ++lock.consecutive_rejections;
+  if (std::isnan(lock.reference_trace)) lock.reference_trace = predicted_trace;
+  // Growth against the last gate pass, not the first rejection: after an outage the
+  // covariance grew before the first rejection, and a persistent outlier (steady covariance)
+  // must stay isolated.
+  const bool locked_out =
+      lock.consecutive_rejections >= gate_.lockout_rejection_count &&
+      predicted_trace >= gate_.lockout_covariance_growth_ratio * lock.reference_trace;
   if (!locked_out) return DecisionReason::kRejectedChi2;
   // Re-admit: inflate R so that this innovation sits at about the gate; the pull of a gross
-  // outlier stays bounded (K ~ P / (lambda R)) while a drifted INS is reconciled.
-  r_inflation = std::max(gate_.lockout_min_r_inflation, lambda / threshold);
-  lock.consecutive_rejections = 0;
+  // outlier stays bounded (K ~ P / (lambda R)) while a drifted INS is reconciled over the
+  // following re-admissions (the count is kept: every further rejection is re-admitted while
+  // the covariance stays above the ratio).
+  if (!gate_.lockout_inflate_covariance)
+    r_inflation = std::max(gate_.lockout_min_r_inflation, lambda / threshold);
   return DecisionReason::kReadmittedAfterLockout;
 }
 
@@ -164,9 +175,9 @@ UpdateDecision ErrorStateEkf::update(const Measurement& m, Time t, bool gated, I
     return decision;
   }
   // Small products: coefficient-based (lazyProduct) beats Eigen's blocked GEMM here.
-  const Eigen::Matrix<double, Eigen::Dynamic, kStateCount, 0, kMaxMeasurementDim, kStateCount> hp =
+  Eigen::Matrix<double, Eigen::Dynamic, kStateCount, 0, kMaxMeasurementDim, kStateCount> hp =
       m.jacobian.lazyProduct(covariance_);
-  const Measurement::Noise hpht = hp.lazyProduct(m.jacobian.transpose());
+  Measurement::Noise hpht = hp.lazyProduct(m.jacobian.transpose());
   Measurement::Noise s = hpht + m.noise_covariance;
   Eigen::LLT<Measurement::Noise> llt(s);
   if (llt.info() != Eigen::Success) {
@@ -177,7 +188,14 @@ UpdateDecision ErrorStateEkf::update(const Measurement& m, Time t, bool gated, I
   decision.reason = gateDecision(m.kind, gated, decision.lambda, decision.threshold, hpht.trace(),
                                  decision.r_inflation);
   if (decision.reason == DecisionReason::kRejectedChi2) return decision;
-  if (decision.r_inflation != 1.0) {
+  if (decision.reason == DecisionReason::kReadmittedAfterLockout &&
+      gate_.lockout_inflate_covariance) {
+    decision.covariance_inflation = gateCovarianceInflation(m, decision.threshold);
+    inflateNavigationCovariance(decision.covariance_inflation);
+    hp = m.jacobian.lazyProduct(covariance_);
+    hpht = hp.lazyProduct(m.jacobian.transpose());
+  }
+  if (decision.r_inflation != 1.0 || decision.covariance_inflation != 1.0) {
     s = hpht + decision.r_inflation * m.noise_covariance;
     llt.compute(s);
     if (llt.info() != Eigen::Success) {
@@ -202,6 +220,38 @@ UpdateDecision ErrorStateEkf::update(const Measurement& m, Time t, bool gated, I
   covariance_ = 0.5 * (updated + updated.transpose());
   injectErrorState(correction, state);
   return decision;
+}
+
+void ErrorStateEkf::inflateNavigationCovariance(double factor) {
+  constexpr int kNav = StateIndex::kAccelBias;
+  const double root = std::sqrt(factor);
+  covariance_.topLeftCorner<kNav, kNav>() *= factor;
+  covariance_.topRightCorner<kNav, kStateCount - kNav>() *= root;
+  covariance_.bottomLeftCorner<kStateCount - kNav, kNav>() *= root;
+}
+
+double ErrorStateEkf::gateCovarianceInflation(const Measurement& m, double threshold) const {
+  constexpr int kNav = StateIndex::kAccelBias;
+  const auto lambda_with = [&](double factor) {
+    CovarianceMatrix p = covariance_;
+    const double root = std::sqrt(factor);
+    p.topLeftCorner<kNav, kNav>() *= factor;
+    p.topRightCorner<kNav, kStateCount - kNav>() *= root;
+    p.bottomLeftCorner<kStateCount - kNav, kNav>() *= root;
+    const Measurement::Noise s =
+        m.jacobian.lazyProduct(p).lazyProduct(m.jacobian.transpose()) + m.noise_covariance;
+    Eigen::LLT<Measurement::Noise> llt(s);
+    return llt.info() == Eigen::Success ? m.innovation.dot(llt.solve(m.innovation)) : 0.0;
+  };
+  constexpr double kMaxFactor = 1e8;
+  if (lambda_with(1.0) <= threshold) return 1.0;
+  if (lambda_with(kMaxFactor) > threshold) return kMaxFactor;
+  double low = 0.0, high = std::log(kMaxFactor);  // lambda decreases in the factor
+  for (int iteration = 0; iteration < 40; ++iteration) {
+    const double middle = 0.5 * (low + high);
+    (lambda_with(std::exp(middle)) > threshold ? low : high) = middle;
+  }
+  return std::exp(high);
 }
 
 bool ErrorStateEkf::covarianceLooksSane() const {

@@ -5,6 +5,7 @@
 #include "ins_state.h"
 
 #include <array>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,8 @@ enum class UpdateKind : int {
   kNhc,
   kVehicleSpeed,
   kPose,
+  kGnssHorizontal,  ///< north, east rows of a fix (gnss_position_test: horizontal_vertical)
+  kGnssVertical,    ///< down row of a fix
   kCount
 };
 const char* toString(UpdateKind kind);
@@ -28,7 +31,7 @@ enum class DecisionReason : int {
   kAccepted = 0,            ///< passed the chi² gate
   kAcceptedUngated,         ///< gate disabled for this kind
   kRejectedChi2,            ///< fault isolated: lambda > threshold, the prediction is kept
-  kReadmittedAfterLockout,  ///< persistent rejection while P grew: fused with inflated R
+  kReadmittedAfterLockout,  ///< persistent rejection while P grew: fused, P or R inflated
   kRejectedInvalid,         ///< NaN/Inf in the measurement
   kRejectedNumerical,       ///< S not positive definite
 };
@@ -60,15 +63,25 @@ struct UpdateDecision {
   bool accepted = false;
   DecisionReason reason = DecisionReason::kAccepted;
   double r_inflation = 1.0;  ///< > 1 when re-admitted after a lock-out
+  double noise_scale = 1.0;  ///< adaptive scale of the reported R (already in lambda)
+  double covariance_inflation = 1.0;  ///< > 1: navigation covariance inflated on re-admission
 };
 
 struct InnovationGateParams {
   double probability = 0.99;
   /** Lock-out guard: after this many consecutive rejections of one kind ... */
   int lockout_rejection_count = 5;
-  /** ... while trace(H P H^T) grew by this ratio since the first rejection ... */
+  /** ... while trace(H P H^T) is this ratio above its value at the last update of that kind
+   *  that passed the gate (or at the first rejection if none did): the prediction, not the
+   *  measurements, has become the doubtful part (it grew during an outage, or while every
+   *  measurement was rejected) ... */
   double lockout_covariance_growth_ratio = 1.5;
-  /** ... fuse with R * max(this, lambda / threshold). */
+  /** ... and fuse it, and every further rejected one until one passes the gate again or the
+   *  covariance has shrunk below the ratio, either (inflate_covariance) with the position,
+   *  velocity and attitude covariance scaled so that the innovation sits at the gate (the
+   *  guard found the prediction overconfident, so the prediction gives way), or (inflate_noise)
+   *  with R * max(lockout_min_r_inflation, lambda / threshold) (a bounded pull). */
+  bool lockout_inflate_covariance = true;
   double lockout_min_r_inflation = 4.0;
 };
 
@@ -116,13 +129,18 @@ class ErrorStateEkf {
   double gateThreshold(int dim) const { return thresholds_[dim]; }
 
  private:
+  /** The factor of the navigation covariance that puts the innovation at the gate (>= 1). */
+  double gateCovarianceInflation(const Measurement& m, double threshold) const;
+  /** P <- D P D with D = sqrt(factor) on the position, velocity and attitude states. */
+  void inflateNavigationCovariance(double factor);
   /** The chi² test and the lock-out guard; sets r_inflation > 1 on a re-admission. */
   DecisionReason gateDecision(UpdateKind kind, bool gated, double lambda, double threshold,
                               double predicted_trace, double& r_inflation);
 
   struct LockoutState {
     int consecutive_rejections = 0;
-    double predicted_trace_at_first_rejection = 0.0;
+    /** trace(H P H^T) at the last gate pass (NaN: none yet, set at the first rejection). */
+    double reference_trace = std::numeric_limits<double>::quiet_NaN();
   };
 
   ProcessNoise noise_;

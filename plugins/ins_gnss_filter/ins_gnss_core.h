@@ -140,8 +140,17 @@ class InsGnssCore {
   void queue(Pending pending);
   void applyDueMeasurements(Time up_to);
   void applyMeasurement(const Pending& pending);
-  UpdateDecision fuse(const Measurement& m, Time t, bool gate_this_kind);
+  /** noise_scale: the adaptive scale already applied to m's R (recorded in the decision). */
+  UpdateDecision fuse(const Measurement& m, Time t, bool gate_this_kind, double noise_scale = 1.0);
+  /** fuse() with R scaled by the estimator (gnss_noise_scale_adaptive), which then learns
+   *  from this epoch unless the gate re-admitted it after a lock-out or the vehicle stands. */
+  void fuseWithNoiseScale(Measurement m, Time t, bool gate_this_kind,
+                          NoiseScaleEstimator& estimator);
   void constraintUpdates();
+  /** A fix as one 3-D update or as horizontal then vertical (gnss_position_test). */
+  void fuseGnssPosition(const Measurement& m, Time t);
+  /** The levelled mean specific force of the stationarity window has a horizontal part. */
+  bool accelerating() const;
   bool gnssPositionCovariance(const GnssFix& fix, Eigen::Matrix3d& covariance_ned) const;
   Eigen::Matrix3d gnssVelocityCovariance(const GnssVelocity& velocity) const;
   void tryAlignment();
@@ -165,6 +174,8 @@ class InsGnssCore {
   Time last_imu_t_ = 0.0;              ///< stamp of the latest accepted sample
   ImuRatesFrd current_raw_;            ///< raw rates at state_.t (interpolated)
 
+  NoiseScaleEstimator gnss_position_noise_scale_, gnss_velocity_noise_scale_;
+  NoiseScaleEstimator gnss_horizontal_noise_scale_, gnss_vertical_noise_scale_;
   std::deque<Pending> pending_;
   std::optional<GnssFix> alignment_fix_;
   std::optional<GnssFix> alignment_previous_fix_;

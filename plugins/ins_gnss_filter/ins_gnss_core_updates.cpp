@@ -51,6 +51,7 @@ void InsGnssCore::processGnssVelocity(const GnssVelocity& velocity) {
     ++counters_.velocities_nonfinite_skipped;
     return;
   }
+  stationarity_.addGnssSpeed(velocity.t, velocity.velocity_enu_mps.head<2>().norm());
   if (!initialized_) {
     alignment_velocity_ = velocity;
     tryAlignment();
@@ -167,16 +168,16 @@ void InsGnssCore::applyMeasurement(const Pending& p) {
       if (!gnssPositionCovariance(p.fix, cov_ned)) ++counters_.fixes_default_covariance;
       const GeodeticRad fix =
           geodeticRadFromDeg(p.fix.latitude_deg, p.fix.longitude_deg, p.fix.height_m);
-      fuse(gnssPositionMeasurement(at, fix, cov_ned, lever_arm_imu_to_gnss_frd_m_), p.t,
-           params_.gate_gnss_position);
+      fuseGnssPosition(gnssPositionMeasurement(at, fix, cov_ned, lever_arm_imu_to_gnss_frd_m_), p.t);
       break;
     }
-    case Pending::Type::kGnssVelocity:
-      fuse(gnssVelocityMeasurement(at, nedFromEnu(p.velocity.velocity_enu_mps),
-                                   gnssVelocityCovariance(p.velocity), lever_arm_imu_to_gnss_frd_m_,
-                                   current_raw_),
-           p.t, params_.gate_gnss_velocity);
+    case Pending::Type::kGnssVelocity: {
+      fuseWithNoiseScale(gnssVelocityMeasurement(at, nedFromEnu(p.velocity.velocity_enu_mps),
+                                                 gnssVelocityCovariance(p.velocity),
+                                                 lever_arm_imu_to_gnss_frd_m_, current_raw_),
+                         p.t, params_.gate_gnss_velocity, gnss_velocity_noise_scale_);
       break;
+    }
     case Pending::Type::kVehicleSpeed: {
       const double variance = p.speed.variance_m2ps2 > 0.0
                                   ? p.speed.variance_m2ps2
@@ -193,7 +194,59 @@ void InsGnssCore::applyMeasurement(const Pending& p) {
   }
 }
 
-UpdateDecision InsGnssCore::fuse(const Measurement& m, Time t, bool gate_this_kind) {
+namespace {
+
+/** The rows [first, first + count) of a measurement, as a measurement of `kind`. */
+Measurement rowsOf(const Measurement& m, int first, int count, UpdateKind kind) {
+  Measurement out(kind, count);
+  out.innovation = m.innovation.segment(first, count);
+  out.jacobian = m.jacobian.middleRows(first, count);
+  out.noise_covariance = m.noise_covariance.block(first, first, count, count);
+  return out;
+}
+
+}  // namespace
+
+void InsGnssCore::fuseGnssPosition(const Measurement& m, Time t) {
+  if (params_.gnss_position_test == "joint") {
+    fuseWithNoiseScale(m, t, params_.gate_gnss_position, gnss_position_noise_scale_);
+    return;
+  }
+  // Sequential updates equal the joint one for a block-diagonal R (NavSatFix covariances are
+  // diagonal; a horizontal-vertical cross term is dropped). The vertical innovation is moved
+  // by what the horizontal update corrected, to first order.
+  const InsState before = state_;
+  fuseWithNoiseScale(rowsOf(m, 0, 2, UpdateKind::kGnssHorizontal), t, params_.gate_gnss_position,
+                     gnss_horizontal_noise_scale_);
+  if (!initialized_) return;
+  Measurement vertical = rowsOf(m, 2, 1, UpdateKind::kGnssVertical);
+  vertical.innovation -= vertical.jacobian * errorStateBetween(before, state_);
+  fuseWithNoiseScale(vertical, t, params_.gate_gnss_position, gnss_vertical_noise_scale_);
+}
+
+void InsGnssCore::fuseWithNoiseScale(Measurement m, Time t, bool gate_this_kind,
+                                     NoiseScaleEstimator& estimator) {
+  if (!params_.gnss_noise_scale_adaptive) {
+    fuse(m, t, gate_this_kind);
+    return;
+  }
+  const Eigen::Matrix<double, Eigen::Dynamic, kStateCount, 0, kMaxMeasurementDim, kStateCount> hp =
+      m.jacobian.lazyProduct(ekf_.covariance());
+  const Measurement::Noise predicted_hpht = hp.lazyProduct(m.jacobian.transpose());
+  const Measurement::Noise reported_r = m.noise_covariance;
+  const double scale = estimator.scale();  // from the epochs before this one
+  m.noise_covariance *= scale;
+  const UpdateDecision decision = fuse(m, t, gate_this_kind, scale);
+  // A re-admission after a lock-out means the guard found the prediction drifted: that
+  // innovation is INS error, not receiver noise, and must not inflate the receiver's R. While
+  // the vehicle stands, the antenna's multipath error is frozen and the filter sits on it:
+  // the innovations are ~0 whatever the receiver's real error, so they would deflate R.
+  if (decision.reason != DecisionReason::kReadmittedAfterLockout && !was_stationary_)
+    estimator.add(m.innovation, predicted_hpht, reported_r);
+}
+
+UpdateDecision InsGnssCore::fuse(const Measurement& m, Time t, bool gate_this_kind,
+                                 double noise_scale) {
   const bool gated = params_.fault_isolation_enabled && gate_this_kind;
   std::optional<InsState> before;
   std::optional<CovarianceMatrix> covariance_before;
@@ -201,7 +254,8 @@ UpdateDecision InsGnssCore::fuse(const Measurement& m, Time t, bool gate_this_ki
     before = state_;
     covariance_before = ekf_.covariance();
   }
-  const UpdateDecision decision = ekf_.update(m, t, gated, state_);
+  UpdateDecision decision = ekf_.update(m, t, gated, state_);
+  decision.noise_scale = noise_scale;
   recordDecision(decision);
   if (!decision.accepted) {
     ++counters_.updates_rejected;
@@ -222,12 +276,31 @@ UpdateDecision InsGnssCore::fuse(const Measurement& m, Time t, bool gate_this_ki
   return decision;
 }
 
+bool InsGnssCore::accelerating() const {
+  const double g = normalGravity_mps2(state_.latitude_rad, state_.height_m);
+  ImuRatesFrd mean;
+  mean.specific_force_frd_mps2 = stationarity_.meanSpecificForceFrd();
+  const Eigen::Vector3d f_ned =
+      state_.q_ned_from_frd * compensateImu(mean, state_.imu_errors).specific_force_frd_mps2;
+  const CovarianceMatrix& p = ekf_.covariance();
+  const double bias_sigma = std::sqrt(std::max(p(StateIndex::kAccelBias, StateIndex::kAccelBias),
+                                               p(StateIndex::kAccelBias + 1,
+                                                 StateIndex::kAccelBias + 1)));
+  const double tilt_sigma = std::sqrt(std::max(p(StateIndex::kAttitude, StateIndex::kAttitude),
+                                               p(StateIndex::kAttitude + 1,
+                                                 StateIndex::kAttitude + 1)));
+  const double allowed = params_.stationarity.max_horizontal_accel_mps2 +
+                         3.0 * (bias_sigma + g * tilt_sigma);
+  return f_ned.head<2>().norm() > allowed;
+}
+
 void InsGnssCore::constraintUpdates() {
   const Time t = state_.t;
   // An IMU-only detector cannot tell a smooth cruise from a stop: trust it only at low speed.
   const bool stationary = stationarity_.isStationary(t, state_.imu_errors.gyro_bias_frd_radps) &&
                           (stationarity_.usesVehicleSpeed(t) ||
-                           state_.velocity_ned_mps.norm() <= params_.zupt_max_filter_speed_mps);
+                           (state_.velocity_ned_mps.norm() <= params_.zupt_max_filter_speed_mps &&
+                            !accelerating()));
   if (stationary && !was_stationary_)
     zihr_reference_heading_rad_ = headingRad(state_.q_ned_from_frd);
   was_stationary_ = stationary;

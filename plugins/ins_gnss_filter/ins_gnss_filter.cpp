@@ -40,7 +40,7 @@ void InsGnssFilter::initialize(const mrpt::containers::yaml& params,
         fs::path(context.output_dir) / ("fault_isolation_" + params_.solution_name + ".csv");
     decisions_csv_ = std::make_unique<std::ofstream>(path);
     if (!*decisions_csv_) throw std::runtime_error("cannot write " + path.string());
-    *decisions_csv_ << "time_s,update,dim,lambda,threshold,accepted,reason,r_inflation\n";
+    *decisions_csv_ << "time_s,update,dim,lambda,threshold,accepted,reason,r_inflation,noise_scale,covariance_inflation\n";
   }
 }
 
@@ -125,9 +125,10 @@ void InsGnssFilter::writeDecisions() {
   if (!decisions_csv_) return;
   for (const auto& d : decisions) {
     char line[256];
-    std::snprintf(line, sizeof(line), "%.4f,%s,%d,%.4f,%.4f,%d,%s,%.3f\n", d.t, ins::toString(d.kind),
-                  d.dim, d.lambda, d.threshold, d.accepted ? 1 : 0, ins::toString(d.reason),
-                  d.r_inflation);
+    std::snprintf(line, sizeof(line), "%.4f,%s,%d,%.4f,%.4f,%d,%s,%.3f,%.3f,%.3f\n", d.t,
+                  ins::toString(d.kind), d.dim, d.lambda, d.threshold, d.accepted ? 1 : 0,
+                  ins::toString(d.reason), d.r_inflation, d.noise_scale,
+                  d.covariance_inflation);
     *decisions_csv_ << line;
   }
 }

@@ -4,6 +4,7 @@
 #include "error_dynamics.h"
 #include "error_state_ekf.h"
 #include "imu_grades.h"
+#include "noise_scale_estimator.h"
 #include "stationarity_detector.h"
 
 #include <string>
@@ -48,9 +49,20 @@ struct InsGnssParams {
   /** NMEA-derived velocities (RMC) carry no vertical component (up = 0): weak by default. */
   double gnss_velocity_default_vertical_sigma_mps = 1.0;
   double gnss_velocity_min_sigma_mps = 0.02;
+  /** Scale overconfident reported GNSS covariances from the recent innovations (robust
+   *  covariance matching, noise_scale_estimator.h); off: the reported covariance as it is. */
+  bool gnss_noise_scale_adaptive = false;
+  NoiseScaleParams gnss_noise_scale;
+  /** "joint": a fix is one 3-D update (paper eq. 12); "horizontal_vertical": its horizontal and
+   *  vertical parts are gated, fused and noise-scaled separately (receivers' vertical errors,
+   *  NLOS height jumps and their overconfidence differ from the horizontal ones). */
+  std::string gnss_position_test = "joint";
 
   // Vehicle constraints and speed.
   std::vector<double> imu_mounting_rpy_deg = {0.0, 0.0, 0.0};  ///< imu_link in base_link (FLU)
+  /** Prior sigma of the pitch and yaw error of that boresight, estimated from NHC and speed
+   *  (states 22, 23); 0: the configured mounting is taken as exact. */
+  double imu_mounting_sigma_deg = 0.0;
   std::vector<double> lever_arm_imu_to_rear_axle_m = {0.0, 0.0, 0.0};  ///< body FLU
   bool use_nhc = true;
   double nhc_sigma_lateral_mps = 0.1;
@@ -128,7 +140,13 @@ struct InsGnssParams {
     v.number("gnss_velocity_default_vertical_sigma_mps", gnss_velocity_default_vertical_sigma_mps,
              1e-4, 100.0);
     v.number("gnss_velocity_min_sigma_mps", gnss_velocity_min_sigma_mps, 0.0, 100.0);
+    v.choice("gnss_position_test", gnss_position_test, {"joint", "horizontal_vertical"});
+    v.boolean("gnss_noise_scale_adaptive", gnss_noise_scale_adaptive);
+    v.integer("gnss_noise_scale_window_epochs", gnss_noise_scale.window_epochs, 1, 100000);
+    v.integer("gnss_noise_scale_min_epochs", gnss_noise_scale.min_epochs, 1, 100000);
+    v.number("gnss_noise_scale_max", gnss_noise_scale.max_scale, 1.0, 1e8);
     v.vector("imu_mounting_rpy_deg", imu_mounting_rpy_deg, 3);
+    v.number("imu_mounting_sigma_deg", imu_mounting_sigma_deg, 0.0, 20.0);
     v.vector("lever_arm_imu_to_rear_axle_m", lever_arm_imu_to_rear_axle_m, 3);
     v.boolean("use_nhc", use_nhc);
     v.number("nhc_sigma_lateral_mps", nhc_sigma_lateral_mps, 1e-4, 100.0);
@@ -155,10 +173,15 @@ struct InsGnssParams {
     v.number("stationary_max_gyro_mean_radps", stationarity.max_gyro_mean_radps, 0.0, 10.0);
     v.number("stationary_max_speed_mps", stationarity.max_speed_mps, 0.0, 10.0);
     v.number("stationary_speed_timeout_s", stationarity.speed_timeout_s, 0.0, 60.0);
+    v.number("stationary_max_gnss_speed_mps", stationarity.max_gnss_speed_mps, 0.0, 100.0);
+    v.number("stationary_gnss_speed_timeout_s", stationarity.gnss_speed_timeout_s, 0.0, 60.0);
+    v.number("stationary_max_horizontal_accel_mps2", stationarity.max_horizontal_accel_mps2, 0.0,
+             100.0);
     v.boolean("fault_isolation_enabled", fault_isolation_enabled);
     v.number("fault_isolation_probability", gate.probability, 0.5, 0.999999);
     v.integer("lockout_rejection_count", gate.lockout_rejection_count, 1, 100000);
     v.number("lockout_covariance_growth_ratio", gate.lockout_covariance_growth_ratio, 1.0, 1e6);
+    v.boolean("lockout_inflate_covariance", gate.lockout_inflate_covariance);
     v.number("lockout_min_r_inflation", gate.lockout_min_r_inflation, 1.0, 1e6);
     v.boolean("gate_gnss_position", gate_gnss_position);
     v.boolean("gate_gnss_velocity", gate_gnss_velocity);

@@ -47,6 +47,9 @@ void injectErrorState(const ErrorVector& error, InsState& state) {
   e.accel_scale += error.segment<3>(StateIndex::kAccelScale);
   e.gyro_scale += error.segment<3>(StateIndex::kGyroScale);
   state.vehicle_speed_scale += error(StateIndex::kSpeedScale);
+  const Eigen::Vector3d mounting(0.0, error(StateIndex::kMounting), error(StateIndex::kMounting + 1));
+  state.q_mounting_correction =
+      (quaternionFromRotationVector(mounting) * state.q_mounting_correction).normalized();
 }
 
 ErrorVector errorStateBetween(const InsState& from, const InsState& to) {
@@ -69,6 +72,10 @@ ErrorVector errorStateBetween(const InsState& from, const InsState& to) {
       to.imu_errors.accel_scale - from.imu_errors.accel_scale;
   error.segment<3>(StateIndex::kGyroScale) = to.imu_errors.gyro_scale - from.imu_errors.gyro_scale;
   error(StateIndex::kSpeedScale) = to.vehicle_speed_scale - from.vehicle_speed_scale;
+  error.segment<2>(StateIndex::kMounting) =
+      rotationVectorFromQuaternion(to.q_mounting_correction *
+                                   from.q_mounting_correction.conjugate())
+          .tail<2>();
   return error;
 }
 
@@ -78,7 +85,7 @@ bool isFinite(const InsState& s) {
          s.q_ned_from_frd.coeffs().allFinite() && s.imu_errors.accel_bias_frd_mps2.allFinite() &&
          s.imu_errors.gyro_bias_frd_radps.allFinite() && s.imu_errors.accel_scale.allFinite() &&
          s.imu_errors.gyro_scale.allFinite() && std::isfinite(s.vehicle_speed_scale) &&
-         std::abs(s.latitude_rad) < 0.5 * kPi;
+         s.q_mounting_correction.coeffs().allFinite() && std::abs(s.latitude_rad) < 0.5 * kPi;
 }
 
 }  // namespace ins_ndt_fdie::ins

@@ -11,11 +11,13 @@ namespace ins_ndt_fdie::ins {
 /** The paper's eq. 1: [dr dv dphi ba bg sa sg], 3 each. */
 constexpr int kPaperStateCount = 21;
 /**
- * One state beyond the paper: the vehicle-speed scale factor (index 21). Only the vehicle
- * speed update observes it; without speed input it is uncorrelated with the other states and
- * inert (zero noise, so its variance does not grow), so the filter is the paper's 21-state EKF.
+ * Three states beyond the paper: the vehicle-speed scale factor (index 21) and the pitch and
+ * yaw misalignment of the IMU in the vehicle (22, 23: the boresight error of the configured
+ * imu_mounting_rpy_deg). Only the vehicle speed and NHC updates observe them; without those
+ * updates (or with zero initial variance) they are uncorrelated with the other states and
+ * inert (zero noise), so the filter is the paper's 21-state EKF.
  */
-constexpr int kStateCount = 22;
+constexpr int kStateCount = 24;
 
 /** First index of each 3-vector block of the error state. */
 struct StateIndex {
@@ -27,6 +29,7 @@ struct StateIndex {
   static constexpr int kAccelScale = 15;  ///< fraction
   static constexpr int kGyroScale = 18;   ///< fraction
   static constexpr int kSpeedScale = 21;  ///< fraction (measured = (1 + k) * true speed)
+  static constexpr int kMounting = 22;    ///< 2: vehicle-frame pitch, yaw misalignment [rad]
 };
 
 using ErrorVector = Eigen::Matrix<double, kStateCount, 1>;
@@ -53,6 +56,11 @@ struct InsState {
   Eigen::Quaterniond q_ned_from_frd = Eigen::Quaterniond::Identity();
   ImuErrors imu_errors;
   double vehicle_speed_scale = 0.0;
+  /**
+   * Estimated correction of the configured boresight: C_vehicle_from_imu = C(q) C_configured.
+   * Errors (pitch, yaw about the vehicle y and z axes) are injected as q <- Exp([0 dp dy]) q.
+   */
+  Eigen::Quaterniond q_mounting_correction = Eigen::Quaterniond::Identity();
 };
 
 /**

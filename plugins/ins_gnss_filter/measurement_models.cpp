@@ -13,6 +13,7 @@ constexpr int kV = StateIndex::kVelocity;
 constexpr int kA = StateIndex::kAttitude;
 constexpr int kBg = StateIndex::kGyroBias;
 constexpr int kSg = StateIndex::kGyroScale;
+constexpr int kMount = StateIndex::kMounting;
 
 GeodeticRad positionOf(const InsState& s) { return {s.latitude_rad, s.longitude_rad, s.height_m}; }
 
@@ -118,10 +119,14 @@ Measurement zihrMeasurement(const InsState& s, double reference_heading_rad, dou
   return m;
 }
 
+Eigen::Matrix3d vehicleFromImu(const InsState& s, const VehicleMounting& mounting) {
+  return s.q_mounting_correction.toRotationMatrix() * mounting.c_vehicle_from_imu;
+}
+
 Eigen::Vector3d constraintPointVelocityVehicleFrame(const InsState& s,
                                                     const VehicleMounting& mounting,
                                                     const ImuRatesFrd& raw_rates) {
-  return mounting.c_vehicle_from_imu *
+  return vehicleFromImu(s, mounting) *
          bodyVelocityOfPoint(s, mounting.lever_arm_imu_to_constraint_point_frd_m, raw_rates).value;
 }
 
@@ -131,12 +136,16 @@ Measurement nhcMeasurement(const InsState& s, const VehicleMounting& mounting,
   Measurement m(UpdateKind::kNhc, 2);
   const BodyVelocityJacobian j =
       bodyVelocityOfPoint(s, mounting.lever_arm_imu_to_constraint_point_frd_m, raw_rates);
-  const Eigen::Matrix<double, 2, 3> select = mounting.c_vehicle_from_imu.bottomRows<2>();
-  m.innovation = -select * j.value;
+  const Eigen::Matrix3d c_vb = vehicleFromImu(s, mounting);
+  const Eigen::Matrix<double, 2, 3> select = c_vb.bottomRows<2>();
+  const Eigen::Vector3d u_vehicle = c_vb * j.value;
+  m.innovation = -u_vehicle.tail<2>();
   m.jacobian.block<2, 3>(0, kV) = select * j.d_velocity;
   m.jacobian.block<2, 3>(0, kA) = select * j.d_attitude;
   m.jacobian.block<2, 3>(0, kBg) = select * j.d_gyro_bias;
   m.jacobian.block<2, 3>(0, kSg) = select * j.d_gyro_scale;
+  // u(e) = Exp([0 e]) u: du/de = -[u x] (pitch, yaw columns), H = du/de.
+  m.jacobian.block<2, 2>(0, kMount) = -skew(u_vehicle).block<2, 2>(1, 1);
   m.noise_covariance(0, 0) = sigma_lateral_mps * sigma_lateral_mps;
   m.noise_covariance(1, 1) = sigma_vertical_mps * sigma_vertical_mps;
   return m;
@@ -148,15 +157,18 @@ Measurement vehicleSpeedMeasurement(const InsState& s, const VehicleMounting& mo
   Measurement m(UpdateKind::kVehicleSpeed, 1);
   const BodyVelocityJacobian j =
       bodyVelocityOfPoint(s, mounting.lever_arm_imu_to_constraint_point_frd_m, raw_rates);
-  const Eigen::RowVector3d forward = mounting.c_vehicle_from_imu.row(0);
+  const Eigen::Matrix3d c_vb = vehicleFromImu(s, mounting);
+  const Eigen::RowVector3d forward = c_vb.row(0);
   const double scale = 1.0 + s.vehicle_speed_scale;
   const double forward_speed = forward * j.value;
+  const Eigen::Vector3d u_vehicle = c_vb * j.value;
   m.innovation(0) = speed_mps - scale * forward_speed;
   m.jacobian.block<1, 3>(0, kV) = scale * forward * j.d_velocity;
   m.jacobian.block<1, 3>(0, kA) = scale * forward * j.d_attitude;
   m.jacobian.block<1, 3>(0, kBg) = scale * forward * j.d_gyro_bias;
   m.jacobian.block<1, 3>(0, kSg) = scale * forward * j.d_gyro_scale;
   m.jacobian(0, StateIndex::kSpeedScale) = forward_speed;
+  m.jacobian.block<1, 2>(0, kMount) = -scale * skew(u_vehicle).block<1, 2>(0, 1);
   m.noise_covariance(0, 0) = variance_m2ps2;
   return m;
 }

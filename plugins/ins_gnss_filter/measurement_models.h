@@ -42,12 +42,20 @@ double headingRad(const Eigen::Quaterniond& q_ned_from_frd);
 /** Zero integrated heading rate: heading equals the heading at the start of the stop. */
 Measurement zihrMeasurement(const InsState& state, double reference_heading_rad, double sigma_rad);
 
+/** The boresight vehicle <- IMU: the configured mounting with the state's estimated correction. */
+Eigen::Matrix3d vehicleFromImu(const InsState& state, const VehicleMounting& mounting);
+
 /** Vehicle-frame velocity of the constraint point (rear axle): C_vb (C^T v + w x l). */
 Eigen::Vector3d constraintPointVelocityVehicleFrame(const InsState& state,
                                                     const VehicleMounting& mounting,
                                                     const ImuRatesFrd& raw_rates);
 
-/** Non-holonomic constraint: lateral and vertical vehicle velocity are zero (2 rows). */
+/**
+ * Non-holonomic constraint: lateral and vertical vehicle velocity are zero (2 rows). The
+ * mounting columns make the boresight pitch and yaw observable whenever the vehicle moves
+ * (d u_vehicle / d e = -[u_vehicle x]: a yaw error shows as lateral, a pitch error as vertical
+ * velocity proportional to the speed).
+ */
 Measurement nhcMeasurement(const InsState& state, const VehicleMounting& mounting,
                            const ImuRatesFrd& raw_rates, double sigma_lateral_mps,
                            double sigma_vertical_mps);

@@ -45,10 +45,15 @@ void StationarityDetector::addVehicleSpeed(Time t, double speed_mps) {
   last_speed_mps_ = speed_mps;
 }
 
+void StationarityDetector::addGnssSpeed(Time t, double speed_mps) {
+  last_gnss_speed_t_ = t;
+  last_gnss_speed_mps_ = speed_mps;
+}
+
 void StationarityDetector::reset() {
   window_.clear();
   recomputeSums();
-  last_speed_t_ = -1e300;
+  last_speed_t_ = last_gnss_speed_t_ = -1e300;
 }
 
 bool StationarityDetector::windowFull() const {
@@ -73,7 +78,9 @@ bool StationarityDetector::imuDetectorStationary(const Eigen::Vector3d& gyro_bia
 
 bool StationarityDetector::isStationary(Time t, const Eigen::Vector3d& gyro_bias_frd_radps) const {
   if (usesVehicleSpeed(t)) return std::abs(last_speed_mps_) <= params_.max_speed_mps;
-  return imuDetectorStationary(gyro_bias_frd_radps);
+  const bool gnss_says_moving = std::abs(t - last_gnss_speed_t_) <= params_.gnss_speed_timeout_s &&
+                                last_gnss_speed_mps_ > params_.max_gnss_speed_mps;
+  return !gnss_says_moving && imuDetectorStationary(gyro_bias_frd_radps);
 }
 
 Eigen::Vector3d StationarityDetector::meanSpecificForceFrd() const {

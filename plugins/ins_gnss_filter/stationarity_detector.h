@@ -16,6 +16,15 @@ struct StationarityParams {
   double max_gyro_mean_radps = 0.1;
   double max_speed_mps = 0.05;   ///< vehicle speed below this is a stop
   double speed_timeout_s = 0.5;  ///< vehicle speed older than this: fall back to the IMU
+  /** Without vehicle speed, a GNSS (Doppler) speed above this vetoes the IMU detector: a
+   *  smooth, vibration-free start or creep looks like a stop to accelerometer variance. */
+  double max_gnss_speed_mps = 0.5;
+  double gnss_speed_timeout_s = 1.5;  ///< GNSS speed older than this: no veto (1 Hz receivers)
+  /** Without vehicle speed, once aligned: the window's mean specific force, bias-compensated
+   *  and levelled with the filter attitude, must have no horizontal part above this plus 3
+   *  sigma of the accelerometer bias and tilt estimates (a stop has no acceleration; a smooth
+   *  braking or start, which variance alone misses, has). */
+  double max_horizontal_accel_mps2 = 0.15;
 };
 
 class StationarityDetector {
@@ -24,9 +33,12 @@ class StationarityDetector {
 
   void addImu(const ImuRatesFrd& raw);
   void addVehicleSpeed(Time t, double speed_mps);
+  /** Horizontal GNSS speed (only a veto of the IMU detector, see max_gnss_speed_mps). */
+  void addGnssSpeed(Time t, double speed_mps);
   void reset();
 
-  /** Speed-based when a recent speed is known, else the IMU detector. */
+  /** Speed-based when a recent vehicle speed is known, else the IMU detector unless a recent
+   *  GNSS speed says the vehicle moves. */
   bool isStationary(Time t, const Eigen::Vector3d& gyro_bias_frd_radps) const;
   bool usesVehicleSpeed(Time t) const;
   bool imuDetectorStationary(const Eigen::Vector3d& gyro_bias_frd_radps) const;
@@ -45,6 +57,8 @@ class StationarityDetector {
   int pops_since_recompute_ = 0;
   Time last_speed_t_ = -1e300;
   double last_speed_mps_ = 0.0;
+  Time last_gnss_speed_t_ = -1e300;
+  double last_gnss_speed_mps_ = 0.0;
 };
 
 }  // namespace ins_ndt_fdie::ins

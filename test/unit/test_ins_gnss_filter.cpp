@@ -8,7 +8,9 @@
 #include "../../plugins/ins_gnss_filter/initial_alignment.h"
 #include "../../plugins/ins_gnss_filter/ins_gnss_core.h"
 #include "../../plugins/ins_gnss_filter/measurement_models.h"
+#include "../../plugins/ins_gnss_filter/noise_scale_estimator.h"
 #include "../../plugins/ins_gnss_filter/rts_smoother.h"
+#include "../../plugins/ins_gnss_filter/stationarity_detector.h"
 #include "../../plugins/ins_gnss_filter/strapdown.h"
 #include "../../src/sim/gnss_generator.h"
 #include "../../src/sim/imu_generator.h"
@@ -82,6 +84,7 @@ InsState genericState() {
   s.imu_errors.accel_scale = Eigen::Vector3d(1e-4, -2e-4, 3e-4);
   s.imu_errors.gyro_scale = Eigen::Vector3d(-1e-4, 2e-4, 1e-4);
   s.vehicle_speed_scale = 0.01;
+  s.q_mounting_correction = ins::quaternionFromRotationVector(Eigen::Vector3d(0.0, 0.02, -0.03));
   return s;
 }
 
@@ -438,6 +441,7 @@ TEST(Chi2Test, LockoutGuardReadmitsWithInflatedR) {
   ins::InnovationGateParams gate;
   gate.lockout_rejection_count = 3;
   gate.lockout_covariance_growth_ratio = 1.5;
+  gate.lockout_inflate_covariance = false;  // the bounded-pull variant
   ins::ErrorStateEkf ekf(ins::ProcessNoise{}, gate);
   InsState state = genericState();
   auto measurement = [](double innovation) {
@@ -467,6 +471,65 @@ TEST(Chi2Test, LockoutGuardReadmitsWithInflatedR) {
   for (int i = 0; i < 10; ++i) {
     EXPECT_FALSE(steady.update(measurement(50.0), i, true, state).accepted);
   }
+}
+
+TEST(Chi2Test, LockoutGuardReadmitsAfterAnOutageAndKeepsReadmitting) {
+  // The covariance grew during an outage (before the first rejection): measured against the
+  // last gate pass, the guard re-admits after the count, then every further rejection.
+  ins::InnovationGateParams gate;
+  gate.lockout_rejection_count = 3;
+  ins::ErrorStateEkf ekf(ins::ProcessNoise{}, gate);
+  InsState state = genericState();
+  auto measurement = [](double innovation) {
+    ins::Measurement m(ins::UpdateKind::kGnssPosition, 1);
+    m.innovation(0) = innovation;
+    m.jacobian(0, 0) = 1.0;
+    m.noise_covariance(0, 0) = 1.0;
+    return m;
+  };
+  auto with_variance = [&ekf](double variance) {
+    CovarianceMatrix p = CovarianceMatrix::Identity() * 1e-6;
+    p(0, 0) = variance;
+    ekf.setCovariance(p);
+  };
+  with_variance(1.0);
+  EXPECT_EQ(ekf.update(measurement(0.5), 0.0, true, state).reason,
+            ins::DecisionReason::kAccepted);
+  std::vector<ins::DecisionReason> reasons;
+  for (int i = 1; i <= 5; ++i) {
+    with_variance(10.0);  // the same grown covariance each time (the outage is over)
+    reasons.push_back(ekf.update(measurement(30.0), i, true, state).reason);
+  }
+  EXPECT_EQ(reasons[0], ins::DecisionReason::kRejectedChi2);
+  EXPECT_EQ(reasons[1], ins::DecisionReason::kRejectedChi2);
+  for (int i = 2; i < 5; ++i) EXPECT_EQ(reasons[i], ins::DecisionReason::kReadmittedAfterLockout);
+  // Default policy: the navigation covariance is inflated so that the innovation sits at the
+  // gate: 30² / (a 10 + 1) = threshold.
+  {
+    ins::ErrorStateEkf fresh(ins::ProcessNoise{}, gate);
+    CovarianceMatrix p = CovarianceMatrix::Identity() * 1e-6;
+    p(0, 0) = 1.0;
+    fresh.setCovariance(p);
+    fresh.update(measurement(0.5), 0.0, true, state);
+    ins::UpdateDecision last;
+    for (int i = 1; i <= 3; ++i) {
+      p = CovarianceMatrix::Identity() * 1e-6;
+      p(0, 0) = 10.0;
+      fresh.setCovariance(p);
+      last = fresh.update(measurement(30.0), i, true, state);
+    }
+    const double threshold = ins::chi2Quantile(0.99, 1);
+    EXPECT_EQ(last.reason, ins::DecisionReason::kReadmittedAfterLockout);
+    EXPECT_EQ(last.r_inflation, 1.0);
+    EXPECT_NEAR(last.covariance_inflation, (900.0 / threshold - 1.0) / 10.0, 1e-6);
+  }
+  // A measurement inside the gate resets the guard: the next outlier is rejected again.
+  with_variance(1.0);
+  EXPECT_EQ(ekf.update(measurement(0.5), 6.0, true, state).reason,
+            ins::DecisionReason::kAccepted);
+  with_variance(10.0);
+  EXPECT_EQ(ekf.update(measurement(30.0), 7.0, true, state).reason,
+            ins::DecisionReason::kRejectedChi2);
 }
 
 // ------------------------------------------------------------------------------------------
@@ -532,6 +595,114 @@ sim::GnssGeneratorParams nominalGnss() {
   p.velocity_white_sigma_mps = 0.05;
   p.reported_velocity_sigma_mps = 0.05;
   return p;
+}
+
+TEST(NoiseScaleEstimatorTest, RecoversTheOverconfidenceFactorDespiteOutliers) {
+  // Innovations of a receiver whose real covariance is 100 x the reported one (10 x sigma),
+  // with 40 % gross outliers: the median matching finds s with H P H^T + s R consistent.
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> normal;
+  const double true_scale = 100.0;
+  ins::Measurement::Noise r = Eigen::Vector3d(0.01, 0.01, 0.04).asDiagonal();
+  ins::Measurement::Noise hpht = Eigen::Matrix3d::Identity() * 0.05;
+  ins::NoiseScaleParams params;
+  params.window_epochs = 200;
+  ins::NoiseScaleEstimator estimator(params);
+  EXPECT_EQ(estimator.scale(), 1.0);
+  for (int k = 0; k < 200; ++k) {
+    const Eigen::Matrix3d s = hpht + true_scale * r;
+    Eigen::Vector3d nu = s.llt().matrixL() * Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
+    if (k % 5 < 2) nu += Eigen::Vector3d(30.0, -20.0, 50.0);  // NLOS jumps
+    ins::Measurement::Vector innovation = nu;
+    estimator.add(innovation, hpht, r);
+    if (k == 3) EXPECT_EQ(estimator.scale(), 1.0);  // fewer than min_epochs
+  }
+  std::printf("[ measured ] noise scale with 40 %% outliers: %.1f (true %.0f)\n", estimator.scale(),
+              true_scale);
+  // The outliers shift the median up (60 % inliers: the 5/6 quantile of the inliers).
+  EXPECT_GT(estimator.scale(), 0.7 * true_scale);
+  EXPECT_LT(estimator.scale(), 2.5 * true_scale);
+  // Consistent innovations: never below the reported covariance.
+  ins::NoiseScaleEstimator honest(params);
+  for (int k = 0; k < 50; ++k) {
+    ins::Measurement::Vector innovation =
+        Eigen::Vector3d(normal(rng), normal(rng), normal(rng)) * 0.01;
+    honest.add(innovation, hpht, r);
+  }
+  EXPECT_EQ(honest.scale(), 1.0);
+}
+
+TEST(StationarityTest, GnssSpeedVetoesTheImuDetector) {
+  ins::StationarityParams params;
+  ins::StationarityDetector detector(params);
+  for (int k = 0; k <= 100; ++k) {  // a perfectly quiet IMU (no vibration) for 1 s
+    ins::ImuRatesFrd raw;
+    raw.t = k * 0.01;
+    raw.specific_force_frd_mps2 = Eigen::Vector3d(0.0, 0.0, -9.8);
+    detector.addImu(raw);
+  }
+  const Eigen::Vector3d no_bias = Eigen::Vector3d::Zero();
+  EXPECT_TRUE(detector.isStationary(1.0, no_bias));
+  detector.addGnssSpeed(0.5, 1.2);  // the receiver says 1.2 m/s
+  EXPECT_FALSE(detector.isStationary(1.0, no_bias));
+  detector.addGnssSpeed(0.6, 0.1);  // creeping below the threshold: the IMU decides
+  EXPECT_TRUE(detector.isStationary(1.0, no_bias));
+  detector.addGnssSpeed(0.7, 1.2);
+  EXPECT_TRUE(detector.isStationary(0.7 + params.gnss_speed_timeout_s + 0.1, no_bias));  // stale
+}
+
+TEST(StationarityTest, SmoothBrakingIsNotAStop) {
+  // A vibration-free IMU braking at 0.5 m/s² from 1 m/s: variance alone calls it a stop; the
+  // levelled mean specific force (0.5 m/s² horizontal) does not. Then parked: a stop.
+  const sim::StraightLineTrajectory braking(0.0, 1.9, {0.0, 0.0, 0.0}, 0.4, 0.0, 0.0, 1.0, -0.5);
+  const sim::StraightLineTrajectory parked(1.9, 5.0, braking.at(1.9).position_enu_m, 0.4, 0.0,
+                                           0.0, 0.0, 0.0);
+  const sim::ImuGenerator generator(kDatum, sim::ImuGeneratorParams::noiseFree(100.0));
+  ins::InsGnssParams params = tacticalParams();
+  params.zupt_max_filter_speed_mps = 2.0;  // only the acceleration test can refuse
+  // A filter levelled to 0.05 deg (as after a drive): the allowance is 0.15 + 3 (bias + g tilt)
+  // sigma = 0.19 m/s² (with the default 2 deg it is 1.2 m/s²: no test before convergence).
+  params.initial_roll_pitch_sigma_deg = 0.05;
+  ins::InsGnssCore core(params);
+  core.setDatum(kDatum);
+  core.initializeFromReference(braking.at(0.0).navState());
+  int stationary_while_braking = 0, stationary_parked = 0;
+  for (int k = 1; k <= 500; ++k) {
+    const double t = k * 0.01;
+    core.processImu(generator.idealSample(t < 1.9 ? braking.at(t) : parked.at(t)));
+    if (t > 0.6 && t < 1.8) stationary_while_braking += core.isStationary();
+    if (t > 3.0) stationary_parked += core.isStationary();
+  }
+  EXPECT_EQ(stationary_while_braking, 0);
+  EXPECT_GT(stationary_parked, 190);
+}
+
+TEST(ErrorStateEkfBadInputTest, HorizontalVerticalTestKeepsTheHorizontalOfAHeightOutlier) {
+  const sim::SplineTrajectory loop =
+      sim::SplineTrajectory::rectangleLoop(0.0, 300.0, 150.0, 10.0, 2);
+  SimulatedDrive drive = simulateLoop(40.0, 9, 1.0, nominalGnss(), loop);
+  for (sim::GnssEpoch& e : drive.gnss)
+    if (std::abs(e.fix.t - 30.0) < 1e-9) e.fix.height_m += 50.0;  // an NLOS height jump
+  const auto decisions_at_30s = [&](const std::string& test) {
+    ins::InsGnssParams params = tacticalParams();
+    params.gnss_position_test = test;
+    ins::InsGnssCore core(params);
+    core.setDatum(kDatum);
+    core.initializeFromReference(loop.at(0.0).navState());
+    feedInOrder(core, drive.imu, drive.gnss, true);
+    std::map<ins::UpdateKind, bool> accepted;
+    for (const ins::UpdateDecision& d : core.decisions())
+      if (std::abs(d.t - 30.0) < 1e-9 && d.kind != ins::UpdateKind::kGnssVelocity)
+        accepted[d.kind] = d.accepted;
+    return accepted;
+  };
+  const auto joint = decisions_at_30s("joint");
+  ASSERT_EQ(joint.count(ins::UpdateKind::kGnssPosition), 1u);
+  EXPECT_FALSE(joint.at(ins::UpdateKind::kGnssPosition));  // the whole fix is lost
+  const auto split = decisions_at_30s("horizontal_vertical");
+  ASSERT_EQ(split.count(ins::UpdateKind::kGnssHorizontal), 1u);
+  EXPECT_TRUE(split.at(ins::UpdateKind::kGnssHorizontal));
+  EXPECT_FALSE(split.at(ins::UpdateKind::kGnssVertical));
 }
 
 TEST(ErrorStateEkfBadInputTest, FarAwayFixIsIsolatedNotFused) {
@@ -792,6 +963,43 @@ TEST(ErrorStateEkfConstraintsTest, NhcUsesTheImuMountingBoresight) {
   EXPECT_GE(right, 0.0);
   EXPECT_LT(right, 1e-3);
   EXPECT_GT(wrong, 10.0);
+}
+
+/** Pitch and yaw [deg] of the boresight error left after a drive with a misaligned IMU. */
+Eigen::Vector2d residualMisalignment_deg(double mounting_sigma_deg) {
+  const sim::SplineTrajectory car =
+      sim::SplineTrajectory::rectangleLoop(0.0, 300.0, 150.0, 10.0, 2);
+  const Eigen::Vector3d true_rpy_deg(0.5, -2.0, 1.5);  // imu_link in base_link, unknown
+  const MountedImuTrajectory mounted(car, true_rpy_deg * kDegToRad);
+  sim::ImuGeneratorParams imu_params;  // tactical, every error on
+  imu_params.seed = 5;
+  sim::ImuGenerator imu(kDatum, imu_params);
+  sim::GnssGenerator gnss(kDatum, nominalGnss());
+  const std::vector<ImuSample> samples = imu.generate(mounted, 0.0, 300.0);
+  const std::vector<sim::GnssEpoch> epochs = gnss.generate(mounted, 0.0, 300.0);
+  ins::InsGnssParams params = tacticalParams();
+  params.imu_mounting_sigma_deg = mounting_sigma_deg;
+  ins::InsGnssCore core(params);
+  core.setDatum(kDatum);
+  core.initializeFromReference(mounted.at(0.0).navState());
+  feedInOrder(core, samples, epochs, true);
+  // Estimated vehicle <- IMU against the truth; roll is unobservable from NHC and not estimated.
+  const Eigen::Matrix3d estimated = ins::vehicleFromImu(core.insState(), ins::VehicleMounting{});
+  const Eigen::Matrix3d truth = ins::vehicleFromImuFrd(
+      {true_rpy_deg.x(), true_rpy_deg.y(), true_rpy_deg.z()});
+  const Eigen::Vector3d residual =
+      ins::rotationVectorFromQuaternion(Eigen::Quaterniond(truth * estimated.transpose()));
+  return residual.tail<2>() / kDegToRad;
+}
+
+TEST(ErrorStateEkfConstraintsTest, NhcEstimatesTheImuMountingPitchAndYaw) {
+  const Eigen::Vector2d fixed = residualMisalignment_deg(0.0);
+  const Eigen::Vector2d estimated = residualMisalignment_deg(3.0);
+  std::printf("[ measured ] boresight error after 300 s (pitch, yaw deg): fixed %.3f %.3f, "
+              "estimated %.3f %.3f\n", fixed.x(), fixed.y(), estimated.x(), estimated.y());
+  EXPECT_NEAR(std::abs(fixed.x()), 2.0, 0.1);  // nothing estimated: the whole misalignment
+  EXPECT_NEAR(std::abs(fixed.y()), 1.5, 0.1);
+  EXPECT_LT(estimated.cwiseAbs().maxCoeff(), 0.1);
 }
 
 TEST(ErrorStateEkfPoseTest, FusePoseCorrectsLateAndGatesFarPoses) {
