@@ -54,6 +54,7 @@ add_library(ins_ndt_fdie_core SHARED
   src/core/evaluation.cpp
   src/core/evaluation_report.cpp
   src/core/geodesy.cpp
+  src/core/odometry_drift.cpp
   src/core/pipeline.cpp
   src/core/pipeline_config.cpp
   src/core/pose_timeline.cpp
@@ -211,6 +212,9 @@ ins_ndt_fdie_bench(ins_outage bench/ins_outage_bench.cpp)
 target_link_libraries(ins_ndt_fdie_bench_ins_outage PRIVATE ins_ndt_fdie_io)
 ins_ndt_fdie_bench(sim bench/sim_bench.cpp)
 target_link_libraries(ins_ndt_fdie_bench_sim PRIVATE ins_ndt_fdie_sim)
+ins_ndt_fdie_bench(ndt_sim bench/ndt_sim_bench.cpp bench/ndt_sim_report.cpp)
+target_link_libraries(ins_ndt_fdie_bench_ndt_sim PRIVATE ins_ndt_fdie_sim)
+add_dependencies(ins_ndt_fdie_bench_ndt_sim ins_ndt_fdie_ndt_matcher ins_ndt_fdie_ins_gnss_filter)
 install(DIRECTORY include/ins_ndt_fdie/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY launch_cfg maps DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
@@ -229,6 +233,7 @@ if(CATKIN_ENABLE_TESTING)
     test/unit/test_config.cpp
     test/unit/test_evaluation.cpp
     test/unit/test_geodesy.cpp
+    test/unit/test_odometry_drift.cpp
     test/unit/test_sensor_source.cpp
     test/unit/test_trajectory.cpp)
   target_link_libraries(test_core ins_ndt_fdie_core gtest_main)
@@ -252,6 +257,7 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(test_pipeline ins_ndt_fdie_gnss_only ins_ndt_fdie)
 
   catkin_add_gtest(test_ndt test/unit/test_ndt_matcher.cpp test/unit/test_ndt_matcher_plugin.cpp
+    test/unit/test_ndt_ground_rings.cpp
     test/unit/echo_plugin.cpp)
   target_link_libraries(test_ndt ins_ndt_fdie_ndt ins_ndt_fdie_io gtest_main)
   target_compile_definitions(test_ndt PRIVATE ${test_definitions})

@@ -113,7 +113,9 @@ struct ScanMatch {
   double min_hessian_eigenvalue = 0.0;
   int iterations = 0;
   int points_in = 0, points_used = 0;
-  double match_ms = 0.0, total_ms = 0.0;
+  /** [ms] wall time of each step of the scan (total_ms: all of them and the bookkeeping). */
+  double deskew_ms = 0.0, roi_ms = 0.0, voxel_ms = 0.0, selection_ms = 0.0;
+  double match_ms = 0.0, window_update_ms = 0.0, total_ms = 0.0;
 };
 
 }  // namespace ins_ndt_fdie

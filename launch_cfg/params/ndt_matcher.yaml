@@ -6,6 +6,8 @@ boresight_body_to_lidar_rpy_deg:
   - 0
   - 0
   - 0
+ground_height_only: true
+initial_guess: prior
 lever_arm_body_to_lidar_m:
   - 0
   - 0
@@ -13,6 +15,7 @@ lever_arm_body_to_lidar_m:
 lidar_frame: velodyne
 matcher:
   covariance_scale: 1
+  hessian: full
   idm_resolutions_m:
     - 4
     - 2
@@ -53,6 +56,7 @@ preprocessing:
   voxel_leaf_m: 0.3
 prior: nav_state
 prior_source: ''
+restart_deviation_m: 5
 selection: auto
 selection_rule:
   cluster_min_points: 30
@@ -63,4 +67,6 @@ selection_rule:
   pure_ndt_min_along_track_share: 0.6
   pure_ndt_min_clusters: 10
 solution_name: ndt
+start_max_prior_attitude_std_deg: 0.3
+start_max_prior_std_m: 0.5
 write_per_scan_csv: true

@@ -29,7 +29,8 @@ double millisecondsSince(std::chrono::steady_clock::time_point start) {
 const char* kCsvHeader =
     "time_s,matched,converged,reason,used_idm,selection_reason,cluster_count,along_track_share,"
     "score,nvtl,overlap_ratio,min_hessian_eigenvalue,iterations,points_in,points_used,"
-    "x_m,y_m,z_m,prior_x_m,prior_y_m,prior_z_m,std_x_m,std_y_m,std_z_m,match_ms,total_ms";
+    "x_m,y_m,z_m,prior_x_m,prior_y_m,prior_z_m,std_x_m,std_y_m,std_z_m,deskew_ms,roi_ms,"
+    "voxel_ms,selection_ms,match_ms,window_update_ms,total_ms";
 
 }  // namespace
 
@@ -63,6 +64,12 @@ void NdtMatcher::onNavState(const NavStateEvent& e) {
   body.linear() = e.state.attitude.normalized().toRotationMatrix();
   body.translation() = e.state.position_enu_m;
   nav_states_.add(e.state.t, body);
+  const Eigen::Vector3d variances = e.state.covariance.diagonal().head<3>();
+  prior_position_std_m_ = variances.minCoeff() < 0.0 ? -1.0 : std::sqrt(variances.maxCoeff());
+  const Eigen::Vector3d attitude_variances = e.state.covariance.diagonal().tail<3>();
+  prior_attitude_std_deg_ = attitude_variances.minCoeff() < 0.0
+                                ? -1.0
+                                : std::sqrt(attitude_variances.maxCoeff()) * 180.0 / M_PI;
   processReadyScans(false);
 }
 
@@ -118,17 +125,16 @@ void NdtMatcher::processScan(const LidarScan& scan) {
     return;
   }
   m.prior_body_in_map = *prior;
-  // 1. deskew, 2. region of interest, 3. voxel filter
-  DeskewOutcome deskewed;
-  if (params_.preprocessing.deskew) {
-    deskewed = deskewScan(scan, sensorPoseAt());
-    if (!deskewed.deskewed) ++scans_not_deskewed_;
-  } else {
-    deskewed.points = scanPoints(scan);
+  if (window_->scanCount() == 0 && !priorSettled()) {
+    ++scans_prior_uncertain_;
+    m.reason = "prior_uncertain";
+    m.body_in_map = *prior;
+    m.total_ms = millisecondsSince(start);
+    publish(m);
+    return;
   }
-  const PointCloudXYZ roi = extractRegionOfInterest(deskewed.points, params_.preprocessing);
-  const double leaf = params_.preprocessing.voxel_leaf_m;
-  const PointCloudXYZ points = leaf > 0.0 ? voxelDownsample(roi, leaf) : roi;
+  // 1. deskew, 2. region of interest, 3. voxel filter
+  const PointCloudXYZ points = preprocess(scan, &m);
   m.points_used = static_cast<int>(points.size());
   // 4. select pure / IDM NDT, 5. align to the window
   const Eigen::Isometry3d sensor_prior = sensorInMap(*prior, sensor_in_body_);
@@ -136,38 +142,100 @@ void NdtMatcher::processScan(const LidarScan& scan) {
   if (window_->scanCount() == 0) {
     m.reason = "first_scan";
   } else {
-    bool use_idm = params_.selection == "idm";
-    m.selection_reason = "selection: " + params_.selection;
-    if (params_.selection == "auto") {
-      PointCloudXYZ vehicle_frame(points.size());
-      const Eigen::Isometry3f to_body = sensor_in_body_.cast<float>();
-      for (size_t i = 0; i < points.size(); ++i) vehicle_frame[i] = to_body * points[i];
-      const ScanAnalysis analysis = analyzeScan(vehicle_frame, params_.selection_rule);
-      use_idm = analysis.use_idm;
-      m.selection_reason = analysis.reason;
-      m.cluster_count = analysis.cluster_count;
-      m.along_track_share = analysis.along_track_share;
-    }
-    const NdtResult r = window_->align(points, sensor_prior, use_idm);
-    m.matched = true;
-    m.used_idm = use_idm;
-    m.converged = r.converged;
-    m.reason = r.reason;
-    m.score = r.score, m.nvtl = r.nvtl, m.overlap_ratio = r.overlap_ratio;
-    m.min_hessian_eigenvalue = r.hessian_eigenvalues[0];
-    m.iterations = r.iterations;
-    m.match_ms = r.time_ms;
-    if (r.converged) {
-      sensor_pose = r.pose;
-      m.covariance = r.covariance;
+    sensor_pose = registerScan(points, sensorInMap(initialGuess(*prior), sensor_in_body_), &m);
+    const double deviation_m = (sensor_pose.translation() - sensor_prior.translation()).norm();
+    if (params_.prior == "nav_state" && deviation_m > params_.restart_deviation_m) {
+      ++scans_restarted_;
+      logFmt(mrpt::system::LVL_WARN, "scan at %.3f: %.2f m from the prior, window restarted",
+             scan.t, deviation_m);
+      window_->clear();
+      m.converged = false;
+      m.reason = "far_from_prior";
+      sensor_pose = sensor_prior;
     }
   }
-  // 6. update the window with the scan at its (registered or prior) pose, 7. publish
+  // 6. update the window with the scan at its (registered, guessed or prior) pose, 7. publish
+  const auto update_start = std::chrono::steady_clock::now();
   if (!points.empty()) window_->addScan(points, sensor_pose);
+  m.window_update_ms = millisecondsSince(update_start);
   m.body_in_map = sensor_pose * sensor_in_body_.inverse();
   registered_.add(scan.t, m.body_in_map);
+  last_prior_and_registered_ = std::make_pair(*prior, m.body_in_map);
   m.total_ms = millisecondsSince(start);
   publish(m);
+}
+
+Eigen::Isometry3d NdtMatcher::initialGuess(const Eigen::Isometry3d& prior_body) const {
+  if (params_.prior != "nav_state" || params_.initial_guess != "propagated" ||
+      !last_prior_and_registered_) {
+    return prior_body;
+  }
+  const auto& [last_prior, last_registered] = *last_prior_and_registered_;
+  return last_registered * last_prior.inverse() * prior_body;
+}
+
+bool NdtMatcher::priorSettled() const {
+  if (params_.prior != "nav_state") return true;
+  const auto within = [](double std, double limit) { return limit <= 0.0 || std < 0.0 || std <= limit; };
+  return within(prior_position_std_m_, params_.start_max_prior_std_m) &&
+         within(prior_attitude_std_deg_, params_.start_max_prior_attitude_std_deg);
+}
+
+PointCloudXYZ NdtMatcher::preprocess(const LidarScan& scan, ScanMatch* m) {
+  auto start = std::chrono::steady_clock::now();
+  DeskewOutcome deskewed;
+  if (params_.preprocessing.deskew) {
+    deskewed = deskewScan(scan, sensorPoseAt());
+    if (!deskewed.deskewed) ++scans_not_deskewed_;
+  } else {
+    deskewed.points = scanPoints(scan);
+  }
+  m->deskew_ms = millisecondsSince(start);
+  start = std::chrono::steady_clock::now();
+  PointCloudXYZ roi = extractRegionOfInterest(deskewed.points, params_.preprocessing);
+  m->roi_ms = millisecondsSince(start);
+  start = std::chrono::steady_clock::now();
+  const double leaf = params_.preprocessing.voxel_leaf_m;
+  if (leaf > 0.0) roi = voxelDownsample(roi, leaf);
+  m->voxel_ms = millisecondsSince(start);
+  return roi;
+}
+
+Eigen::Isometry3d NdtMatcher::registerScan(const PointCloudXYZ& points,
+                                           const Eigen::Isometry3d& sensor_guess, ScanMatch* m) {
+  const auto start = std::chrono::steady_clock::now();
+  bool use_idm = params_.selection == "idm";
+  m->selection_reason = "selection: " + params_.selection;
+  std::vector<uint8_t> ground;
+  if (params_.selection == "auto" || params_.ground_height_only) {
+    PointCloudXYZ vehicle_frame(points.size());
+    const Eigen::Isometry3f to_body = sensor_in_body_.cast<float>();
+    for (size_t i = 0; i < points.size(); ++i) vehicle_frame[i] = to_body * points[i];
+    if (params_.selection == "auto") {
+      ScanAnalysis analysis = analyzeScan(vehicle_frame, params_.selection_rule);
+      use_idm = analysis.use_idm;
+      m->selection_reason = analysis.reason;
+      m->cluster_count = analysis.cluster_count;
+      m->along_track_share = analysis.along_track_share;
+      ground.swap(analysis.ground);
+    } else {
+      ground = groundMask(vehicle_frame, params_.selection_rule);
+    }
+    if (!params_.ground_height_only) ground.clear();
+  }
+  m->selection_ms = millisecondsSince(start);
+  const NdtResult r = window_->align(points, sensor_guess, use_idm, ground);
+  m->matched = true;
+  m->used_idm = use_idm;
+  m->converged = r.converged;
+  m->reason = r.reason;
+  m->score = r.score, m->nvtl = r.nvtl, m->overlap_ratio = r.overlap_ratio;
+  m->min_hessian_eigenvalue = r.hessian_eigenvalues[0];
+  m->iterations = r.iterations;
+  m->match_ms = r.time_ms;
+  if (!r.converged) return sensor_guess;
+  m->covariance = r.covariance;
+  return r.pose;
 }
 
 void NdtMatcher::publish(const ScanMatch& m) {
@@ -198,12 +266,13 @@ void NdtMatcher::writeCsvRow(const ScanMatch& m) {
   char line[1024];
   std::snprintf(line, sizeof(line),
                 "%.4f,%d,%d,%s,%d,\"%s\",%d,%.4f,%.3f,%.5f,%.4f,%.4g,%d,%d,%d,%.4f,%.4f,%.4f,"
-                "%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.3f,%.3f\n",
+                "%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f\n",
                 m.t, m.matched, m.converged, m.reason.c_str(), m.used_idm,
                 m.selection_reason.c_str(), m.cluster_count, m.along_track_share, m.score, m.nvtl,
                 m.overlap_ratio, m.min_hessian_eigenvalue, m.iterations, m.points_in,
                 m.points_used, p.x(), p.y(), p.z(), q.x(), q.y(), q.z(), sd.x(), sd.y(), sd.z(),
-                m.match_ms, m.total_ms);
+                m.deskew_ms, m.roi_ms, m.voxel_ms, m.selection_ms, m.match_ms,
+                m.window_update_ms, m.total_ms);
   *csv_ << line;
 }
 
@@ -216,6 +285,8 @@ HealthReport NdtMatcher::health() const {
   h.values["scans_without_prior"] = std::to_string(scans_without_prior_);
   h.values["scans_dropped_waiting"] = std::to_string(scans_dropped_);
   h.values["scans_not_deskewed"] = std::to_string(scans_not_deskewed_);
+  h.values["scans_prior_uncertain"] = std::to_string(scans_prior_uncertain_);
+  h.values["scans_restarted"] = std::to_string(scans_restarted_);
   h.values["last_total_ms"] = std::to_string(last_total_ms_);
   h.values["last_reason"] = last_reason_;
   if (scans_matched_ > 0 && scans_converged_ < 0.8 * scans_matched_) {

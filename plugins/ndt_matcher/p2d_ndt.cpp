@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 
 namespace ins_ndt_fdie {
 
@@ -70,12 +71,19 @@ double rotationAngle(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
 P2dNdt::P2dNdt(const P2dNdtParams& params)
     : params_(params), mode_(neighbourModeFromName(params.neighbour_search)) {}
 
-int P2dNdt::setSource(const PointCloudXYZ& source_sensor) {
+int P2dNdt::setSource(const PointCloudXYZ& source_sensor, const std::vector<uint8_t>& height_only) {
+  if (!height_only.empty() && height_only.size() != source_sensor.size())
+    throw std::invalid_argument("P2dNdt: height_only needs one flag per source point");
+  const bool flagged = !height_only.empty();
   points_.clear();
+  height_only_.clear();
   points_.reserve(source_sensor.size());
-  for (const Eigen::Vector3f& p : source_sensor) {
+  for (size_t i = 0; i < source_sensor.size(); ++i) {
     // Sensor ranges are < 1 km; larger values are corrupt fields, not geometry.
-    if (p.allFinite() && p.cwiseAbs().maxCoeff() < 1e4f) points_.push_back(p);
+    const Eigen::Vector3f& p = source_sensor[i];
+    if (!p.allFinite() || !(p.cwiseAbs().maxCoeff() < 1e4f)) continue;
+    points_.push_back(p);
+    if (flagged) height_only_.push_back(height_only[i] != 0);
   }
   return static_cast<int>(points_.size());
 }
@@ -98,16 +106,23 @@ void P2dNdt::groupSourceByVoxel(const NdtVoxelMap& map, const Eigen::Isometry3d&
   std::vector<int> next(group_sizes.size(), 0);
   for (size_t g = 1; g < group_sizes.size(); ++g) next[g] = next[g - 1] + group_sizes[g - 1];
   grouped_.resize(points_.size());
-  for (size_t i = 0; i < points_.size(); ++i) grouped_[next[group_of[i]]++] = points_[i];
+  grouped_flags_.resize(height_only_.size());
+  for (size_t i = 0; i < points_.size(); ++i) {
+    const int slot = next[group_of[i]]++;
+    grouped_[slot] = points_[i];
+    if (!height_only_.empty()) grouped_flags_[slot] = height_only_[i];
+  }
   points_.swap(grouped_);
+  height_only_.swap(grouped_flags_);
 }
 
 NdtResult P2dNdt::align(const NdtVoxelMap& map, const PointCloudXYZ& source_sensor,
-                        const Eigen::Isometry3d& initial_guess) {
+                        const Eigen::Isometry3d& initial_guess,
+                        const std::vector<uint8_t>& height_only) {
   const auto start = std::chrono::steady_clock::now();
   NdtResult result;
   result.pose = initial_guess;
-  result.valid_points = setSource(source_sensor);
+  result.valid_points = setSource(source_sensor, height_only);
   if (result.valid_points < params_.min_valid_points) {
     result.reason = "too_few_points";
     result.detail = format("%.0f finite points < min_valid_points %.0f", result.valid_points,

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,14 @@ struct P2dNdtParams {
    * (resolution), so IDM-NDT applies it at the finest level only. 0 disables.
    */
   double min_nvtl = 0.7;
+  /**
+   * full: the exact Hessian of eq. 18 (Magnusson 2009). gauss_newton: its IRLS part
+   * sum w J^T C J only, positive definite by construction (far from the optimum the exact one
+   * is indefinite: points in the Gaussians' tails), so no step overshoots; but it converges
+   * only linearly and creeps on sparse scenes (the unit-test yard from 0.4 m off does not
+   * converge in 30 steps). Both have the same optimum: the gradient is exact.
+   */
+  std::string hessian = "full";
 
   template <class V>
   void visit(V& v) {
@@ -54,6 +63,7 @@ struct P2dNdtParams {
     v.number("max_correction_rad", max_correction_rad, 0.0, 3.2);
     v.number("covariance_scale", covariance_scale, 1e-6, 1e6);
     v.number("min_nvtl", min_nvtl, 0.0, 100.0);
+    v.choice("hessian", hessian, {"full", "gauss_newton"});
   }
 };
 
@@ -145,11 +155,19 @@ class P2dNdt {
   explicit P2dNdt(const P2dNdtParams& params = P2dNdtParams());
   const P2dNdtParams& params() const { return params_; }
 
+  /**
+   * @param height_only per source point (or empty: none): 1 = the point constrains only its
+   * height, through the vertical residual against each voxel's conditional precision C_zz
+   * (see addPoint). For ground points: the rings of a multi-beam LiDAR on flat ground form
+   * thin lines in the map voxels whose radial narrowness pulls a scan toward the positions
+   * of the map's scans; the ground itself only says where "down" is.
+   */
   NdtResult align(const NdtVoxelMap& map, const PointCloudXYZ& source_sensor,
-                  const Eigen::Isometry3d& initial_guess);
+                  const Eigen::Isometry3d& initial_guess,
+                  const std::vector<uint8_t>& height_only = {});
 
   /** Keeps the finite points of `source_sensor` for the evaluate functions; returns how many. */
-  int setSource(const PointCloudXYZ& source_sensor);
+  int setSource(const PointCloudXYZ& source_sensor, const std::vector<uint8_t>& height_only = {});
   /** Derivatives at `pose` in the increment chart about `center` (neighbours looked up). */
   NdtDerivatives evaluate(const NdtVoxelMap& map, const Eigen::Isometry3d& pose,
                           const Eigen::Vector3d& center, bool with_hessian) const;
@@ -176,8 +194,10 @@ class P2dNdt {
 
   P2dNdtParams params_;
   NeighbourMode mode_;
-  PointCloudXYZ points_;   // finite source points
-  PointCloudXYZ grouped_;  // scratch of groupSourceByVoxel
+  PointCloudXYZ points_;               // finite source points
+  std::vector<uint8_t> height_only_;   // per point of points_ (empty: none)
+  PointCloudXYZ grouped_;              // scratch of groupSourceByVoxel
+  std::vector<uint8_t> grouped_flags_;
   VoxelHashIndex group_index_;
   std::vector<NdtNeighbourCache> kept_;  // per chunk of points
   NdtScoreConstants kept_constants_;

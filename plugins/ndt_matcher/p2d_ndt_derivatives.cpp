@@ -74,16 +74,30 @@ inline void addPointHessian(const Eigen::Vector3d& r, const Symmetric3& m, const
  * the second-order term 1/2 w x (w x r) of exp(w). J is shared by the voxels of a point, so
  * the 6x6 work is paid once per point, not once per voxel. Only the upper triangle is summed.
  */
+/**
+ * A height-only point (HeightOnly) uses C' = C_zz e_z e_z^T instead of C: only its vertical
+ * residual counts, weighted by the voxel's conditional precision of z given x and y.
+ */
+template <bool HeightOnly>
 inline void addPoint(const Eigen::Vector3d& y, const Eigen::Vector3d& r,
                      const VoxelGaussian* const* voxels, int voxel_count,
-                     const NdtScoreConstants& k, bool with_hessian, ChunkSums* sums) {
+                     const NdtScoreConstants& k, bool with_hessian, bool gauss_newton,
+                     ChunkSums* sums) {
+  // Gauss-Newton (IRLS) keeps w J^T C J only: drops -d2 a a^T and Z(s), the terms that make
+  // the Hessian indefinite for points in a Gaussian's tails (see P2dNdtParams::hessian).
+  const double wd2_scale = gauss_newton ? 0.0 : 1.0;
   Eigen::Vector3d s = Eigen::Vector3d::Zero();
   Symmetric3 m;
   double best_term = 0.0;
   for (int j = 0; j < voxel_count; ++j) {
     const Eigen::Matrix3d& c = voxels[j]->inverse_covariance;
     const Eigen::Vector3d x = y - voxels[j]->mean_m;
-    const Eigen::Vector3d a = c * x;
+    Eigen::Vector3d a;
+    if constexpr (HeightOnly) {
+      a = Eigen::Vector3d(0.0, 0.0, c(2, 2) * x.z());
+    } else {
+      a = c * x;
+    }
     const double exponent = 0.5 * k.d2 * x.dot(a);
     if (exponent > kMaxExponent) continue;
     const double e = std::exp(-exponent);
@@ -93,7 +107,11 @@ inline void addPoint(const Eigen::Vector3d& y, const Eigen::Vector3d& r,
     const double w = k.d1 * k.d2 * e;
     s += w * a;
     if (!with_hessian) continue;
-    const double wd2 = w * k.d2;
+    const double wd2 = w * k.d2 * wd2_scale;
+    if constexpr (HeightOnly) {
+      m.zz += w * c(2, 2) - wd2 * a.z() * a.z();
+      continue;
+    }
     m.xx += w * c(0, 0) - wd2 * a.x() * a.x();
     m.xy += w * c(0, 1) - wd2 * a.x() * a.y();
     m.xz += w * c(0, 2) - wd2 * a.x() * a.z();
@@ -105,7 +123,7 @@ inline void addPoint(const Eigen::Vector3d& y, const Eigen::Vector3d& r,
   sums->best_likelihood_sum += best_term;
   sums->gradient.head<3>() += s;
   sums->gradient.tail<3>() += r.cross(s);
-  if (with_hessian) addPointHessian(r, m, s, &sums->hessian);
+  if (with_hessian) addPointHessian(r, m, gauss_newton ? Eigen::Vector3d::Zero() : s, &sums->hessian);
 }
 
 }  // namespace
@@ -141,10 +159,12 @@ enum class Lookup { kFresh, kFreshAndKeep, kKept };
 
 struct SumInputs {
   const PointCloudXYZ* points;
+  const std::vector<uint8_t>* height_only;  // per point, or empty
   const NdtVoxelMap* map;  // unused with Lookup::kKept
   NeighbourMode mode;
   NdtScoreConstants constants;
   int threads;
+  bool gauss_newton;
 };
 
 /** Sums one chunk; `keep` receives (kFreshAndKeep) and `kept` provides (kKept) neighbours. */
@@ -188,7 +208,13 @@ void sumChunk(const SumInputs& in, int chunk, const Eigen::Isometry3d& pose,
       if (lookup == Lookup::kFreshAndKeep) keep->list_of_point[i - begin] = cached_list;
       count = found;
     }
-    addPoint(y, y - center, voxels, count, in.constants, with_hessian, sums);
+    if (!in.height_only->empty() && (*in.height_only)[i]) {
+      addPoint<true>(y, y - center, voxels, count, in.constants, with_hessian, in.gauss_newton,
+                     sums);
+    } else {
+      addPoint<false>(y, y - center, voxels, count, in.constants, with_hessian, in.gauss_newton,
+                      sums);
+    }
   }
 }
 
@@ -223,9 +249,9 @@ NdtDerivatives sumDerivatives(const SumInputs& in, const Eigen::Isometry3d& pose
 
 NdtDerivatives P2dNdt::evaluate(const NdtVoxelMap& map, const Eigen::Isometry3d& pose,
                                 const Eigen::Vector3d& center, bool with_hessian) const {
-  const SumInputs in{&points_, &map, mode_,
+  const SumInputs in{&points_, &height_only_, &map, mode_,
                      NdtScoreConstants::make(params_.outlier_ratio, map.resolution()),
-                     params_.num_threads};
+                     params_.num_threads, params_.hessian == "gauss_newton"};
   return sumDerivatives(in, pose, center, with_hessian, Lookup::kFresh, nullptr, nullptr);
 }
 
@@ -233,14 +259,16 @@ NdtDerivatives P2dNdt::evaluateAndKeepNeighbours(const NdtVoxelMap& map,
                                                  const Eigen::Isometry3d& pose,
                                                  const Eigen::Vector3d& center, bool with_hessian) {
   kept_constants_ = NdtScoreConstants::make(params_.outlier_ratio, map.resolution());
-  const SumInputs in{&points_, &map, mode_, kept_constants_, params_.num_threads};
+  const SumInputs in{&points_, &height_only_, &map, mode_,
+                     kept_constants_, params_.num_threads, params_.hessian == "gauss_newton"};
   return sumDerivatives(in, pose, center, with_hessian, Lookup::kFreshAndKeep, &kept_, nullptr);
 }
 
 NdtDerivatives P2dNdt::evaluateWithKeptNeighbours(const Eigen::Isometry3d& pose,
                                                   const Eigen::Vector3d& center,
                                                   bool with_hessian) const {
-  const SumInputs in{&points_, nullptr, mode_, kept_constants_, params_.num_threads};
+  const SumInputs in{&points_, &height_only_, nullptr, mode_, kept_constants_,
+                     params_.num_threads, params_.hessian == "gauss_newton"};
   return sumDerivatives(in, pose, center, with_hessian, Lookup::kKept, nullptr, &kept_);
 }
 

@@ -190,7 +190,8 @@ std::vector<int> euclideanClusterLabels(const PointCloudXYZ& points,
 
 ScanAnalysis analyzeScan(const PointCloudXYZ& points_vehicle, const ScanAnalysisParams& params) {
   ScanAnalysis analysis;
-  const std::vector<uint8_t> ground = groundMask(points_vehicle, params);
+  analysis.ground = groundMask(points_vehicle, params);
+  const std::vector<uint8_t>& ground = analysis.ground;
   std::vector<int> non_ground;
   non_ground.reserve(points_vehicle.size());
   for (size_t i = 0; i < points_vehicle.size(); ++i) {

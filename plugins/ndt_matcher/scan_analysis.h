@@ -44,6 +44,7 @@ struct ScanAnalysis {
   int non_ground_points = 0;
   int clustered_points = 0;
   std::vector<int> cluster_sizes;  ///< of the counted clusters, largest first
+  std::vector<uint8_t> ground;     ///< per input point: 1 = ground (groundMask)
 };
 
 /**

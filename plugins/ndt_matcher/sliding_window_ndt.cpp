@@ -44,19 +44,21 @@ void SlidingWindowNdt::clear() {
 }
 
 NdtResult SlidingWindowNdt::alignPure(const PointCloudXYZ& source_sensor,
-                                      const Eigen::Isometry3d& guess) {
-  return matchers_.back().align(maps_.back(), source_sensor, guess);
+                                      const Eigen::Isometry3d& guess,
+                                      const std::vector<uint8_t>& height_only) {
+  return matchers_.back().align(maps_.back(), source_sensor, guess, height_only);
 }
 
 NdtResult SlidingWindowNdt::alignIdm(const PointCloudXYZ& source_sensor,
-                                     const Eigen::Isometry3d& guess) {
+                                     const Eigen::Isometry3d& guess,
+                                     const std::vector<uint8_t>& height_only) {
   const auto start = std::chrono::steady_clock::now();
   Eigen::Isometry3d pose = guess;
   NdtResult result;
   std::vector<NdtLevelSummary> levels;
   int iterations = 0;
   for (size_t level = 0; level < maps_.size(); ++level) {
-    result = matchers_[level].align(maps_[level], source_sensor, pose);
+    result = matchers_[level].align(maps_[level], source_sensor, pose, height_only);
     levels.push_back(result.levels.front());
     iterations += result.iterations;
     // A failed coarse level says nothing reliable about the pose: the next one starts as before.

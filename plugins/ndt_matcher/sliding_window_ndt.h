@@ -44,11 +44,15 @@ class SlidingWindowNdt {
   void addScan(const PointCloudXYZ& points_sensor, const Eigen::Isometry3d& sensor_to_map);
   void clear();
 
-  NdtResult alignPure(const PointCloudXYZ& source_sensor, const Eigen::Isometry3d& guess);
-  NdtResult alignIdm(const PointCloudXYZ& source_sensor, const Eigen::Isometry3d& guess);
+  /** `height_only`: per source point, see P2dNdt::align (empty: every point in full). */
+  NdtResult alignPure(const PointCloudXYZ& source_sensor, const Eigen::Isometry3d& guess,
+                      const std::vector<uint8_t>& height_only = {});
+  NdtResult alignIdm(const PointCloudXYZ& source_sensor, const Eigen::Isometry3d& guess,
+                     const std::vector<uint8_t>& height_only = {});
   NdtResult align(const PointCloudXYZ& source_sensor, const Eigen::Isometry3d& guess,
-                  bool use_idm) {
-    return use_idm ? alignIdm(source_sensor, guess) : alignPure(source_sensor, guess);
+                  bool use_idm, const std::vector<uint8_t>& height_only = {}) {
+    return use_idm ? alignIdm(source_sensor, guess, height_only)
+                   : alignPure(source_sensor, guess, height_only);
   }
 
   size_t scanCount() const { return maps_.back().scanCount(); }

@@ -13,6 +13,7 @@ const char* kBenchUsage =
     "usage: ins_ndt_fdie bench NAME [ARGS...]\n"
     "  runs the benchmark program ins_ndt_fdie_bench_NAME installed beside this program, e.g.\n"
     "    bench ndt --target T.pcd --source S.pcd [--reference R.txt] --json OUT.json\n"
+    "    bench ndt_sim [--scenario S.yaml] [--duration S] [--out DIR] --json OUT.json\n"
     "    bench ins_throughput | ins_consistency [RUNS] [GRADE] | sim [SCENARIO]\n"
     "  benchmarks print Markdown tables and write JSON (see bench/results/)\n";
 }  // namespace

@@ -1,0 +1,116 @@
+/** @brief Height-only ground points in P2D-NDT: derivatives, and the beam-ring "sticking" they cure. */
+// GCC 12 reports a false -Wmaybe-uninitialized inside Eigen's 6x6 SelfAdjointEigenSolver.
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include "../../plugins/ndt_matcher/p2d_ndt.h"
+#include "ndt_test_scenes.h"
+
+#include <gtest/gtest.h>
+
+namespace ins_ndt_fdie {
+namespace {
+
+using namespace test_scenes;
+
+constexpr double kSensorHeight_m = 1.9;
+constexpr double kPoleDensity = 20.0;  // points per m^2: ~300 pole points vs ~8000 ring points
+
+
+/**
+ * What a VLP-16 sees in a street canyon, in the sensor frame: the rings of its eight lower
+ * beams on flat ground (circles around the sensor, 0.2 deg apart), two long walls parallel to
+ * x (no along-track information) and four poles (the only along-track information).
+ * `sensor_x_m` places the sensor along the street; the walls and poles stay where they are.
+ */
+PointCloudXYZ canyonScan(uint32_t seed, double sensor_x_m, std::vector<uint8_t>* ground) {
+  SurfaceSampler s(seed, 0.01);
+  PointCloudXYZ structure, points;
+  const Eigen::Vector3d ex = Eigen::Vector3d::UnitX(), ez = Eigen::Vector3d::UnitZ();
+  s.rectangle({-30, 8, -kSensorHeight_m}, 60 * ex, 6 * ez, 15, &structure);
+  s.rectangle({-30, -8, -kSensorHeight_m}, 60 * ex, 6 * ez, 15, &structure);
+  for (const auto& xy : {Eigen::Vector2d(5, 6), Eigen::Vector2d(-7, -6), Eigen::Vector2d(12, -5),
+                         Eigen::Vector2d(-3, 6.5)}) {
+    s.pole(xy.x(), xy.y(), -kSensorHeight_m, 0.15, 4.0, kPoleDensity, &structure);
+  }
+  for (const Eigen::Vector3f& p : structure) points.push_back(p - Eigen::Vector3f(sensor_x_m, 0, 0));
+  ground->assign(points.size(), 0);
+  for (double elevation_deg : {-15.0, -13.0, -11.0, -9.0, -7.0, -5.0}) {
+    const double radius = kSensorHeight_m / std::tan(-elevation_deg * M_PI / 180.0);
+    for (double azimuth = 0.0; azimuth < 360.0; azimuth += 0.2) {
+      const double a = azimuth * M_PI / 180.0;
+      const Eigen::Vector3f p(radius * std::cos(a), radius * std::sin(a), -kSensorHeight_m);
+      if (std::abs(p.y()) >= 8.0f) continue;  // behind the walls
+      points.push_back(p);
+      ground->push_back(1);
+    }
+  }
+  return points;
+}
+
+NdtVoxelMap canyonMap() {
+  std::vector<uint8_t> ground;
+  NdtVoxelMap map;
+  map.addScan(canyonScan(1, 0.0, &ground), Eigen::Isometry3d::Identity());
+  return map;
+}
+
+TEST(HeightOnlyGroundTest, GradientAndHessianMatchNumericDifferentiation) {
+  const NdtVoxelMap map = canyonMap();
+  std::vector<uint8_t> ground;
+  const PointCloudXYZ scan = canyonScan(2, 0.4, &ground);
+  P2dNdtParams params;
+  params.hessian = "full";  // the exact Hessian; gauss_newton drops terms on purpose
+  P2dNdt ndt(params);
+  ndt.setSource(scan, ground);
+  const Eigen::Isometry3d pose = makePose(0.45, 0.05, 0.03, 0.3, -0.2, 0.5);
+  const Eigen::Vector3d center = pose.translation();
+  const NdtDerivatives d = ndt.evaluateAndKeepNeighbours(map, pose, center, true);
+  auto score = [&](const Vector6d& delta) {
+    return ndt.evaluateWithKeptNeighbours(applyIncrement(pose, delta, center), center, false).score;
+  };
+  Vector6d numeric_gradient;
+  Matrix6d numeric_hessian;
+  // Ground voxels are ~3 cm thin in z and the rings reach 21 m: the central difference's
+  // truncation error (h r / 3 cm)^2 needs h = 2e-6 rad here (1e-5 leaves 1e-4, 4e-6 1e-5).
+  const double h_gradient = 1e-6, h = 2e-6;
+  for (int i = 0; i < 6; ++i) {
+    const Vector6d gi = Vector6d::Unit(i) * h_gradient, ei = Vector6d::Unit(i) * h;
+    numeric_gradient(i) = (score(gi) - score(-gi)) / (2 * h_gradient);
+    for (int j = 0; j < 6; ++j) {
+      const Vector6d ej = Vector6d::Unit(j) * h;
+      numeric_hessian(i, j) =
+          (score(ei + ej) - score(ei - ej) - score(-ei + ej) + score(-ei - ej)) / (4 * h * h);
+    }
+  }
+  EXPECT_LT((numeric_gradient - d.gradient).norm(), 1e-6 * d.gradient.norm());
+  EXPECT_LT((numeric_hessian - d.hessian).norm(), 1e-5 * d.hessian.norm());
+}
+
+TEST(HeightOnlyGroundTest, RingsNoLongerPullTheScanBackToTheMapScan) {
+  // The map scan was taken at x = 0, this one 0.4 m further down the street; the guess is the
+  // truth. In full, the ring points (most of the scan) fit the map's rings best with the sensor
+  // back where the map scan was: the result "sticks". Height-only ground leaves x to the poles.
+  const NdtVoxelMap map = canyonMap();
+  std::vector<uint8_t> ground;
+  const PointCloudXYZ scan = canyonScan(2, 0.4, &ground);
+  const Eigen::Isometry3d truth = makePose(0.4, 0.0, 0.0, 0, 0, 0);
+  P2dNdt ndt;
+  const NdtResult full = ndt.align(map, scan, truth);
+  const NdtResult height_only = ndt.align(map, scan, truth, ground);
+  EXPECT_GT(std::abs(full.pose.translation().x() - 0.4), 0.1)
+      << "the scene should show the sticking (full x " << full.pose.translation().x() << ")";
+  EXPECT_TRUE(height_only.converged) << height_only.reason << ": " << height_only.detail;
+  EXPECT_LT(translationError(height_only.pose, truth), 0.03);
+  EXPECT_LT(rotationErrorDeg(height_only.pose, truth), 0.1);
+}
+
+TEST(HeightOnlyGroundTest, FlagsMustMatchThePoints) {
+  const NdtVoxelMap map = canyonMap();
+  std::vector<uint8_t> ground;
+  const PointCloudXYZ scan = canyonScan(2, 0.4, &ground);
+  P2dNdt ndt;
+  ground.pop_back();
+  EXPECT_THROW(ndt.align(map, scan, Eigen::Isometry3d::Identity(), ground), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace ins_ndt_fdie
