@@ -62,8 +62,8 @@ struct UpdateDecision {
   double threshold = 0.0;  ///< chi² quantile for dim at the configured probability
   bool accepted = false;
   DecisionReason reason = DecisionReason::kAccepted;
-  double r_inflation = 1.0;  ///< > 1 when re-admitted after a lock-out
-  double noise_scale = 1.0;  ///< adaptive scale of the reported R (already in lambda)
+  double r_inflation = 1.0;           ///< > 1 when re-admitted after a lock-out
+  double noise_scale = 1.0;           ///< adaptive scale of the reported R (already in lambda)
   double covariance_inflation = 1.0;  ///< > 1: navigation covariance inflated on re-admission
 };
 

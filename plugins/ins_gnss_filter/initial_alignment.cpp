@@ -49,8 +49,9 @@ CovarianceMatrix initialCovariance(const InsGnssParams& params, const InitialUnc
   const bool estimate_speed_scale = params.vehicle_speed_scale_mode == "estimate";
   p(StateIndex::kSpeedScale, StateIndex::kSpeedScale) =
       estimate_speed_scale ? std::pow(params.vehicle_speed_scale_sigma, 2) : 0.0;
-  p.diagonal().segment<2>(StateIndex::kMounting).setConstant(
-      std::pow(params.imu_mounting_sigma_deg * kDegreesToRadians, 2));
+  p.diagonal()
+      .segment<2>(StateIndex::kMounting)
+      .setConstant(std::pow(params.imu_mounting_sigma_deg * kDegreesToRadians, 2));
   return p;
 }
 

@@ -168,7 +168,8 @@ void InsGnssCore::applyMeasurement(const Pending& p) {
       if (!gnssPositionCovariance(p.fix, cov_ned)) ++counters_.fixes_default_covariance;
       const GeodeticRad fix =
           geodeticRadFromDeg(p.fix.latitude_deg, p.fix.longitude_deg, p.fix.height_m);
-      fuseGnssPosition(gnssPositionMeasurement(at, fix, cov_ned, lever_arm_imu_to_gnss_frd_m_), p.t);
+      fuseGnssPosition(gnssPositionMeasurement(at, fix, cov_ned, lever_arm_imu_to_gnss_frd_m_),
+                       p.t);
       break;
     }
     case Pending::Type::kGnssVelocity: {
@@ -283,24 +284,24 @@ bool InsGnssCore::accelerating() const {
   const Eigen::Vector3d f_ned =
       state_.q_ned_from_frd * compensateImu(mean, state_.imu_errors).specific_force_frd_mps2;
   const CovarianceMatrix& p = ekf_.covariance();
-  const double bias_sigma = std::sqrt(std::max(p(StateIndex::kAccelBias, StateIndex::kAccelBias),
-                                               p(StateIndex::kAccelBias + 1,
-                                                 StateIndex::kAccelBias + 1)));
-  const double tilt_sigma = std::sqrt(std::max(p(StateIndex::kAttitude, StateIndex::kAttitude),
-                                               p(StateIndex::kAttitude + 1,
-                                                 StateIndex::kAttitude + 1)));
-  const double allowed = params_.stationarity.max_horizontal_accel_mps2 +
-                         3.0 * (bias_sigma + g * tilt_sigma);
+  const double bias_sigma =
+      std::sqrt(std::max(p(StateIndex::kAccelBias, StateIndex::kAccelBias),
+                         p(StateIndex::kAccelBias + 1, StateIndex::kAccelBias + 1)));
+  const double tilt_sigma =
+      std::sqrt(std::max(p(StateIndex::kAttitude, StateIndex::kAttitude),
+                         p(StateIndex::kAttitude + 1, StateIndex::kAttitude + 1)));
+  const double allowed =
+      params_.stationarity.max_horizontal_accel_mps2 + 3.0 * (bias_sigma + g * tilt_sigma);
   return f_ned.head<2>().norm() > allowed;
 }
 
 void InsGnssCore::constraintUpdates() {
   const Time t = state_.t;
   // An IMU-only detector cannot tell a smooth cruise from a stop: trust it only at low speed.
-  const bool stationary = stationarity_.isStationary(t, state_.imu_errors.gyro_bias_frd_radps) &&
-                          (stationarity_.usesVehicleSpeed(t) ||
-                           (state_.velocity_ned_mps.norm() <= params_.zupt_max_filter_speed_mps &&
-                            !accelerating()));
+  const bool stationary =
+      stationarity_.isStationary(t, state_.imu_errors.gyro_bias_frd_radps) &&
+      (stationarity_.usesVehicleSpeed(t) ||
+       (state_.velocity_ned_mps.norm() <= params_.zupt_max_filter_speed_mps && !accelerating()));
   if (stationary && !was_stationary_)
     zihr_reference_heading_rad_ = headingRad(state_.q_ned_from_frd);
   was_stationary_ = stationary;

@@ -40,7 +40,8 @@ void InsGnssFilter::initialize(const mrpt::containers::yaml& params,
         fs::path(context.output_dir) / ("fault_isolation_" + params_.solution_name + ".csv");
     decisions_csv_ = std::make_unique<std::ofstream>(path);
     if (!*decisions_csv_) throw std::runtime_error("cannot write " + path.string());
-    *decisions_csv_ << "time_s,update,dim,lambda,threshold,accepted,reason,r_inflation,noise_scale,covariance_inflation\n";
+    *decisions_csv_ << "time_s,update,dim,lambda,threshold,accepted,reason,r_inflation,"
+                       "noise_scale,covariance_inflation\n";
   }
 }
 

@@ -47,7 +47,8 @@ void injectErrorState(const ErrorVector& error, InsState& state) {
   e.accel_scale += error.segment<3>(StateIndex::kAccelScale);
   e.gyro_scale += error.segment<3>(StateIndex::kGyroScale);
   state.vehicle_speed_scale += error(StateIndex::kSpeedScale);
-  const Eigen::Vector3d mounting(0.0, error(StateIndex::kMounting), error(StateIndex::kMounting + 1));
+  const Eigen::Vector3d mounting(0.0, error(StateIndex::kMounting),
+                                 error(StateIndex::kMounting + 1));
   state.q_mounting_correction =
       (quaternionFromRotationVector(mounting) * state.q_mounting_correction).normalized();
 }

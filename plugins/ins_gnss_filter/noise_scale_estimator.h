@@ -1,4 +1,4 @@
-/** @brief Robust covariance matching: the scale of an overconfident reported R from recent innovations. */
+/** @brief Robust covariance matching: the scale of an overconfident reported R. */
 #pragma once
 
 #include "error_state_ekf.h"

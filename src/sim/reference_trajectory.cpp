@@ -52,8 +52,9 @@ NaturalCubicSpline::Evaluation NaturalCubicSpline::evaluate(double t) const {
   }
   // The end knots belong to their segments: the derivatives there are the spline's own.
   const size_t last_segment = knots_.size() - 2;
-  const size_t i = std::min(last_segment, static_cast<size_t>(std::upper_bound(knots_.begin(),
-                                                                knots_.end(), t) - knots_.begin()) - 1);
+  const size_t i = std::min(
+      last_segment,
+      static_cast<size_t>(std::upper_bound(knots_.begin(), knots_.end(), t) - knots_.begin()) - 1);
   const double h = knots_[i + 1] - knots_[i];
   const double a = knots_[i + 1] - t, b = t - knots_[i];
   const double m0 = second_derivatives_[i], m1 = second_derivatives_[i + 1];
@@ -89,9 +90,11 @@ ReferenceTrajectory::ReferenceTrajectory(const Trajectory& reference, const Datu
       throw std::invalid_argument("ReferenceTrajectory: epoch " + std::to_string(k) +
                                   " has no finite position and attitude");
     const Eigen::Vector3d enu = datum.toEnu(r.position);
-    Eigen::Vector3d ypr = yawPitchRoll(enuFluFromEulerNed({r.roll_deg, r.pitch_deg, r.heading_deg}));
+    Eigen::Vector3d ypr =
+        yawPitchRoll(enuFluFromEulerNed({r.roll_deg, r.pitch_deg, r.heading_deg}));
     if (k > 0)
-      for (int axis = 0; axis < 3; ++axis) ypr[axis] = unwrapNear(ypr[axis], columns[3 + axis][k - 1]);
+      for (int axis = 0; axis < 3; ++axis)
+        ypr[axis] = unwrapNear(ypr[axis], columns[3 + axis][k - 1]);
     times.push_back(r.time_s);
     for (int axis = 0; axis < 3; ++axis) {
       columns[axis].push_back(enu[axis]);
@@ -122,9 +125,9 @@ TrajectorySample ReferenceTrajectory::at(Time t) const {
   // Body rates of R = Rz(yaw) Ry(pitch) Rx(roll) from the Euler-angle rates.
   const double sr = std::sin(roll.value), cr = std::cos(roll.value);
   const double sp = std::sin(pitch.value), cp = std::cos(pitch.value);
-  s.angular_rate_flu_radps = Eigen::Vector3d(roll.first - yaw.first * sp,
-                                             pitch.first * cr + yaw.first * sr * cp,
-                                             -pitch.first * sr + yaw.first * cr * cp);
+  s.angular_rate_flu_radps =
+      Eigen::Vector3d(roll.first - yaw.first * sp, pitch.first * cr + yaw.first * sr * cp,
+                      -pitch.first * sr + yaw.first * cr * cp);
   return s;
 }
 

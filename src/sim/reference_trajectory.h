@@ -1,4 +1,4 @@
-/** @brief A KinematicTrajectory through reference epochs: C2 cubic splines of position and attitude. */
+/** @brief A KinematicTrajectory through reference epochs (C2 cubic splines). */
 #pragma once
 
 #include "kinematic_trajectory.h"

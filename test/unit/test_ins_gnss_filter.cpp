@@ -493,8 +493,7 @@ TEST(Chi2Test, LockoutGuardReadmitsAfterAnOutageAndKeepsReadmitting) {
     ekf.setCovariance(p);
   };
   with_variance(1.0);
-  EXPECT_EQ(ekf.update(measurement(0.5), 0.0, true, state).reason,
-            ins::DecisionReason::kAccepted);
+  EXPECT_EQ(ekf.update(measurement(0.5), 0.0, true, state).reason, ins::DecisionReason::kAccepted);
   std::vector<ins::DecisionReason> reasons;
   for (int i = 1; i <= 5; ++i) {
     with_variance(10.0);  // the same grown covariance each time (the outage is over)
@@ -525,8 +524,7 @@ TEST(Chi2Test, LockoutGuardReadmitsAfterAnOutageAndKeepsReadmitting) {
   }
   // A measurement inside the gate resets the guard: the next outlier is rejected again.
   with_variance(1.0);
-  EXPECT_EQ(ekf.update(measurement(0.5), 6.0, true, state).reason,
-            ins::DecisionReason::kAccepted);
+  EXPECT_EQ(ekf.update(measurement(0.5), 6.0, true, state).reason, ins::DecisionReason::kAccepted);
   with_variance(10.0);
   EXPECT_EQ(ekf.update(measurement(30.0), 7.0, true, state).reason,
             ins::DecisionReason::kRejectedChi2);
@@ -655,8 +653,8 @@ TEST(StationarityTest, SmoothBrakingIsNotAStop) {
   // A vibration-free IMU braking at 0.5 m/s² from 1 m/s: variance alone calls it a stop; the
   // levelled mean specific force (0.5 m/s² horizontal) does not. Then parked: a stop.
   const sim::StraightLineTrajectory braking(0.0, 1.9, {0.0, 0.0, 0.0}, 0.4, 0.0, 0.0, 1.0, -0.5);
-  const sim::StraightLineTrajectory parked(1.9, 5.0, braking.at(1.9).position_enu_m, 0.4, 0.0,
-                                           0.0, 0.0, 0.0);
+  const sim::StraightLineTrajectory parked(1.9, 5.0, braking.at(1.9).position_enu_m, 0.4, 0.0, 0.0,
+                                           0.0, 0.0);
   const sim::ImuGenerator generator(kDatum, sim::ImuGeneratorParams::noiseFree(100.0));
   ins::InsGnssParams params = tacticalParams();
   params.zupt_max_filter_speed_mps = 2.0;  // only the acceleration test can refuse
@@ -985,8 +983,8 @@ Eigen::Vector2d residualMisalignment_deg(double mounting_sigma_deg) {
   feedInOrder(core, samples, epochs, true);
   // Estimated vehicle <- IMU against the truth; roll is unobservable from NHC and not estimated.
   const Eigen::Matrix3d estimated = ins::vehicleFromImu(core.insState(), ins::VehicleMounting{});
-  const Eigen::Matrix3d truth = ins::vehicleFromImuFrd(
-      {true_rpy_deg.x(), true_rpy_deg.y(), true_rpy_deg.z()});
+  const Eigen::Matrix3d truth =
+      ins::vehicleFromImuFrd({true_rpy_deg.x(), true_rpy_deg.y(), true_rpy_deg.z()});
   const Eigen::Vector3d residual =
       ins::rotationVectorFromQuaternion(Eigen::Quaterniond(truth * estimated.transpose()));
   return residual.tail<2>() / kDegToRad;
@@ -995,8 +993,10 @@ Eigen::Vector2d residualMisalignment_deg(double mounting_sigma_deg) {
 TEST(ErrorStateEkfConstraintsTest, NhcEstimatesTheImuMountingPitchAndYaw) {
   const Eigen::Vector2d fixed = residualMisalignment_deg(0.0);
   const Eigen::Vector2d estimated = residualMisalignment_deg(3.0);
-  std::printf("[ measured ] boresight error after 300 s (pitch, yaw deg): fixed %.3f %.3f, "
-              "estimated %.3f %.3f\n", fixed.x(), fixed.y(), estimated.x(), estimated.y());
+  std::printf(
+      "[ measured ] boresight error after 300 s (pitch, yaw deg): fixed %.3f %.3f, "
+      "estimated %.3f %.3f\n",
+      fixed.x(), fixed.y(), estimated.x(), estimated.y());
   EXPECT_NEAR(std::abs(fixed.x()), 2.0, 0.1);  // nothing estimated: the whole misalignment
   EXPECT_NEAR(std::abs(fixed.y()), 1.5, 0.1);
   EXPECT_LT(estimated.cwiseAbs().maxCoeff(), 0.1);

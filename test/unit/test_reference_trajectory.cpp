@@ -47,10 +47,10 @@ class WobblingCircle : public KinematicTrajectory {
     s.q_enu_from_flu = quaternionFromYawPitchRollEnu(yaw, pitch, roll);
     const double roll_rate = 0.015 * std::cos(0.3 * t), pitch_rate = -0.006 * std::sin(0.2 * t);
     const double yaw_rate = 0.2;
-    s.angular_rate_flu_radps = Eigen::Vector3d(
-        roll_rate - yaw_rate * std::sin(pitch),
-        pitch_rate * std::cos(roll) + yaw_rate * std::sin(roll) * std::cos(pitch),
-        -pitch_rate * std::sin(roll) + yaw_rate * std::cos(roll) * std::cos(pitch));
+    s.angular_rate_flu_radps =
+        Eigen::Vector3d(roll_rate - yaw_rate * std::sin(pitch),
+                        pitch_rate * std::cos(roll) + yaw_rate * std::sin(roll) * std::cos(pitch),
+                        -pitch_rate * std::sin(roll) + yaw_rate * std::cos(roll) * std::cos(pitch));
     return s;
   }
   Time startTime() const override { return 0.0; }
