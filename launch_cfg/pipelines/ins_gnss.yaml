@@ -1,6 +1,7 @@
 # INS/GNSS loosely coupled EKF without fault isolation (paper Table 4, left column).
 #   ins_ndt_fdie run --pipeline launch_cfg/pipelines/ins_gnss.yaml --bag B --reference R --out DIR
 # Consumer-grade IMU preset, as the real recordings' IMUs (params default: tactical).
+# The IMU's pitch/yaw mounting in the vehicle is estimated (imu_mounting_sigma_deg), so NHC holds.
 name: ins_gnss
 datum: {source: first_fix}
 solutions: {primary: ins_gnss}
@@ -15,4 +16,4 @@ plugins:
     params:
       file: ../params/ins_gnss_filter.yaml
       solution_name: ins_gnss
-      filter: {fault_isolation_enabled: false, imu_grade: consumer}
+      filter: {fault_isolation_enabled: false, imu_grade: consumer, imu_mounting_sigma_deg: 3}

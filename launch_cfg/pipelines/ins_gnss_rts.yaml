@@ -1,6 +1,7 @@
 # The offline (mapping) solution: INS/GNSS+FI forward pass, then the RTS smoother.
 #   ins_ndt_fdie run --pipeline launch_cfg/pipelines/ins_gnss_rts.yaml --bag B --reference R --out DIR
 # Consumer-grade IMU preset, as the real recordings' IMUs (params default: tactical).
+# The IMU's pitch/yaw mounting in the vehicle is estimated (imu_mounting_sigma_deg), so NHC holds.
 name: ins_gnss_rts
 datum: {source: first_fix}
 solutions: {primary: rts, baseline: ins_gnss_fi}
@@ -16,4 +17,4 @@ plugins:
       file: ../params/ins_gnss_filter.yaml
       solution_name: ins_gnss_fi
       rts_solution_name: rts
-      filter: {imu_grade: consumer}
+      filter: {imu_grade: consumer, imu_mounting_sigma_deg: 3}
