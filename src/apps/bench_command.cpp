@@ -15,6 +15,8 @@ const char* kBenchUsage =
     "    bench ndt --target T.pcd --source S.pcd [--reference R.txt] --json OUT.json\n"
     "    bench ndt_sim [--scenario S.yaml] [--duration S] [--out DIR] --json OUT.json\n"
     "    bench ins_throughput | ins_consistency [RUNS] [GRADE]\n"
+    "    bench ins_outage PIPELINE.yaml BAG REFERENCE [OUT.json]\n"
+    "    bench ins_urbannav --data DIR --pipeline P.yaml [--initial-state-from-reference] ...\n"
     "    bench sim [SCENARIO] [--azimuth-step DEG (0.2; 0: the scenario's)] [--stride N] [--json F]\n"
     "  benchmarks print Markdown tables and write JSON (see bench/results/)\n";
 }  // namespace
