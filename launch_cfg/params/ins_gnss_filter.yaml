@@ -58,6 +58,7 @@ filter:
     - 0
   lockout_covariance_growth_ratio: 1.5
   lockout_inflate_covariance: true
+  lockout_min_duration_s: 3
   lockout_min_r_inflation: 4
   lockout_rejection_count: 5
   max_decision_records: 1000000

@@ -19,6 +19,12 @@ plugins:
     params:
       file: ../params/ins_gnss_filter.yaml
       solution_name: ins_gnss_fi
+      filter:                       # as ins_gnss_fi_tactical.yaml (urban GNSS, tactical IMU)
+        imu_grade: tactical
+        gnss_noise_scale_adaptive: true
+        gnss_position_test: horizontal_vertical
+        imu_mounting_sigma_deg: 3
+        use_zihr: false
   - module: libins_ndt_fdie_ndt_matcher.so
     class_name: ins_ndt_fdie::NdtMatcher
     name: ndt

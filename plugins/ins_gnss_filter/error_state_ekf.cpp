@@ -134,7 +134,7 @@ CovarianceMatrix ErrorStateEkf::propagateCovariance() {
   return phi;
 }
 
-DecisionReason ErrorStateEkf::gateDecision(UpdateKind kind, bool gated, double lambda,
+DecisionReason ErrorStateEkf::gateDecision(UpdateKind kind, Time t, bool gated, double lambda,
                                            double threshold, double predicted_trace,
                                            double& r_inflation) {
   LockoutState& lock = lockout_[static_cast<int>(kind)];
@@ -145,13 +145,14 @@ DecisionReason ErrorStateEkf::gateDecision(UpdateKind kind, bool gated, double l
     lock.reference_trace = predicted_trace;
     return DecisionReason::kAccepted;
   }
-  ++lock.consecutive_rejections;
+  if (lock.consecutive_rejections++ == 0) lock.first_rejection_t = t;
   if (std::isnan(lock.reference_trace)) lock.reference_trace = predicted_trace;
   // Growth against the last gate pass, not the first rejection: after an outage the
   // covariance grew before the first rejection, and a persistent outlier (steady covariance)
   // must stay isolated.
   const bool locked_out =
       lock.consecutive_rejections >= gate_.lockout_rejection_count &&
+      t - lock.first_rejection_t >= gate_.lockout_min_duration_s &&
       predicted_trace >= gate_.lockout_covariance_growth_ratio * lock.reference_trace;
   if (!locked_out) return DecisionReason::kRejectedChi2;
   // Re-admit: inflate R so that this innovation sits at about the gate; the pull of a gross
@@ -185,7 +186,7 @@ UpdateDecision ErrorStateEkf::update(const Measurement& m, Time t, bool gated, I
     return decision;
   }
   decision.lambda = m.innovation.dot(llt.solve(m.innovation));
-  decision.reason = gateDecision(m.kind, gated, decision.lambda, decision.threshold, hpht.trace(),
+  decision.reason = gateDecision(m.kind, t, gated, decision.lambda, decision.threshold, hpht.trace(),
                                  decision.r_inflation);
   if (decision.reason == DecisionReason::kRejectedChi2) return decision;
   if (decision.reason == DecisionReason::kReadmittedAfterLockout &&

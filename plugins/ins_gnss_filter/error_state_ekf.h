@@ -71,6 +71,9 @@ struct InnovationGateParams {
   double probability = 0.99;
   /** Lock-out guard: after this many consecutive rejections of one kind ... */
   int lockout_rejection_count = 5;
+  /** ... that have lasted at least this long (a canyon's NLOS fixes come in bursts of a few
+   *  tenths of a second to seconds: re-admitting the first of them would adopt it) ... */
+  double lockout_min_duration_s = 3.0;
   /** ... while trace(H P H^T) is this ratio above its value at the last update of that kind
    *  that passed the gate (or at the first rejection if none did): the prediction, not the
    *  measurements, has become the doubtful part (it grew during an outage, or while every
@@ -134,11 +137,12 @@ class ErrorStateEkf {
   /** P <- D P D with D = sqrt(factor) on the position, velocity and attitude states. */
   void inflateNavigationCovariance(double factor);
   /** The chi² test and the lock-out guard; sets r_inflation > 1 on a re-admission. */
-  DecisionReason gateDecision(UpdateKind kind, bool gated, double lambda, double threshold,
+  DecisionReason gateDecision(UpdateKind kind, Time t, bool gated, double lambda, double threshold,
                               double predicted_trace, double& r_inflation);
 
   struct LockoutState {
     int consecutive_rejections = 0;
+    Time first_rejection_t = 0.0;  ///< of the current run of rejections
     /** trace(H P H^T) at the last gate pass (NaN: none yet, set at the first rejection). */
     double reference_trace = std::numeric_limits<double>::quiet_NaN();
   };

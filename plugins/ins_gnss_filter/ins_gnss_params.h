@@ -180,6 +180,7 @@ struct InsGnssParams {
     v.boolean("fault_isolation_enabled", fault_isolation_enabled);
     v.number("fault_isolation_probability", gate.probability, 0.5, 0.999999);
     v.integer("lockout_rejection_count", gate.lockout_rejection_count, 1, 100000);
+    v.number("lockout_min_duration_s", gate.lockout_min_duration_s, 0.0, 3600.0);
     v.number("lockout_covariance_growth_ratio", gate.lockout_covariance_growth_ratio, 1.0, 1e6);
     v.boolean("lockout_inflate_covariance", gate.lockout_inflate_covariance);
     v.number("lockout_min_r_inflation", gate.lockout_min_r_inflation, 1.0, 1e6);

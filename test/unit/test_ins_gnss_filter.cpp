@@ -440,6 +440,7 @@ TEST(Chi2Test, GateAcceptsBelowAndRejectsAboveThreshold) {
 TEST(Chi2Test, LockoutGuardReadmitsWithInflatedR) {
   ins::InnovationGateParams gate;
   gate.lockout_rejection_count = 3;
+  gate.lockout_min_duration_s = 0.0;  // the count alone (the duration rule: its own test)
   gate.lockout_covariance_growth_ratio = 1.5;
   gate.lockout_inflate_covariance = false;  // the bounded-pull variant
   ins::ErrorStateEkf ekf(ins::ProcessNoise{}, gate);
@@ -473,11 +474,41 @@ TEST(Chi2Test, LockoutGuardReadmitsWithInflatedR) {
   }
 }
 
+TEST(Chi2Test, LockoutGuardWaitsForRejectionsToPersist) {
+  // 10 Hz fixes, all far outside the gate, the covariance well above its last gate pass: the
+  // guard re-admits only once the rejections have lasted lockout_min_duration_s (3 s).
+  ins::InnovationGateParams gate;
+  ins::ErrorStateEkf ekf(ins::ProcessNoise{}, gate);
+  InsState state = genericState();
+  auto measurement = [](double innovation) {
+    ins::Measurement m(ins::UpdateKind::kGnssPosition, 1);
+    m.innovation(0) = innovation;
+    m.jacobian(0, 0) = 1.0;
+    m.noise_covariance(0, 0) = 1.0;
+    return m;
+  };
+  CovarianceMatrix p = CovarianceMatrix::Identity() * 1e-6;
+  p(0, 0) = 1.0;
+  ekf.setCovariance(p);
+  EXPECT_TRUE(ekf.update(measurement(0.5), 10.0, true, state).accepted);
+  int first_readmission = -1;
+  for (int k = 1; k <= 50 && first_readmission < 0; ++k) {
+    p = CovarianceMatrix::Identity() * 1e-6;
+    p(0, 0) = 10.0;
+    ekf.setCovariance(p);
+    const auto d = ekf.update(measurement(30.0), 10.0 + 0.1 * k, true, state);
+    if (d.reason == ins::DecisionReason::kReadmittedAfterLockout) first_readmission = k;
+    else EXPECT_EQ(d.reason, ins::DecisionReason::kRejectedChi2) << k;
+  }
+  EXPECT_EQ(first_readmission, 31);  // rejections from k = 1 (t = 10.1 s) to 10.1 + 3 s
+}
+
 TEST(Chi2Test, LockoutGuardReadmitsAfterAnOutageAndKeepsReadmitting) {
   // The covariance grew during an outage (before the first rejection): measured against the
   // last gate pass, the guard re-admits after the count, then every further rejection.
   ins::InnovationGateParams gate;
   gate.lockout_rejection_count = 3;
+  gate.lockout_min_duration_s = 0.0;
   ins::ErrorStateEkf ekf(ins::ProcessNoise{}, gate);
   InsState state = genericState();
   auto measurement = [](double innovation) {
