@@ -126,7 +126,8 @@ std::string header(const BenchOptions& o, Time t0, Time t1, size_t messages) {
 
 int run(const apps::CommandLine& cl) {
   BenchOptions o;
-  o.data = cl.get("data");
+  // Absolute: the pipeline resolves relative paths against its own folder.
+  o.data = fs::absolute(cl.get("data")).lexically_normal();
   o.pipeline = cl.get("pipeline");
   o.seed = static_cast<uint64_t>(cl.getNumber("seed", 1.0));
   o.duration_s = cl.getNumber("duration-s", INFINITY);
