@@ -12,7 +12,8 @@ namespace ins_ndt_fdie {
 namespace {
 
 constexpr double kRadToDeg = 180.0 / M_PI;
-const char* kStages[] = {"deskew", "roi", "voxel", "selection", "match", "window_update", "total"};
+const char* kStages[] = {"deskew", "roi",   "voxel",    "selection",
+                         "match",  "window_update", "total", "total_cpu"};
 
 std::string format(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
 std::string format(const char* fmt, ...) {
@@ -31,6 +32,7 @@ double stageMs(const ScanMatch& m, const std::string& stage) {
   if (stage == "selection") return m.selection_ms;
   if (stage == "match") return m.match_ms;
   if (stage == "window_update") return m.window_update_ms;
+  if (stage == "total_cpu") return m.total_cpu_ms;
   return m.total_ms;
 }
 

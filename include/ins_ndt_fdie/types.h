@@ -116,6 +116,7 @@ struct ScanMatch {
   /** [ms] wall time of each step of the scan (total_ms: all of them and the bookkeeping). */
   double deskew_ms = 0.0, roi_ms = 0.0, voxel_ms = 0.0, selection_ms = 0.0;
   double match_ms = 0.0, window_update_ms = 0.0, total_ms = 0.0;
+  double total_cpu_ms = 0.0;  ///< [ms] process CPU time of the step (all its threads)
 };
 
 }  // namespace ins_ndt_fdie

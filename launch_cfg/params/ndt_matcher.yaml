@@ -15,6 +15,7 @@ lever_arm_body_to_lidar_m:
 lidar_frame: velodyne
 matcher:
   covariance_scale: 1
+  degenerate_curvature_ratio: 0.0001
   hessian: full
   idm_resolutions_m:
     - 4
@@ -53,6 +54,7 @@ preprocessing:
   max_z_m: 30
   min_range_m: 1.5
   min_z_m: -5
+  source_voxel_leaf_m: 0
   voxel_leaf_m: 0.3
 prior: nav_state
 prior_source: ''

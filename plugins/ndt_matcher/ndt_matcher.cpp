@@ -5,6 +5,8 @@
 
 #include "voxel_filter.h"
 
+#include <time.h>
+
 #include <chrono>
 #include <filesystem>
 
@@ -21,6 +23,13 @@ double sweepEnd(const LidarScan& scan) {
   return scan.t + max_dt;
 }
 
+/** Process CPU time [ms]: unlike wall time, barely affected by other jobs on the machine. */
+double cpuMilliseconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
+}
+
 double millisecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
       .count();
@@ -30,7 +39,7 @@ const char* kCsvHeader =
     "time_s,matched,converged,reason,used_idm,selection_reason,cluster_count,along_track_share,"
     "score,nvtl,overlap_ratio,min_hessian_eigenvalue,iterations,points_in,points_used,"
     "x_m,y_m,z_m,prior_x_m,prior_y_m,prior_z_m,std_x_m,std_y_m,std_z_m,deskew_ms,roi_ms,"
-    "voxel_ms,selection_ms,match_ms,window_update_ms,total_ms";
+    "voxel_ms,selection_ms,match_ms,window_update_ms,total_ms,total_cpu_ms";
 
 }  // namespace
 
@@ -113,6 +122,7 @@ SensorPoseAt NdtMatcher::sensorPoseAt() const {
 
 void NdtMatcher::processScan(const LidarScan& scan) {
   const auto start = std::chrono::steady_clock::now();
+  const double cpu_start = cpuMilliseconds();
   ScanMatch m;
   m.t = scan.t;
   m.points_in = static_cast<int>(scan.points.size());
@@ -162,6 +172,7 @@ void NdtMatcher::processScan(const LidarScan& scan) {
   registered_.add(scan.t, m.body_in_map);
   last_prior_and_registered_ = std::make_pair(*prior, m.body_in_map);
   m.total_ms = millisecondsSince(start);
+  m.total_cpu_ms = cpuMilliseconds() - cpu_start;
   publish(m);
 }
 
@@ -223,8 +234,21 @@ Eigen::Isometry3d NdtMatcher::registerScan(const PointCloudXYZ& points,
     }
     if (!params_.ground_height_only) ground.clear();
   }
+  // The map keeps every voxel_leaf_m point; registration may use a sparser source.
+  const double source_leaf = params_.preprocessing.source_voxel_leaf_m;
+  PointCloudXYZ sparser;
+  if (source_leaf > params_.preprocessing.voxel_leaf_m) {
+    sparser = voxelDownsample(points, source_leaf);
+    if (!ground.empty()) {
+      PointCloudXYZ vehicle_frame(sparser.size());
+      const Eigen::Isometry3f to_body = sensor_in_body_.cast<float>();
+      for (size_t i = 0; i < sparser.size(); ++i) vehicle_frame[i] = to_body * sparser[i];
+      ground = groundMask(vehicle_frame, params_.selection_rule);
+    }
+  }
+  const PointCloudXYZ& source = sparser.empty() ? points : sparser;
   m->selection_ms = millisecondsSince(start);
-  const NdtResult r = window_->align(points, sensor_guess, use_idm, ground);
+  const NdtResult r = window_->align(source, sensor_guess, use_idm, ground);
   m->matched = true;
   m->used_idm = use_idm;
   m->converged = r.converged;
@@ -266,13 +290,13 @@ void NdtMatcher::writeCsvRow(const ScanMatch& m) {
   char line[1024];
   std::snprintf(line, sizeof(line),
                 "%.4f,%d,%d,%s,%d,\"%s\",%d,%.4f,%.3f,%.5f,%.4f,%.4g,%d,%d,%d,%.4f,%.4f,%.4f,"
-                "%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f\n",
+                "%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f\n",
                 m.t, m.matched, m.converged, m.reason.c_str(), m.used_idm,
                 m.selection_reason.c_str(), m.cluster_count, m.along_track_share, m.score, m.nvtl,
                 m.overlap_ratio, m.min_hessian_eigenvalue, m.iterations, m.points_in,
                 m.points_used, p.x(), p.y(), p.z(), q.x(), q.y(), q.z(), sd.x(), sd.y(), sd.z(),
                 m.deskew_ms, m.roi_ms, m.voxel_ms, m.selection_ms, m.match_ms,
-                m.window_update_ms, m.total_ms);
+                m.window_update_ms, m.total_ms, m.total_cpu_ms);
   *csv_ << line;
 }
 

@@ -4,6 +4,7 @@
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 
 namespace ins_ndt_fdie {
@@ -36,6 +37,12 @@ constexpr int64_t keyDelta(const Offset& o) {
   return o.dx * (int64_t{1} << 42) + o.dy * (int64_t{1} << 21) + o.dz;
 }
 
+/** Unique over all maps: a new map at a freed one's address never repeats its version. */
+uint64_t nextMapVersion() {
+  static std::atomic<uint64_t> counter{0};
+  return ++counter;
+}
+
 }  // namespace
 
 void VoxelSums::add(const VoxelSums& other, int sign) {
@@ -54,6 +61,7 @@ NdtVoxelMap::NdtVoxelMap(const NdtVoxelMapParams& params)
     : params_(params), inverse_resolution_(1.0 / params.resolution_m) {}
 
 void NdtVoxelMap::clear() {
+  version_ = nextMapVersion();
   index_.clear();
   voxels_.clear();
   dirty_voxels_.clear();
@@ -63,6 +71,7 @@ void NdtVoxelMap::clear() {
 
 size_t NdtVoxelMap::addScan(const PointCloudXYZ& points_sensor,
                             const Eigen::Isometry3d& sensor_to_map) {
+  version_ = nextMapVersion();
   scans_.emplace_back();
   aggregateScan(points_sensor, sensor_to_map, &scans_.back());
   applyContribution(scans_.back(), +1);
@@ -79,6 +88,7 @@ size_t NdtVoxelMap::addScan(const PointCloudXYZ& points_sensor,
 
 bool NdtVoxelMap::removeOldestScan() {
   if (scans_.empty()) return false;
+  version_ = nextMapVersion();
   applyContribution(scans_.front(), -1);
   scans_.pop_front();
   updateDirtyGaussians();

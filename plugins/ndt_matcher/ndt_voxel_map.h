@@ -100,6 +100,8 @@ class NdtVoxelMap {
   void clear();
 
   size_t scanCount() const { return scans_.size(); }
+  /** Changes with every add, remove and clear, unique over all maps (for look-up caches). */
+  uint64_t version() const { return version_; }
   size_t voxelCount() const { return voxels_.size() - empty_voxels_; }
   size_t usableVoxelCount() const { return usable_voxels_; }
   size_t skippedPointCount() const { return skipped_points_; }
@@ -149,6 +151,7 @@ class NdtVoxelMap {
   std::vector<int32_t> dirty_voxels_;
   std::deque<ScanContribution> scans_;
   VoxelHashIndex scratch_index_;  // reused by aggregateScan: no per-scan table allocation
+  uint64_t version_ = 0;
   size_t empty_voxels_ = 0;
   size_t usable_voxels_ = 0;
   size_t skipped_points_ = 0;

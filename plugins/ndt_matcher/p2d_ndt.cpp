@@ -20,6 +20,7 @@ struct P2dNdt::NewtonOutcome {
   Eigen::Vector3d center = Eigen::Vector3d::Zero();  // chart centre: the initial sensor origin
   NdtDerivatives at_pose;                            // with Hessian, chart about `center`
   int iterations = 0;
+  int degenerate_directions = 0;  // of the last Newton step
   std::string reason, detail;
 
   /** Ends the run: records why and returns false (for `return out->stop(...)`). */
@@ -49,16 +50,35 @@ Eigen::Matrix3d skew(const Eigen::Vector3d& r) {
 
 /**
  * Newton step -H^-1 g for f = -score with H made positive definite: eigenvalues replaced by
- * max(|lambda|, 1e-6 max|lambda|), so saddle directions are descended, not climbed.
+ * max(|lambda|, 1e-6 max|lambda|), so saddle directions are descended, not climbed. Solved
+ * with rotations scaled by `length_m` (radians times the scan's RMS range are metres at the
+ * points), where curvatures compare across translation and rotation: directions below
+ * `degenerate_ratio` of the largest are not stepped at all (the scene does not observe them;
+ * Newton would creep along them for tens of iterations). @return those directions' count in
+ * `degenerate`, false if the Hessian has no usable curvature.
  */
-bool newtonStep(const Matrix6d& hessian_f, const Vector6d& gradient_f, Vector6d* step) {
-  Eigen::SelfAdjointEigenSolver<Matrix6d> solver(hessian_f);
+bool newtonStep(const Matrix6d& hessian_f, const Vector6d& gradient_f, double length_m,
+                double degenerate_ratio, Vector6d* step, int* degenerate) {
+  Vector6d scale = Vector6d::Ones();
+  scale.tail<3>().setConstant(1.0 / std::max(length_m, 1e-3));  // delta = D delta_scaled
+  const Matrix6d scaled = scale.asDiagonal() * hessian_f * scale.asDiagonal();
+  Eigen::SelfAdjointEigenSolver<Matrix6d> solver(scaled);
   Vector6d curvature = solver.eigenvalues().cwiseAbs();
   const double largest = curvature.maxCoeff();
   if (!(largest > 0.0) || !std::isfinite(largest)) return false;
-  curvature = curvature.cwiseMax(kMinCurvatureRatio * largest);
+  Vector6d inverse = Vector6d::Zero();
+  *degenerate = 0;
+  for (int i = 0; i < 6; ++i) {
+    if (curvature(i) < degenerate_ratio * largest) {
+      ++*degenerate;
+    } else {
+      inverse(i) = 1.0 / std::max(curvature(i), kMinCurvatureRatio * largest);
+    }
+  }
   const Matrix6d& v = solver.eigenvectors();
-  *step = -(v * curvature.cwiseInverse().asDiagonal() * v.transpose()) * gradient_f;
+  const Vector6d scaled_step =
+      -(v * inverse.asDiagonal() * v.transpose()) * (scale.asDiagonal() * gradient_f);
+  *step = scale.asDiagonal() * scaled_step;
   return step->allFinite();
 }
 
@@ -75,6 +95,7 @@ int P2dNdt::setSource(const PointCloudXYZ& source_sensor, const std::vector<uint
   if (!height_only.empty() && height_only.size() != source_sensor.size())
     throw std::invalid_argument("P2dNdt: height_only needs one flag per source point");
   const bool flagged = !height_only.empty();
+  double sum_squared_range = 0.0;
   points_.clear();
   height_only_.clear();
   points_.reserve(source_sensor.size());
@@ -83,8 +104,10 @@ int P2dNdt::setSource(const PointCloudXYZ& source_sensor, const std::vector<uint
     const Eigen::Vector3f& p = source_sensor[i];
     if (!p.allFinite() || !(p.cwiseAbs().maxCoeff() < 1e4f)) continue;
     points_.push_back(p);
+    sum_squared_range += p.cast<double>().squaredNorm();
     if (flagged) height_only_.push_back(height_only[i] != 0);
   }
+  rms_range_m_ = points_.empty() ? 1.0 : std::sqrt(sum_squared_range / points_.size());
   return static_cast<int>(points_.size());
 }
 
@@ -134,6 +157,7 @@ NdtResult P2dNdt::align(const NdtVoxelMap& map, const PointCloudXYZ& source_sens
     result.reason = "diverged";
     result.detail = "the initial guess is not finite";
   } else {
+    cache_.reset(&map, mode_);  // the map may have changed since the last alignment
     groupSourceByVoxel(map, initial_guess);
     finish(map, runNewton(map, initial_guess), &result);
   }
@@ -163,7 +187,8 @@ bool P2dNdt::newtonIteration(const NdtVoxelMap& map, const Eigen::Isometry3d& gu
                             d.matched_points, points_.size(), params_.min_overlap_ratio));
   }
   Vector6d step;
-  if (!newtonStep(-d.hessian, -d.gradient, &step)) {
+  if (!newtonStep(-d.hessian, -d.gradient, rms_range_m_, params_.degenerate_curvature_ratio, &step,
+                  &out->degenerate_directions)) {
     return out->stop("not_positive_definite", "the Hessian has no usable curvature");
   }
   const double step_m = step.head<3>().norm(), step_rad = step.tail<3>().norm();
@@ -216,6 +241,7 @@ void P2dNdt::finish(const NdtVoxelMap& map, const NewtonOutcome& outcome, NdtRes
   result->pose = outcome.pose;
   result->pose.linear() = Eigen::Quaterniond(outcome.pose.linear()).normalized().matrix();
   result->iterations = outcome.iterations;
+  result->degenerate_directions = outcome.degenerate_directions;
   result->score = d.score;
   result->transformation_probability = d.score / result->valid_points;
   result->matched_points = d.matched_points;

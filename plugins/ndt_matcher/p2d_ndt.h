@@ -45,6 +45,15 @@ struct P2dNdtParams {
    * converge in 30 steps). Both have the same optimum: the gradient is exact.
    */
   std::string hessian = "full";
+  /**
+   * Newton does not step along directions whose curvature (rotations scaled by the scan's RMS
+   * range) is below this fraction of the largest: they keep the initial guess (the prior)
+   * instead of creeping along them to max_iterations. On the simulated drive unobserved
+   * directions sit at 1e-5..5e-5 of the largest, observed ones above 1e-2; 1e-3 froze a
+   * direction on the way into the basin of the unit-test yard (converged 12 cm off), 1e-4 did
+   * not. 0: step along every direction (Magnusson's Newton).
+   */
+  double degenerate_curvature_ratio = 1e-4;
 
   template <class V>
   void visit(V& v) {
@@ -64,6 +73,7 @@ struct P2dNdtParams {
     v.number("covariance_scale", covariance_scale, 1e-6, 1e6);
     v.number("min_nvtl", min_nvtl, 0.0, 100.0);
     v.choice("hessian", hessian, {"full", "gauss_newton"});
+    v.number("degenerate_curvature_ratio", degenerate_curvature_ratio, 0.0, 0.5);
   }
 };
 
@@ -107,6 +117,8 @@ struct NdtResult {
   int valid_points = 0;
   int matched_points = 0;
   int iterations = 0;  ///< Newton steps taken (all levels for IDM-NDT)
+  /** Directions the last Newton step left at the guess (see degenerate_curvature_ratio). */
+  int degenerate_directions = 0;
   bool converged = false;
   /** converged | max_iterations | too_few_points | no_correspondences | diverged |
    *  not_positive_definite | low_score */
@@ -125,11 +137,24 @@ struct NdtDerivatives {
   int matched_points = 0;
 };
 
-/** Neighbour voxels of a chunk of points, kept during a line search (internal to P2dNdt). */
+/**
+ * The neighbour voxels of every voxel key looked up during one alignment (internal to P2dNdt).
+ * Points move little between Newton iterations, so most keys repeat: one probe of this small
+ * table instead of 1/7/27 probes of the map's. Valid while the map is unchanged (version).
+ */
 struct NdtNeighbourCache {
+  const NdtVoxelMap* map = nullptr;
+  uint64_t map_version = 0;
+  NeighbourMode mode = NeighbourMode::kDirect7;
+  VoxelHashIndex index;                      ///< voxel key -> list
   std::vector<const VoxelGaussian*> voxels;  ///< lists back to back
-  std::vector<int32_t> list_begin;           ///< list l is voxels[list_begin[l], list_begin[l+1])
-  std::vector<int32_t> list_of_point;        ///< per point of the chunk; -1: no neighbour
+  std::vector<int32_t> list_begin{0};        ///< list l is voxels[list_begin[l], list_begin[l+1])
+
+  void reset(const NdtVoxelMap* for_map, NeighbourMode for_mode);
+  bool isFor(const NdtVoxelMap& m, NeighbourMode for_mode) const;
+  /** The list of each point at `pose` (-1: outside the key range or no usable neighbour). */
+  void lookUp(const PointCloudXYZ& points, const Eigen::Isometry3d& pose,
+              std::vector<int32_t>* list_of_point);
 };
 
 /** Applies the increment delta = [v, w] about `center` (see NdtResult) to `pose`. */
@@ -195,11 +220,13 @@ class P2dNdt {
   P2dNdtParams params_;
   NeighbourMode mode_;
   PointCloudXYZ points_;               // finite source points
+  double rms_range_m_ = 1.0;           // of points_: the rotation scale of the Newton system
   std::vector<uint8_t> height_only_;   // per point of points_ (empty: none)
   PointCloudXYZ grouped_;              // scratch of groupSourceByVoxel
   std::vector<uint8_t> grouped_flags_;
   VoxelHashIndex group_index_;
-  std::vector<NdtNeighbourCache> kept_;  // per chunk of points
+  NdtNeighbourCache cache_;              // reset by align(): the map may have changed
+  std::vector<int32_t> list_of_point_;  // per point: its neighbour list at the last look-up
   NdtScoreConstants kept_constants_;
 };
 

@@ -152,62 +152,71 @@ Eigen::Isometry3d applyIncrement(const Eigen::Isometry3d& pose, const Vector6d& 
   return result;
 }
 
-namespace {
+void NdtNeighbourCache::reset(const NdtVoxelMap* for_map, NeighbourMode for_mode) {
+  map = for_map;
+  map_version = for_map ? for_map->version() : 0;
+  mode = for_mode;
+  index.clear();
+  voxels.clear();
+  list_begin.assign(1, 0);
+}
 
-/** What the summation does about each point's neighbour voxels. */
-enum class Lookup { kFresh, kFreshAndKeep, kKept };
+bool NdtNeighbourCache::isFor(const NdtVoxelMap& m, NeighbourMode for_mode) const {
+  return map == &m && map_version == m.version() && mode == for_mode;
+}
+
+void NdtNeighbourCache::lookUp(const PointCloudXYZ& points, const Eigen::Isometry3d& pose,
+                               std::vector<int32_t>* list_of_point) {
+  list_of_point->assign(points.size(), -1);
+  const Eigen::Matrix3d rotation = pose.linear();
+  const Eigen::Vector3d translation = pose.translation();
+  const VoxelGaussian* near[27];
+  uint64_t last_key = ~0ull;  // points come grouped by voxel: most repeat the last key
+  int32_t last_list = -1;
+  for (size_t i = 0; i < points.size(); ++i) {
+    uint64_t key = 0;
+    if (!map->keyOf(rotation * points[i].cast<double>() + translation, &key)) continue;
+    if (key != last_key) {
+      last_key = key;
+      bool inserted = false;
+      last_list = index.findOrInsert(key, static_cast<int32_t>(list_begin.size()) - 1, &inserted);
+      if (inserted) {  // first time this alignment: the map's 1/7/27 probes, then kept
+        const int found = map->neighboursOfKey(key, mode, near);
+        voxels.insert(voxels.end(), near, near + found);
+        list_begin.push_back(static_cast<int32_t>(voxels.size()));
+      }
+      if (list_begin[last_list + 1] == list_begin[last_list]) last_list = -1;  // no neighbour
+    }
+    (*list_of_point)[i] = last_list;
+  }
+}
+
+namespace {
 
 struct SumInputs {
   const PointCloudXYZ* points;
   const std::vector<uint8_t>* height_only;  // per point, or empty
-  const NdtVoxelMap* map;  // unused with Lookup::kKept
-  NeighbourMode mode;
+  const NdtNeighbourCache* cache;
+  const std::vector<int32_t>* list_of_point;
   NdtScoreConstants constants;
   int threads;
   bool gauss_newton;
 };
 
-/** Sums one chunk; `keep` receives (kFreshAndKeep) and `kept` provides (kKept) neighbours. */
+/** Sums one chunk of points over their neighbour lists. */
 void sumChunk(const SumInputs& in, int chunk, const Eigen::Isometry3d& pose,
-              const Eigen::Vector3d& center, bool with_hessian, Lookup lookup,
-              NdtNeighbourCache* keep, const NdtNeighbourCache* kept, ChunkSums* sums) {
+              const Eigen::Vector3d& center, bool with_hessian, ChunkSums* sums) {
   const int begin = chunk * kChunkPoints;
   const int end = std::min(static_cast<int>(in.points->size()), begin + kChunkPoints);
-  if (lookup == Lookup::kFreshAndKeep) {
-    keep->voxels.clear();
-    keep->list_begin.assign(1, 0);
-    keep->list_of_point.assign(end - begin, -1);
-  }
   const Eigen::Matrix3d rotation = pose.linear();
   const Eigen::Vector3d translation = pose.translation();
-  const VoxelGaussian* near[27];
-  uint64_t cached_key = ~0ull;  // points come grouped by voxel: reuse the last lookup
-  int found = 0, cached_list = -1;
+  const std::vector<int32_t>& list_begin = in.cache->list_begin;
   for (int i = begin; i < end; ++i) {
+    const int list = (*in.list_of_point)[i];
+    if (list < 0) continue;
+    const VoxelGaussian* const* voxels = &in.cache->voxels[list_begin[list]];
+    const int count = list_begin[list + 1] - list_begin[list];
     const Eigen::Vector3d y = rotation * (*in.points)[i].cast<double>() + translation;
-    const VoxelGaussian* const* voxels = near;
-    int count = 0;
-    if (lookup == Lookup::kKept) {
-      const int list = kept->list_of_point[i - begin];
-      if (list < 0) continue;
-      voxels = &kept->voxels[kept->list_begin[list]];
-      count = kept->list_begin[list + 1] - kept->list_begin[list];
-    } else {
-      uint64_t key = 0;
-      if (!in.map->keyOf(y, &key)) continue;
-      if (key != cached_key) {
-        found = in.map->neighboursOfKey(key, in.mode, near);
-        cached_key = key;
-        if (lookup == Lookup::kFreshAndKeep && found > 0) {
-          keep->voxels.insert(keep->voxels.end(), near, near + found);
-          keep->list_begin.push_back(static_cast<int32_t>(keep->voxels.size()));
-          cached_list = static_cast<int>(keep->list_begin.size()) - 2;
-        }
-      }
-      if (found == 0) continue;
-      if (lookup == Lookup::kFreshAndKeep) keep->list_of_point[i - begin] = cached_list;
-      count = found;
-    }
     if (!in.height_only->empty() && (*in.height_only)[i]) {
       addPoint<true>(y, y - center, voxels, count, in.constants, with_hessian, in.gauss_newton,
                      sums);
@@ -219,19 +228,14 @@ void sumChunk(const SumInputs& in, int chunk, const Eigen::Isometry3d& pose,
 }
 
 NdtDerivatives sumDerivatives(const SumInputs& in, const Eigen::Isometry3d& pose,
-                              const Eigen::Vector3d& center, bool with_hessian, Lookup lookup,
-                              std::vector<NdtNeighbourCache>* keep,
-                              const std::vector<NdtNeighbourCache>* kept) {
+                              const Eigen::Vector3d& center, bool with_hessian) {
   const int chunk_count = (static_cast<int>(in.points->size()) + kChunkPoints - 1) / kChunkPoints;
-  if (lookup == Lookup::kFreshAndKeep) keep->resize(chunk_count);
   std::vector<ChunkSums> chunks(chunk_count);
   // Dynamic: a thread preempted on a busy machine does not hold the others up. Any schedule
   // gives the same sums, as each chunk is summed alone and chunks are added in order.
 #pragma omp parallel for num_threads(in.threads) schedule(dynamic, 2)
   for (int chunk = 0; chunk < chunk_count; ++chunk) {
-    sumChunk(in, chunk, pose, center, with_hessian, lookup,
-             lookup == Lookup::kFreshAndKeep ? &(*keep)[chunk] : nullptr,
-             lookup == Lookup::kKept ? &(*kept)[chunk] : nullptr, &chunks[chunk]);
+    sumChunk(in, chunk, pose, center, with_hessian, &chunks[chunk]);
   }
   NdtDerivatives total;
   for (const ChunkSums& sums : chunks) {  // chunk order: independent of the thread count
@@ -249,27 +253,31 @@ NdtDerivatives sumDerivatives(const SumInputs& in, const Eigen::Isometry3d& pose
 
 NdtDerivatives P2dNdt::evaluate(const NdtVoxelMap& map, const Eigen::Isometry3d& pose,
                                 const Eigen::Vector3d& center, bool with_hessian) const {
-  const SumInputs in{&points_, &height_only_, &map, mode_,
+  NdtNeighbourCache cache;
+  cache.reset(&map, mode_);
+  std::vector<int32_t> list_of_point;
+  cache.lookUp(points_, pose, &list_of_point);
+  const SumInputs in{&points_, &height_only_, &cache, &list_of_point,
                      NdtScoreConstants::make(params_.outlier_ratio, map.resolution()),
                      params_.num_threads, params_.hessian == "gauss_newton"};
-  return sumDerivatives(in, pose, center, with_hessian, Lookup::kFresh, nullptr, nullptr);
+  return sumDerivatives(in, pose, center, with_hessian);
 }
 
 NdtDerivatives P2dNdt::evaluateAndKeepNeighbours(const NdtVoxelMap& map,
                                                  const Eigen::Isometry3d& pose,
                                                  const Eigen::Vector3d& center, bool with_hessian) {
+  if (!cache_.isFor(map, mode_)) cache_.reset(&map, mode_);
+  cache_.lookUp(points_, pose, &list_of_point_);
   kept_constants_ = NdtScoreConstants::make(params_.outlier_ratio, map.resolution());
-  const SumInputs in{&points_, &height_only_, &map, mode_,
-                     kept_constants_, params_.num_threads, params_.hessian == "gauss_newton"};
-  return sumDerivatives(in, pose, center, with_hessian, Lookup::kFreshAndKeep, &kept_, nullptr);
+  return evaluateWithKeptNeighbours(pose, center, with_hessian);
 }
 
 NdtDerivatives P2dNdt::evaluateWithKeptNeighbours(const Eigen::Isometry3d& pose,
                                                   const Eigen::Vector3d& center,
                                                   bool with_hessian) const {
-  const SumInputs in{&points_, &height_only_, nullptr, mode_, kept_constants_,
+  const SumInputs in{&points_, &height_only_, &cache_, &list_of_point_, kept_constants_,
                      params_.num_threads, params_.hessian == "gauss_newton"};
-  return sumDerivatives(in, pose, center, with_hessian, Lookup::kKept, nullptr, &kept_);
+  return sumDerivatives(in, pose, center, with_hessian);
 }
 
 }  // namespace ins_ndt_fdie

@@ -22,6 +22,9 @@ struct ScanPreprocessingParams {
   double min_z_m = -5.0;       ///< [m] height band in the sensor frame
   double max_z_m = 30.0;
   double voxel_leaf_m = 0.3;   ///< [m] 0 = no voxel filter
+  /** [m] registration uses the scan filtered again at this leaf (the map keeps voxel_leaf_m
+   *  points: more per voxel, better Gaussians); <= voxel_leaf_m: the same points. */
+  double source_voxel_leaf_m = 0.0;
 
   template <class V>
   void visit(V& v) {
@@ -33,6 +36,7 @@ struct ScanPreprocessingParams {
     v.number("min_z_m", min_z_m, -1000.0, 1000.0);
     v.number("max_z_m", max_z_m, -1000.0, 1000.0);
     v.number("voxel_leaf_m", voxel_leaf_m, 0.0, 10.0);
+    v.number("source_voxel_leaf_m", source_voxel_leaf_m, 0.0, 10.0);
   }
   /** "" if consistent, else a message naming the keys. */
   std::string check() const;

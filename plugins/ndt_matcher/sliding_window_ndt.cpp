@@ -36,7 +36,10 @@ SlidingWindowNdt::SlidingWindowNdt(const SlidingWindowNdtParams& params) : param
 
 void SlidingWindowNdt::addScan(const PointCloudXYZ& points_sensor,
                                const Eigen::Isometry3d& sensor_to_map) {
-  for (NdtVoxelMap& map : maps_) map.addScan(points_sensor, sensor_to_map);
+  // The levels are independent maps: one per thread (the finest, the largest, first).
+  const int levels = static_cast<int>(maps_.size());
+#pragma omp parallel for num_threads(params_.ndt.num_threads) schedule(dynamic, 1)
+  for (int level = levels - 1; level >= 0; --level) maps_[level].addScan(points_sensor, sensor_to_map);
 }
 
 void SlidingWindowNdt::clear() {
