@@ -65,16 +65,8 @@ sim::Scenario loadScenario(const Options& o) {
 }
 
 std::unique_ptr<sim::SimSource> openSource(const sim::Scenario& scenario, const TopicMap& topics) {
-  const auto topic = [&topics](const std::string& role) {
-    const auto found = topics.topic_by_role.find(role);
-    return found == topics.topic_by_role.end() ? std::string() : found->second;
-  };
-  sim::SimSourceOptions options;
-  options.imu_topic = topic("imu");
-  options.gnss_fix_topic = topic("gnss_fix");
-  options.gnss_velocity_topic = topic("gnss_velocity");
-  options.lidar_topic = topic("lidar");
-  return std::make_unique<sim::SimSource>(sim::Simulation(scenario), options);
+  return std::make_unique<sim::SimSource>(sim::Simulation(scenario),
+                                          sim::SimSourceOptions::forTopics(topics));
 }
 
 /** Absolute errors of the solution (and of its prior) when the pipeline has a datum. */

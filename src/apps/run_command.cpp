@@ -137,16 +137,7 @@ class StreamFilterSource : public SensorSource {
 
 /** The simulator as a source of the pipeline's topics (roles it does not use are not made). */
 std::unique_ptr<SensorSource> openScenario(const std::string& path, const TopicMap& topics) {
-  const auto topic = [&topics](const std::string& role) {
-    const auto found = topics.topic_by_role.find(role);
-    return found == topics.topic_by_role.end() ? std::string() : found->second;
-  };
-  sim::SimSourceOptions options;
-  options.imu_topic = topic("imu");
-  options.gnss_fix_topic = topic("gnss_fix");
-  options.gnss_velocity_topic = topic("gnss_velocity");
-  options.lidar_topic = topic("lidar");
-  return sim::SimSource::fromFile(path, options);
+  return sim::SimSource::fromFile(path, sim::SimSourceOptions::forTopics(topics));
 }
 
 std::unique_ptr<SensorSource> openSource(const CommandLine& cl, const TopicMap& topics) {

@@ -188,6 +188,19 @@ SensorMessage SimSource::lidarMessage() {
   return SensorMessage{options_.lidar_topic, std::shared_ptr<const LidarScan>(std::move(scan))};
 }
 
+SimSourceOptions SimSourceOptions::forTopics(const TopicMap& topics) {
+  const auto topic = [&topics](const std::string& role) {
+    const auto found = topics.topic_by_role.find(role);
+    return found == topics.topic_by_role.end() ? std::string() : found->second;
+  };
+  SimSourceOptions options;
+  options.imu_topic = topic("imu");
+  options.gnss_fix_topic = topic("gnss_fix");
+  options.gnss_velocity_topic = topic("gnss_velocity");
+  options.lidar_topic = topic("lidar");
+  return options;
+}
+
 bool SimSource::replaysAt(double scenario_t) const {
   if (!replay_series_) return false;
   if (gnss_params_.replay_on_segment == "all") return true;

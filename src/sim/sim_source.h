@@ -45,6 +45,10 @@ struct SimSourceOptions {
   /** true: outage epochs come out as GnssFix with kNoFix (as a receiver driver publishes them,
    *  for bags); false: they are counted skips ("no_fix_status"), as BagSource treats them. */
   bool emit_no_fix = false;
+
+  /** The pipeline's topics by role (imu, gnss_fix, gnss_velocity, lidar); roles it does not
+   *  use get no topic, so those streams are not generated. */
+  static SimSourceOptions forTopics(const TopicMap& topics);
 };
 
 /** One GNSS epoch as the environment made it (truth for tests and summaries). */

@@ -414,13 +414,6 @@ TEST(Chi2Test, GateAcceptsBelowAndRejectsAboveThreshold) {
   ekf.setCovariance(p);
   const double threshold = ins::chi2Quantile(0.99, 1);
   EXPECT_DOUBLE_EQ(ekf.gateThreshold(1), threshold);
-  auto measurement = [](double innovation) {
-    ins::Measurement m(ins::UpdateKind::kGnssPosition, 1);
-    m.innovation(0) = innovation;
-    m.jacobian(0, 0) = 1.0;
-    m.noise_covariance(0, 0) = 1.0;
-    return m;
-  };
   InsState state = genericState();
   const InsState before = state;
   const double just_above = std::sqrt(4.0 * threshold) * 1.001;
@@ -437,6 +430,17 @@ TEST(Chi2Test, GateAcceptsBelowAndRejectsAboveThreshold) {
   EXPECT_NE(state.latitude_rad, before.latitude_rad);
 }
 
+namespace {
+/** A 1-D position measurement of the first error state with R = 1 (gate tests). */
+ins::Measurement measurement(double innovation) {
+  ins::Measurement m(ins::UpdateKind::kGnssPosition, 1);
+  m.innovation(0) = innovation;
+  m.jacobian(0, 0) = 1.0;
+  m.noise_covariance(0, 0) = 1.0;
+  return m;
+}
+}  // namespace
+
 TEST(Chi2Test, LockoutGuardReadmitsWithInflatedR) {
   ins::InnovationGateParams gate;
   gate.lockout_rejection_count = 3;
@@ -445,13 +449,6 @@ TEST(Chi2Test, LockoutGuardReadmitsWithInflatedR) {
   gate.lockout_inflate_covariance = false;  // the bounded-pull variant
   ins::ErrorStateEkf ekf(ins::ProcessNoise{}, gate);
   InsState state = genericState();
-  auto measurement = [](double innovation) {
-    ins::Measurement m(ins::UpdateKind::kGnssPosition, 1);
-    m.innovation(0) = innovation;
-    m.jacobian(0, 0) = 1.0;
-    m.noise_covariance(0, 0) = 1.0;
-    return m;
-  };
   std::vector<ins::UpdateDecision> decisions;
   for (int i = 0; i < 3; ++i) {
     CovarianceMatrix p = CovarianceMatrix::Identity() * 1e-6;
@@ -480,13 +477,6 @@ TEST(Chi2Test, LockoutGuardWaitsForRejectionsToPersist) {
   ins::InnovationGateParams gate;
   ins::ErrorStateEkf ekf(ins::ProcessNoise{}, gate);
   InsState state = genericState();
-  auto measurement = [](double innovation) {
-    ins::Measurement m(ins::UpdateKind::kGnssPosition, 1);
-    m.innovation(0) = innovation;
-    m.jacobian(0, 0) = 1.0;
-    m.noise_covariance(0, 0) = 1.0;
-    return m;
-  };
   CovarianceMatrix p = CovarianceMatrix::Identity() * 1e-6;
   p(0, 0) = 1.0;
   ekf.setCovariance(p);
@@ -511,13 +501,6 @@ TEST(Chi2Test, LockoutGuardReadmitsAfterAnOutageAndKeepsReadmitting) {
   gate.lockout_min_duration_s = 0.0;
   ins::ErrorStateEkf ekf(ins::ProcessNoise{}, gate);
   InsState state = genericState();
-  auto measurement = [](double innovation) {
-    ins::Measurement m(ins::UpdateKind::kGnssPosition, 1);
-    m.innovation(0) = innovation;
-    m.jacobian(0, 0) = 1.0;
-    m.noise_covariance(0, 0) = 1.0;
-    return m;
-  };
   auto with_variance = [&ekf](double variance) {
     CovarianceMatrix p = CovarianceMatrix::Identity() * 1e-6;
     p(0, 0) = variance;
