@@ -82,13 +82,22 @@ void NdtMatcher::onNavState(const NavStateEvent& e) {
   processReadyScans(false);
 }
 
+namespace {
+/** 1, 10, 100, ...: how often a repeated warning is worth a log line. */
+bool isPowerOfTen(size_t n) {
+  while (n >= 10 && n % 10 == 0) n /= 10;
+  return n == 1;
+}
+}  // namespace
+
 void NdtMatcher::onLidarScan(const LidarScanEvent& e) {
   ++scans_in_;
   pending_.push_back(e.scan);
   if (pending_.size() > static_cast<size_t>(params_.max_pending_scans)) {
     pending_.pop_front();
-    ++scans_dropped_;
-    logStr(mrpt::system::LVL_WARN, "too many scans waiting for priors: dropped the oldest");
+    if (isPowerOfTen(++scans_dropped_))  // counted in the health; logged 1, 10, 100, ... times
+      logFmt(mrpt::system::LVL_WARN,
+             "too many scans waiting for priors: dropped the oldest (%zu so far)", scans_dropped_);
   }
   processReadyScans(false);
 }
@@ -130,8 +139,9 @@ void NdtMatcher::processScan(const LidarScan& scan) {
   if (!prior && params_.prior == "constant_velocity" && registered_.empty())
     prior = Eigen::Isometry3d::Identity();  // odometry starts at the map origin
   if (!prior) {
-    ++scans_without_prior_;
-    logFmt(mrpt::system::LVL_WARN, "scan at %.3f skipped: no prior pose", scan.t);
+    if (isPowerOfTen(++scans_without_prior_))
+      logFmt(mrpt::system::LVL_WARN, "scan at %.3f skipped: no prior pose (%zu so far)", scan.t,
+             scans_without_prior_);
     return;
   }
   m.prior_body_in_map = *prior;

@@ -405,6 +405,17 @@ TEST(Chi2Test, KnownQuantiles) {
   }
 }
 
+namespace {
+/** A 1-D position measurement of the first error state with R = 1 (gate tests). */
+ins::Measurement measurement(double innovation) {
+  ins::Measurement m(ins::UpdateKind::kGnssPosition, 1);
+  m.innovation(0) = innovation;
+  m.jacobian(0, 0) = 1.0;
+  m.noise_covariance(0, 0) = 1.0;
+  return m;
+}
+}  // namespace
+
 TEST(Chi2Test, GateAcceptsBelowAndRejectsAboveThreshold) {
   ins::InnovationGateParams gate;
   gate.probability = 0.99;
@@ -429,17 +440,6 @@ TEST(Chi2Test, GateAcceptsBelowAndRejectsAboveThreshold) {
   EXPECT_EQ(accepted.reason, ins::DecisionReason::kAccepted);
   EXPECT_NE(state.latitude_rad, before.latitude_rad);
 }
-
-namespace {
-/** A 1-D position measurement of the first error state with R = 1 (gate tests). */
-ins::Measurement measurement(double innovation) {
-  ins::Measurement m(ins::UpdateKind::kGnssPosition, 1);
-  m.innovation(0) = innovation;
-  m.jacobian(0, 0) = 1.0;
-  m.noise_covariance(0, 0) = 1.0;
-  return m;
-}
-}  // namespace
 
 TEST(Chi2Test, LockoutGuardReadmitsWithInflatedR) {
   ins::InnovationGateParams gate;

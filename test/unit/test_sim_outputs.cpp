@@ -14,6 +14,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <sstream>
 
@@ -503,6 +504,53 @@ TEST(SimCommand, SegmentsMatchTheRoute) {
   }
   EXPECT_EQ(i, segments.size());
   EXPECT_GE(i, 2u);  // smoke: canyon, then the busy intersection
+}
+
+/** RMS of the horizontal_m column of an errors_<solution>.csv. */
+double horizontalRms(const fs::path& errors_csv) {
+  std::ifstream in(errors_csv.string());
+  std::string line;
+  std::getline(in, line);
+  double sum = 0.0;
+  size_t n = 0;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+    if (cells.size() < 8) continue;
+    const double h = std::stod(cells[6]);  // time,E,N,U,along,cross,horizontal,spatial
+    sum += h * h;
+    ++n;
+  }
+  return n ? std::sqrt(sum / n) : INFINITY;
+}
+
+TEST(SimCommand, InsGnssFiNdtRunsOnTheSimulatedLoopAndStaysBounded) {
+  // The first 50 s of the default loop (static start, open sky, the feature-poor street): the
+  // filter aligns, the window starts once the prior settled, and the NDT registers scans.
+  const fs::path dir = scratchDir("run_ndt_scenario");
+  std::ifstream loop(scenarioPath("urban_loop"));
+  std::ofstream short_loop((dir / "urban_loop_50s.yaml").string());
+  for (std::string line; std::getline(loop, line);)
+    short_loop << (line.rfind("duration_s:", 0) == 0 ? "duration_s: 50" : line) << "\n";
+  short_loop.close();
+  const int code = runProgram("run --pipeline " + test::sourceDir() +
+                                  "/launch_cfg/pipelines/ins_gnss_fi_ndt.yaml --scenario " +
+                                  (dir / "urban_loop_50s.yaml").string() + " --out " +
+                                  dir.string() + " --quiet",
+                              dir / "run.log");
+  ASSERT_EQ(code, 0) << std::ifstream((dir / "run.log").string()).rdbuf();
+  std::ifstream summary((dir / "run_summary.txt").string());
+  const std::string text((std::istreambuf_iterator<char>(summary)), {});
+  const size_t at = text.find("scans_matched=");
+  ASSERT_NE(at, std::string::npos) << text;
+  EXPECT_GE(std::stoi(text.substr(at + 14)), 40) << text;  // measured: 66 of 500
+  const double ndt = horizontalRms(dir / "errors_ndt.csv");
+  const double prior = horizontalRms(dir / "errors_ins_gnss_fi.csv");
+  std::cout << "[ measured ] urban_loop 50 s: 2D RMSE ndt " << ndt << " m, prior " << prior
+            << " m\n";
+  EXPECT_LT(prior, 1.0);  // measured 0.41 m
+  EXPECT_LT(ndt, 1.5);    // measured 0.73 m (a 2 m excursion in the feature-poor street)
 }
 
 TEST(SimCommand, RunWithAScenarioReportsAgainstTheTruth) {
