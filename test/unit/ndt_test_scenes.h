@@ -1,10 +1,12 @@
-/** @brief Synthetic scenes for the NDT matcher tests: ground, walls, a box and poles, with noise.
- */
+/** @brief NDT matcher test helpers: synthetic scenes (ground, walls, a box and poles, with noise)
+ * and a numeric check of analytic score derivatives. */
 #pragma once
 
 #include "../../plugins/ndt_matcher/voxel_hash.h"
 
 #include <Eigen/Geometry>
+
+#include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
@@ -14,6 +16,32 @@
 
 namespace ins_ndt_fdie {
 namespace test_scenes {
+
+/**
+ * Central differences of score(delta) (delta: 6-D pose increment) against the analytic
+ * gradient and Hessian: |numeric - analytic| below 1e-6 (gradient) and 1e-5 (Hessian) of the
+ * analytic norm. h_gradient, h_hessian: the steps (small where points lie far away).
+ */
+template <class Score>
+void expectDerivativesMatchNumeric(const Score& score, const Eigen::Matrix<double, 6, 1>& gradient,
+                                   const Eigen::Matrix<double, 6, 6>& hessian, double h_gradient,
+                                   double h_hessian) {
+  using Vector6 = Eigen::Matrix<double, 6, 1>;
+  Vector6 numeric_gradient;
+  Eigen::Matrix<double, 6, 6> numeric_hessian;
+  const double h = h_hessian;
+  for (int i = 0; i < 6; ++i) {
+    const Vector6 gi = Vector6::Unit(i) * h_gradient, ei = Vector6::Unit(i) * h;
+    numeric_gradient(i) = (score(gi) - score(-gi)) / (2 * h_gradient);
+    for (int j = 0; j < 6; ++j) {
+      const Vector6 ej = Vector6::Unit(j) * h;
+      numeric_hessian(i, j) =
+          (score(ei + ej) - score(ei - ej) - score(-ei + ej) + score(-ei - ej)) / (4 * h * h);
+    }
+  }
+  EXPECT_LT((numeric_gradient - gradient).norm(), 1e-6 * gradient.norm());
+  EXPECT_LT((numeric_hessian - hessian).norm(), 1e-5 * hessian.norm());
+}
 
 /** Samples surfaces uniformly with Gaussian noise; a seed gives an independent sampling. */
 class SurfaceSampler {

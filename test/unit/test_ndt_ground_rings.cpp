@@ -67,22 +67,9 @@ TEST(HeightOnlyGroundTest, GradientAndHessianMatchNumericDifferentiation) {
   auto score = [&](const Vector6d& delta) {
     return ndt.evaluateWithKeptNeighbours(applyIncrement(pose, delta, center), center, false).score;
   };
-  Vector6d numeric_gradient;
-  Matrix6d numeric_hessian;
   // Ground voxels are ~3 cm thin in z and the rings reach 21 m: the central difference's
   // truncation error (h r / 3 cm)^2 needs h = 2e-6 rad here (1e-5 leaves 1e-4, 4e-6 1e-5).
-  const double h_gradient = 1e-6, h = 2e-6;
-  for (int i = 0; i < 6; ++i) {
-    const Vector6d gi = Vector6d::Unit(i) * h_gradient, ei = Vector6d::Unit(i) * h;
-    numeric_gradient(i) = (score(gi) - score(-gi)) / (2 * h_gradient);
-    for (int j = 0; j < 6; ++j) {
-      const Vector6d ej = Vector6d::Unit(j) * h;
-      numeric_hessian(i, j) =
-          (score(ei + ej) - score(ei - ej) - score(-ei + ej) + score(-ei - ej)) / (4 * h * h);
-    }
-  }
-  EXPECT_LT((numeric_gradient - d.gradient).norm(), 1e-6 * d.gradient.norm());
-  EXPECT_LT((numeric_hessian - d.hessian).norm(), 1e-5 * d.hessian.norm());
+  expectDerivativesMatchNumeric(score, d.gradient, d.hessian, 1e-6, 2e-6);
 }
 
 TEST(HeightOnlyGroundTest, RingsNoLongerPullTheScanBackToTheMapScan) {

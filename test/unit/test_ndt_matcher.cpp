@@ -211,20 +211,8 @@ TEST_F(P2dNdtTest, GradientAndHessianMatchNumericDifferentiation) {
   auto score = [&](const Vector6d& delta) {
     return ndt.evaluateWithKeptNeighbours(applyIncrement(pose, delta, center), center, false).score;
   };
-  Vector6d numeric_gradient;
-  Matrix6d numeric_hessian;
-  const double h_gradient = 1e-6, h = 1e-5;  // rotations move points 20 m away: small h
-  for (int i = 0; i < 6; ++i) {
-    const Vector6d gi = Vector6d::Unit(i) * h_gradient, ei = Vector6d::Unit(i) * h;
-    numeric_gradient(i) = (score(gi) - score(-gi)) / (2 * h_gradient);
-    for (int j = 0; j < 6; ++j) {
-      const Vector6d ej = Vector6d::Unit(j) * h;
-      numeric_hessian(i, j) =
-          (score(ei + ej) - score(ei - ej) - score(-ei + ej) + score(-ei - ej)) / (4 * h * h);
-    }
-  }
-  EXPECT_LT((numeric_gradient - d.gradient).norm(), 1e-6 * d.gradient.norm());
-  EXPECT_LT((numeric_hessian - d.hessian).norm(), 1e-5 * d.hessian.norm());
+  // Rotations move points 20 m away: small steps.
+  expectDerivativesMatchNumeric(score, d.gradient, d.hessian, 1e-6, 1e-5);
   EXPECT_LT((d.hessian - d.hessian.transpose()).norm(), 1e-12 * d.hessian.norm());
 }
 
