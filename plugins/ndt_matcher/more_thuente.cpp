@@ -82,6 +82,16 @@ double nextStep(Interval& in, double stp, double fp, double dp, double stpmin, d
 
 }  // namespace
 
+bool wolfeConditionsHold(const LineSample& at_zero, const LineSample& trial,
+                         const MoreThuenteParams& params) {
+  if (!(at_zero.slope < 0.0) || !std::isfinite(trial.value) || !std::isfinite(trial.slope))
+    return false;
+  const double gtest = params.sufficient_decrease * at_zero.slope;
+  const bool decreased_enough = trial.value <= at_zero.value + trial.step * gtest;
+  return decreased_enough && (std::abs(trial.slope) <= params.curvature * (-at_zero.slope) ||
+                              (trial.step == params.step_max && trial.slope <= gtest));
+}
+
 LineSearchOutcome moreThuenteSearch(const std::function<LineSample(double)>& evaluate,
                                     const LineSample& at_zero, double initial_step,
                                     const MoreThuenteParams& params) {
@@ -105,8 +115,7 @@ LineSearchOutcome moreThuenteSearch(const std::function<LineSample(double)>& eva
     const double ftest = finit + stp * gtest;
     if (stage1 && s.value <= ftest && s.slope >= 0.0) stage1 = false;
     const bool decreased_enough = s.value <= ftest;
-    if ((decreased_enough && std::abs(s.slope) <= params.curvature * (-ginit)) ||
-        (stp == stpmax && decreased_enough && s.slope <= gtest)) {
+    if (wolfeConditionsHold(at_zero, LineSample{stp, s.value, s.slope}, params)) {
       outcome.accepted = s;
       outcome.satisfied = true;
       return outcome;

@@ -28,6 +28,15 @@ struct LineSearchOutcome {
 };
 
 /**
+ * The search's acceptance test of one trial: sufficient decrease and strong curvature, or at
+ * step_max sufficient decrease with a slope still below mu phi'(0). A caller that has already
+ * evaluated a trial step (e.g. the full Newton step, with more than the search needs) uses it
+ * to skip the search; moreThuenteSearch accepts a trial exactly when this is true.
+ */
+bool wolfeConditionsHold(const LineSample& at_zero, const LineSample& trial,
+                         const MoreThuenteParams& params);
+
+/**
  * Finds a step satisfying the strong Wolfe conditions, starting at `initial_step`.
  * `at_zero.slope` must be negative (a descent direction); otherwise nothing is evaluated.
  */

@@ -162,7 +162,10 @@ void NdtMatcher::processScan(const LidarScan& scan) {
   if (window_->scanCount() == 0) {
     m.reason = "first_scan";
   } else {
-    sensor_pose = registerScan(points, sensorInMap(initialGuess(*prior), sensor_in_body_), &m);
+    // A propagated guess keeps the prior along the directions the scan leaves unobserved.
+    const bool propagated = params_.prior == "nav_state" && params_.initial_guess == "propagated";
+    sensor_pose = registerScan(points, sensorInMap(initialGuess(*prior), sensor_in_body_),
+                               propagated ? &sensor_prior : nullptr, &m);
     const double deviation_m = (sensor_pose.translation() - sensor_prior.translation()).norm();
     if (params_.prior == "nav_state" && deviation_m > params_.restart_deviation_m) {
       ++scans_restarted_;
@@ -223,7 +226,9 @@ PointCloudXYZ NdtMatcher::preprocess(const LidarScan& scan, ScanMatch* m) {
 }
 
 Eigen::Isometry3d NdtMatcher::registerScan(const PointCloudXYZ& points,
-                                           const Eigen::Isometry3d& sensor_guess, ScanMatch* m) {
+                                           const Eigen::Isometry3d& sensor_guess,
+                                           const Eigen::Isometry3d* unobserved_from,
+                                           ScanMatch* m) {
   const auto start = std::chrono::steady_clock::now();
   bool use_idm = params_.selection == "idm";
   m->selection_reason = "selection: " + params_.selection;
@@ -258,7 +263,7 @@ Eigen::Isometry3d NdtMatcher::registerScan(const PointCloudXYZ& points,
   }
   const PointCloudXYZ& source = sparser.empty() ? points : sparser;
   m->selection_ms = millisecondsSince(start);
-  const NdtResult r = window_->align(source, sensor_guess, use_idm, ground);
+  const NdtResult r = window_->align(source, sensor_guess, use_idm, ground, unobserved_from);
   m->matched = true;
   m->used_idm = use_idm;
   m->converged = r.converged;

@@ -95,7 +95,7 @@ class NdtMatcher : public PluginBase {
   PointCloudXYZ preprocess(const LidarScan& scan, ScanMatch* m);
   /** Selection rule and registration; the registered sensor pose, or the guess if it failed. */
   Eigen::Isometry3d registerScan(const PointCloudXYZ& points, const Eigen::Isometry3d& sensor_guess,
-                                 ScanMatch* m);
+                                 const Eigen::Isometry3d* unobserved_from, ScanMatch* m);
   /**
    * With nav_state: the prior moved by the prior's own motion since the last scan from where
    * that scan ended up, T_last_registered T_last_prior^-1 T_prior. The window lives in the frame

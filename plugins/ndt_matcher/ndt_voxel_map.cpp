@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <stdexcept>
 
 namespace ins_ndt_fdie {
 namespace {
@@ -71,9 +72,68 @@ void NdtVoxelMap::clear() {
 
 size_t NdtVoxelMap::addScan(const PointCloudXYZ& points_sensor,
                             const Eigen::Isometry3d& sensor_to_map) {
-  version_ = nextMapVersion();
   scans_.emplace_back();
   aggregateScan(points_sensor, sensor_to_map, &scans_.back());
+  return addContribution();
+}
+
+bool NdtVoxelMap::canCoarsen(const NdtVoxelMap& finer) const {
+  const double ratio = resolution() / finer.resolution();
+  const double fine_edge_quanta = finer.resolution() * kQuantaPerMeter;
+  return ratio >= 1.0 && std::abs(ratio - std::round(ratio)) < 1e-9 &&
+         std::abs(fine_edge_quanta - std::round(fine_edge_quanta)) < 1e-6;
+}
+
+size_t NdtVoxelMap::addNewestScanOf(const NdtVoxelMap& finer) {
+  if (!canCoarsen(finer) || finer.scans_.empty()) {
+    throw std::invalid_argument("NdtVoxelMap::addNewestScanOf: not a finer map with a scan");
+  }
+  scans_.emplace_back();
+  coarsenContribution(finer.scans_.back(), finer.resolution(), &scans_.back());
+  skipped_points_ += finer.scans_.back().skipped_points;
+  return addContribution();
+}
+
+void NdtVoxelMap::coarsenContribution(const ScanContribution& fine, double fine_resolution_m,
+                                      ScanContribution* scan) {
+  const int64_t ratio = std::llround(params_.resolution_m / fine_resolution_m);
+  const int64_t fine_edge_quanta = std::llround(fine_resolution_m * kQuantaPerMeter);
+  scratch_index_.clear();
+  scratch_index_.reserve(fine.keys.size() / 2 + 16);
+  auto floorDiv = [ratio](int64_t a) { return a >= 0 ? a / ratio : -((-a + ratio - 1) / ratio); };
+  for (size_t k = 0; k < fine.keys.size(); ++k) {
+    const VoxelCoord c = unpackVoxelKey(fine.keys[k]);
+    const int64_t fine_coord[3] = {c.x, c.y, c.z};
+    int64_t coarse[3], o[3];  // o: the fine corner in quanta from the coarse corner
+    for (int axis = 0; axis < 3; ++axis) {
+      coarse[axis] = floorDiv(fine_coord[axis]);
+      o[axis] = (fine_coord[axis] - coarse[axis] * ratio) * fine_edge_quanta;
+    }
+    uint64_t key = 0;
+    if (!packVoxelKey(coarse[0], coarse[1], coarse[2], &key)) continue;  // in range if fine is
+    bool inserted = false;
+    const int32_t slot =
+        scratch_index_.findOrInsert(key, static_cast<int32_t>(scan->keys.size()), &inserted);
+    if (inserted) {
+      scan->keys.push_back(key);
+      scan->sums.emplace_back();
+    }
+    // Sums of q + o from those of q: n, s + n o, S + o s^T + s o^T + n o o^T.
+    const VoxelSums& f = fine.sums[k];
+    VoxelSums& sums = scan->sums[slot];
+    sums.count += f.count;
+    for (int axis = 0; axis < 3; ++axis) sums.sum[axis] += f.sum[axis] + f.count * o[axis];
+    const int pairs[6][2] = {{0, 0}, {0, 1}, {0, 2}, {1, 1}, {1, 2}, {2, 2}};
+    for (int p = 0; p < 6; ++p) {
+      const int i = pairs[p][0], j = pairs[p][1];
+      sums.sum_squares[p] += f.sum_squares[p] + o[i] * f.sum[j] + o[j] * f.sum[i] +
+                             f.count * o[i] * o[j];
+    }
+  }
+}
+
+size_t NdtVoxelMap::addContribution() {
+  version_ = nextMapVersion();
   applyContribution(scans_.back(), +1);
   size_t inserted = 0;
   for (const VoxelSums& sums : scans_.back().sums) inserted += sums.count;
@@ -108,6 +168,7 @@ void NdtVoxelMap::aggregateScan(const PointCloudXYZ& points_sensor,
     if (!voxelCoordOf(p, inverse_resolution_, coord) ||
         !packVoxelKey(coord[0], coord[1], coord[2], &key)) {
       ++skipped_points_;
+      ++scan->skipped_points;
       continue;
     }
     int64_t q[3];

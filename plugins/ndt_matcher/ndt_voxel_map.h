@@ -95,6 +95,18 @@ class NdtVoxelMap {
    * @return the number of points inserted.
    */
   size_t addScan(const PointCloudXYZ& points_sensor, const Eigen::Isometry3d& sensor_to_map);
+  /**
+   * True if this map's voxels are whole blocks of `finer`'s (integer resolution ratio) and a
+   * finer voxel's edge is a whole number of sum quanta: then addNewestScanOf(finer) is exact.
+   */
+  bool canCoarsen(const NdtVoxelMap& finer) const;
+  /**
+   * Adds `finer`'s newest scan by merging its per-voxel sums into this map's voxels (shifted
+   * to the coarse corners in integers): the very sums addScan would give for the scan's
+   * points, for the cost of a pass over voxels instead of points. Drops the oldest scan when
+   * full, as addScan. Requires canCoarsen(finer). @return the number of points inserted.
+   */
+  size_t addNewestScanOf(const NdtVoxelMap& finer);
   /** Subtracts the oldest scan's exact contribution; false if the window is empty. */
   bool removeOldestScan();
   void clear();
@@ -134,10 +146,14 @@ class NdtVoxelMap {
   struct ScanContribution {
     std::vector<uint64_t> keys;
     std::vector<VoxelSums> sums;
+    size_t skipped_points = 0;  // non-finite or out of the key range
   };
 
   void aggregateScan(const PointCloudXYZ& points_sensor, const Eigen::Isometry3d& sensor_to_map,
                      ScanContribution* scan);
+  void coarsenContribution(const ScanContribution& fine, double fine_resolution_m,
+                           ScanContribution* scan);
+  size_t addContribution();  // of scans_.back(), then window, Gaussians, compaction
   void applyContribution(const ScanContribution& scan, int sign);
   void markDirty(int32_t voxel_index);
   void updateDirtyGaussians();

@@ -141,7 +141,8 @@ void P2dNdt::groupSourceByVoxel(const NdtVoxelMap& map, const Eigen::Isometry3d&
 
 NdtResult P2dNdt::align(const NdtVoxelMap& map, const PointCloudXYZ& source_sensor,
                         const Eigen::Isometry3d& initial_guess,
-                        const std::vector<uint8_t>& height_only) {
+                        const std::vector<uint8_t>& height_only,
+                        const Eigen::Isometry3d* unobserved_from) {
   const auto start = std::chrono::steady_clock::now();
   NdtResult result;
   result.pose = initial_guess;
@@ -159,7 +160,11 @@ NdtResult P2dNdt::align(const NdtVoxelMap& map, const PointCloudXYZ& source_sens
   } else {
     cache_.reset(&map, mode_);  // the map may have changed since the last alignment
     groupSourceByVoxel(map, initial_guess);
-    finish(map, runNewton(map, initial_guess), &result);
+    const NewtonOutcome outcome = runNewton(map, initial_guess);
+    finish(map, outcome, &result);
+    if (unobserved_from && result.converged) {
+      takeUnobservedFrom(*unobserved_from, hessianAboutResult(outcome), &result);
+    }
   }
   result.levels = {{map.resolution(), result.iterations, result.reason}};
   result.time_ms =
@@ -202,16 +207,31 @@ bool P2dNdt::newtonIteration(const NdtVoxelMap& map, const Eigen::Isometry3d& gu
   // Long steps (flat or degenerate directions) are shortened, keeping their direction.
   step *= std::min({1.0, params_.max_step_translation_m / std::max(step_m, 1e-12),
                     params_.max_step_rotation_rad / std::max(step_rad, 1e-12)});
-  const double length = searchStepLength(*out, step);
-  if (!(length > 0.0)) {
-    const bool tiny = step_m < 10.0 * params_.translation_epsilon_m &&
-                      step_rad < 10.0 * params_.rotation_epsilon_rad;
-    return out->stop(
-        tiny ? "converged" : "diverged",
-        format("no decrease along a Newton step of %.2g m, %.2g rad", step_m, step_rad));
+  // The full Newton step first, evaluated with its Hessian: on a Newton path it nearly always
+  // passes the line search's own test, and then its derivatives serve the next iteration
+  // (only the points that changed voxels are summed again) instead of costing a search
+  // evaluation and a fresh evaluation at the same pose.
+  const Eigen::Isometry3d full_step_pose = applyIncrement(out->pose, step, out->center);
+  const NdtDerivatives at_full_step =
+      evaluateWithKeptNeighbours(full_step_pose, out->center, true);
+  MoreThuenteParams line_params;
+  const LineSample at_zero{0.0, -out->at_pose.score, -out->at_pose.gradient.dot(step)};
+  const LineSample at_one{1.0, -at_full_step.score, -at_full_step.gradient.dot(step)};
+  if (wolfeConditionsHold(at_zero, at_one, line_params)) {
+    out->pose = full_step_pose;
+    out->at_pose = reassociateKeptNeighbours(out->pose, out->center, at_full_step);
+  } else {
+    const double length = searchStepLength(*out, step, at_one);
+    if (!(length > 0.0)) {
+      const bool tiny = step_m < 10.0 * params_.translation_epsilon_m &&
+                        step_rad < 10.0 * params_.rotation_epsilon_rad;
+      return out->stop(
+          tiny ? "converged" : "diverged",
+          format("no decrease along a Newton step of %.2g m, %.2g rad", step_m, step_rad));
+    }
+    out->pose = applyIncrement(out->pose, length * step, out->center);
+    out->at_pose = evaluateAndKeepNeighbours(map, out->pose, out->center, true);  // re-associate
   }
-  out->pose = applyIncrement(out->pose, length * step, out->center);
-  out->at_pose = evaluateAndKeepNeighbours(map, out->pose, out->center, true);  // re-associate
   ++out->iterations;
   const double moved_m = (out->pose.translation() - guess.translation()).norm();
   const double turned_rad = rotationAngle(out->pose.linear(), guess.linear());
@@ -222,10 +242,12 @@ bool P2dNdt::newtonIteration(const NdtVoxelMap& map, const Eigen::Isometry3d& gu
   return true;
 }
 
-double P2dNdt::searchStepLength(const NewtonOutcome& out, const Vector6d& step) const {
+double P2dNdt::searchStepLength(const NewtonOutcome& out, const Vector6d& step,
+                                const LineSample& at_full_step) const {
   // phi(a) = -score(exp(a step) pose), phi'(a) = -gradient . step in the same chart, with
   // the neighbour voxels kept from the current pose: smooth in a, as the line search assumes.
   auto phi = [&](double a) {
+    if (a == at_full_step.step) return at_full_step;  // the search starts there: known
     const NdtDerivatives trial = evaluateWithKeptNeighbours(
         applyIncrement(out.pose, a * step, out.center), out.center, false);
     return LineSample{a, -trial.score, -trial.gradient.dot(step)};
@@ -234,6 +256,44 @@ double P2dNdt::searchStepLength(const NewtonOutcome& out, const Vector6d& step) 
   line_params.max_evaluations = params_.max_line_search_evaluations;
   const LineSample at_zero{0.0, -out.at_pose.score, -out.at_pose.gradient.dot(step)};
   return moreThuenteSearch(phi, at_zero, 1.0, line_params).accepted.step;
+}
+
+Matrix6d P2dNdt::hessianAboutResult(const NewtonOutcome& outcome) {
+  // Re-express the Hessian of -score about the final sensor origin c' (the chart of the
+  // result): increments map as delta' = A delta with A = [I, -[c'-c]x; 0, I].
+  Matrix6d a_inverse = Matrix6d::Identity();
+  a_inverse.topRightCorner<3, 3>() = skew(outcome.pose.translation() - outcome.center);
+  return a_inverse.transpose() * (-outcome.at_pose.hessian) * a_inverse;
+}
+
+void P2dNdt::takeUnobservedFrom(const Eigen::Isometry3d& anchor, const Matrix6d& hessian_f,
+                                NdtResult* result) const {
+  // The same scaled curvature test as newtonStep, on the Hessian of -score in the chart about
+  // the result's sensor origin, where the increment to the anchor is taken.
+  const Matrix6d& h = hessian_f;
+  Vector6d scale = Vector6d::Ones();
+  scale.tail<3>().setConstant(1.0 / std::max(rms_range_m_, 1e-3));
+  Eigen::SelfAdjointEigenSolver<Matrix6d> solver(scale.asDiagonal() * h * scale.asDiagonal());
+  const Vector6d curvature = solver.eigenvalues().cwiseAbs();
+  const double largest = curvature.maxCoeff();
+  if (!(largest > 0.0)) return;
+  Matrix6d projector_scaled = Matrix6d::Zero();
+  int unobserved = 0;
+  for (int i = 0; i < 6; ++i) {
+    if (curvature(i) >= params_.degenerate_curvature_ratio * largest) continue;
+    projector_scaled += solver.eigenvectors().col(i) * solver.eigenvectors().col(i).transpose();
+    ++unobserved;
+  }
+  if (unobserved == 0) return;
+  const Eigen::Vector3d center = result->pose.translation();
+  Vector6d to_anchor;  // anchor = applyIncrement(pose, to_anchor, center)
+  to_anchor.head<3>() = anchor.translation() - center;
+  const Eigen::AngleAxisd turn(anchor.linear() * result->pose.linear().transpose());
+  to_anchor.tail<3>() = turn.angle() * turn.axis();
+  const Vector6d along_unobserved = scale.asDiagonal() * projector_scaled *
+                                    scale.cwiseInverse().asDiagonal() * to_anchor;
+  result->pose = applyIncrement(result->pose, along_unobserved, center);
+  result->unobserved_directions = unobserved;
 }
 
 void P2dNdt::finish(const NdtVoxelMap& map, const NewtonOutcome& outcome, NdtResult* result) const {
@@ -250,11 +310,7 @@ void P2dNdt::finish(const NdtVoxelMap& map, const NewtonOutcome& outcome, NdtRes
   result->reason = outcome.reason;
   result->detail = outcome.detail;
 
-  // Re-express the Hessian of -score about the final sensor origin c' (the chart of the
-  // result): increments map as delta' = A delta with A = [I, -[c'-c]x; 0, I].
-  Matrix6d a_inverse = Matrix6d::Identity();
-  a_inverse.topRightCorner<3, 3>() = skew(outcome.pose.translation() - outcome.center);
-  const Matrix6d hessian = a_inverse.transpose() * (-d.hessian) * a_inverse;
+  const Matrix6d hessian = hessianAboutResult(outcome);
   result->covariance = Matrix6d::Identity() * 1e4;  // "unknown" unless the Hessian is PD
   if (!std::isfinite(d.score) || !hessian.allFinite()) {
     result->reason = "diverged";

@@ -1,6 +1,7 @@
 /** @brief P2D-NDT registration (Magnusson 2009, ch. 6): Newton + Moré–Thuente, OpenMP. */
 #pragma once
 
+#include "more_thuente.h"
 #include "ndt_voxel_map.h"
 
 #include <Eigen/Core>
@@ -119,6 +120,8 @@ struct NdtResult {
   int iterations = 0;  ///< Newton steps taken (all levels for IDM-NDT)
   /** Directions the last Newton step left at the guess (see degenerate_curvature_ratio). */
   int degenerate_directions = 0;
+  /** Unobserved directions at the result set from align's unobserved_from pose (0: none). */
+  int unobserved_directions = 0;
   bool converged = false;
   /** converged | max_iterations | too_few_points | no_correspondences | diverged |
    *  not_positive_definite | low_score */
@@ -186,10 +189,15 @@ class P2dNdt {
    * (see addPoint). For ground points: the rings of a multi-beam LiDAR on flat ground form
    * thin lines in the map voxels whose radial narrowness pulls a scan toward the positions
    * of the map's scans; the ground itself only says where "down" is.
+   * @param unobserved_from if set, the directions the scene leaves unobserved at the result
+   * (degenerate_curvature_ratio) take this pose's value instead of the initial guess's: a
+   * registration started from a propagated guess then keeps the prior along them, as one
+   * started from the prior does, and only the observed directions come from the scan.
    */
   NdtResult align(const NdtVoxelMap& map, const PointCloudXYZ& source_sensor,
                   const Eigen::Isometry3d& initial_guess,
-                  const std::vector<uint8_t>& height_only = {});
+                  const std::vector<uint8_t>& height_only = {},
+                  const Eigen::Isometry3d* unobserved_from = nullptr);
 
   /** Keeps the finite points of `source_sensor` for the evaluate functions; returns how many. */
   int setSource(const PointCloudXYZ& source_sensor, const std::vector<uint8_t>& height_only = {});
@@ -205,15 +213,33 @@ class P2dNdt {
    */
   NdtDerivatives evaluateWithKeptNeighbours(const Eigen::Isometry3d& pose,
                                             const Eigen::Vector3d& center, bool with_hessian) const;
+  /**
+   * The derivatives at `pose` with fresh neighbours, from `with_kept` (this pose's
+   * derivatives with the kept neighbours, Hessian included): only the points whose voxel
+   * changed are summed again, their old terms taken out and new ones added. Keeps the new
+   * neighbours. Equal to evaluateAndKeepNeighbours up to rounding, for a fraction of its cost
+   * once the steps are shorter than a voxel.
+   */
+  NdtDerivatives reassociateKeptNeighbours(const Eigen::Isometry3d& pose,
+                                           const Eigen::Vector3d& center,
+                                           const NdtDerivatives& with_kept);
 
  private:
   struct NewtonOutcome;
   NewtonOutcome runNewton(const NdtVoxelMap& map, const Eigen::Isometry3d& guess);
   /** One Newton step with its line search; false (reason set) when the run ends. */
   bool newtonIteration(const NdtVoxelMap& map, const Eigen::Isometry3d& guess, NewtonOutcome* out);
-  /** Moré–Thuente along `step` with the kept neighbours; <= 0 if nothing decreases. */
-  double searchStepLength(const NewtonOutcome& out, const Vector6d& step) const;
+  /** Moré–Thuente along `step` with the kept neighbours, whose full step is already
+   *  evaluated (`at_full_step`); <= 0 if nothing decreases. */
+  double searchStepLength(const NewtonOutcome& out, const Vector6d& step,
+                          const LineSample& at_full_step) const;
   void finish(const NdtVoxelMap& map, const NewtonOutcome& outcome, NdtResult* result) const;
+  /** The Hessian of -score at the result, in the chart about the result's sensor origin. */
+  static Matrix6d hessianAboutResult(const NewtonOutcome& outcome);
+  /** Moves result->pose along its unobserved directions to `anchor`'s value (see align);
+   *  `hessian_f`: hessianAboutResult. */
+  void takeUnobservedFrom(const Eigen::Isometry3d& anchor, const Matrix6d& hessian_f,
+                          NdtResult* result) const;
   /** Reorders points_ so that points in the same voxel at `pose` are consecutive. */
   void groupSourceByVoxel(const NdtVoxelMap& map, const Eigen::Isometry3d& pose);
 
@@ -227,6 +253,7 @@ class P2dNdt {
   VoxelHashIndex group_index_;
   NdtNeighbourCache cache_;              // reset by align(): the map may have changed
   std::vector<int32_t> list_of_point_;  // per point: its neighbour list at the last look-up
+  std::vector<int32_t> previous_list_of_point_;  // scratch of reassociateKeptNeighbours
   NdtScoreConstants kept_constants_;
 };
 

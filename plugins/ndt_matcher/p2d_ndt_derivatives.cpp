@@ -203,6 +203,23 @@ struct SumInputs {
   bool gauss_newton;
 };
 
+/** Adds point i's terms over the voxels of neighbour list `list` (-1: none). */
+inline void sumPoint(const SumInputs& in, int i, int32_t list, const Eigen::Matrix3d& rotation,
+                     const Eigen::Vector3d& translation, const Eigen::Vector3d& center,
+                     bool with_hessian, ChunkSums* sums) {
+  if (list < 0) return;
+  const std::vector<int32_t>& list_begin = in.cache->list_begin;
+  const VoxelGaussian* const* voxels = &in.cache->voxels[list_begin[list]];
+  const int count = list_begin[list + 1] - list_begin[list];
+  const Eigen::Vector3d y = rotation * (*in.points)[i].cast<double>() + translation;
+  if (!in.height_only->empty() && (*in.height_only)[i]) {
+    addPoint<true>(y, y - center, voxels, count, in.constants, with_hessian, in.gauss_newton, sums);
+  } else {
+    addPoint<false>(y, y - center, voxels, count, in.constants, with_hessian, in.gauss_newton,
+                    sums);
+  }
+}
+
 /** Sums one chunk of points over their neighbour lists. */
 void sumChunk(const SumInputs& in, int chunk, const Eigen::Isometry3d& pose,
               const Eigen::Vector3d& center, bool with_hessian, ChunkSums* sums) {
@@ -210,20 +227,8 @@ void sumChunk(const SumInputs& in, int chunk, const Eigen::Isometry3d& pose,
   const int end = std::min(static_cast<int>(in.points->size()), begin + kChunkPoints);
   const Eigen::Matrix3d rotation = pose.linear();
   const Eigen::Vector3d translation = pose.translation();
-  const std::vector<int32_t>& list_begin = in.cache->list_begin;
   for (int i = begin; i < end; ++i) {
-    const int list = (*in.list_of_point)[i];
-    if (list < 0) continue;
-    const VoxelGaussian* const* voxels = &in.cache->voxels[list_begin[list]];
-    const int count = list_begin[list + 1] - list_begin[list];
-    const Eigen::Vector3d y = rotation * (*in.points)[i].cast<double>() + translation;
-    if (!in.height_only->empty() && (*in.height_only)[i]) {
-      addPoint<true>(y, y - center, voxels, count, in.constants, with_hessian, in.gauss_newton,
-                     sums);
-    } else {
-      addPoint<false>(y, y - center, voxels, count, in.constants, with_hessian, in.gauss_newton,
-                      sums);
-    }
+    sumPoint(in, i, (*in.list_of_point)[i], rotation, translation, center, with_hessian, sums);
   }
 }
 
@@ -278,6 +283,38 @@ NdtDerivatives P2dNdt::evaluateWithKeptNeighbours(const Eigen::Isometry3d& pose,
   const SumInputs in{&points_, &height_only_, &cache_, &list_of_point_, kept_constants_,
                      params_.num_threads, params_.hessian == "gauss_newton"};
   return sumDerivatives(in, pose, center, with_hessian);
+}
+
+NdtDerivatives P2dNdt::reassociateKeptNeighbours(const Eigen::Isometry3d& pose,
+                                                 const Eigen::Vector3d& center,
+                                                 const NdtDerivatives& with_kept) {
+  previous_list_of_point_.swap(list_of_point_);
+  cache_.lookUp(points_, pose, &list_of_point_);
+  const SumInputs in{&points_, &height_only_, &cache_, &list_of_point_, kept_constants_,
+                     params_.num_threads, params_.hessian == "gauss_newton"};
+  size_t changed = 0;
+  for (size_t i = 0; i < points_.size(); ++i)
+    changed += previous_list_of_point_[i] != list_of_point_[i];
+  // Each changed point is summed twice (out and in), single-threaded: beyond a third of
+  // the points a fresh multi-threaded sum is cheaper.
+  if (3 * changed > points_.size()) return sumDerivatives(in, pose, center, true);
+  const Eigen::Matrix3d rotation = pose.linear();
+  const Eigen::Vector3d translation = pose.translation();
+  ChunkSums removed, added;  // in point order: the same sums for any thread count
+  for (size_t i = 0; i < points_.size(); ++i) {
+    const int32_t before = previous_list_of_point_[i], now = list_of_point_[i];
+    if (before == now) continue;
+    sumPoint(in, static_cast<int>(i), before, rotation, translation, center, true, &removed);
+    sumPoint(in, static_cast<int>(i), now, rotation, translation, center, true, &added);
+  }
+  NdtDerivatives result = with_kept;
+  result.score += added.score - removed.score;
+  result.gradient += added.gradient - removed.gradient;
+  const Matrix6d change_upper = added.hessian - removed.hessian;
+  result.hessian += Matrix6d(change_upper.selfadjointView<Eigen::Upper>());
+  result.best_likelihood_sum += added.best_likelihood_sum - removed.best_likelihood_sum;
+  result.matched_points += added.matched_points - removed.matched_points;
+  return result;
 }
 
 }  // namespace ins_ndt_fdie

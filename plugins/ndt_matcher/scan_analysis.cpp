@@ -80,6 +80,10 @@ bool cellsTouch(const CellGrid& grid, const PointCloudXYZ& points, const std::ve
                                   .cwiseMax(grid.box_min[a] - grid.box_max[b])
                                   .cwiseMax(0.0f);
   if (gap.squaredNorm() > tolerance2) return false;
+  const Eigen::Vector3f span = (grid.box_max[b] - grid.box_min[a])
+                                   .cwiseAbs()
+                                   .cwiseMax((grid.box_max[a] - grid.box_min[b]).cwiseAbs());
+  if (span.squaredNorm() <= tolerance2) return true;  // every pair is within tolerance
   for (int i = grid.begin[a]; i < grid.begin[a + 1]; ++i) {
     const Eigen::Vector3f& p = points[indices[grid.sorted_points[i]]];
     for (int j = grid.begin[b]; j < grid.begin[b + 1]; ++j) {
@@ -163,19 +167,23 @@ std::vector<int> euclideanClusterLabels(const PointCloudXYZ& points,
   const int cells = static_cast<int>(grid.keys.size());
   UnionFind sets(cells);
   const float tolerance2 = static_cast<float>(tolerance_m * tolerance_m);
+  // Cells are tolerance/sqrt(3) wide: points three cells apart are farther than tolerance.
+  // Each pair of cells once: the 62 offsets that come after (0, 0, 0) in x-y-z order.
+  std::vector<VoxelCoord> forward;
+  for (int dx = 0; dx <= 2; ++dx)
+    for (int dy = -2; dy <= 2; ++dy)
+      for (int dz = -2; dz <= 2; ++dz)
+        if (dx > 0 || dy > 0 || (dy == 0 && dz > 0)) forward.push_back({dx, dy, dz});
   for (int a = 0; a < cells; ++a) {
     const VoxelCoord c = unpackVoxelKey(grid.keys[a]);
-    // Cells are tolerance/sqrt(3) wide: points three cells apart are farther than tolerance.
-    for (int dx = -2; dx <= 2; ++dx)
-      for (int dy = -2; dy <= 2; ++dy)
-        for (int dz = -2; dz <= 2; ++dz) {
-          uint64_t key = 0;
-          if (!packVoxelKey(int64_t{c.x} + dx, int64_t{c.y} + dy, int64_t{c.z} + dz, &key))
-            continue;
-          const int b = grid.index.find(key);
-          if (b <= a || sets.find(a) == sets.find(b)) continue;  // each pair once
-          if (cellsTouch(grid, points, indices, a, b, tolerance2)) sets.join(a, b);
-        }
+    for (const VoxelCoord& d : forward) {
+      uint64_t key = 0;
+      if (!packVoxelKey(int64_t{c.x} + d.x, int64_t{c.y} + d.y, int64_t{c.z} + d.z, &key))
+        continue;
+      const int b = grid.index.find(key);
+      if (b < 0 || sets.find(a) == sets.find(b)) continue;
+      if (cellsTouch(grid, points, indices, a, b, tolerance2)) sets.join(a, b);
+    }
   }
   std::vector<int> labels(indices.size(), -1), label_of_root(cells, -1);
   int next_label = 0;

@@ -36,10 +36,18 @@ SlidingWindowNdt::SlidingWindowNdt(const SlidingWindowNdtParams& params) : param
 
 void SlidingWindowNdt::addScan(const PointCloudXYZ& points_sensor,
                                const Eigen::Isometry3d& sensor_to_map) {
-  // The levels are independent maps: one per thread (the finest, the largest, first).
-  const int levels = static_cast<int>(maps_.size());
+  // The finest level from the points; each coarser one from its voxel sums when the grids
+  // nest (4, 2, 1 m), which is exact and per voxel, else from the points as well.
+  const int finest = static_cast<int>(maps_.size()) - 1;
+  maps_[finest].addScan(points_sensor, sensor_to_map);
 #pragma omp parallel for num_threads(params_.ndt.num_threads) schedule(dynamic, 1)
-  for (int level = levels - 1; level >= 0; --level) maps_[level].addScan(points_sensor, sensor_to_map);
+  for (int level = finest - 1; level >= 0; --level) {
+    if (maps_[level].canCoarsen(maps_[finest])) {
+      maps_[level].addNewestScanOf(maps_[finest]);
+    } else {
+      maps_[level].addScan(points_sensor, sensor_to_map);
+    }
+  }
 }
 
 void SlidingWindowNdt::clear() {
@@ -48,20 +56,24 @@ void SlidingWindowNdt::clear() {
 
 NdtResult SlidingWindowNdt::alignPure(const PointCloudXYZ& source_sensor,
                                       const Eigen::Isometry3d& guess,
-                                      const std::vector<uint8_t>& height_only) {
-  return matchers_.back().align(maps_.back(), source_sensor, guess, height_only);
+                                      const std::vector<uint8_t>& height_only,
+                                      const Eigen::Isometry3d* unobserved_from) {
+  return matchers_.back().align(maps_.back(), source_sensor, guess, height_only, unobserved_from);
 }
 
 NdtResult SlidingWindowNdt::alignIdm(const PointCloudXYZ& source_sensor,
                                      const Eigen::Isometry3d& guess,
-                                     const std::vector<uint8_t>& height_only) {
+                                     const std::vector<uint8_t>& height_only,
+                                     const Eigen::Isometry3d* unobserved_from) {
   const auto start = std::chrono::steady_clock::now();
   Eigen::Isometry3d pose = guess;
   NdtResult result;
   std::vector<NdtLevelSummary> levels;
   int iterations = 0;
   for (size_t level = 0; level < maps_.size(); ++level) {
-    result = matchers_[level].align(maps_[level], source_sensor, pose, height_only);
+    const bool finest = level + 1 == maps_.size();
+    result = matchers_[level].align(maps_[level], source_sensor, pose, height_only,
+                                    finest ? unobserved_from : nullptr);
     levels.push_back(result.levels.front());
     iterations += result.iterations;
     // A failed coarse level says nothing reliable about the pose: the next one starts as before.

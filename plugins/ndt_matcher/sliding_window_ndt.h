@@ -45,14 +45,18 @@ class SlidingWindowNdt {
   void clear();
 
   /** `height_only`: per source point, see P2dNdt::align (empty: every point in full). */
+  /** `unobserved_from`: see P2dNdt::align (IDM-NDT applies it at the finest level). */
   NdtResult alignPure(const PointCloudXYZ& source_sensor, const Eigen::Isometry3d& guess,
-                      const std::vector<uint8_t>& height_only = {});
+                      const std::vector<uint8_t>& height_only = {},
+                      const Eigen::Isometry3d* unobserved_from = nullptr);
   NdtResult alignIdm(const PointCloudXYZ& source_sensor, const Eigen::Isometry3d& guess,
-                     const std::vector<uint8_t>& height_only = {});
+                     const std::vector<uint8_t>& height_only = {},
+                     const Eigen::Isometry3d* unobserved_from = nullptr);
   NdtResult align(const PointCloudXYZ& source_sensor, const Eigen::Isometry3d& guess,
-                  bool use_idm, const std::vector<uint8_t>& height_only = {}) {
-    return use_idm ? alignIdm(source_sensor, guess, height_only)
-                   : alignPure(source_sensor, guess, height_only);
+                  bool use_idm, const std::vector<uint8_t>& height_only = {},
+                  const Eigen::Isometry3d* unobserved_from = nullptr) {
+    return use_idm ? alignIdm(source_sensor, guess, height_only, unobserved_from)
+                   : alignPure(source_sensor, guess, height_only, unobserved_from);
   }
 
   size_t scanCount() const { return maps_.back().scanCount(); }

@@ -13,7 +13,9 @@
 
 #include <Eigen/Eigenvalues>
 
+#include <functional>
 #include <limits>
+#include <random>
 #include <numeric>
 
 namespace ins_ndt_fdie {
@@ -119,6 +121,45 @@ TEST(NdtVoxelMapTest, IncrementalWindowEqualsRebuiltFromRemainingScans) {
   EXPECT_EQ(incremental.usableVoxelCount(), 0u);
 }
 
+TEST(NdtVoxelMapTest, CoarseLevelsFromFineVoxelSumsEqualLevelsFromThePoints) {
+  // The IDM window's 2 m and 4 m levels are merged from the 1 m level's sums: bit-exact
+  // the maps built from the points, over a sliding window (add and drop) at negative and
+  // positive coordinates.
+  NdtVoxelMapParams fine_params;
+  fine_params.window_scans = 3;
+  NdtVoxelMap fine(fine_params);
+  for (double coarse_m : {2.0, 4.0}) {
+    NdtVoxelMapParams coarse_params = fine_params;
+    coarse_params.resolution_m = coarse_m;
+    NdtVoxelMap from_sums(coarse_params), from_points(coarse_params);
+    fine.clear();
+    ASSERT_TRUE(from_sums.canCoarsen(fine));
+    for (int k = 0; k < 6; ++k) {
+      const Eigen::Isometry3d pose = makePose(-7.3 + 1.1 * k, 3.2 - 0.9 * k, 0.05 * k, 0.1 * k,
+                                              -0.1 * k, 20.0 * k);
+      const PointCloudXYZ scan = transformed(makeYard(200 + k, 0.5), pose.inverse());
+      fine.addScan(scan, pose);
+      EXPECT_EQ(from_sums.addNewestScanOf(fine), from_points.addScan(scan, pose));
+    }
+    const auto a = from_sums.snapshot(), b = from_points.snapshot();
+    ASSERT_EQ(a.size(), b.size());
+    ASSERT_GT(a.size(), 10u);
+    for (size_t i = 0; i < a.size(); ++i) {
+      ASSERT_EQ(a[i].key, b[i].key);
+      ASSERT_TRUE(a[i].sums == b[i].sums) << coarse_m << " m voxel " << i;
+      ASSERT_EQ(a[i].gaussian.inverse_covariance, b[i].gaussian.inverse_covariance);
+    }
+  }
+  NdtVoxelMapParams odd = fine_params;
+  odd.resolution_m = 1.5;  // not a whole number of 1 m voxels
+  EXPECT_FALSE(NdtVoxelMap(odd).canCoarsen(fine));
+  NdtVoxelMapParams fine_03 = fine_params;
+  fine_03.resolution_m = 0.3;  // 0.6 m = 2 x 0.3 m, but 0.3 m is not whole 2^-16 m quanta
+  odd.resolution_m = 0.6;
+  EXPECT_FALSE(NdtVoxelMap(odd).canCoarsen(NdtVoxelMap(fine_03)));
+  EXPECT_THROW(NdtVoxelMap(odd).addNewestScanOf(NdtVoxelMap(fine_03)), std::invalid_argument);
+}
+
 TEST(NdtVoxelMapTest, NeighbourModesVisitOneSevenOrTwentySevenVoxels) {
   PointCloudXYZ points;  // a 3 x 3 x 3 block of voxels, each with a 3D blob of points
   SurfaceSampler sampler(5, 0.0);
@@ -214,6 +255,68 @@ TEST_F(P2dNdtTest, GradientAndHessianMatchNumericDifferentiation) {
   // Rotations move points 20 m away: small steps.
   expectDerivativesMatchNumeric(score, d.gradient, d.hessian, 1e-6, 1e-5);
   EXPECT_LT((d.hessian - d.hessian.transpose()).norm(), 1e-12 * d.hessian.norm());
+}
+
+TEST_F(P2dNdtTest, ReassociatedDerivativesEqualAFreshEvaluation) {
+  // After an accepted full Newton step the kept neighbours are refreshed by re-summing only
+  // the points that changed voxels: the result must be the fresh evaluation at that pose.
+  P2dNdt ndt;
+  ndt.setSource(scan_);
+  const Eigen::Isometry3d start = truth_ * makePose(0.3, -0.2, 0.05, 0.5, 0.3, -2.0);
+  const Eigen::Vector3d center = start.translation();
+  ndt.evaluateAndKeepNeighbours(map_, start, center, true);
+  const Eigen::Isometry3d moved = truth_ * makePose(-0.1, 0.15, 0.0, 0.0, 0.2, 1.0);
+  const NdtDerivatives kept = ndt.evaluateWithKeptNeighbours(moved, center, true);
+  const NdtDerivatives fresh = ndt.evaluate(map_, moved, center, true);
+  ASSERT_GT(std::abs(kept.score - fresh.score), 1e-3 * std::abs(fresh.score))
+      << "the move must change some points' voxels, or the test shows nothing";
+  const NdtDerivatives re = ndt.reassociateKeptNeighbours(moved, center, kept);
+  EXPECT_NEAR(re.score, fresh.score, 1e-9 * std::abs(fresh.score));
+  EXPECT_LT((re.gradient - fresh.gradient).norm(), 1e-9 * fresh.gradient.norm());
+  EXPECT_LT((re.hessian - fresh.hessian).norm(), 1e-9 * fresh.hessian.norm());
+  EXPECT_NEAR(re.best_likelihood_sum, fresh.best_likelihood_sum, 1e-9 * fresh.best_likelihood_sum);
+  EXPECT_EQ(re.matched_points, fresh.matched_points);
+  // The refreshed neighbours are kept: evaluating with them again gives the same numbers.
+  const NdtDerivatives again = ndt.evaluateWithKeptNeighbours(moved, center, true);
+  EXPECT_NEAR(again.score, fresh.score, 1e-9 * std::abs(fresh.score));
+}
+
+TEST(P2dNdtUnobservedTest, UnobservedDirectionsTakeTheAnchorAndObservedOnesTheScan) {
+  // A corridor (floor and two walls along x) observes y, z, roll, pitch and yaw but not x.
+  // Started 0.3 m off in x and 0.15 m in y, the scan fixes y; x stays at the guess, or with
+  // unobserved_from takes the anchor's x (0.5 m) while y still comes from the scan.
+  const auto corridor = [](uint32_t seed, double half_length_m) {
+    SurfaceSampler s(seed, 0.01);
+    PointCloudXYZ pts;
+    const double x0 = -half_length_m, length = 2 * half_length_m;
+    s.rectangle({x0, -3, -1.8}, {length, 0, 0}, {0, 6, 0}, 40.0, &pts);  // floor
+    s.rectangle({x0, 3, -1.8}, {length, 0, 0}, {0, 0, 3}, 40.0, &pts);   // left wall
+    s.rectangle({x0, -3, -1.8}, {length, 0, 0}, {0, 0, 3}, 40.0, &pts);  // right wall
+    return pts;
+  };
+  const NdtVoxelMap map = mapOf(corridor(1, 20.0));
+  const PointCloudXYZ scan = corridor(2, 12.0);  // truth: identity; no end in sight
+  const Eigen::Isometry3d guess = makePose(0.3, 0.15, 0, 0, 0, 0);
+  const Eigen::Isometry3d anchor = makePose(0.5, 0.4, 0.2, 0, 0, 0.5);
+  P2dNdtParams params;
+  // Random sampling gives the corridor's x a scaled curvature of 5e-3 of the largest (y:
+  // 2.6e-2) and a slow creep along it: this scene's threshold and epsilon are wider.
+  params.degenerate_curvature_ratio = 0.01;
+  params.translation_epsilon_m = 0.01;
+  P2dNdt ndt(params);
+  const NdtResult plain = ndt.align(map, scan, guess);
+  ASSERT_TRUE(plain.converged) << plain.reason << ": " << plain.detail << "; eigenvalues "
+                               << plain.hessian_eigenvalues.transpose();
+  EXPECT_NEAR(plain.pose.translation().x(), 0.3, 0.02);  // the guess's
+  EXPECT_NEAR(plain.pose.translation().y(), 0.0, 0.01);  // the scan's
+  EXPECT_EQ(plain.unobserved_directions, 0);
+  const NdtResult anchored = ndt.align(map, scan, guess, {}, &anchor);
+  ASSERT_TRUE(anchored.converged) << anchored.reason;
+  EXPECT_EQ(anchored.unobserved_directions, 1);
+  EXPECT_NEAR(anchored.pose.translation().x(), 0.5, 0.02);  // the anchor's
+  EXPECT_NEAR(anchored.pose.translation().y(), 0.0, 0.01);  // still the scan's
+  EXPECT_NEAR(anchored.pose.translation().z(), 0.0, 0.01);
+  EXPECT_LT(rotationErrorDeg(anchored.pose, Eigen::Isometry3d::Identity()), 0.05);
 }
 
 TEST_F(P2dNdtTest, ResultDoesNotDependOnThreadCount) {
@@ -386,6 +489,34 @@ TEST(ScanAnalysisTest, ClustersJoinOnlyWithinTolerance) {
     const std::vector<int> labels = euclideanClusterLabels(pts, all, 1.5);
     EXPECT_EQ(*std::max_element(labels.begin(), labels.end()) + 1, gap < 1.5 ? 1 : 2) << gap;
   }
+}
+
+TEST(ScanAnalysisTest, ClusterLabelsEqualBruteForceSingleLinkage) {
+  // Random sparse points in clumps: the cell grid must give the same partition as joining
+  // every pair closer than the tolerance (O(n^2) union-find).
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> centre(-12.f, 12.f), offset(-1.2f, 1.2f);
+  PointCloudXYZ pts;
+  for (int clump = 0; clump < 40; ++clump) {
+    const Eigen::Vector3f c(centre(rng), centre(rng), 0.2f * centre(rng));
+    for (int i = 0; i < 12; ++i) pts.push_back(c + Eigen::Vector3f(offset(rng), offset(rng), offset(rng)));
+  }
+  std::vector<int> all(pts.size()), parent(pts.size());
+  std::iota(all.begin(), all.end(), 0);
+  std::iota(parent.begin(), parent.end(), 0);
+  std::function<int(int)> root = [&](int i) { return parent[i] == i ? i : parent[i] = root(parent[i]); };
+  for (size_t i = 0; i < pts.size(); ++i)
+    for (size_t j = i + 1; j < pts.size(); ++j)
+      if ((pts[i] - pts[j]).squaredNorm() <= 1.5f * 1.5f) parent[root(i)] = root(j);
+  const std::vector<int> labels = euclideanClusterLabels(pts, all, 1.5);
+  int clusters = 0;
+  for (size_t i = 0; i < pts.size(); ++i) {
+    clusters += root(i) == static_cast<int>(i);
+    for (size_t j = i + 1; j < pts.size(); ++j)
+      ASSERT_EQ(labels[i] == labels[j], root(i) == root(j)) << i << " " << j;
+  }
+  EXPECT_GT(clusters, 5);  // neither one blob nor all apart
+  EXPECT_LT(clusters, 400);
 }
 
 TEST(ScanAnalysisTest, GroundIsRemovedAndObjectsOnItKept) {
