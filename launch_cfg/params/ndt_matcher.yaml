@@ -54,7 +54,8 @@ preprocessing:
   max_z_m: 30
   min_range_m: 1.5
   min_z_m: -5
-  source_voxel_leaf_m: 0
+  source_ground_voxel_leaf_m: 1
+  source_voxel_leaf_m: 0.5
   voxel_leaf_m: 0.3
 prior: nav_state
 prior_source: ''

@@ -30,6 +30,27 @@ double cpuMilliseconds() {
   return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
 }
 
+/**
+ * The non-ground points of `points` filtered at `leaf_m` (0: kept as they are) followed by
+ * its ground points (flags in `ground`) filtered at `ground_leaf_m`; `ground` is replaced by
+ * the flags of the result.
+ */
+PointCloudXYZ filterByClass(const PointCloudXYZ& points, double leaf_m, double ground_leaf_m,
+                            std::vector<uint8_t>* ground) {
+  PointCloudXYZ others, ground_points;
+  others.reserve(points.size());
+  for (size_t i = 0; i < points.size(); ++i) {
+    ((*ground)[i] ? ground_points : others).push_back(points[i]);
+  }
+  PointCloudXYZ result = leaf_m > 0.0 ? voxelDownsample(others, leaf_m) : std::move(others);
+  const size_t non_ground = result.size();
+  const PointCloudXYZ thinned = voxelDownsample(ground_points, ground_leaf_m);
+  result.insert(result.end(), thinned.begin(), thinned.end());
+  ground->assign(result.size(), 1);
+  std::fill(ground->begin(), ground->begin() + non_ground, 0);
+  return result;
+}
+
 double millisecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
       .count();
@@ -249,21 +270,25 @@ Eigen::Isometry3d NdtMatcher::registerScan(const PointCloudXYZ& points,
     }
     if (!params_.ground_height_only) ground.clear();
   }
-  // The map keeps every voxel_leaf_m point; registration may use a sparser source.
-  const double source_leaf = params_.preprocessing.source_voxel_leaf_m;
+  // The map keeps every voxel_leaf_m point; registration may use a sparser source, its
+  // height-only ground points sparser still. Both are filtered from the classified points.
+  const double leaf = params_.preprocessing.voxel_leaf_m;
+  const double source_leaf = std::max(params_.preprocessing.source_voxel_leaf_m, leaf);
+  const double ground_leaf =
+      ground.empty() ? source_leaf
+                     : std::max(params_.preprocessing.source_ground_voxel_leaf_m, source_leaf);
   PointCloudXYZ sparser;
-  if (source_leaf > params_.preprocessing.voxel_leaf_m) {
+  const PointCloudXYZ* source = &points;
+  if (ground.empty() && source_leaf > leaf) {
     sparser = voxelDownsample(points, source_leaf);
-    if (!ground.empty()) {
-      PointCloudXYZ vehicle_frame(sparser.size());
-      const Eigen::Isometry3f to_body = sensor_in_body_.cast<float>();
-      for (size_t i = 0; i < sparser.size(); ++i) vehicle_frame[i] = to_body * sparser[i];
-      ground = groundMask(vehicle_frame, params_.selection_rule);
-    }
+    source = &sparser;
+  } else if (!ground.empty() && ground_leaf > leaf) {
+    sparser = filterByClass(points, source_leaf > leaf ? source_leaf : 0.0, ground_leaf, &ground);
+    source = &sparser;
   }
-  const PointCloudXYZ& source = sparser.empty() ? points : sparser;
+  m->points_used = static_cast<int>(source->size());
   m->selection_ms = millisecondsSince(start);
-  const NdtResult r = window_->align(source, sensor_guess, use_idm, ground, unobserved_from);
+  const NdtResult r = window_->align(*source, sensor_guess, use_idm, ground, unobserved_from);
   m->matched = true;
   m->used_idm = use_idm;
   m->converged = r.converged;

@@ -86,6 +86,9 @@ bool cellsTouch(const CellGrid& grid, const PointCloudXYZ& points, const std::ve
   if (span.squaredNorm() <= tolerance2) return true;  // every pair is within tolerance
   for (int i = grid.begin[a]; i < grid.begin[a + 1]; ++i) {
     const Eigen::Vector3f& p = points[indices[grid.sorted_points[i]]];
+    const Eigen::Vector3f to_box =
+        (grid.box_min[b] - p).cwiseMax(p - grid.box_max[b]).cwiseMax(0.0f);
+    if (to_box.squaredNorm() > tolerance2) continue;  // p is too far from every point of b
     for (int j = grid.begin[b]; j < grid.begin[b + 1]; ++j) {
       if ((points[indices[grid.sorted_points[j]]] - p).squaredNorm() <= tolerance2) return true;
     }

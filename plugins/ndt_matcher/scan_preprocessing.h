@@ -22,9 +22,20 @@ struct ScanPreprocessingParams {
   double min_z_m = -5.0;       ///< [m] height band in the sensor frame
   double max_z_m = 30.0;
   double voxel_leaf_m = 0.3;   ///< [m] 0 = no voxel filter
-  /** [m] registration uses the scan filtered again at this leaf (the map keeps voxel_leaf_m
-   *  points: more per voxel, better Gaussians); <= voxel_leaf_m: the same points. */
-  double source_voxel_leaf_m = 0.0;
+  /**
+   * [m] Registration uses the scan filtered again at this leaf (the map keeps voxel_leaf_m
+   * points: more per voxel, better Gaussians); <= voxel_leaf_m: the same points. First 100 s
+   * of the simulated urban loop, VLP-16 at 0.2 deg (7.3k points at 0.3 m): 0.5 m with ground
+   * at 1 m uses 4.0k points, 31 % less CPU per scan, KITTI drift 0.81 vs 0.94 %, absolute 2D
+   * RMSE 0.40 vs 0.38 m, median scan-to-scan error 0.70 vs 0.53 cm.
+   */
+  double source_voxel_leaf_m = 0.5;
+  /**
+   * [m] With ground_height_only, the source's ground points are filtered at this leaf: each
+   * constrains only height, roll and pitch, so a sparse set says as much as the dense rings
+   * near the sensor. <= the other points' leaf: the same leaf.
+   */
+  double source_ground_voxel_leaf_m = 1.0;
 
   template <class V>
   void visit(V& v) {
@@ -37,6 +48,7 @@ struct ScanPreprocessingParams {
     v.number("max_z_m", max_z_m, -1000.0, 1000.0);
     v.number("voxel_leaf_m", voxel_leaf_m, 0.0, 10.0);
     v.number("source_voxel_leaf_m", source_voxel_leaf_m, 0.0, 10.0);
+    v.number("source_ground_voxel_leaf_m", source_ground_voxel_leaf_m, 0.0, 10.0);
   }
   /** "" if consistent, else a message naming the keys. */
   std::string check() const;
