@@ -157,6 +157,7 @@ target_link_libraries(ins_ndt_fdie_ins_gnss_filter PRIVATE ins_ndt_fdie_ins)
 # a library of their own so that tests and benchmarks link them without the plugin.
 add_library(ins_ndt_fdie_ndt SHARED
   plugins/ndt_matcher/more_thuente.cpp
+  plugins/ndt_matcher/chunk_pool.cpp
   plugins/ndt_matcher/ndt_voxel_map.cpp
   plugins/ndt_matcher/p2d_ndt.cpp
   plugins/ndt_matcher/p2d_ndt_derivatives.cpp

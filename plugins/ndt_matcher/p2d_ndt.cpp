@@ -89,7 +89,10 @@ double rotationAngle(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
 }  // namespace
 
 P2dNdt::P2dNdt(const P2dNdtParams& params)
-    : params_(params), mode_(neighbourModeFromName(params.neighbour_search)) {}
+    : params_(params),
+      mode_(neighbourModeFromName(params.neighbour_search)),
+      pool_(params.num_threads > 1 ? std::make_shared<ChunkPool>(params.num_threads - 1)
+                                   : nullptr) {}
 
 int P2dNdt::setSource(const PointCloudXYZ& source_sensor, const std::vector<uint8_t>& height_only) {
   if (!height_only.empty() && height_only.size() != source_sensor.size())

@@ -1,6 +1,7 @@
-/** @brief P2D-NDT registration (Magnusson 2009, ch. 6): Newton + Moré–Thuente, OpenMP. */
+/** @brief P2D-NDT registration (Magnusson 2009, ch. 6): Newton + Moré–Thuente, multi-threaded. */
 #pragma once
 
+#include "chunk_pool.h"
 #include "more_thuente.h"
 #include "ndt_voxel_map.h"
 
@@ -8,6 +9,7 @@
 #include <Eigen/Geometry>
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -245,6 +247,7 @@ class P2dNdt {
 
   P2dNdtParams params_;
   NeighbourMode mode_;
+  std::shared_ptr<ChunkPool> pool_;  // num_threads - 1 helpers (null: one thread); copies share
   PointCloudXYZ points_;               // finite source points
   double rms_range_m_ = 1.0;           // of points_: the rotation scale of the Newton system
   std::vector<uint8_t> height_only_;   // per point of points_ (empty: none)

@@ -199,7 +199,7 @@ struct SumInputs {
   const NdtNeighbourCache* cache;
   const std::vector<int32_t>* list_of_point;
   NdtScoreConstants constants;
-  int threads;
+  ChunkPool* pool;  // nullptr: one thread
   bool gauss_newton;
 };
 
@@ -236,11 +236,14 @@ NdtDerivatives sumDerivatives(const SumInputs& in, const Eigen::Isometry3d& pose
                               const Eigen::Vector3d& center, bool with_hessian) {
   const int chunk_count = (static_cast<int>(in.points->size()) + kChunkPoints - 1) / kChunkPoints;
   std::vector<ChunkSums> chunks(chunk_count);
-  // Dynamic: a thread preempted on a busy machine does not hold the others up. Any schedule
-  // gives the same sums, as each chunk is summed alone and chunks are added in order.
-#pragma omp parallel for num_threads(in.threads) schedule(dynamic, 2)
-  for (int chunk = 0; chunk < chunk_count; ++chunk) {
+  const auto sum = [&](int chunk) {
     sumChunk(in, chunk, pose, center, with_hessian, &chunks[chunk]);
+  };
+  // Any thread may sum any chunk: each chunk is summed alone and chunks are added in order.
+  if (in.pool) {
+    in.pool->run(chunk_count, sum);
+  } else {
+    for (int chunk = 0; chunk < chunk_count; ++chunk) sum(chunk);
   }
   NdtDerivatives total;
   for (const ChunkSums& sums : chunks) {  // chunk order: independent of the thread count
@@ -264,7 +267,7 @@ NdtDerivatives P2dNdt::evaluate(const NdtVoxelMap& map, const Eigen::Isometry3d&
   cache.lookUp(points_, pose, &list_of_point);
   const SumInputs in{&points_, &height_only_, &cache, &list_of_point,
                      NdtScoreConstants::make(params_.outlier_ratio, map.resolution()),
-                     params_.num_threads, params_.hessian == "gauss_newton"};
+                     pool_.get(), params_.hessian == "gauss_newton"};
   return sumDerivatives(in, pose, center, with_hessian);
 }
 
@@ -281,7 +284,7 @@ NdtDerivatives P2dNdt::evaluateWithKeptNeighbours(const Eigen::Isometry3d& pose,
                                                   const Eigen::Vector3d& center,
                                                   bool with_hessian) const {
   const SumInputs in{&points_, &height_only_, &cache_, &list_of_point_, kept_constants_,
-                     params_.num_threads, params_.hessian == "gauss_newton"};
+                     pool_.get(), params_.hessian == "gauss_newton"};
   return sumDerivatives(in, pose, center, with_hessian);
 }
 
@@ -291,7 +294,7 @@ NdtDerivatives P2dNdt::reassociateKeptNeighbours(const Eigen::Isometry3d& pose,
   previous_list_of_point_.swap(list_of_point_);
   cache_.lookUp(points_, pose, &list_of_point_);
   const SumInputs in{&points_, &height_only_, &cache_, &list_of_point_, kept_constants_,
-                     params_.num_threads, params_.hessian == "gauss_newton"};
+                     pool_.get(), params_.hessian == "gauss_newton"};
   size_t changed = 0;
   for (size_t i = 0; i < points_.size(); ++i)
     changed += previous_list_of_point_[i] != list_of_point_[i];

@@ -37,10 +37,10 @@ SlidingWindowNdt::SlidingWindowNdt(const SlidingWindowNdtParams& params) : param
 void SlidingWindowNdt::addScan(const PointCloudXYZ& points_sensor,
                                const Eigen::Isometry3d& sensor_to_map) {
   // The finest level from the points; each coarser one from its voxel sums when the grids
-  // nest (4, 2, 1 m), which is exact and per voxel, else from the points as well.
+  // nest (4, 2, 1 m), which is exact and per voxel (a tenth of the finest's cost), else from
+  // the points as well.
   const int finest = static_cast<int>(maps_.size()) - 1;
   maps_[finest].addScan(points_sensor, sensor_to_map);
-#pragma omp parallel for num_threads(params_.ndt.num_threads) schedule(dynamic, 1)
   for (int level = finest - 1; level >= 0; --level) {
     if (maps_[level].canCoarsen(maps_[finest])) {
       maps_[level].addNewestScanOf(maps_[finest]);

@@ -2,6 +2,7 @@
 // GCC 12 reports a false -Wmaybe-uninitialized inside Eigen's 6x6 SelfAdjointEigenSolver;
 // it is raised where Eigen/Core is included, so it is silenced for this file.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include "../../plugins/ndt_matcher/chunk_pool.h"
 #include "../../plugins/ndt_matcher/ndt_voxel_map.h"
 #include "../../plugins/ndt_matcher/p2d_ndt.h"
 #include "../../plugins/ndt_matcher/scan_analysis.h"
@@ -13,9 +14,11 @@
 
 #include <Eigen/Eigenvalues>
 
+#include <atomic>
 #include <functional>
 #include <limits>
 #include <random>
+#include <thread>
 #include <numeric>
 
 namespace ins_ndt_fdie {
@@ -317,6 +320,30 @@ TEST(P2dNdtUnobservedTest, UnobservedDirectionsTakeTheAnchorAndObservedOnesTheSc
   EXPECT_NEAR(anchored.pose.translation().y(), 0.0, 0.01);  // still the scan's
   EXPECT_NEAR(anchored.pose.translation().z(), 0.0, 0.01);
   EXPECT_LT(rotationErrorDeg(anchored.pose, Eigen::Isometry3d::Identity()), 0.05);
+}
+
+TEST(ChunkPoolTest, EveryChunkRunsOnceInEveryLoopAndCallersNeverBlockEachOther) {
+  for (int helpers : {0, 1, 3}) {
+    ChunkPool pool(helpers);
+    EXPECT_EQ(pool.helpers(), helpers);
+    for (int loop = 0; loop < 300; ++loop) {  // many short loops: stale helpers must not claim
+      const int count = 1 + loop % 37;
+      std::vector<std::atomic<int>> runs(count);
+      pool.run(count, [&](int chunk) { runs[chunk].fetch_add(1); });
+      for (int chunk = 0; chunk < count; ++chunk) ASSERT_EQ(runs[chunk].load(), 1) << loop;
+    }
+  }
+  // Two callers at once: one gets the helpers, the other runs its loop alone; both complete.
+  ChunkPool pool(1);
+  std::atomic<long> total{0};
+  auto caller = [&] {
+    for (int loop = 0; loop < 200; ++loop) pool.run(16, [&](int chunk) { total += chunk; });
+  };
+  std::thread a(caller), b(caller);
+  a.join();
+  b.join();
+  EXPECT_EQ(total.load(), 2L * 200 * (15 * 16 / 2));
+  pool.run(0, [&](int) { FAIL() << "no chunk to run"; });
 }
 
 TEST_F(P2dNdtTest, ResultDoesNotDependOnThreadCount) {
