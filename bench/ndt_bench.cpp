@@ -12,6 +12,7 @@
 #include <time.h>
 #include <algorithm>
 #include <chrono>
+#include <deque>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -255,7 +256,7 @@ int runNdtBench(const NdtBenchOptions& options) {
   report.analysis_ms = msSince(start);
   report.analysis = analysis;
 
-  std::vector<SlidingWindowNdt> matchers;
+  std::deque<SlidingWindowNdt> matchers;  // not movable: a deque never moves its elements
   for (int threads : {1, 2, options.threads}) {
     matchers.emplace_back(oursParams(options, threads));
     start = Clock::now();

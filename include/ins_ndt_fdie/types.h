@@ -113,10 +113,17 @@ struct ScanMatch {
   double min_hessian_eigenvalue = 0.0;
   int iterations = 0;
   int points_in = 0, points_used = 0;
-  /** [ms] wall time of each step of the scan (total_ms: all of them and the bookkeeping). */
+  /**
+   * [ms] wall time of each step of the scan (total_ms: all of them and the bookkeeping).
+   * The window update runs in the background while the next scan is prepared:
+   * window_update_ms is its time on this scan's path (waiting for the previous scan's update
+   * before aligning, and starting this one's).
+   */
   double deskew_ms = 0.0, roi_ms = 0.0, voxel_ms = 0.0, selection_ms = 0.0;
   double match_ms = 0.0, window_update_ms = 0.0, total_ms = 0.0;
-  double total_cpu_ms = 0.0;  ///< [ms] process CPU time of the step (all its threads)
+  /** [ms] process CPU time during the step (all threads: with a background window update
+   *  still running, part of the previous scan's update). */
+  double total_cpu_ms = 0.0;
 };
 
 }  // namespace ins_ndt_fdie

@@ -33,7 +33,7 @@ matcher:
   min_points_per_voxel: 6
   min_valid_points: 50
   neighbour_search: direct7
-  num_threads: 1
+  num_threads: 2
   outlier_ratio: 0.55
   rotation_epsilon_rad: 0.0001
   translation_epsilon_m: 0.001

@@ -175,7 +175,7 @@ void NdtMatcher::processScan(const LidarScan& scan) {
     return;
   }
   // 1. deskew, 2. region of interest, 3. voxel filter
-  const PointCloudXYZ points = preprocess(scan, &m);
+  PointCloudXYZ points = preprocess(scan, &m);  // while the last scan enters the window
   m.points_used = static_cast<int>(points.size());
   // 4. select pure / IDM NDT, 5. align to the window
   const Eigen::Isometry3d sensor_prior = sensorInMap(*prior, sensor_in_body_);
@@ -183,6 +183,7 @@ void NdtMatcher::processScan(const LidarScan& scan) {
   if (window_->scanCount() == 0) {
     m.reason = "first_scan";
   } else {
+    m.window_update_ms = window_->waitForUpdate();  // the last scan's update, if still running
     // A propagated guess keeps the prior along the directions the scan leaves unobserved.
     const bool propagated = params_.prior == "nav_state" && params_.initial_guess == "propagated";
     sensor_pose = registerScan(points, sensorInMap(initialGuess(*prior), sensor_in_body_),
@@ -198,10 +199,11 @@ void NdtMatcher::processScan(const LidarScan& scan) {
       sensor_pose = sensor_prior;
     }
   }
-  // 6. update the window with the scan at its (registered, guessed or prior) pose, 7. publish
+  // 6. update the window with the scan at its (registered, guessed or prior) pose, in the
+  // background until the next scan needs it, 7. publish
   const auto update_start = std::chrono::steady_clock::now();
-  if (!points.empty()) window_->addScan(points, sensor_pose);
-  m.window_update_ms = millisecondsSince(update_start);
+  if (!points.empty()) window_->addScanInBackground(std::move(points), sensor_pose);
+  m.window_update_ms += millisecondsSince(update_start);
   m.body_in_map = sensor_pose * sensor_in_body_.inverse();
   registered_.add(scan.t, m.body_in_map);
   last_prior_and_registered_ = std::make_pair(*prior, m.body_in_map);
@@ -271,7 +273,9 @@ Eigen::Isometry3d NdtMatcher::registerScan(const PointCloudXYZ& points,
     if (!params_.ground_height_only) ground.clear();
   }
   // The map keeps every voxel_leaf_m point; registration may use a sparser source, its
-  // height-only ground points sparser still. Both are filtered from the classified points.
+  // height-only ground points sparser still. The sparser points are classified again: a
+  // filter per class of the dense points gave mixed voxels (a wall's foot) two centroids,
+  // and a p90 scan-to-scan error of 11 cm instead of 2 cm on the simulated loop's first 100 s.
   const double leaf = params_.preprocessing.voxel_leaf_m;
   const double source_leaf = std::max(params_.preprocessing.source_voxel_leaf_m, leaf);
   const double ground_leaf =
@@ -283,7 +287,16 @@ Eigen::Isometry3d NdtMatcher::registerScan(const PointCloudXYZ& points,
     sparser = voxelDownsample(points, source_leaf);
     source = &sparser;
   } else if (!ground.empty() && ground_leaf > leaf) {
-    sparser = filterByClass(points, source_leaf > leaf ? source_leaf : 0.0, ground_leaf, &ground);
+    if (source_leaf > leaf) {  // classify the sparser points again, then thin their ground
+      sparser = voxelDownsample(points, source_leaf);
+      PointCloudXYZ vehicle_frame(sparser.size());
+      const Eigen::Isometry3f to_body = sensor_in_body_.cast<float>();
+      for (size_t i = 0; i < sparser.size(); ++i) vehicle_frame[i] = to_body * sparser[i];
+      ground = groundMask(vehicle_frame, params_.selection_rule);
+      if (ground_leaf > source_leaf) sparser = filterByClass(sparser, 0.0, ground_leaf, &ground);
+    } else {
+      sparser = filterByClass(points, 0.0, ground_leaf, &ground);
+    }
     source = &sparser;
   }
   m->points_used = static_cast<int>(source->size());

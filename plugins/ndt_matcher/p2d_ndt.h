@@ -28,7 +28,9 @@ struct P2dNdtParams {
   double max_step_translation_m = 1.0;  ///< [m] a longer Newton step is scaled down
   double max_step_rotation_rad = 0.2;   ///< [rad]
   int max_line_search_evaluations = 8;
-  int num_threads = 1;
+  /** Threads summing the points (the caller and num_threads - 1 helpers, ChunkPool): 2 uses
+   *  both cores of the target machine; a busy machine makes it no slower than 1. */
+  int num_threads = 2;
   int min_valid_points = 50;       ///< fewer finite source points: too_few_points
   double min_overlap_ratio = 0.3;  ///< share of points near a usable voxel, else no_correspondences
   double max_correction_m = 5.0;   ///< [m] farther from the initial guess: diverged

@@ -1,6 +1,7 @@
 /** @brief SlidingWindowNdt: per-resolution window maps, pure NDT and IDM-NDT registration. */
 #include "sliding_window_ndt.h"
 
+#include <algorithm>
 #include <chrono>
 
 namespace ins_ndt_fdie {
@@ -34,8 +35,35 @@ SlidingWindowNdt::SlidingWindowNdt(const SlidingWindowNdtParams& params) : param
   }
 }
 
+SlidingWindowNdt::~SlidingWindowNdt() { waitForUpdate(); }
+
+double SlidingWindowNdt::waitForUpdate() const {
+  if (!pending_.valid()) return 0.0;
+  const auto start = std::chrono::steady_clock::now();
+  pending_.get();  // rethrows what the update threw
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+      .count();
+}
+
+void SlidingWindowNdt::addScanInBackground(PointCloudXYZ points_sensor,
+                                           const Eigen::Isometry3d& sensor_to_map) {
+  waitForUpdate();
+  const size_t window = static_cast<size_t>(params_.window_scans);
+  scan_count_ = std::min(scan_count_ + 1, window > 0 ? window : scan_count_ + 1);
+  pending_ = std::async(std::launch::async, [this, points = std::move(points_sensor),
+                                             sensor_to_map] { addToMaps(points, sensor_to_map); });
+}
+
 void SlidingWindowNdt::addScan(const PointCloudXYZ& points_sensor,
                                const Eigen::Isometry3d& sensor_to_map) {
+  waitForUpdate();
+  const size_t window = static_cast<size_t>(params_.window_scans);
+  scan_count_ = std::min(scan_count_ + 1, window > 0 ? window : scan_count_ + 1);
+  addToMaps(points_sensor, sensor_to_map);
+}
+
+void SlidingWindowNdt::addToMaps(const PointCloudXYZ& points_sensor,
+                                 const Eigen::Isometry3d& sensor_to_map) {
   // The finest level from the points; each coarser one from its voxel sums when the grids
   // nest (4, 2, 1 m), which is exact and per voxel (a tenth of the finest's cost), else from
   // the points as well.
@@ -51,6 +79,8 @@ void SlidingWindowNdt::addScan(const PointCloudXYZ& points_sensor,
 }
 
 void SlidingWindowNdt::clear() {
+  waitForUpdate();
+  scan_count_ = 0;
   for (NdtVoxelMap& map : maps_) map.clear();
 }
 
@@ -58,6 +88,7 @@ NdtResult SlidingWindowNdt::alignPure(const PointCloudXYZ& source_sensor,
                                       const Eigen::Isometry3d& guess,
                                       const std::vector<uint8_t>& height_only,
                                       const Eigen::Isometry3d* unobserved_from) {
+  waitForUpdate();
   return matchers_.back().align(maps_.back(), source_sensor, guess, height_only, unobserved_from);
 }
 
@@ -65,6 +96,7 @@ NdtResult SlidingWindowNdt::alignIdm(const PointCloudXYZ& source_sensor,
                                      const Eigen::Isometry3d& guess,
                                      const std::vector<uint8_t>& height_only,
                                      const Eigen::Isometry3d* unobserved_from) {
+  waitForUpdate();
   const auto start = std::chrono::steady_clock::now();
   Eigen::Isometry3d pose = guess;
   NdtResult result;

@@ -4,6 +4,7 @@
 #include "ndt_voxel_map.h"
 #include "p2d_ndt.h"
 
+#include <future>
 #include <string>
 #include <vector>
 
@@ -40,8 +41,20 @@ class SlidingWindowNdt {
  public:
   explicit SlidingWindowNdt(const SlidingWindowNdtParams& params = SlidingWindowNdtParams());
 
+  ~SlidingWindowNdt();
+  SlidingWindowNdt(const SlidingWindowNdt&) = delete;  // a background update holds `this`
+  SlidingWindowNdt& operator=(const SlidingWindowNdt&) = delete;
+
   /** Adds a scan (sensor frame, sensor->map pose) to every level; drops the oldest if full. */
   void addScan(const PointCloudXYZ& points_sensor, const Eigen::Isometry3d& sensor_to_map);
+  /**
+   * addScan on a background thread: returns at once, so the caller can prepare the next scan
+   * (deskew, filters, selection rule) on one core while the window updates on the other.
+   * Every other member waits for it first; the maps end up exactly as with addScan.
+   */
+  void addScanInBackground(PointCloudXYZ points_sensor, const Eigen::Isometry3d& sensor_to_map);
+  /** Waits for a background addScan; @return the milliseconds waited (0 if none pending). */
+  double waitForUpdate() const;
   void clear();
 
   /** `height_only`: per source point, see P2dNdt::align (empty: every point in full). */
@@ -59,14 +72,25 @@ class SlidingWindowNdt {
                    : alignPure(source_sensor, guess, height_only, unobserved_from);
   }
 
-  size_t scanCount() const { return maps_.back().scanCount(); }
-  const NdtVoxelMap& finestMap() const { return maps_.back(); }
-  const std::vector<NdtVoxelMap>& maps() const { return maps_; }
+  /** Scans in the window, counting one still being added in the background (no wait). */
+  size_t scanCount() const { return scan_count_; }
+  const NdtVoxelMap& finestMap() const {
+    waitForUpdate();
+    return maps_.back();
+  }
+  const std::vector<NdtVoxelMap>& maps() const {
+    waitForUpdate();
+    return maps_;
+  }
 
  private:
+  void addToMaps(const PointCloudXYZ& points_sensor, const Eigen::Isometry3d& sensor_to_map);
+
   SlidingWindowNdtParams params_;
   std::vector<NdtVoxelMap> maps_;  // coarse -> fine
   std::vector<P2dNdt> matchers_;   // one per level (level-scaled epsilons)
+  size_t scan_count_ = 0;          // as maps_.back().scanCount() once updates are done
+  mutable std::future<void> pending_;  // a background addScan
 };
 
 }  // namespace ins_ndt_fdie
