@@ -453,6 +453,30 @@ TEST(P2dNdtIdmTest, CoarseToFineRecoversLargeOffsets) {
   EXPECT_LT(rotationErrorDeg(r.pose, truth), 0.05);
 }
 
+TEST(SlidingWindowNdtTest, BackgroundUpdateGivesTheSameMapsAsAddScan) {
+  SlidingWindowNdtParams params;
+  params.window_scans = 3;
+  SlidingWindowNdt now(params), background(params);
+  for (int k = 0; k < 5; ++k) {
+    const Eigen::Isometry3d pose = makePose(0.8 * k, 0.1 * k, 0, 0, 0, 3.0 * k);
+    const PointCloudXYZ scan = transformed(makeYard(300 + k, 0.5), pose.inverse());
+    now.addScan(scan, pose);
+    background.addScanInBackground(scan, pose);
+    EXPECT_EQ(background.scanCount(), now.scanCount());  // known before the update ends
+  }
+  EXPECT_EQ(background.scanCount(), 3u);
+  for (size_t level = 0; level < now.maps().size(); ++level) {
+    const auto a = now.maps()[level].snapshot(), b = background.maps()[level].snapshot();
+    ASSERT_EQ(a.size(), b.size());
+    for (size_t i = 0; i < a.size(); ++i) ASSERT_TRUE(a[i].sums == b[i].sums) << level;
+  }
+  background.addScanInBackground(makeYard(400, 0.5), Eigen::Isometry3d::Identity());
+  background.clear();  // waits for the update, then empties every level
+  EXPECT_EQ(background.scanCount(), 0u);
+  EXPECT_EQ(background.finestMap().voxelCount(), 0u);
+  EXPECT_EQ(background.waitForUpdate(), 0.0);
+}
+
 TEST(P2dNdtIdmTest, ScanToWindowOdometryFollowsATrajectory) {
   SlidingWindowNdtParams params;
   params.window_scans = 3;
