@@ -9,6 +9,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <future>
 
 namespace ins_ndt_fdie {
 
@@ -31,18 +32,16 @@ double cpuMilliseconds() {
 }
 
 /**
- * The non-ground points of `points` filtered at `leaf_m` (0: kept as they are) followed by
- * its ground points (flags in `ground`) filtered at `ground_leaf_m`; `ground` is replaced by
- * the flags of the result.
+ * The non-ground points of `points` followed by its ground points (flags in `ground`)
+ * filtered again at `ground_leaf_m`; `ground` is replaced by the flags of the result.
  */
-PointCloudXYZ filterByClass(const PointCloudXYZ& points, double leaf_m, double ground_leaf_m,
+PointCloudXYZ filterByClass(const PointCloudXYZ& points, double ground_leaf_m,
                             std::vector<uint8_t>* ground) {
-  PointCloudXYZ others, ground_points;
-  others.reserve(points.size());
+  PointCloudXYZ result, ground_points;
+  result.reserve(points.size());
   for (size_t i = 0; i < points.size(); ++i) {
-    ((*ground)[i] ? ground_points : others).push_back(points[i]);
+    ((*ground)[i] ? ground_points : result).push_back(points[i]);
   }
-  PointCloudXYZ result = leaf_m > 0.0 ? voxelDownsample(others, leaf_m) : std::move(others);
   const size_t non_ground = result.size();
   const PointCloudXYZ thinned = voxelDownsample(ground_points, ground_leaf_m);
   result.insert(result.end(), thinned.begin(), thinned.end());
@@ -248,6 +247,13 @@ PointCloudXYZ NdtMatcher::preprocess(const LidarScan& scan, ScanMatch* m) {
   return roi;
 }
 
+PointCloudXYZ NdtMatcher::vehicleFrame(const PointCloudXYZ& points_sensor) const {
+  PointCloudXYZ vehicle(points_sensor.size());
+  const Eigen::Isometry3f to_body = sensor_in_body_.cast<float>();
+  for (size_t i = 0; i < points_sensor.size(); ++i) vehicle[i] = to_body * points_sensor[i];
+  return vehicle;
+}
+
 Eigen::Isometry3d NdtMatcher::registerScan(const PointCloudXYZ& points,
                                            const Eigen::Isometry3d& sensor_guess,
                                            const Eigen::Isometry3d* unobserved_from,
@@ -255,49 +261,41 @@ Eigen::Isometry3d NdtMatcher::registerScan(const PointCloudXYZ& points,
   const auto start = std::chrono::steady_clock::now();
   bool use_idm = params_.selection == "idm";
   m->selection_reason = "selection: " + params_.selection;
-  std::vector<uint8_t> ground;
-  if (params_.selection == "auto" || params_.ground_height_only) {
-    PointCloudXYZ vehicle_frame(points.size());
-    const Eigen::Isometry3f to_body = sensor_in_body_.cast<float>();
-    for (size_t i = 0; i < points.size(); ++i) vehicle_frame[i] = to_body * points[i];
-    if (params_.selection == "auto") {
-      ScanAnalysis analysis = analyzeScan(vehicle_frame, params_.selection_rule);
-      use_idm = analysis.use_idm;
-      m->selection_reason = analysis.reason;
-      m->cluster_count = analysis.cluster_count;
-      m->along_track_share = analysis.along_track_share;
-      ground.swap(analysis.ground);
-    } else {
-      ground = groundMask(vehicle_frame, params_.selection_rule);
-    }
-    if (!params_.ground_height_only) ground.clear();
-  }
   // The map keeps every voxel_leaf_m point; registration may use a sparser source, its
-  // height-only ground points sparser still. The sparser points are classified again: a
-  // filter per class of the dense points gave mixed voxels (a wall's foot) two centroids,
+  // height-only ground points sparser still. A sparser source is classified on its own points:
+  // a filter per class of the dense points gave mixed voxels (a wall's foot) two centroids,
   // and a p90 scan-to-scan error of 11 cm instead of 2 cm on the simulated loop's first 100 s.
+  // Then the selection rule's analysis of the dense points runs beside it, on another core.
   const double leaf = params_.preprocessing.voxel_leaf_m;
   const double source_leaf = std::max(params_.preprocessing.source_voxel_leaf_m, leaf);
-  const double ground_leaf =
-      ground.empty() ? source_leaf
-                     : std::max(params_.preprocessing.source_ground_voxel_leaf_m, source_leaf);
+  const bool sparser_source = source_leaf > leaf;
+  std::future<ScanAnalysis> analysis;
+  if (params_.selection == "auto") {
+    analysis = std::async(sparser_source ? std::launch::async : std::launch::deferred,
+                          [&] { return analyzeScan(vehicleFrame(points), params_.selection_rule); });
+  }
+  std::vector<uint8_t> ground;
   PointCloudXYZ sparser;
-  const PointCloudXYZ* source = &points;
-  if (ground.empty() && source_leaf > leaf) {
+  if (sparser_source) {
     sparser = voxelDownsample(points, source_leaf);
-    source = &sparser;
-  } else if (!ground.empty() && ground_leaf > leaf) {
-    if (source_leaf > leaf) {  // classify the sparser points again, then thin their ground
-      sparser = voxelDownsample(points, source_leaf);
-      PointCloudXYZ vehicle_frame(sparser.size());
-      const Eigen::Isometry3f to_body = sensor_in_body_.cast<float>();
-      for (size_t i = 0; i < sparser.size(); ++i) vehicle_frame[i] = to_body * sparser[i];
-      ground = groundMask(vehicle_frame, params_.selection_rule);
-      if (ground_leaf > source_leaf) sparser = filterByClass(sparser, 0.0, ground_leaf, &ground);
-    } else {
-      sparser = filterByClass(points, 0.0, ground_leaf, &ground);
-    }
-    source = &sparser;
+    if (params_.ground_height_only) ground = groundMask(vehicleFrame(sparser), params_.selection_rule);
+  }
+  if (analysis.valid()) {
+    ScanAnalysis a = analysis.get();
+    use_idm = a.use_idm;
+    m->selection_reason = a.reason;
+    m->cluster_count = a.cluster_count;
+    m->along_track_share = a.along_track_share;
+    if (!sparser_source && params_.ground_height_only) ground.swap(a.ground);
+  } else if (!sparser_source && params_.ground_height_only) {
+    ground = groundMask(vehicleFrame(points), params_.selection_rule);
+  }
+  const PointCloudXYZ* source = sparser_source ? &sparser : &points;
+  const double ground_leaf = std::max(params_.preprocessing.source_ground_voxel_leaf_m, source_leaf);
+  PointCloudXYZ thinned;
+  if (!ground.empty() && ground_leaf > source_leaf) {
+    thinned = filterByClass(*source, ground_leaf, &ground);
+    source = &thinned;
   }
   m->points_used = static_cast<int>(source->size());
   m->selection_ms = millisecondsSince(start);

@@ -93,6 +93,8 @@ class NdtMatcher : public PluginBase {
   void processScan(const LidarScan& scan);
   /** Deskew, region of interest and voxel filter (their times into `m`). */
   PointCloudXYZ preprocess(const LidarScan& scan, ScanMatch* m);
+  /** Sensor-frame points in the vehicle frame (the selection rule's frame). */
+  PointCloudXYZ vehicleFrame(const PointCloudXYZ& points_sensor) const;
   /** Selection rule and registration; the registered sensor pose, or the guess if it failed. */
   Eigen::Isometry3d registerScan(const PointCloudXYZ& points, const Eigen::Isometry3d& sensor_guess,
                                  const Eigen::Isometry3d* unobserved_from, ScanMatch* m);
