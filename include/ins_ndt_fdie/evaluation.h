@@ -30,11 +30,32 @@ struct ErrorStatistics {
   size_t count = 0;
 };
 
+/** Where the errors are computed (EvaluationOptions::epochs). */
+enum class EvaluationEpochs {
+  kAuto,      ///< the reference's epochs when it is sparser than the estimate, else the estimate's
+  kEstimate,  ///< the estimate's epochs, the reference interpolated
+  kReference  ///< the reference's epochs, the estimate interpolated
+};
+const char* toString(EvaluationEpochs epochs);  ///< "auto", "estimate", "reference"
+
 struct EvaluationOptions {
   /** [s] the reference is interpolated only between epochs at most this far apart. */
   double max_reference_gap_s = 2.5;
   /** [m/s] below this reference speed, along/cross use the reference heading, else its course. */
   double min_speed_for_course_mps = 1.0;
+  /**
+   * A linearly interpolated sparse reference is off the true path by its chord error (1 Hz in a
+   * turn: decimetres), which would be charged to a 10 Hz estimate. kAuto therefore evaluates at
+   * the reference's own epochs (exact) when its median epoch interval is more than
+   * `sparse_reference_ratio` times the estimate's, interpolating the denser estimate; a dense
+   * reference (the simulator's 100 Hz truth) is interpolated to the estimate's epochs.
+   */
+  EvaluationEpochs epochs = EvaluationEpochs::kAuto;
+  double sparse_reference_ratio = 1.5;
+  /** [s] the estimate is interpolated only between epochs at most this far apart (at reference
+   *  epochs); 0: 2.5 times the estimate's median epoch interval, so a gap of the estimate (a
+   *  filter restart, a dropped output) is never bridged. */
+  double max_estimate_gap_s = 0.0;
 };
 
 /** Errors of one solution. Throws std::runtime_error when no epoch overlaps the reference. */
@@ -42,9 +63,13 @@ struct SolutionEvaluation {
   std::string name;
   std::vector<EpochError> epochs;
   std::array<ErrorStatistics, kErrorComponentCount> stats;
+  /** kEstimate or kReference: the epochs the errors are at (never kAuto after evaluation). */
+  EvaluationEpochs evaluated_at = EvaluationEpochs::kEstimate;
   size_t estimate_epochs = 0;      ///< epochs in the estimate
-  size_t outside_reference = 0;    ///< epochs not evaluated: outside the reference span or in a gap
-  size_t invalid_estimate = 0;     ///< epochs not evaluated: non-finite time or position
+  size_t reference_epochs = 0;     ///< epochs in the reference
+  size_t outside_reference = 0;    ///< estimate epochs outside the reference span or in a gap
+  size_t outside_estimate = 0;     ///< reference epochs outside the estimate span or in a gap
+  size_t invalid_estimate = 0;     ///< estimate epochs with a non-finite time or position
   const ErrorStatistics& stat(ErrorComponent c) const { return stats[static_cast<size_t>(c)]; }
 };
 
@@ -55,10 +80,16 @@ struct SolutionEvaluation {
 bool interpolateTrajectory(const Trajectory& reference, double time_s, double max_gap_s,
                            TrajectoryRecord& out);
 
-/** Evaluates `estimate` at its own epochs against the interpolated `reference`. */
+/**
+ * Evaluates `estimate` against `reference`: at the estimate's epochs with the reference
+ * interpolated, or at the reference's epochs with the estimate interpolated (options.epochs).
+ */
 SolutionEvaluation evaluateSolution(const std::string& name, const Trajectory& reference,
                                     const Trajectory& estimate,
                                     const EvaluationOptions& options = {});
+
+/** Median of the positive intervals between consecutive finite stamps; NaN with fewer than 2. */
+double medianEpochInterval(const Trajectory& trajectory);
 
 /** Non-finite values (along/cross without a reference direction) are skipped; all NaN if none. */
 ErrorStatistics computeStatistics(const std::vector<EpochError>& epochs, ErrorComponent c);

@@ -17,9 +17,12 @@ namespace {
 const char* kEvalUsage =
     "usage: ins_ndt_fdie eval --reference R.csv --estimate [NAME=]E.csv [--estimate ...]\n"
     "                         [--baseline NAME] [--title T] [--datum map_origin.yaml]\n"
-    "                         [--max-gap-s 2.5] [--min-course-speed-mps 1.0] --out DIR\n"
+    "                         [--max-gap-s 2.5] [--min-course-speed-mps 1.0]\n"
+    "                         [--epochs auto|estimate|reference] --out DIR\n"
     "  Evaluates every estimate at its own epochs against the reference, interpolated\n"
-    "  linearly (never extrapolated, not across gaps longer than --max-gap-s).\n"
+    "  linearly (never extrapolated, not across gaps longer than --max-gap-s), or, when the\n"
+    "  reference is sparser than the estimate (--epochs auto, the default), at the reference's\n"
+    "  epochs with the estimate interpolated (not across gaps of 2.5 of its epoch intervals).\n"
     "  --estimate   a reference-format CSV, or a TUM file if it ends in .tum; NAME defaults to\n"
     "               the file stem. TUM positions are ENU in --datum, or, without --datum, in\n"
     "               the ENU frame at the reference's first epoch.\n"
@@ -62,7 +65,7 @@ EvalArguments parseArguments(const std::vector<std::string>& args) {
   CommandLine cl("eval", kEvalUsage);
   cl.option("reference", true).option("estimate", true, true).option("baseline", false);
   cl.option("title", false).option("datum", false).option("out", true);
-  cl.option("max-gap-s", false).option("min-course-speed-mps", false);
+  cl.option("max-gap-s", false).option("min-course-speed-mps", false).option("epochs", false);
   cl.parse(args);
   EvalArguments a;
   a.reference_path = cl.get("reference");
@@ -72,6 +75,14 @@ EvalArguments parseArguments(const std::vector<std::string>& args) {
   a.options.max_reference_gap_s = cl.getNumber("max-gap-s", a.options.max_reference_gap_s);
   a.options.min_speed_for_course_mps =
       cl.getNumber("min-course-speed-mps", a.options.min_speed_for_course_mps);
+  const std::string epochs = cl.getOr("epochs", "auto");
+  if (epochs == "estimate") {
+    a.options.epochs = EvaluationEpochs::kEstimate;
+  } else if (epochs == "reference") {
+    a.options.epochs = EvaluationEpochs::kReference;
+  } else if (epochs != "auto") {
+    throw UsageError("eval: --epochs must be auto, estimate or reference, not '" + epochs + "'");
+  }
   if (!(a.options.max_reference_gap_s > 0.0) || !(a.options.min_speed_for_course_mps >= 0.0))
     throw UsageError("eval: --max-gap-s must be > 0 and --min-course-speed-mps >= 0");
   std::set<std::string> names;

@@ -1,4 +1,4 @@
-/** @brief Errors of an estimate against the interpolated reference, and their statistics. */
+/** @brief Errors of an estimate against a reference (at the sparser one's epochs), and their statistics. */
 #include <ins_ndt_fdie/attitude.h>
 #include <ins_ndt_fdie/evaluation.h>
 
@@ -129,11 +129,18 @@ std::runtime_error nothingEvaluatedError(const std::string& name, const Trajecto
       "estimate '" + name + "' " + formatSpan(estimate) + " does not overlap the reference " +
       formatSpan(reference);
   if (!overlaps) return std::runtime_error(spans);
-  char detail[200];
-  std::snprintf(detail, sizeof(detail),
-                " at any evaluable epoch: %zu epochs fall in reference gaps longer than %.3f s "
-                "or on invalid reference positions, %zu have a non-finite time or position",
-                result.outside_reference, options.max_reference_gap_s, result.invalid_estimate);
+  char detail[240];
+  if (result.evaluated_at == EvaluationEpochs::kReference) {
+    std::snprintf(detail, sizeof(detail),
+                  " at any evaluable reference epoch: %zu fall in gaps of the estimate or are "
+                  "invalid, %zu estimate epochs have a non-finite time or position",
+                  result.outside_estimate, result.invalid_estimate);
+  } else {
+    std::snprintf(detail, sizeof(detail),
+                  " at any evaluable epoch: %zu epochs fall in reference gaps longer than %.3f s "
+                  "or on invalid reference positions, %zu have a non-finite time or position",
+                  result.outside_reference, options.max_reference_gap_s, result.invalid_estimate);
+  }
   return std::runtime_error(spans + detail);
 }
 
@@ -177,12 +184,46 @@ bool interpolateTrajectory(const Trajectory& reference, double time_s, double ma
   return true;
 }
 
-SolutionEvaluation evaluateSolution(const std::string& name, const Trajectory& reference,
-                                    const Trajectory& estimate, const EvaluationOptions& options) {
-  requireUsableInputs(name, reference, estimate);
-  SolutionEvaluation result;
-  result.name = name;
-  result.estimate_epochs = estimate.size();
+double medianEpochInterval(const Trajectory& trajectory) {
+  std::vector<double> times;
+  times.reserve(trajectory.size());
+  for (const TrajectoryRecord& r : trajectory)
+    if (std::isfinite(r.time_s)) times.push_back(r.time_s);
+  std::sort(times.begin(), times.end());
+  std::vector<double> intervals;
+  for (size_t i = 1; i < times.size(); ++i)
+    if (times[i] > times[i - 1]) intervals.push_back(times[i] - times[i - 1]);
+  if (intervals.empty()) return kNaN;
+  const auto middle = intervals.begin() + static_cast<std::ptrdiff_t>(intervals.size() / 2);
+  std::nth_element(intervals.begin(), middle, intervals.end());
+  return *middle;
+}
+
+const char* toString(EvaluationEpochs epochs) {
+  switch (epochs) {
+    case EvaluationEpochs::kAuto: return "auto";
+    case EvaluationEpochs::kEstimate: return "estimate";
+    case EvaluationEpochs::kReference: return "reference";
+  }
+  return "?";
+}
+
+namespace {
+
+/** kEstimate or kReference for these inputs (kAuto: the sparser one's epochs). */
+EvaluationEpochs chooseEpochs(const Trajectory& reference, const Trajectory& estimate,
+                              const EvaluationOptions& options) {
+  if (options.epochs != EvaluationEpochs::kAuto) return options.epochs;
+  const double reference_interval = medianEpochInterval(reference);
+  const double estimate_interval = medianEpochInterval(estimate);
+  const bool sparser = std::isfinite(reference_interval) && std::isfinite(estimate_interval) &&
+                       reference_interval > options.sparse_reference_ratio * estimate_interval;
+  return sparser ? EvaluationEpochs::kReference : EvaluationEpochs::kEstimate;
+}
+
+/** Errors at the estimate's epochs against the interpolated reference. */
+void evaluateAtEstimateEpochs(const Trajectory& reference, const Trajectory& estimate,
+                              const EvaluationOptions& options, SolutionEvaluation& result) {
   TrajectoryRecord reference_now;
   for (const TrajectoryRecord& estimate_now : estimate) {
     if (!std::isfinite(estimate_now.time_s) || !isFinite(estimate_now.position)) {
@@ -197,6 +238,54 @@ SolutionEvaluation evaluateSolution(const std::string& name, const Trajectory& r
     }
     result.epochs.push_back(
         epochError(reference_now, estimate_now, options.min_speed_for_course_mps));
+  }
+}
+
+/** Errors at the reference's epochs against the interpolated estimate (its valid epochs). */
+void evaluateAtReferenceEpochs(const Trajectory& reference, const Trajectory& estimate,
+                               const EvaluationOptions& options, SolutionEvaluation& result) {
+  Trajectory valid_estimate;
+  valid_estimate.reserve(estimate.size());
+  for (const TrajectoryRecord& r : estimate) {
+    if (std::isfinite(r.time_s) && isFinite(r.position)) {
+      valid_estimate.push_back(r);
+    } else {
+      ++result.invalid_estimate;
+    }
+  }
+  std::stable_sort(valid_estimate.begin(), valid_estimate.end(),
+                   [](const TrajectoryRecord& a, const TrajectoryRecord& b) {
+                     return a.time_s < b.time_s;
+                   });
+  const double max_gap_s = options.max_estimate_gap_s > 0.0
+                               ? options.max_estimate_gap_s
+                               : 2.5 * medianEpochInterval(valid_estimate);
+  TrajectoryRecord estimate_now;
+  for (const TrajectoryRecord& reference_now : reference) {
+    if (!std::isfinite(reference_now.time_s) || !isFinite(reference_now.position) ||
+        !interpolateTrajectory(valid_estimate, reference_now.time_s, max_gap_s, estimate_now)) {
+      ++result.outside_estimate;
+      continue;
+    }
+    result.epochs.push_back(
+        epochError(reference_now, estimate_now, options.min_speed_for_course_mps));
+  }
+}
+
+}  // namespace
+
+SolutionEvaluation evaluateSolution(const std::string& name, const Trajectory& reference,
+                                    const Trajectory& estimate, const EvaluationOptions& options) {
+  requireUsableInputs(name, reference, estimate);
+  SolutionEvaluation result;
+  result.name = name;
+  result.estimate_epochs = estimate.size();
+  result.reference_epochs = reference.size();
+  result.evaluated_at = chooseEpochs(reference, estimate, options);
+  if (result.evaluated_at == EvaluationEpochs::kReference) {
+    evaluateAtReferenceEpochs(reference, estimate, options, result);
+  } else {
+    evaluateAtEstimateEpochs(reference, estimate, options, result);
   }
   if (result.epochs.empty())
     throw nothingEvaluatedError(name, reference, estimate, result, options);

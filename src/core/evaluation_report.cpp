@@ -126,6 +126,14 @@ void appendSolutionTable(std::ostringstream& md, const SolutionEvaluation& s) {
       md << ' ' << formatFixed(s.stat(c).*field, kMarkdownDecimals) << " |";
     md << '\n';
   }
+  if (s.evaluated_at == EvaluationEpochs::kReference) {
+    md << "\nEpochs evaluated: " << s.epochs.size() << " of " << s.reference_epochs
+       << " reference epochs, the estimate (" << s.estimate_epochs
+       << " epochs) interpolated to them (" << s.outside_estimate
+       << " outside the estimate or in its gaps, " << s.invalid_estimate
+       << " invalid estimate epochs).\n\n";
+    return;
+  }
   md << "\nEpochs evaluated: " << s.epochs.size() << " of " << s.estimate_epochs << " ("
      << s.outside_reference << " outside the reference or in a gap, " << s.invalid_estimate
      << " invalid).\n\n";
@@ -233,8 +241,11 @@ std::string reportJson(const EvaluationReport& report) {
     const SolutionEvaluation& s = report.solutions[i];
     json << (i == 0 ? "\n" : ",\n") << "    " << jsonString(s.name) << ": {\n"
          << "      \"epochs\": " << s.epochs.size()
+         << ",\n      \"evaluated_at\": " << jsonString(toString(s.evaluated_at))
          << ",\n      \"estimate_epochs\": " << s.estimate_epochs
+         << ",\n      \"reference_epochs\": " << s.reference_epochs
          << ",\n      \"outside_reference\": " << s.outside_reference
+         << ",\n      \"outside_estimate\": " << s.outside_estimate
          << ",\n      \"invalid_estimate\": " << s.invalid_estimate << ",\n";
     appendJsonStatistics(json, s);
     json << "      \"improvement_percent\": {\"2D\": "

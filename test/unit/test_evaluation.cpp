@@ -4,6 +4,7 @@
 #include <GeographicLib/LocalCartesian.hpp>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -212,6 +213,116 @@ TEST(EvaluationInterpolation, GapsAreRejected) {
   const SolutionEvaluation s = evaluateSolution("gappy", reference, estimate);
   EXPECT_EQ(s.epochs.size(), 6u);
   EXPECT_EQ(s.outside_reference, 6u);
+}
+
+/** The record at `t` on a circle of `radius_m` around kOrigin, counter-clockwise from east. */
+TrajectoryRecord onCircle(double radius_m, double speed_mps, double t) {
+  const double angle = speed_mps / radius_m * t;
+  const double ve = -speed_mps * std::sin(angle), vn = speed_mps * std::cos(angle);
+  return makeRecord(
+      t, offsetEnu(kOrigin, radius_m * std::cos(angle), radius_m * std::sin(angle), 0.0), ve, vn,
+      std::atan2(ve, vn) * 180.0 / M_PI);
+}
+
+/** onCircle every `step_s` from `start_s` to `end_s`. */
+Trajectory circle(double radius_m, double speed_mps, double step_s, double end_s,
+                  double start_s = 0.0) {
+  Trajectory records;
+  for (int i = 0; start_s + i * step_s <= end_s + 1e-9; ++i)
+    records.push_back(onCircle(radius_m, speed_mps, start_s + i * step_s));
+  return records;
+}
+
+TEST(EvaluationEpochChoice, SparseReferenceIsEvaluatedAtItsOwnEpochs) {
+  // A 10 Hz estimate exactly on a 20 m circle driven at 10 m/s (0.5 rad/s), against a 1 Hz
+  // reference on the same circle. The chord between two reference epochs is off the arc by
+  // the sagitta R (1 - cos(0.25)) = 0.622 m; between two estimate epochs by 6.2 mm.
+  const Trajectory reference = circle(20.0, 10.0, 1.0, 30.0);
+  const Trajectory estimate = circle(20.0, 10.0, 0.1, 30.0);
+  EXPECT_NEAR(medianEpochInterval(reference), 1.0, 1e-12);
+  EXPECT_NEAR(medianEpochInterval(estimate), 0.1, 1e-9);
+  const double sagitta_1hz_m = 20.0 * (1.0 - std::cos(0.25));
+  const double sagitta_10hz_m = 20.0 * (1.0 - std::cos(0.025));
+
+  const SolutionEvaluation automatic = evaluateSolution("auto", reference, estimate);
+  EXPECT_EQ(automatic.evaluated_at, EvaluationEpochs::kReference);
+  EXPECT_EQ(automatic.epochs.size(), reference.size());
+  EXPECT_EQ(automatic.reference_epochs, reference.size());
+  EXPECT_EQ(automatic.estimate_epochs, estimate.size());
+  EXPECT_EQ(automatic.outside_estimate, 0u);
+  for (size_t i = 0; i < reference.size(); ++i)
+    EXPECT_DOUBLE_EQ(automatic.epochs[i].time_s, reference[i].time_s);
+  // The estimate's epochs hit the reference's (t = 0, 1, ...), up to the float steps of i * 0.1.
+  EXPECT_LT(automatic.stat(ErrorComponent::k2D).max, 1e-3);
+  EXPECT_LT(automatic.stat(ErrorComponent::k2D).max, 0.1 * sagitta_10hz_m);
+
+  EvaluationOptions at_estimate;
+  at_estimate.epochs = EvaluationEpochs::kEstimate;
+  const SolutionEvaluation old_way = evaluateSolution("estimate", reference, estimate, at_estimate);
+  EXPECT_EQ(old_way.evaluated_at, EvaluationEpochs::kEstimate);
+  EXPECT_EQ(old_way.epochs.size(), estimate.size());
+  // Worst at the middle between reference epochs: the whole sagitta, inward (radial).
+  EXPECT_NEAR(old_way.stat(ErrorComponent::k2D).max, sagitta_1hz_m, 1e-3);
+  EXPECT_NEAR(old_way.stat(ErrorComponent::kCross).max, sagitta_1hz_m, 1e-3);
+  // The chord's uniform pace differs from the arc's by up to 4.0 cm along track (f = 0.2, 0.8).
+  EXPECT_NEAR(old_way.stat(ErrorComponent::kAlong).max, 0.0405, 1e-3);
+
+  // Offset reference epochs (t = 0.45, 1.45, ...): the estimate is interpolated over its own
+  // 0.1 s chords, at most its 6.2 mm sagitta away from the arc.
+  const Trajectory shifted = circle(20.0, 10.0, 1.0, 29.45, 0.45);
+  const SolutionEvaluation between = evaluateSolution("between", shifted, estimate);
+  EXPECT_EQ(between.evaluated_at, EvaluationEpochs::kReference);
+  EXPECT_EQ(between.epochs.size(), shifted.size());
+  EXPECT_LE(between.stat(ErrorComponent::k2D).max, sagitta_10hz_m + 1e-4);
+  EXPECT_GT(between.stat(ErrorComponent::k2D).max, 0.5 * sagitta_10hz_m);
+}
+
+TEST(EvaluationEpochChoice, EstimateGapsAreNotBridged) {
+  const Trajectory reference = circle(20.0, 10.0, 1.0, 30.0);
+  Trajectory estimate = circle(20.0, 10.0, 0.1, 30.0);
+  // No estimate in (10.05, 13.95): reference epochs 11, 12, 13 are dropped and counted.
+  estimate.erase(std::remove_if(estimate.begin(), estimate.end(),
+                                [](const TrajectoryRecord& r) {
+                                  return r.time_s > 10.05 && r.time_s < 13.95;
+                                }),
+                 estimate.end());
+  estimate.push_back(makeRecord(31.0, Geodetic{kNaN, 0.0, 0.0}, kNaN, kNaN, kNaN));
+  const SolutionEvaluation s = evaluateSolution("gappy", reference, estimate);
+  EXPECT_EQ(s.evaluated_at, EvaluationEpochs::kReference);
+  EXPECT_EQ(s.outside_estimate, 3u);
+  EXPECT_EQ(s.invalid_estimate, 1u);
+  EXPECT_EQ(s.epochs.size(), reference.size() - 3);
+  for (const EpochError& e : s.epochs) EXPECT_TRUE(e.time_s < 10.5 || e.time_s > 13.5);
+  EXPECT_LT(s.stat(ErrorComponent::k2D).max, 1e-3);
+
+  EvaluationOptions bridge;
+  bridge.max_estimate_gap_s = 5.0;  // an explicit limit bridges the 4 s gap (along the chord)
+  const SolutionEvaluation bridged = evaluateSolution("bridged", reference, estimate, bridge);
+  EXPECT_EQ(bridged.outside_estimate, 0u);
+  EXPECT_GT(bridged.stat(ErrorComponent::k2D).max, 1.0);
+}
+
+TEST(EvaluationEpochChoice, DenseReferenceKeepsTheEstimateEpochs) {
+  // The simulator's case: 100 Hz truth, 10 Hz estimate. Also equal rates (GNSS only at 1 Hz).
+  const Trajectory truth = circle(20.0, 10.0, 0.01, 10.0);
+  const Trajectory estimate = circle(20.0, 10.0, 0.1, 10.0);
+  const SolutionEvaluation dense = evaluateSolution("dense", truth, estimate);
+  EXPECT_EQ(dense.evaluated_at, EvaluationEpochs::kEstimate);
+  EXPECT_EQ(dense.epochs.size(), estimate.size());
+  EXPECT_LT(dense.stat(ErrorComponent::k2D).max, 1e-3);
+  const Trajectory reference = circle(20.0, 10.0, 1.0, 10.0);
+  const SolutionEvaluation same_rate = evaluateSolution("1 Hz", reference, reference);
+  EXPECT_EQ(same_rate.evaluated_at, EvaluationEpochs::kEstimate);
+  const std::string md = reportMarkdown({"t", "", "", {dense, same_rate}});
+  EXPECT_TRUE(hasText(md, "Epochs evaluated: 101 of 101 (0 outside"));
+  EvaluationOptions at_reference;
+  at_reference.epochs = EvaluationEpochs::kReference;
+  const SolutionEvaluation forced = evaluateSolution("forced", reference, estimate, at_reference);
+  EXPECT_EQ(forced.epochs.size(), reference.size());
+  const std::string forced_md = reportMarkdown({"t", "", "", {forced}});
+  EXPECT_TRUE(hasText(forced_md, "Epochs evaluated: 11 of 11 reference epochs, the estimate "
+                                 "(101 epochs) interpolated to them (0 outside"));
+  EXPECT_TRUE(hasText(reportJson({"t", "", "", {forced}}), "\"evaluated_at\": \"reference\""));
 }
 
 TEST(EvaluationErrors, NonOverlapNamesBothSpans) {
