@@ -90,7 +90,7 @@ filter:
   vehicle_speed_scale_sigma: 0.02
   vehicle_speed_sigma_mps: 0.1
   vehicle_speed_update_interval_s: 0.1
-  zihr_sigma_deg: 0.1
+  zihr_update_interval_s: 1
   zupt_max_filter_speed_mps: 1
   zupt_sigma_mps: 0.02
   zupt_update_interval_s: 0.1

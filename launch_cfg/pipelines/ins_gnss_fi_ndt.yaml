@@ -24,7 +24,6 @@ plugins:
         gnss_noise_scale_adaptive: true
         gnss_position_test: horizontal_vertical
         imu_mounting_sigma_deg: 3
-        use_zihr: false
   - module: libins_ndt_fdie_ndt_matcher.so
     class_name: ins_ndt_fdie::NdtMatcher
     name: ndt

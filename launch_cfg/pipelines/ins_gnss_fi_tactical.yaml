@@ -8,8 +8,8 @@
 # - gnss_position_test: horizontal_vertical: NLOS height errors do not discard the horizontal.
 # - imu_mounting_sigma_deg: the IMU's pitch/yaw boresight in the vehicle is estimated (the
 #   SPAN-CPT body axes sit ~1.2 deg off the direction of travel), so NHC holds.
-# - use_zihr: false: ZIHR repeats an absolute heading measurement at 10 Hz during stops, which
-#   makes the heading overconfident; a tactical gyro (10 deg/h) does not need it.
+# - ZIHR (the params default) observes the gyro bias from the mean vertical rate of each second
+#   at rest; it does not measure the heading, so it cannot make it overconfident.
 # NHC always; vehicle speed whenever the bag has /vehicle/speed.
 #   ins_ndt_fdie run --pipeline launch_cfg/pipelines/ins_gnss_fi_tactical.yaml --bag B --reference R --out DIR
 name: ins_gnss_fi_tactical
@@ -36,7 +36,6 @@ plugins:
         gnss_noise_scale_adaptive: true
         gnss_position_test: horizontal_vertical
         imu_mounting_sigma_deg: 3
-        use_zihr: false
   - module: libins_ndt_fdie_ins_gnss_filter.so
     class_name: ins_ndt_fdie::InsGnssFilter
     name: ins_gnss_fi
@@ -49,4 +48,3 @@ plugins:
         gnss_noise_scale_adaptive: true
         gnss_position_test: horizontal_vertical
         imu_mounting_sigma_deg: 3
-        use_zihr: false

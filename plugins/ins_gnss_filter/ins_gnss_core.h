@@ -147,6 +147,8 @@ class InsGnssCore {
   void fuseWithNoiseScale(Measurement m, Time t, bool gate_this_kind,
                           NoiseScaleEstimator& estimator);
   void constraintUpdates();
+  /** ZIHR once zihr_update_interval_s of stationary samples are collected. */
+  void zihrUpdate();
   /** A fix as one 3-D update or as horizontal then vertical (gnss_position_test). */
   void fuseGnssPosition(const Measurement& m, Time t);
   /** The levelled mean specific force of the stationarity window has a horizontal part. */
@@ -185,7 +187,7 @@ class InsGnssCore {
   Time last_full_covariance_check_t_ = -1e300;
   Time last_nhc_t_ = -1e300, last_zupt_t_ = -1e300, last_speed_update_t_ = -1e300;
   bool was_stationary_ = false;
-  double zihr_reference_heading_rad_ = 0.0;
+  StationaryRateMean zihr_rates_;  ///< raw gyro samples since the stop or the last ZIHR
 
   std::deque<StateHistoryRecord> history_;
   ForwardPassStore forward_pass_;

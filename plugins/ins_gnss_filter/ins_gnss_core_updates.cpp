@@ -277,6 +277,28 @@ UpdateDecision InsGnssCore::fuse(const Measurement& m, Time t, bool gate_this_ki
   return decision;
 }
 
+void InsGnssCore::zihrUpdate() {
+  zihr_rates_.add(current_raw_, state_.q_ned_from_frd);
+  const Time t = state_.t;
+  if (t - zihr_rates_.startTime() < params_.zihr_update_interval_s || zihr_rates_.count() < 2)
+    return;
+  // Variance of the interval's mean: white noise N² / T from the grade, or the samples' own
+  // scatter s² / n when the standing vehicle vibrates more than that. The samples also drive
+  // the heading error through the process noise; neglecting that correlation only leaves the
+  // heading variance the (tiny) angle random walk growth of the stop: conservative.
+  const double span_s = zihr_rates_.meanSampleInterval() * zihr_rates_.count();
+  const double density = noise_.gyro_noise_density_radps_per_sqrt_hz;
+  const double variance = std::max(density * density / span_s,
+                                   zihr_rates_.verticalRateVariance() / zihr_rates_.count());
+  ImuRatesFrd mean;
+  mean.t = t;
+  mean.angular_rate_frd_radps = zihr_rates_.meanRawRateFrd();
+  zihr_rates_.reset(t);
+  flushCovariance();
+  if (!initialized_) return;
+  fuse(zihrMeasurement(state_, mean, std::max(variance, 1e-30)), t, params_.gate_constraints);
+}
+
 bool InsGnssCore::accelerating() const {
   const double g = normalGravity_mps2(state_.latitude_rad, state_.height_m);
   ImuRatesFrd mean;
@@ -302,19 +324,15 @@ void InsGnssCore::constraintUpdates() {
       stationarity_.isStationary(t, state_.imu_errors.gyro_bias_frd_radps) &&
       (stationarity_.usesVehicleSpeed(t) ||
        (state_.velocity_ned_mps.norm() <= params_.zupt_max_filter_speed_mps && !accelerating()));
-  if (stationary && !was_stationary_)
-    zihr_reference_heading_rad_ = headingRad(state_.q_ned_from_frd);
+  if (stationary && !was_stationary_) zihr_rates_.reset(t);
   was_stationary_ = stationary;
   if (stationary) {
-    if (t - last_zupt_t_ < params_.zupt_update_interval_s) return;
+    if (params_.use_zihr) zihrUpdate();
+    if (!initialized_ || t - last_zupt_t_ < params_.zupt_update_interval_s) return;
     last_zupt_t_ = t;
     flushCovariance();
-    if (params_.use_zupt)
+    if (params_.use_zupt && initialized_)
       fuse(zuptMeasurement(state_, params_.zupt_sigma_mps), t, params_.gate_constraints);
-    if (params_.use_zihr && initialized_) {
-      fuse(zihrMeasurement(state_, zihr_reference_heading_rad_, params_.zihr_sigma_deg * kDegToRad),
-           t, params_.gate_constraints);
-    }
     return;
   }
   if (!params_.use_nhc || t - last_nhc_t_ < params_.nhc_update_interval_s) return;

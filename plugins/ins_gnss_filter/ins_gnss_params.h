@@ -73,8 +73,11 @@ struct InsGnssParams {
   double zupt_sigma_mps = 0.02;
   double zupt_update_interval_s = 0.1;
   double zupt_max_filter_speed_mps = 1.0;  ///< IMU-detected stops above this speed are ignored
+  /** Zero heading rate while stationary (measurement_models.h): once per interval, the mean
+   *  raw gyro rate about the vertical minus the Earth rate observes the gyro bias; its noise is
+   *  the larger of the grade's angle random walk and the samples' own scatter, averaged. */
   bool use_zihr = true;
-  double zihr_sigma_deg = 0.1;
+  double zihr_update_interval_s = 1.0;
   bool use_vehicle_speed = true;
   double vehicle_speed_sigma_mps = 0.1;  ///< when the message has no variance
   double vehicle_speed_update_interval_s = 0.1;
@@ -158,7 +161,7 @@ struct InsGnssParams {
     v.number("zupt_update_interval_s", zupt_update_interval_s, 0.0, 10.0);
     v.number("zupt_max_filter_speed_mps", zupt_max_filter_speed_mps, 0.0, 100.0);
     v.boolean("use_zihr", use_zihr);
-    v.number("zihr_sigma_deg", zihr_sigma_deg, 1e-5, 90.0);
+    v.number("zihr_update_interval_s", zihr_update_interval_s, 0.01, 60.0);
     v.boolean("use_vehicle_speed", use_vehicle_speed);
     v.number("vehicle_speed_sigma_mps", vehicle_speed_sigma_mps, 1e-4, 100.0);
     v.number("vehicle_speed_update_interval_s", vehicle_speed_update_interval_s, 0.0, 10.0);

@@ -17,8 +17,6 @@ constexpr int kMount = StateIndex::kMounting;
 
 GeodeticRad positionOf(const InsState& s) { return {s.latitude_rad, s.longitude_rad, s.height_m}; }
 
-double wrapPi(double angle_rad) { return std::atan2(std::sin(angle_rad), std::cos(angle_rad)); }
-
 /** Jacobian rows of u = C^T v + w x l (vehicle-independent part) w.r.t. dv, phi, dbg, dsg. */
 struct BodyVelocityJacobian {
   Eigen::Vector3d value;
@@ -106,16 +104,56 @@ double headingRad(const Eigen::Quaterniond& q_ned_from_frd) {
   return std::atan2(c(1, 0), c(0, 0));
 }
 
-Measurement zihrMeasurement(const InsState& s, double reference_heading_rad, double sigma_rad) {
+void StationaryRateMean::reset(Time t) {
+  start_t_ = first_t_ = last_t_ = t;
+  count_ = 0;
+  sum_.setZero();
+  sum_vertical_ = sum_vertical_squares_ = 0.0;
+}
+
+void StationaryRateMean::add(const ImuRatesFrd& raw, const Eigen::Quaterniond& q_ned_from_frd) {
+  if (count_ == 0) first_t_ = raw.t;
+  last_t_ = raw.t;
+  ++count_;
+  sum_ += raw.angular_rate_frd_radps;
+  const double vertical = (q_ned_from_frd * raw.angular_rate_frd_radps).z();
+  sum_vertical_ += vertical;
+  sum_vertical_squares_ += vertical * vertical;
+}
+
+Eigen::Vector3d StationaryRateMean::meanRawRateFrd() const {
+  return count_ > 0 ? Eigen::Vector3d(sum_ / count_) : Eigen::Vector3d::Zero();
+}
+
+double StationaryRateMean::verticalRateVariance() const {
+  if (count_ < 2) return 0.0;
+  const double mean = sum_vertical_ / count_;
+  return std::max(0.0, (sum_vertical_squares_ - count_ * mean * mean) / (count_ - 1));
+}
+
+double StationaryRateMean::meanSampleInterval() const {
+  return count_ > 1 ? (last_t_ - first_t_) / (count_ - 1) : 0.0;
+}
+
+Measurement zihrMeasurement(const InsState& s, const ImuRatesFrd& mean_raw_rates,
+                            double rate_variance_rad2ps2) {
   Measurement m(UpdateKind::kZihr, 1);
-  const Eigen::Matrix3d c = s.q_ned_from_frd.toRotationMatrix();
-  m.innovation(0) = wrapPi(reference_heading_rad - std::atan2(c(1, 0), c(0, 0)));
-  // d(heading)/d(phi) for C_true = (I + [phi x]) C.
-  const double horizontal_sq = c(0, 0) * c(0, 0) + c(1, 0) * c(1, 0);
-  m.jacobian(0, kA + 0) = -c(0, 0) * c(2, 0) / horizontal_sq;
-  m.jacobian(0, kA + 1) = -c(1, 0) * c(2, 0) / horizontal_sq;
-  m.jacobian(0, kA + 2) = 1.0;
-  m.noise_covariance(0, 0) = sigma_rad * sigma_rad;
+  const Eigen::Matrix3d c_nb = s.q_ned_from_frd.toRotationMatrix();
+  const ImuErrors& e = s.imu_errors;
+  const Eigen::Vector3d omega = compensateImu(mean_raw_rates, e).angular_rate_frd_radps;
+  const Eigen::Vector3d g = c_nb * omega;
+  const Eigen::Vector3d one_plus_scale = Eigen::Vector3d::Ones() + e.gyro_scale;
+  const Eigen::RowVector3d down_c = c_nb.row(2);
+  m.innovation(0) = earthRateNed_radps(s.latitude_rad).z() - g.z();
+  // (I + [phi x]) C w = g - [g x] phi; w(b + db, s + ds) = w - (db + diag(w) ds) ./ (1 + s).
+  m.jacobian.block<1, 3>(0, kA) = -skew(g).row(2);
+  m.jacobian.block<1, 3>(0, kBg) = -down_c * one_plus_scale.cwiseInverse().asDiagonal();
+  m.jacobian.block<1, 3>(0, kSg) = -down_c * omega.cwiseQuotient(one_plus_scale).asDiagonal();
+  // Down Earth rate -Omega sin(lat), lat + dN / (M + h).
+  const EarthRadii radii = earthRadii(s.latitude_rad);
+  m.jacobian(0, kR) =
+      kEarthRotationRate_radps * std::cos(s.latitude_rad) / (radii.meridian_m + s.height_m);
+  m.noise_covariance(0, 0) = rate_variance_rad2ps2;
   return m;
 }
 

@@ -39,8 +39,41 @@ Measurement zuptMeasurement(const InsState& state, double sigma_mps);
 /** Heading of the body FRD x axis from north [rad]. */
 double headingRad(const Eigen::Quaterniond& q_ned_from_frd);
 
-/** Zero integrated heading rate: heading equals the heading at the start of the stop. */
-Measurement zihrMeasurement(const InsState& state, double reference_heading_rad, double sigma_rad);
+/** The raw gyro samples of one ZIHR interval while the vehicle stands: their mean (FRD) and
+ *  the sample variance of their vertical (NED down) component. */
+class StationaryRateMean {
+ public:
+  void reset(Time t);
+  /** One raw sample; `q_ned_from_frd` projects it on the local vertical for the variance. */
+  void add(const ImuRatesFrd& raw, const Eigen::Quaterniond& q_ned_from_frd);
+  Time startTime() const { return start_t_; }
+  int count() const { return count_; }
+  Eigen::Vector3d meanRawRateFrd() const;
+  /** [(rad/s)²] sample variance of the vertical rate (0 with fewer than two samples). */
+  double verticalRateVariance() const;
+  /** [s] mean spacing of the samples (span / (count - 1)); 0 with fewer than two. */
+  double meanSampleInterval() const;
+
+ private:
+  Time start_t_ = 0.0, first_t_ = 0.0, last_t_ = 0.0;
+  int count_ = 0;
+  Eigen::Vector3d sum_ = Eigen::Vector3d::Zero();
+  double sum_vertical_ = 0.0, sum_vertical_squares_ = 0.0;
+};
+
+/**
+ * Zero heading rate (ZIHR) while stationary: the true body rate is the Earth's rotation, so the
+ * interval's mean raw gyro rate, compensated and rotated into NED, has the Earth rate as its
+ * down component; what is left is explained by the gyro bias and scale errors (and, through
+ * [g x], a tilt). nu = e_D^T (w_ie^n - C_nb w_mean), H = e_D^T [-[g x], -C diag(1/(1+s)),
+ * -C diag(w/(1+s))] in the attitude, gyro bias and scale columns (plus the Earth rate's
+ * latitude term), g = C_nb w_mean.
+ * `rate_variance`: of the mean's vertical component [(rad/s)²]. The heading itself is not
+ * measured (it is not observable at rest): the update stops its drift by observing the bias,
+ * and corrects the drift already accrued through the heading-bias correlation of P.
+ */
+Measurement zihrMeasurement(const InsState& state, const ImuRatesFrd& mean_raw_rates,
+                            double rate_variance_rad2ps2);
 
 /** The boresight vehicle <- IMU: the configured mounting with the state's estimated correction. */
 Eigen::Matrix3d vehicleFromImu(const InsState& state, const VehicleMounting& mounting);

@@ -25,6 +25,7 @@
 #include <cmath>
 #include <functional>
 #include <map>
+#include <random>
 #include <set>
 #include <string>
 
@@ -341,8 +342,15 @@ TEST(ErrorStateEkfTest, GnssVelocityJacobianMatchesNumeric) {
 
 TEST(ErrorStateEkfTest, ZuptAndZihrJacobiansMatchNumeric) {
   expectJacobianMatchesNumeric([](const InsState& x) { return ins::zuptMeasurement(x, 0.02); });
+  // At rest the mean rate is the Earth's; a generic rate (turning, scaled) exercises every column.
   expectJacobianMatchesNumeric(
-      [](const InsState& x) { return ins::zihrMeasurement(x, 40.1 * kDegToRad, 0.001); });
+      [](const InsState& x) { return ins::zihrMeasurement(x, genericRawRates(), 1e-8); });
+  ins::ImuRatesFrd earth_rate = genericRawRates();
+  const InsState x = genericState();
+  earth_rate.angular_rate_frd_radps =
+      x.q_ned_from_frd.conjugate() * ins::earthRateNed_radps(x.latitude_rad);
+  expectJacobianMatchesNumeric(
+      [&](const InsState& s) { return ins::zihrMeasurement(s, earth_rate, 1e-8); });
 }
 
 TEST(ErrorStateEkfTest, NhcJacobianWithBoresightAndLeverArmMatchesNumeric) {
@@ -860,7 +868,7 @@ TEST(ErrorStateEkfConstraintsTest, ZuptAndZihrHoldAStaticConsumerImu) {
     zihr += d.kind == ins::UpdateKind::kZihr && d.accepted;
   }
   EXPECT_GT(zupt, 1000);
-  EXPECT_GT(zihr, 1000);
+  EXPECT_GT(zihr, 100);  // once per zihr_update_interval_s (1 s)
   EXPECT_TRUE(core.isStationary());
   const NavState nav = *core.navState();
   std::printf(
@@ -870,6 +878,88 @@ TEST(ErrorStateEkfConstraintsTest, ZuptAndZihrHoldAStaticConsumerImu) {
   EXPECT_LT((nav.position_enu_m - parked.at(120.0).position_enu_m).norm(), 0.5);
   EXPECT_LT(nav.velocity_enu_mps.norm(), 0.05);
   EXPECT_LT(std::abs(ins::headingRad(core.insState().q_ned_from_frd) - heading0), 0.5 * kDegToRad);
+}
+
+/** Heading error (estimate - truth) [rad] and its sigma [rad] at the end of a parked stretch
+ *  with a consumer IMU, started with a heading error drawn from the initial sigma. */
+struct ParkedHeading {
+  double error_rad = 0.0, sigma_rad = 0.0, initial_sigma_rad = 0.0;
+  int zihr_updates = 0;
+};
+
+ParkedHeading parkedHeading(unsigned seed, bool use_zihr, double duration_s) {
+  const sim::StraightLineTrajectory parked(0.0, duration_s + 10.0, {0.0, 0.0, 0.0}, 0.5, 0.01,
+                                           -0.02, 0.0, 0.0);
+  sim::ImuGeneratorParams imu_params;
+  imu_params.grade = ins::consumerGradeMems();
+  imu_params.seed = seed;
+  sim::ImuGenerator generator(kDatum, imu_params);
+  ins::InsGnssParams params;
+  params.imu_grade = "consumer";
+  params.use_zihr = use_zihr;
+  params.stationarity.max_accel_std_mps2 = 0.1;
+  params.stationarity.max_gyro_std_radps = 0.01;
+  const NavState truth = parked.at(0.0).navState();
+  ins::InsGnssCore true_start(params);
+  true_start.setDatum(kDatum);
+  true_start.initializeFromReference(truth);
+  const double true_heading = ins::headingRad(true_start.insState().q_ned_from_frd);
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  NavState start = truth;
+  start.attitude =
+      Eigen::AngleAxisd(params.initial_heading_sigma_deg * kDegToRad * normal(rng),
+                        Eigen::Vector3d::UnitZ()) *
+      truth.attitude;
+  ins::InsGnssCore core(params);
+  core.setDatum(kDatum);
+  core.initializeFromReference(start);
+  ParkedHeading out;
+  const int heading = StateIndex::kAttitude + 2;  // about NED down
+  out.initial_sigma_rad = std::sqrt(core.covariance()(heading, heading));
+  for (const ImuSample& s : generator.generate(parked, 0.01, duration_s)) core.processImu(s);
+  const double e = ins::headingRad(core.insState().q_ned_from_frd) - true_heading;
+  out.error_rad = std::atan2(std::sin(e), std::cos(e));
+  out.sigma_rad = std::sqrt(core.covariance()(heading, heading));
+  for (const ins::UpdateDecision& d : core.decisions())
+    out.zihr_updates += d.kind == ins::UpdateKind::kZihr && d.accepted;
+  return out;
+}
+
+TEST(ErrorStateEkfConstraintsTest, ZihrKeepsTheHeadingConsistentOverALongStop) {
+  // Heading is not observable from a stop except, weakly, by gyrocompassing (the Earth rate
+  // couples a heading error into the tilt, which ZUPT sees). ZIHR must stop the drift of a
+  // consumer gyro (turn-on bias 1 deg/s) without pretending to know the heading: over 12
+  // seeded 300 s stops started with a heading error drawn from the 5 deg prior, the heading
+  // NEES stays inside its two-sided 95% bounds and the sigma above half its prior. The former ZIHR, an
+  // absolute heading measurement (0.1 deg) repeated at 10 Hz, ended near 0.01 deg.
+  const int runs = 12;
+  double nees_sum = 0.0;
+  for (int seed = 1; seed <= runs; ++seed) {
+    const ParkedHeading p = parkedHeading(static_cast<unsigned>(seed), true, 300.0);
+    std::printf("[ measured ] seed %d: heading error %.3f deg, sigma %.3f deg (initial %.3f), "
+                "%d ZIHR updates\n",
+                seed, p.error_rad / kDegToRad, p.sigma_rad / kDegToRad,
+                p.initial_sigma_rad / kDegToRad, p.zihr_updates);
+    EXPECT_GT(p.zihr_updates, 250);
+    EXPECT_GT(p.sigma_rad, 0.5 * p.initial_sigma_rad);
+    EXPECT_LT(std::abs(p.error_rad), 3.0 * p.sigma_rad);
+    nees_sum += std::pow(p.error_rad / p.sigma_rad, 2);
+  }
+  const double mean_nees = nees_sum / runs;
+  std::printf("[ measured ] heading NEES over %d stops: %.3f (95%% bounds %.3f..%.3f)\n", runs,
+              mean_nees, ins::chi2Quantile(0.025, runs) / runs,
+              ins::chi2Quantile(0.975, runs) / runs);
+  EXPECT_GT(mean_nees, ins::chi2Quantile(0.025, runs) / runs);
+  EXPECT_LT(mean_nees, ins::chi2Quantile(0.975, runs) / runs);
+
+  // Without ZIHR the bias turns the heading and its sigma grows; with it, it does not.
+  const ParkedHeading free = parkedHeading(1, false, 300.0);
+  const ParkedHeading held = parkedHeading(1, true, 300.0);
+  std::printf("[ measured ] seed 1 without ZIHR: heading error %.3f deg, sigma %.3f deg\n",
+              free.error_rad / kDegToRad, free.sigma_rad / kDegToRad);
+  EXPECT_GT(free.sigma_rad, 1.5 * free.initial_sigma_rad);
+  EXPECT_LT(held.sigma_rad, free.initial_sigma_rad);
 }
 
 /** Max 2D error inside a GNSS outage for a consumer IMU with the given aids. */
