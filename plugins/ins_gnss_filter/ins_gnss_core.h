@@ -149,8 +149,9 @@ class InsGnssCore {
   void constraintUpdates();
   /** ZIHR once zihr_update_interval_s of stationary samples are collected. */
   void zihrUpdate();
-  /** A fix as one 3-D update or as horizontal then vertical (gnss_position_test). */
-  void fuseGnssPosition(const Measurement& m, Time t);
+  /** A fix as one 3-D update or as horizontal then vertical (gnss_position_test), with the
+   *  noise scales of its fix status. */
+  void fuseGnssPosition(const Measurement& m, Time t, GnssFixStatus status);
   /** The levelled mean specific force of the stationarity window has a horizontal part. */
   bool accelerating() const;
   bool gnssPositionCovariance(const GnssFix& fix, Eigen::Matrix3d& covariance_ned) const;
@@ -176,8 +177,20 @@ class InsGnssCore {
   Time last_imu_t_ = 0.0;              ///< stamp of the latest accepted sample
   ImuRatesFrd current_raw_;            ///< raw rates at state_.t (interpolated)
 
-  NoiseScaleEstimator gnss_position_noise_scale_, gnss_velocity_noise_scale_;
-  NoiseScaleEstimator gnss_horizontal_noise_scale_, gnss_vertical_noise_scale_;
+  /** The GNSS position noise scales, one set per fix status: a receiver (or its driver) reports
+   *  a nominal error per fix type times the DOP (nmea_navsat_driver: 0.1 m for DGPS, 4 m for
+   *  a single-point fix), so its overconfidence differs by a factor of ~1000 in variance
+   *  between fix types. One common scale learnt from a mix of both would be neither: fixes of
+   *  the weaker type, consistent at scale 1, pull the median NIS down and collapse the scale
+   *  of the overconfident type to 1 (UrbanNav HK, 538 s: DGPS fixes fused with 6 cm sigma). */
+  struct PositionNoiseScales {
+    explicit PositionNoiseScales(const NoiseScaleParams& p)
+        : joint(p), horizontal(p), vertical(p) {}
+    NoiseScaleEstimator joint, horizontal, vertical;
+  };
+  static constexpr int kFixStatusClasses = 5;  ///< GnssFixStatus kSingle .. kRtkFixed
+  std::vector<PositionNoiseScales> gnss_position_noise_scales_;
+  NoiseScaleEstimator gnss_velocity_noise_scale_;
   std::deque<Pending> pending_;
   std::optional<GnssFix> alignment_fix_;
   std::optional<GnssFix> alignment_previous_fix_;

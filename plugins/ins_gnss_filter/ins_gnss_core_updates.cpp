@@ -3,6 +3,7 @@
 
 #include "earth_model.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace ins_ndt_fdie::ins {
@@ -169,7 +170,7 @@ void InsGnssCore::applyMeasurement(const Pending& p) {
       const GeodeticRad fix =
           geodeticRadFromDeg(p.fix.latitude_deg, p.fix.longitude_deg, p.fix.height_m);
       fuseGnssPosition(gnssPositionMeasurement(at, fix, cov_ned, lever_arm_imu_to_gnss_frd_m_),
-                       p.t);
+                       p.t, p.fix.status);
       break;
     }
     case Pending::Type::kGnssVelocity: {
@@ -208,9 +209,12 @@ Measurement rowsOf(const Measurement& m, int first, int count, UpdateKind kind) 
 
 }  // namespace
 
-void InsGnssCore::fuseGnssPosition(const Measurement& m, Time t) {
+void InsGnssCore::fuseGnssPosition(const Measurement& m, Time t, GnssFixStatus status) {
+  const int status_class =
+      std::clamp(static_cast<int>(status), 0, static_cast<int>(kFixStatusClasses) - 1);
+  PositionNoiseScales& scales = gnss_position_noise_scales_[static_cast<size_t>(status_class)];
   if (params_.gnss_position_test == "joint") {
-    fuseWithNoiseScale(m, t, params_.gate_gnss_position, gnss_position_noise_scale_);
+    fuseWithNoiseScale(m, t, params_.gate_gnss_position, scales.joint);
     return;
   }
   // Sequential updates equal the joint one for a block-diagonal R (NavSatFix covariances are
@@ -218,11 +222,11 @@ void InsGnssCore::fuseGnssPosition(const Measurement& m, Time t) {
   // by what the horizontal update corrected, to first order.
   const InsState before = state_;
   fuseWithNoiseScale(rowsOf(m, 0, 2, UpdateKind::kGnssHorizontal), t, params_.gate_gnss_position,
-                     gnss_horizontal_noise_scale_);
+                     scales.horizontal);
   if (!initialized_) return;
   Measurement vertical = rowsOf(m, 2, 1, UpdateKind::kGnssVertical);
   vertical.innovation -= vertical.jacobian * errorStateBetween(before, state_);
-  fuseWithNoiseScale(vertical, t, params_.gate_gnss_position, gnss_vertical_noise_scale_);
+  fuseWithNoiseScale(vertical, t, params_.gate_gnss_position, scales.vertical);
 }
 
 void InsGnssCore::fuseWithNoiseScale(Measurement m, Time t, bool gate_this_kind,

@@ -697,6 +697,55 @@ TEST(StationarityTest, SmoothBrakingIsNotAStop) {
   EXPECT_GT(stationary_parked, 190);
 }
 
+TEST(ErrorStateEkfNoiseScaleTest, EachFixStatusLearnsItsOwnScale) {
+  // A receiver whose driver reports a nominal error per fix type (as nmea_navsat_driver:
+  // 0.1 m x HDOP for DGPS, 4 m x HDOP for a single-point fix): SBAS fixes report 5 cm but
+  // scatter 1.5 m, single-point fixes report their real 1.5 m. Every other 20 s block is
+  // single-point. One scale learnt from both collapses to ~1 after each single-point block
+  // (their NIS is consistent at scale 1), and the next SBAS fixes are fused with 5 cm.
+  const sim::SplineTrajectory loop =
+      sim::SplineTrajectory::rectangleLoop(0.0, 300.0, 150.0, 10.0, 2);
+  sim::GnssGeneratorParams gnss = nominalGnss();
+  gnss.white_sigma_horizontal_m = 1.5;
+  gnss.white_sigma_vertical_m = 3.0;
+  gnss.reported_sigma_horizontal_m = 0.05;
+  gnss.reported_sigma_vertical_m = 0.1;
+  gnss.status = GnssFixStatus::kSbas;
+  SimulatedDrive drive = simulateLoop(175.0, 21, 1.0, gnss, loop);  // two laps: 180 s
+  const auto single_point = [](Time t) { return std::fmod(t, 40.0) >= 20.0; };
+  for (sim::GnssEpoch& e : drive.gnss) {
+    if (!single_point(e.fix.t)) continue;
+    e.fix.status = GnssFixStatus::kSingle;
+    e.fix.covariance_enu_m2 = Eigen::Vector3d(2.25, 2.25, 9.0).asDiagonal();
+  }
+  ins::InsGnssParams params = tacticalParams();
+  params.gnss_noise_scale_adaptive = true;
+  params.gnss_position_test = "horizontal_vertical";
+  ins::InsGnssCore core(params);
+  core.setDatum(kDatum);
+  core.initializeFromReference(loop.at(0.0).navState());
+  feedInOrder(core, drive.imu, drive.gnss, true);
+  double min_sbas_scale = INFINITY, max_single_scale = 0.0;
+  int sbas = 0, single = 0;
+  for (const ins::UpdateDecision& d : core.decisions()) {
+    if (d.kind != ins::UpdateKind::kGnssHorizontal || d.t < 60.0) continue;
+    if (single_point(d.t)) {
+      max_single_scale = std::max(max_single_scale, d.noise_scale);
+      ++single;
+    } else {
+      min_sbas_scale = std::min(min_sbas_scale, d.noise_scale);
+      ++sbas;
+    }
+  }
+  std::printf("[ measured ] noise scale after 60 s: SBAS min %.1f (%d fixes, (1.5/0.05)^2 = 900), "
+              "single-point max %.2f (%d fixes)\n",
+              min_sbas_scale, sbas, max_single_scale, single);
+  EXPECT_GT(sbas, 50);
+  EXPECT_GT(single, 50);
+  EXPECT_GT(min_sbas_scale, 200.0);
+  EXPECT_LT(max_single_scale, 4.0);
+}
+
 TEST(ErrorStateEkfBadInputTest, HorizontalVerticalTestKeepsTheHorizontalOfAHeightOutlier) {
   const sim::SplineTrajectory loop =
       sim::SplineTrajectory::rectangleLoop(0.0, 300.0, 150.0, 10.0, 2);
