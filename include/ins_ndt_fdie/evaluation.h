@@ -65,11 +65,11 @@ struct SolutionEvaluation {
   std::array<ErrorStatistics, kErrorComponentCount> stats;
   /** kEstimate or kReference: the epochs the errors are at (never kAuto after evaluation). */
   EvaluationEpochs evaluated_at = EvaluationEpochs::kEstimate;
-  size_t estimate_epochs = 0;      ///< epochs in the estimate
-  size_t reference_epochs = 0;     ///< epochs in the reference
-  size_t outside_reference = 0;    ///< estimate epochs outside the reference span or in a gap
-  size_t outside_estimate = 0;     ///< reference epochs outside the estimate span or in a gap
-  size_t invalid_estimate = 0;     ///< estimate epochs with a non-finite time or position
+  size_t estimate_epochs = 0;    ///< epochs in the estimate
+  size_t reference_epochs = 0;   ///< epochs in the reference
+  size_t outside_reference = 0;  ///< estimate epochs outside the reference span or in a gap
+  size_t outside_estimate = 0;   ///< reference epochs outside the estimate span or in a gap
+  size_t invalid_estimate = 0;   ///< estimate epochs with a non-finite time or position
   const ErrorStatistics& stat(ErrorComponent c) const { return stats[static_cast<size_t>(c)]; }
 };
 

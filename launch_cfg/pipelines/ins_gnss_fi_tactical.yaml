@@ -4,7 +4,8 @@
 # that `ins_ndt_fdie bench ins_urbannav` generates from the UrbanNav SPAN-CPT reference with
 # the real u-blox fixes. Both filters differ only in fault_isolation_enabled:
 # - gnss_noise_scale_adaptive: u-blox NavSatFix covariances are (HDOP x 0.1 m)² for DGPS fixes,
-#   ~30x too small in sigma in an urban canyon; the scale is estimated from the innovations.
+#   ~30x too small in sigma in an urban canyon; the scale is estimated from the innovations,
+#   one per fix status (the log's few single-point fixes report (HDOP x 4 m)², about right).
 # - gnss_position_test: horizontal_vertical: NLOS height errors do not discard the horizontal.
 # - imu_mounting_sigma_deg: the IMU's pitch/yaw boresight in the vehicle is estimated (the
 #   SPAN-CPT body axes sit ~1.2 deg off the direction of travel), so NHC holds.

@@ -50,7 +50,8 @@ struct InsGnssParams {
   double gnss_velocity_default_vertical_sigma_mps = 1.0;
   double gnss_velocity_min_sigma_mps = 0.02;
   /** Scale overconfident reported GNSS covariances from the recent innovations (robust
-   *  covariance matching, noise_scale_estimator.h); off: the reported covariance as it is. */
+   *  covariance matching, noise_scale_estimator.h), one scale per fix status; off: the
+   *  reported covariance as it is. */
   bool gnss_noise_scale_adaptive = false;
   NoiseScaleParams gnss_noise_scale;
   /** "joint": a fix is one 3-D update (paper eq. 12); "horizontal_vertical": its horizontal and

@@ -1,4 +1,4 @@
-/** @brief Errors of an estimate against a reference (at the sparser one's epochs), and their statistics. */
+/** @brief Errors of an estimate against a reference, at the sparser one's epochs; statistics. */
 #include <ins_ndt_fdie/attitude.h>
 #include <ins_ndt_fdie/evaluation.h>
 

@@ -980,8 +980,9 @@ TEST(ErrorStateEkfConstraintsTest, ZihrKeepsTheHeadingConsistentOverALongStop) {
   // couples a heading error into the tilt, which ZUPT sees). ZIHR must stop the drift of a
   // consumer gyro (turn-on bias 1 deg/s) without pretending to know the heading: over 12
   // seeded 300 s stops started with a heading error drawn from the 5 deg prior, the heading
-  // NEES stays inside its two-sided 95% bounds and the sigma above half its prior. The former ZIHR, an
-  // absolute heading measurement (0.1 deg) repeated at 10 Hz, ended near 0.01 deg.
+  // NEES stays inside its two-sided 95% bounds and the sigma above half its prior. The former
+  // ZIHR, an absolute 0.1 deg heading measurement repeated at 10 Hz as if independent, drives
+  // the sigma towards 0.1 deg / sqrt(updates), far below the real error.
   const int runs = 12;
   double nees_sum = 0.0;
   for (int seed = 1; seed <= runs; ++seed) {
