@@ -57,9 +57,9 @@ filter:
     - 0
     - 0
   lockout_covariance_growth_ratio: 1.5
-  lockout_inflate_covariance: true
   lockout_min_duration_s: 3
   lockout_min_r_inflation: 4
+  lockout_readmission: inflate_covariance
   lockout_rejection_count: 5
   max_decision_records: 1000000
   max_measurement_latency_s: 0.2

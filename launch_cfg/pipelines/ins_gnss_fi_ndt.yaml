@@ -24,6 +24,7 @@ plugins:
         gnss_noise_scale_adaptive: true
         gnss_position_test: horizontal_vertical
         imu_mounting_sigma_deg: 3
+        lockout_readmission: by_cause
   - module: libins_ndt_fdie_ndt_matcher.so
     class_name: ins_ndt_fdie::NdtMatcher
     name: ndt

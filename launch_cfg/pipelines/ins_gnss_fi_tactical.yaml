@@ -9,6 +9,10 @@
 # - gnss_position_test: horizontal_vertical: NLOS height errors do not discard the horizontal.
 # - imu_mounting_sigma_deg: the IMU's pitch/yaw boresight in the vehicle is estimated (the
 #   SPAN-CPT body axes sit ~1.2 deg off the direction of travel), so NHC holds.
+# - lockout_readmission: by_cause: after a run of rejected fixes that began with the covariance
+#   at its gate-pass level (a stop on frozen multipath, an NLOS street) the guard re-admits with
+#   an inflated R, not an inflated covariance (that is kept for re-admissions after outages); it
+#   assumes an INS that cannot drift past the gate within the run: a tactical one.
 # - ZIHR (the params default) observes the gyro bias from the mean vertical rate of each second
 #   at rest; it does not measure the heading, so it cannot make it overconfident.
 # NHC always; vehicle speed whenever the bag has /vehicle/speed.
@@ -37,6 +41,7 @@ plugins:
         gnss_noise_scale_adaptive: true
         gnss_position_test: horizontal_vertical
         imu_mounting_sigma_deg: 3
+        lockout_readmission: by_cause
   - module: libins_ndt_fdie_ins_gnss_filter.so
     class_name: ins_ndt_fdie::InsGnssFilter
     name: ins_gnss_fi
@@ -49,3 +54,4 @@ plugins:
         gnss_noise_scale_adaptive: true
         gnss_position_test: horizontal_vertical
         imu_mounting_sigma_deg: 3
+        lockout_readmission: by_cause

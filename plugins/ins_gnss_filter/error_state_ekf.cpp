@@ -136,30 +136,37 @@ CovarianceMatrix ErrorStateEkf::propagateCovariance() {
 
 DecisionReason ErrorStateEkf::gateDecision(UpdateKind kind, Time t, bool gated, double lambda,
                                            double threshold, double predicted_trace,
-                                           double& r_inflation) {
+                                           double& r_inflation, bool& inflate_covariance) {
   LockoutState& lock = lockout_[static_cast<int>(kind)];
   r_inflation = 1.0;
+  inflate_covariance = false;
   if (!gated) return DecisionReason::kAcceptedUngated;
   if (lambda <= threshold) {
     lock.consecutive_rejections = 0;
     lock.reference_trace = predicted_trace;
     return DecisionReason::kAccepted;
   }
-  if (lock.consecutive_rejections++ == 0) lock.first_rejection_t = t;
+  if (lock.consecutive_rejections++ == 0) {
+    lock.first_rejection_t = t;
+    lock.first_rejection_trace = predicted_trace;
+  }
   if (std::isnan(lock.reference_trace)) lock.reference_trace = predicted_trace;
   // Growth against the last gate pass, not the first rejection: after an outage the
   // covariance grew before the first rejection, and a persistent outlier (steady covariance)
   // must stay isolated.
-  const bool locked_out =
-      lock.consecutive_rejections >= gate_.lockout_rejection_count &&
-      t - lock.first_rejection_t >= gate_.lockout_min_duration_s &&
-      predicted_trace >= gate_.lockout_covariance_growth_ratio * lock.reference_trace;
+  const double growth_limit = gate_.lockout_covariance_growth_ratio * lock.reference_trace;
+  const bool locked_out = lock.consecutive_rejections >= gate_.lockout_rejection_count &&
+                          t - lock.first_rejection_t >= gate_.lockout_min_duration_s &&
+                          predicted_trace >= growth_limit;
   if (!locked_out) return DecisionReason::kRejectedChi2;
-  // Re-admit: inflate R so that this innovation sits at about the gate; the pull of a gross
-  // outlier stays bounded (K ~ P / (lambda R)) while a drifted INS is reconciled over the
-  // following re-admissions (the count is kept: every further rejection is re-admitted while
-  // the covariance stays above the ratio).
-  if (!gate_.lockout_inflate_covariance)
+  // Re-admit. Inflated R: this innovation sits at about the gate; the pull of a gross outlier
+  // stays bounded (K ~ P / (lambda R)) while a drifted INS is reconciled over the following
+  // re-admissions (the count is kept: every further rejection is re-admitted while the
+  // covariance stays above the ratio).
+  const std::string& mode = gate_.lockout_readmission;
+  inflate_covariance = mode == "inflate_covariance" ||
+                       (mode == "by_cause" && lock.first_rejection_trace >= growth_limit);
+  if (!inflate_covariance)
     r_inflation = std::max(gate_.lockout_min_r_inflation, lambda / threshold);
   return DecisionReason::kReadmittedAfterLockout;
 }
@@ -186,11 +193,11 @@ UpdateDecision ErrorStateEkf::update(const Measurement& m, Time t, bool gated, I
     return decision;
   }
   decision.lambda = m.innovation.dot(llt.solve(m.innovation));
+  bool inflate_covariance = false;
   decision.reason = gateDecision(m.kind, t, gated, decision.lambda, decision.threshold, hpht.trace(),
-                                 decision.r_inflation);
+                                 decision.r_inflation, inflate_covariance);
   if (decision.reason == DecisionReason::kRejectedChi2) return decision;
-  if (decision.reason == DecisionReason::kReadmittedAfterLockout &&
-      gate_.lockout_inflate_covariance) {
+  if (decision.reason == DecisionReason::kReadmittedAfterLockout && inflate_covariance) {
     decision.covariance_inflation = gateCovarianceInflation(m, decision.threshold);
     inflateNavigationCovariance(decision.covariance_inflation);
     hp = m.jacobian.lazyProduct(covariance_);

@@ -80,11 +80,20 @@ struct InnovationGateParams {
    *  measurement was rejected) ... */
   double lockout_covariance_growth_ratio = 1.5;
   /** ... and fuse it, and every further rejected one until one passes the gate again or the
-   *  covariance has shrunk below the ratio, either (inflate_covariance) with the position,
+   *  covariance has shrunk below the ratio, either ("inflate_covariance") with the position,
    *  velocity and attitude covariance scaled so that the innovation sits at the gate (the
-   *  guard found the prediction overconfident, so the prediction gives way), or (inflate_noise)
-   *  with R * max(lockout_min_r_inflation, lambda / threshold) (a bounded pull). */
-  bool lockout_inflate_covariance = true;
+   *  prediction gives way), or ("inflate_noise") with R * max(lockout_min_r_inflation,
+   *  lambda / threshold) (a bounded pull), or ("by_cause") by what the run of rejections says:
+   *  if the covariance had already grown past the ratio when the run began, it grew while no
+   *  measurement of the kind came (an outage) and the drifted prediction is the doubtful part:
+   *  inflate the covariance. If it grew only during the run, the measurements kept arriving and
+   *  kept disagreeing (a frozen multipath error at a stop, an NLOS street): a bounded pull.
+   *  by_cause assumes the prediction cannot drift past the gate within a run of rejections,
+   *  true for a tactical INS (UrbanNav bench, simulator), not for a consumer INS without NHC
+   *  in a turn (unit test NhcAndVehicleSpeedBoundTheOutageDrift, INS only: its velocity fixes
+   *  are rejected as the heading drifts; with by_cause the outage error grows from 12.8 to
+   *  22.5 m). Hence the default inflate_covariance; the tactical pipelines use by_cause. */
+  std::string lockout_readmission = "inflate_covariance";
   double lockout_min_r_inflation = 4.0;
 };
 
@@ -136,15 +145,18 @@ class ErrorStateEkf {
   double gateCovarianceInflation(const Measurement& m, double threshold) const;
   /** P <- D P D with D = sqrt(factor) on the position, velocity and attitude states. */
   void inflateNavigationCovariance(double factor);
-  /** The chi² test and the lock-out guard; sets r_inflation > 1 on a re-admission. */
+  /** The chi² test and the lock-out guard; on a re-admission either sets r_inflation > 1 or
+   *  inflate_covariance (lockout_readmission). */
   DecisionReason gateDecision(UpdateKind kind, Time t, bool gated, double lambda, double threshold,
-                              double predicted_trace, double& r_inflation);
+                              double predicted_trace, double& r_inflation,
+                              bool& inflate_covariance);
 
   struct LockoutState {
     int consecutive_rejections = 0;
     Time first_rejection_t = 0.0;  ///< of the current run of rejections
     /** trace(H P H^T) at the last gate pass (NaN: none yet, set at the first rejection). */
     double reference_trace = std::numeric_limits<double>::quiet_NaN();
+    double first_rejection_trace = 0.0;  ///< trace(H P H^T) at the first rejection of the run
   };
 
   ProcessNoise noise_;

@@ -186,7 +186,8 @@ struct InsGnssParams {
     v.integer("lockout_rejection_count", gate.lockout_rejection_count, 1, 100000);
     v.number("lockout_min_duration_s", gate.lockout_min_duration_s, 0.0, 3600.0);
     v.number("lockout_covariance_growth_ratio", gate.lockout_covariance_growth_ratio, 1.0, 1e6);
-    v.boolean("lockout_inflate_covariance", gate.lockout_inflate_covariance);
+    v.choice("lockout_readmission", gate.lockout_readmission,
+             {"by_cause", "inflate_covariance", "inflate_noise"});
     v.number("lockout_min_r_inflation", gate.lockout_min_r_inflation, 1.0, 1e6);
     v.boolean("gate_gnss_position", gate_gnss_position);
     v.boolean("gate_gnss_velocity", gate_gnss_velocity);

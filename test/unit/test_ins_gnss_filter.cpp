@@ -454,21 +454,34 @@ TEST(Chi2Test, LockoutGuardReadmitsWithInflatedR) {
   gate.lockout_rejection_count = 3;
   gate.lockout_min_duration_s = 0.0;  // the count alone (the duration rule: its own test)
   gate.lockout_covariance_growth_ratio = 1.5;
-  gate.lockout_inflate_covariance = false;  // the bounded-pull variant
-  ins::ErrorStateEkf ekf(ins::ProcessNoise{}, gate);
-  InsState state = genericState();
-  std::vector<ins::UpdateDecision> decisions;
-  for (int i = 0; i < 3; ++i) {
-    CovarianceMatrix p = CovarianceMatrix::Identity() * 1e-6;
-    p(0, 0) = 1.0 + i;  // the predicted covariance grows while the filter rejects
-    ekf.setCovariance(p);
-    decisions.push_back(ekf.update(measurement(50.0), i, true, state));
+  // The covariance grows only while the filter rejects (the measurements kept coming and kept
+  // disagreeing): the bounded pull, with lockout_readmission "inflate_noise" and with
+  // "by_cause"; "inflate_covariance" (the default) inflates P instead.
+  for (const std::string mode : {"inflate_noise", "by_cause", "inflate_covariance"}) {
+    gate.lockout_readmission = mode;
+    ins::ErrorStateEkf ekf(ins::ProcessNoise{}, gate);
+    InsState state = genericState();
+    std::vector<ins::UpdateDecision> decisions;
+    for (int i = 0; i < 3; ++i) {
+      CovarianceMatrix p = CovarianceMatrix::Identity() * 1e-6;
+      p(0, 0) = 1.0 + i;  // the predicted covariance grows while the filter rejects
+      ekf.setCovariance(p);
+      decisions.push_back(ekf.update(measurement(50.0), i, true, state));
+    }
+    EXPECT_EQ(decisions[0].reason, ins::DecisionReason::kRejectedChi2) << mode;
+    EXPECT_EQ(decisions[1].reason, ins::DecisionReason::kRejectedChi2) << mode;
+    EXPECT_EQ(decisions[2].reason, ins::DecisionReason::kReadmittedAfterLockout) << mode;
+    EXPECT_TRUE(decisions[2].accepted) << mode;
+    if (mode == "inflate_covariance") {
+      EXPECT_EQ(decisions[2].r_inflation, 1.0);
+      EXPECT_GT(decisions[2].covariance_inflation, 1.0);
+    } else {
+      EXPECT_GT(decisions[2].r_inflation, 4.0) << mode;
+      EXPECT_EQ(decisions[2].covariance_inflation, 1.0) << mode;
+    }
   }
-  EXPECT_EQ(decisions[0].reason, ins::DecisionReason::kRejectedChi2);
-  EXPECT_EQ(decisions[1].reason, ins::DecisionReason::kRejectedChi2);
-  EXPECT_EQ(decisions[2].reason, ins::DecisionReason::kReadmittedAfterLockout);
-  EXPECT_TRUE(decisions[2].accepted);
-  EXPECT_GT(decisions[2].r_inflation, 4.0);
+  InsState state = genericState();
+  gate.lockout_readmission = "inflate_noise";
   // Without covariance growth (e.g. one persistent outlier), nothing is re-admitted.
   ins::ErrorStateEkf steady(ins::ProcessNoise{}, gate);
   CovarianceMatrix p = CovarianceMatrix::Identity() * 1e-6;
@@ -524,9 +537,11 @@ TEST(Chi2Test, LockoutGuardReadmitsAfterAnOutageAndKeepsReadmitting) {
   EXPECT_EQ(reasons[0], ins::DecisionReason::kRejectedChi2);
   EXPECT_EQ(reasons[1], ins::DecisionReason::kRejectedChi2);
   for (int i = 2; i < 5; ++i) EXPECT_EQ(reasons[i], ins::DecisionReason::kReadmittedAfterLockout);
-  // Default policy: the navigation covariance is inflated so that the innovation sits at the
+  // The covariance had grown before the first rejection (an outage): with the default policy
+  // and with by_cause the navigation covariance is inflated so that the innovation sits at the
   // gate: 30² / (a 10 + 1) = threshold.
-  {
+  for (const std::string mode : {"inflate_covariance", "by_cause"}) {
+    gate.lockout_readmission = mode;
     ins::ErrorStateEkf fresh(ins::ProcessNoise{}, gate);
     CovarianceMatrix p = CovarianceMatrix::Identity() * 1e-6;
     p(0, 0) = 1.0;
