@@ -4,12 +4,17 @@
 # that `ins_ndt_fdie bench ins_urbannav` generates from the UrbanNav SPAN-CPT reference with
 # the real u-blox fixes. Both filters differ only in fault_isolation_enabled:
 # - gnss_noise_scale_adaptive: u-blox NavSatFix covariances are (HDOP x 0.1 m)² for DGPS fixes,
-#   ~30x too small in sigma in an urban canyon; the scale is estimated from the innovations.
+#   ~30x too small in sigma in an urban canyon; the scale is estimated from the innovations,
+#   one per fix status (the log's few single-point fixes report (HDOP x 4 m)², about right).
 # - gnss_position_test: horizontal_vertical: NLOS height errors do not discard the horizontal.
 # - imu_mounting_sigma_deg: the IMU's pitch/yaw boresight in the vehicle is estimated (the
 #   SPAN-CPT body axes sit ~1.2 deg off the direction of travel), so NHC holds.
-# - use_zihr: false: ZIHR repeats an absolute heading measurement at 10 Hz during stops, which
-#   makes the heading overconfident; a tactical gyro (10 deg/h) does not need it.
+# - lockout_readmission: by_cause: after a run of rejected fixes that began with the covariance
+#   at its gate-pass level (a stop on frozen multipath, an NLOS street) the guard re-admits with
+#   an inflated R, not an inflated covariance (that is kept for re-admissions after outages); it
+#   assumes an INS that cannot drift past the gate within the run: a tactical one.
+# - ZIHR (the params default) observes the gyro bias from the mean vertical rate of each second
+#   at rest; it does not measure the heading, so it cannot make it overconfident.
 # NHC always; vehicle speed whenever the bag has /vehicle/speed.
 #   ins_ndt_fdie run --pipeline launch_cfg/pipelines/ins_gnss_fi_tactical.yaml --bag B --reference R --out DIR
 name: ins_gnss_fi_tactical
@@ -36,7 +41,7 @@ plugins:
         gnss_noise_scale_adaptive: true
         gnss_position_test: horizontal_vertical
         imu_mounting_sigma_deg: 3
-        use_zihr: false
+        lockout_readmission: by_cause
   - module: libins_ndt_fdie_ins_gnss_filter.so
     class_name: ins_ndt_fdie::InsGnssFilter
     name: ins_gnss_fi
@@ -49,4 +54,4 @@ plugins:
         gnss_noise_scale_adaptive: true
         gnss_position_test: horizontal_vertical
         imu_mounting_sigma_deg: 3
-        use_zihr: false
+        lockout_readmission: by_cause

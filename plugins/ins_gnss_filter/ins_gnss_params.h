@@ -50,7 +50,8 @@ struct InsGnssParams {
   double gnss_velocity_default_vertical_sigma_mps = 1.0;
   double gnss_velocity_min_sigma_mps = 0.02;
   /** Scale overconfident reported GNSS covariances from the recent innovations (robust
-   *  covariance matching, noise_scale_estimator.h); off: the reported covariance as it is. */
+   *  covariance matching, noise_scale_estimator.h), one scale per fix status; off: the
+   *  reported covariance as it is. */
   bool gnss_noise_scale_adaptive = false;
   NoiseScaleParams gnss_noise_scale;
   /** "joint": a fix is one 3-D update (paper eq. 12); "horizontal_vertical": its horizontal and
@@ -73,8 +74,11 @@ struct InsGnssParams {
   double zupt_sigma_mps = 0.02;
   double zupt_update_interval_s = 0.1;
   double zupt_max_filter_speed_mps = 1.0;  ///< IMU-detected stops above this speed are ignored
+  /** Zero heading rate while stationary (measurement_models.h): once per interval, the mean
+   *  raw gyro rate about the vertical minus the Earth rate observes the gyro bias; its noise is
+   *  the larger of the grade's angle random walk and the samples' own scatter, averaged. */
   bool use_zihr = true;
-  double zihr_sigma_deg = 0.1;
+  double zihr_update_interval_s = 1.0;
   bool use_vehicle_speed = true;
   double vehicle_speed_sigma_mps = 0.1;  ///< when the message has no variance
   double vehicle_speed_update_interval_s = 0.1;
@@ -158,7 +162,7 @@ struct InsGnssParams {
     v.number("zupt_update_interval_s", zupt_update_interval_s, 0.0, 10.0);
     v.number("zupt_max_filter_speed_mps", zupt_max_filter_speed_mps, 0.0, 100.0);
     v.boolean("use_zihr", use_zihr);
-    v.number("zihr_sigma_deg", zihr_sigma_deg, 1e-5, 90.0);
+    v.number("zihr_update_interval_s", zihr_update_interval_s, 0.01, 60.0);
     v.boolean("use_vehicle_speed", use_vehicle_speed);
     v.number("vehicle_speed_sigma_mps", vehicle_speed_sigma_mps, 1e-4, 100.0);
     v.number("vehicle_speed_update_interval_s", vehicle_speed_update_interval_s, 0.0, 10.0);
@@ -182,7 +186,8 @@ struct InsGnssParams {
     v.integer("lockout_rejection_count", gate.lockout_rejection_count, 1, 100000);
     v.number("lockout_min_duration_s", gate.lockout_min_duration_s, 0.0, 3600.0);
     v.number("lockout_covariance_growth_ratio", gate.lockout_covariance_growth_ratio, 1.0, 1e6);
-    v.boolean("lockout_inflate_covariance", gate.lockout_inflate_covariance);
+    v.choice("lockout_readmission", gate.lockout_readmission,
+             {"by_cause", "inflate_covariance", "inflate_noise"});
     v.number("lockout_min_r_inflation", gate.lockout_min_r_inflation, 1.0, 1e6);
     v.boolean("gate_gnss_position", gate_gnss_position);
     v.boolean("gate_gnss_velocity", gate_gnss_velocity);
