@@ -62,6 +62,13 @@ int main(int argc, char** argv) {
                  "{drive.bag,reference.csv}\n";
     return 2;
   }
+  for (int i = 1; i < argc; ++i) {
+    if (argv[i][0] == '-') {  // e.g. a --md meant for another bench: not a file name here
+      std::cerr << "bench ins_outage: unknown option " << argv[i]
+                << " (arguments: PIPELINE.yaml BAG REFERENCE [OUT.json])\n";
+      return 2;
+    }
+  }
   const std::string pipeline_path = argv[1], bag = argv[2];
   const Trajectory reference = readTrajectoryCsv(argv[3]);
   const std::vector<std::pair<double, double>> outages = {{25, 10}, {35, 10}, {45, 10}, {35, 20}};
