@@ -158,6 +158,7 @@ target_link_libraries(ins_ndt_fdie_ins_gnss_filter PRIVATE ins_ndt_fdie_ins)
 add_library(ins_ndt_fdie_ndt SHARED
   plugins/ndt_matcher/more_thuente.cpp
   plugins/ndt_matcher/ndt_voxel_map.cpp
+  plugins/ndt_matcher/overlapping_grids.cpp
   plugins/ndt_matcher/p2d_ndt.cpp
   plugins/ndt_matcher/p2d_ndt_derivatives.cpp
   plugins/ndt_matcher/scan_analysis.cpp
@@ -260,7 +261,7 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(test_pipeline ins_ndt_fdie_gnss_only ins_ndt_fdie)
 
   catkin_add_gtest(test_ndt test/unit/test_ndt_matcher.cpp test/unit/test_ndt_matcher_plugin.cpp
-    test/unit/test_ndt_ground_rings.cpp
+    test/unit/test_ndt_ground_rings.cpp test/unit/test_ndt_overlapping_grids.cpp
     test/unit/echo_plugin.cpp)
   target_link_libraries(test_ndt ins_ndt_fdie_ndt ins_ndt_fdie_io gtest_main)
   target_compile_definitions(test_ndt PRIVATE ${test_definitions})

@@ -132,16 +132,23 @@ BasinStats basin(const std::string& name, const Registration& registration,
   return stats;
 }
 
-Registration oursPure(SlidingWindowNdt* matcher, const PointCloudXYZ& source) {
-  return [matcher, &source](const Eigen::Isometry3d& guess) {
-    const NdtResult r = matcher->alignPure(source, guess);
+/** `height_only`: per source point (empty: every point in full), see P2dNdt::align. */
+Registration oursPure(SlidingWindowNdt* matcher, const PointCloudXYZ& source,
+                      const std::vector<uint8_t>* height_only = nullptr) {
+  static const std::vector<uint8_t> kNone;
+  const std::vector<uint8_t>* flags = height_only ? height_only : &kNone;
+  return [matcher, &source, flags](const Eigen::Isometry3d& guess) {
+    const NdtResult r = matcher->alignPure(source, guess, *flags);
     return Outcome{r.pose, r.iterations, r.converged, r.reason, r.time_ms};
   };
 }
 
-Registration oursIdm(SlidingWindowNdt* matcher, const PointCloudXYZ& source) {
-  return [matcher, &source](const Eigen::Isometry3d& guess) {
-    const NdtResult r = matcher->alignIdm(source, guess);
+Registration oursIdm(SlidingWindowNdt* matcher, const PointCloudXYZ& source,
+                     const std::vector<uint8_t>* height_only = nullptr) {
+  static const std::vector<uint8_t> kNone;
+  const std::vector<uint8_t>* flags = height_only ? height_only : &kNone;
+  return [matcher, &source, flags](const Eigen::Isometry3d& guess) {
+    const NdtResult r = matcher->alignIdm(source, guess, *flags);
     return Outcome{r.pose, r.iterations, r.converged, r.reason, r.time_ms};
   };
 }
@@ -163,8 +170,10 @@ Registration pclNdt(PclNdt* ndt) {
   };
 }
 
-SlidingWindowNdtParams oursParams(const NdtBenchOptions& options, int threads) {
+SlidingWindowNdtParams oursParams(const NdtBenchOptions& options, int threads,
+                                  int overlapping_grids = 1) {
   SlidingWindowNdtParams params;
+  params.overlapping_grids = overlapping_grids;
   const double r = options.resolution_m;
   params.idm_resolutions_m = {4.0 * r, 2.0 * r, r};
   params.window_scans = 1;  // scan to scan, as pcl
@@ -262,6 +271,14 @@ int runNdtBench(const NdtBenchOptions& options) {
     matchers.back().addScan(target, Eigen::Isometry3d::Identity());
     report.window_build_ms = msSince(start);  // all IDM levels
   }
+  // The options beside the default: ground points height-only (as NdtMatcher runs by default,
+  // ground_height_only) and that plus the polish on 4 overlapping grids (1 and 2 threads).
+  std::vector<SlidingWindowNdt> overlap_matchers;
+  for (int threads : {1, 2}) {
+    overlap_matchers.emplace_back(oursParams(options, threads, 4));
+    overlap_matchers.back().addScan(target, Eigen::Isometry3d::Identity());
+  }
+  const std::vector<uint8_t>& ground = analysis.ground;
   start = Clock::now();
   NdtVoxelMapParams map_params;
   map_params.resolution_m = options.resolution_m;
@@ -294,6 +311,15 @@ int runNdtBench(const NdtBenchOptions& options) {
   }
   report.methods.push_back(
       measure("ins_ndt_fdie_idm", 1, oursIdm(&matchers[0], source), repeats, ref));
+  report.methods.push_back(
+      measure("ins_ndt_fdie_ground", 1, oursPure(&matchers[0], source, &ground), repeats, ref));
+  for (int threads : {1, 2}) {
+    report.methods.push_back(measure("ins_ndt_fdie_ground_og4", threads,
+                                     oursPure(&overlap_matchers[threads - 1], source, &ground),
+                                     repeats, ref));
+  }
+  report.methods.push_back(measure("ins_ndt_fdie_ground_og4_idm", 1,
+                                   oursIdm(&overlap_matchers[0], source, &ground), repeats, ref));
   report.methods.push_back(measure("pcl_ndt", 1, pclNdt(&pcl_ndt), std::min(repeats, 3), ref));
   report.methods.push_back(
       measure("pcl_ndt_default_step", 1, pclNdt(&pcl_default), std::min(repeats, 3), ref));
@@ -308,6 +334,12 @@ int runNdtBench(const NdtBenchOptions& options) {
         basin("ins_ndt_fdie", oursPure(&matchers[0], source), starts, reference));
     report.basins.push_back(
         basin("ins_ndt_fdie_idm", oursIdm(&matchers[0], source), starts, reference));
+    report.basins.push_back(basin("ins_ndt_fdie_ground_og4",
+                                  oursPure(&overlap_matchers[0], source, &ground), starts,
+                                  reference));
+    report.basins.push_back(basin("ins_ndt_fdie_ground_og4_idm",
+                                  oursIdm(&overlap_matchers[0], source, &ground), starts,
+                                  reference));
     report.basins.push_back(basin("pcl_ndt", pclNdt(&pcl_ndt), starts, reference));
     report.basins.push_back(basin("pcl_ndt_default_step", pclNdt(&pcl_default), starts, reference));
   }

@@ -27,7 +27,7 @@ std::string methodJson(const MethodStats& m, const BenchReport& report) {
       << ", \"ms_per_iteration\": " << number(m.median_ms / std::max(1, m.iterations))
       << ", \"converged\": " << (m.converged ? "true" : "false") << ", \"reason\": \"" << m.reason
       << "\", \"threads\": " << m.threads;
-  if (m.name == "ins_ndt_fdie") {
+  if (m.name == "ins_ndt_fdie" || m.name == "ins_ndt_fdie_ground_og4") {
     if (const MethodStats* two = find(report, m.name, 2)) {
       out << ", \"median_ms_2_threads\": " << number(two->median_ms);
     }
@@ -132,8 +132,11 @@ bool writeJsonReport(const BenchReport& r, const std::string& path) {
       << r.options.neighbour_search << "\", \"pcl_epsilon\": " << r.options.pcl_epsilon
       << ", \"pcl_step_m\": " << r.options.pcl_step_m << ", \"repeats\": " << r.options.repeats
       << "},\n  \"methods\": {";
-  const char* names[] = {"ins_ndt_fdie", "ins_ndt_fdie_idm", "pcl_ndt", "pcl_ndt_default_step"};
-  for (int i = 0; i < 4; ++i) {
+  const char* names[] = {"ins_ndt_fdie",        "ins_ndt_fdie_idm",
+                         "ins_ndt_fdie_ground", "ins_ndt_fdie_ground_og4",
+                         "ins_ndt_fdie_ground_og4_idm", "pcl_ndt",
+                         "pcl_ndt_default_step"};
+  for (int i = 0; i < 7; ++i) {
     if (const MethodStats* m = find(r, names[i], 1)) {
       out << (i ? ",\n    \"" : "\n    \"") << names[i] << "\": " << methodJson(*m, r);
     }

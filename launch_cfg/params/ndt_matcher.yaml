@@ -35,6 +35,7 @@ matcher:
   neighbour_search: direct7
   num_threads: 1
   outlier_ratio: 0.55
+  overlapping_grids: 1
   rotation_epsilon_rad: 0.0001
   translation_epsilon_m: 0.001
   window_scans: 5

@@ -117,6 +117,9 @@ struct NdtResult {
   int valid_points = 0;
   int matched_points = 0;
   int iterations = 0;  ///< Newton steps taken (all levels for IDM-NDT)
+  /** Newton steps of the overlapping-grid polish (SlidingWindowNdtParams::overlapping_grids;
+   *  0: off, or the single-grid pose kept). */
+  int overlap_iterations = 0;
   /** Directions the last Newton step left at the guess (see degenerate_curvature_ratio). */
   int degenerate_directions = 0;
   bool converged = false;

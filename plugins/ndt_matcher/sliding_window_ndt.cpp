@@ -2,6 +2,7 @@
 #include "sliding_window_ndt.h"
 
 #include <chrono>
+#include <cmath>
 
 namespace ins_ndt_fdie {
 
@@ -13,6 +14,9 @@ std::string SlidingWindowNdtParams::check() const {
     if (i > 0 && !(r < idm_resolutions_m[i - 1])) {
       return "idm_resolutions_m: must decrease (coarse to fine)";
     }
+  }
+  if (overlappingGridShifts(overlapping_grids, 1.0).empty()) {
+    return "overlapping_grids: must be 1, 2, 4 or 8";
   }
   return "";
 }
@@ -32,6 +36,12 @@ SlidingWindowNdt::SlidingWindowNdt(const SlidingWindowNdtParams& params) : param
     if (resolution != finest) level.min_nvtl = 0.0;  // NVTL scales with resolution
     matchers_.emplace_back(level);
   }
+  const std::vector<Eigen::Vector3d> shifts =
+      overlappingGridShifts(params.overlapping_grids, finest);
+  for (size_t grid = 1; grid < shifts.size(); ++grid) {  // grid 0 is maps_.back()
+    shifts_.push_back(shifts[grid]);
+    shifted_maps_.emplace_back(maps_.back().params());
+  }
 }
 
 void SlidingWindowNdt::addScan(const PointCloudXYZ& points_sensor,
@@ -40,16 +50,44 @@ void SlidingWindowNdt::addScan(const PointCloudXYZ& points_sensor,
   const int levels = static_cast<int>(maps_.size());
 #pragma omp parallel for num_threads(params_.ndt.num_threads) schedule(dynamic, 1)
   for (int level = levels - 1; level >= 0; --level) maps_[level].addScan(points_sensor, sensor_to_map);
+  for (size_t grid = 0; grid < shifted_maps_.size(); ++grid) {
+    shifted_maps_[grid].addScan(points_sensor,
+                                Eigen::Translation3d(shifts_[grid]) * sensor_to_map);
+  }
 }
 
 void SlidingWindowNdt::clear() {
   for (NdtVoxelMap& map : maps_) map.clear();
+  for (NdtVoxelMap& map : shifted_maps_) map.clear();
+}
+
+void SlidingWindowNdt::polish(const PointCloudXYZ& source_sensor, NdtResult* result) {
+  if (shifted_maps_.empty() || !result->converged) return;
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<ShiftedGrid> grids{{&maps_.back(), Eigen::Vector3d::Zero()}};
+  for (size_t grid = 0; grid < shifted_maps_.size(); ++grid) {
+    grids.push_back({&shifted_maps_[grid], shifts_[grid]});
+  }
+  double sum_squared_range = 0.0;  // the rotation scale of the Newton system, as in P2dNdt
+  int finite = 0;
+  for (const Eigen::Vector3f& p : source_sensor) {
+    if (!p.allFinite()) continue;
+    sum_squared_range += p.cast<double>().squaredNorm();
+    ++finite;
+  }
+  const double rms_range_m = finite > 0 ? std::sqrt(sum_squared_range / finite) : 1.0;
+  result->overlap_iterations = polishOnOverlappingGrids(
+      matchers_.back(), grids, rms_range_m, OverlapPolishParams(), result);
+  result->time_ms +=
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
 NdtResult SlidingWindowNdt::alignPure(const PointCloudXYZ& source_sensor,
                                       const Eigen::Isometry3d& guess,
                                       const std::vector<uint8_t>& height_only) {
-  return matchers_.back().align(maps_.back(), source_sensor, guess, height_only);
+  NdtResult result = matchers_.back().align(maps_.back(), source_sensor, guess, height_only);
+  polish(source_sensor, &result);
+  return result;
 }
 
 NdtResult SlidingWindowNdt::alignIdm(const PointCloudXYZ& source_sensor,
@@ -68,6 +106,7 @@ NdtResult SlidingWindowNdt::alignIdm(const PointCloudXYZ& source_sensor,
     if (result.reason == "converged" || result.reason == "max_iterations") pose = result.pose;
     if (result.reason == "too_few_points") break;  // the same at every level
   }
+  polish(source_sensor, &result);  // the finest level ran last (too_few_points: not converged)
   result.levels = levels;
   result.iterations = iterations;
   result.time_ms =

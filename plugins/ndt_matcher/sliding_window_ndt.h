@@ -2,6 +2,7 @@
 #pragma once
 
 #include "ndt_voxel_map.h"
+#include "overlapping_grids.h"
 #include "p2d_ndt.h"
 
 #include <string>
@@ -15,6 +16,18 @@ struct SlidingWindowNdtParams {
   int window_scans = 5;  ///< scans in the map (paper §2.3.2)
   int min_points_per_voxel = 6;
   double min_eigenvalue_ratio = 0.01;
+  /**
+   * 1, 2, 4 or 8 overlapping grids at the finest resolution (overlappingGridShifts): with more
+   * than one, a converged result is polished by a Newton step on the score summed over grids
+   * shifted by half a voxel (Biber's overlapping grids, Magnusson 2009 §6.2). One grid's
+   * optimum moves with where its voxel faces cut the scene; the sum averages that out. Real
+   * outdoor pair (bench ndt, 1 m, direct7), 1 -> 4 grids: every point in full 1.87 cm,
+   * 0.077 deg -> 1.67 cm, 0.055 deg; ground points height-only 1.49 cm, 0.100 deg -> 1.19 cm,
+   * 0.086 deg (0.5 and 0.75 m: similar gains; 1.5 and 2 m: none, every grid's optimum there is
+   * 0.3 deg off in roll). Costs one extra map per grid and, per polish, about `grids` times one
+   * single-grid iteration (one thread: 39 -> ~70 ms). 1: off.
+   */
+  int overlapping_grids = 1;
   P2dNdtParams ndt;
 
   template <class V>
@@ -23,6 +36,7 @@ struct SlidingWindowNdtParams {
     v.integer("window_scans", window_scans, 1, 1000);
     v.integer("min_points_per_voxel", min_points_per_voxel, 4, 1000);
     v.number("min_eigenvalue_ratio", min_eigenvalue_ratio, 1e-4, 1.0);
+    v.integer("overlapping_grids", overlapping_grids, 1, 8);
     ndt.visit(v);
   }
   /** "" if valid, else a message naming the key (ranges the visitor cannot express). */
@@ -58,9 +72,16 @@ class SlidingWindowNdt {
   size_t scanCount() const { return maps_.back().scanCount(); }
   const NdtVoxelMap& finestMap() const { return maps_.back(); }
   const std::vector<NdtVoxelMap>& maps() const { return maps_; }
+  /** The finest level's grids shifted by half a voxel (empty with overlapping_grids 1). */
+  const std::vector<NdtVoxelMap>& shiftedMaps() const { return shifted_maps_; }
 
  private:
+  /** Polishes a converged finest-level result on the overlapping grids (if any). */
+  void polish(const PointCloudXYZ& source_sensor, NdtResult* result);
+
   SlidingWindowNdtParams params_;
+  std::vector<Eigen::Vector3d> shifts_;    // of shifted_maps_, map frame
+  std::vector<NdtVoxelMap> shifted_maps_;  // the finest level's map points + shifts_
   std::vector<NdtVoxelMap> maps_;  // coarse -> fine
   std::vector<P2dNdt> matchers_;   // one per level (level-scaled epsilons)
 };
