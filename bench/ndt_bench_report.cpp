@@ -132,9 +132,12 @@ bool writeJsonReport(const BenchReport& r, const std::string& path) {
       << r.options.neighbour_search << "\", \"pcl_epsilon\": " << r.options.pcl_epsilon
       << ", \"pcl_step_m\": " << r.options.pcl_step_m << ", \"repeats\": " << r.options.repeats
       << "},\n  \"methods\": {";
-  const char* names[] = {"ins_ndt_fdie",        "ins_ndt_fdie_idm",
-                         "ins_ndt_fdie_ground", "ins_ndt_fdie_ground_og4",
-                         "ins_ndt_fdie_ground_og4_idm", "pcl_ndt",
+  const char* names[] = {"ins_ndt_fdie",
+                         "ins_ndt_fdie_idm",
+                         "ins_ndt_fdie_ground",
+                         "ins_ndt_fdie_ground_og4",
+                         "ins_ndt_fdie_ground_og4_idm",
+                         "pcl_ndt",
                          "pcl_ndt_default_step"};
   for (int i = 0; i < 7; ++i) {
     if (const MethodStats* m = find(r, names[i], 1)) {

@@ -36,11 +36,11 @@ struct OverlapPolishParams {
   /** From a single-grid optimum one Newton step gets there: on the real outdoor pair further
    *  steps moved the pose < 0.3 mm and < 0.002 deg, at the cost of a full evaluation each. */
   int max_iterations = 1;
-  int max_halvings = 6;                   ///< backtracking: a step is halved at most this often
-  double translation_epsilon_m = 1e-4;    ///< [m] converged when the step is below both
-  double rotation_epsilon_rad = 1e-5;     ///< [rad]
-  double max_correction_m = 0.25;         ///< [m] farther from the start: the start is kept
-  double max_correction_rad = 0.01;       ///< [rad] (0.6 deg)
+  int max_halvings = 6;                 ///< backtracking: a step is halved at most this often
+  double translation_epsilon_m = 1e-4;  ///< [m] converged when the step is below both
+  double rotation_epsilon_rad = 1e-5;   ///< [rad]
+  double max_correction_m = 0.25;       ///< [m] farther from the start: the start is kept
+  double max_correction_rad = 0.01;     ///< [rad] (0.6 deg)
 };
 
 /**
@@ -53,7 +53,6 @@ struct OverlapPolishParams {
  * fields stay those of the single-grid optimum. @return Newton steps taken (0: start kept).
  */
 int polishOnOverlappingGrids(const P2dNdt& ndt, const std::vector<ShiftedGrid>& grids,
-                             double length_m, const OverlapPolishParams& params,
-                             NdtResult* result);
+                             double length_m, const OverlapPolishParams& params, NdtResult* result);
 
 }  // namespace ins_ndt_fdie

@@ -51,8 +51,7 @@ void SlidingWindowNdt::addScan(const PointCloudXYZ& points_sensor,
 #pragma omp parallel for num_threads(params_.ndt.num_threads) schedule(dynamic, 1)
   for (int level = levels - 1; level >= 0; --level) maps_[level].addScan(points_sensor, sensor_to_map);
   for (size_t grid = 0; grid < shifted_maps_.size(); ++grid) {
-    shifted_maps_[grid].addScan(points_sensor,
-                                Eigen::Translation3d(shifts_[grid]) * sensor_to_map);
+    shifted_maps_[grid].addScan(points_sensor, Eigen::Translation3d(shifts_[grid]) * sensor_to_map);
   }
 }
 
@@ -76,8 +75,8 @@ void SlidingWindowNdt::polish(const PointCloudXYZ& source_sensor, NdtResult* res
     ++finite;
   }
   const double rms_range_m = finite > 0 ? std::sqrt(sum_squared_range / finite) : 1.0;
-  result->overlap_iterations = polishOnOverlappingGrids(
-      matchers_.back(), grids, rms_range_m, OverlapPolishParams(), result);
+  result->overlap_iterations =
+      polishOnOverlappingGrids(matchers_.back(), grids, rms_range_m, OverlapPolishParams(), result);
   result->time_ms +=
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }

@@ -1,4 +1,4 @@
-/** @brief Overlapping NDT grids: shifts, the summed score's derivatives, the polish, the real pair. */
+/** @brief Overlapping NDT grids: shifts, summed derivatives, the polish, the real outdoor pair. */
 // GCC 12 reports a false -Wmaybe-uninitialized inside Eigen's 6x6 SelfAdjointEigenSolver.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include "../../plugins/ndt_matcher/overlapping_grids.h"
@@ -127,10 +127,12 @@ TEST_F(OverlappingGridsSceneTest, PolishKeepsARegistrationAtTheTruthAndRaisesThe
   NdtResult r = ndt.align(*maps[0], scan_, truth_ * makePose(0.2, -0.1, 0.05, 0, 0, 1.5));
   ASSERT_TRUE(r.converged) << r.reason;
   const NdtResult single = r;
-  const double before = evaluateOverlappingGrids(ndt, grids, r.pose, r.pose.translation(), false).score;
+  const double before =
+      evaluateOverlappingGrids(ndt, grids, r.pose, r.pose.translation(), false).score;
   const int steps = polishOnOverlappingGrids(ndt, grids, 10.0, OverlapPolishParams(), &r);
   EXPECT_EQ(steps, 1);
-  const double after = evaluateOverlappingGrids(ndt, grids, r.pose, r.pose.translation(), false).score;
+  const double after =
+      evaluateOverlappingGrids(ndt, grids, r.pose, r.pose.translation(), false).score;
   EXPECT_GT(after, before);
   EXPECT_LT(translationError(r.pose, single.pose), 0.01);  // a polish, not a new registration
   EXPECT_LT(translationError(r.pose, truth_), 0.015);
