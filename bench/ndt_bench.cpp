@@ -14,6 +14,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <functional>
 #include <iostream>
@@ -301,6 +302,11 @@ int runNdtBench(const NdtBenchOptions& options) {
 
   const Eigen::Isometry3d* ref = has_reference ? &reference : nullptr;
   const int repeats = std::max(1, options.repeats);
+  auto load_average = [] {
+    double load = -1.0;
+    return getloadavg(&load, 1) == 1 ? load : -1.0;
+  };
+  report.load_before = load_average();
   report.methods.push_back(
       measure("ins_ndt_fdie", 1, oursPure(&matchers[0], source), repeats, ref));
   report.methods.push_back(
@@ -327,6 +333,7 @@ int runNdtBench(const NdtBenchOptions& options) {
   for (double source_voxel_m : {options.voxel_m, 0.25, 0.5}) {
     report.steps.push_back(measureStep(source_raw, target, source_voxel_m, options));
   }
+  report.load_after = load_average();
 
   if (options.basin && has_reference) {
     const std::vector<BasinStart> starts = basinStarts(reference);

@@ -27,6 +27,10 @@ std::string methodJson(const MethodStats& m, const BenchReport& report) {
       << ", \"ms_per_iteration\": " << number(m.median_ms / std::max(1, m.iterations))
       << ", \"converged\": " << (m.converged ? "true" : "false") << ", \"reason\": \"" << m.reason
       << "\", \"threads\": " << m.threads;
+  if (const MethodStats* pcl = find(report, "pcl_ndt", 1)) {
+    out << ", \"pcl_time_ratio\": " << number(pcl->median_ms / m.median_ms)
+        << ", \"pcl_cpu_ratio\": " << number(pcl->median_cpu_ms / m.median_cpu_ms);
+  }
   if (m.name == "ins_ndt_fdie" || m.name == "ins_ndt_fdie_ground_og4") {
     if (const MethodStats* two = find(report, m.name, 2)) {
       out << ", \"median_ms_2_threads\": " << number(two->median_ms);
@@ -72,7 +76,9 @@ std::string markdownReport(const BenchReport& r) {
       << "voxel " << r.options.voxel_m << " m: target " << r.target_points << ", source "
       << r.source_points << " points; resolution " << r.options.resolution_m << " m, "
       << r.options.neighbour_search << "; pcl epsilon " << r.options.pcl_epsilon << ", step "
-      << r.options.pcl_step_m << " m (pcl_ndt_default_step: 0.1 m)\n\n"
+      << r.options.pcl_step_m << " m (pcl_ndt_default_step: 0.1 m); load average "
+      << format("%.2f", r.load_before) << " before, " << format("%.2f", r.load_after)
+      << " after the timing runs\n\n"
       << "| method | threads | t error [m] | r error [deg] | median [ms] | CPU [ms] | iterations | "
          "ms/iteration | result | pcl time / ours (wall, CPU) |\n"
          "|---|---|---|---|---|---|---|---|---|---|\n";
@@ -131,7 +137,8 @@ bool writeJsonReport(const BenchReport& r, const std::string& path) {
       << ", \"resolution_m\": " << r.options.resolution_m << ", \"neighbour_search\": \""
       << r.options.neighbour_search << "\", \"pcl_epsilon\": " << r.options.pcl_epsilon
       << ", \"pcl_step_m\": " << r.options.pcl_step_m << ", \"repeats\": " << r.options.repeats
-      << "},\n  \"methods\": {";
+      << ", \"load_before\": " << number(r.load_before)
+      << ", \"load_after\": " << number(r.load_after) << "},\n  \"methods\": {";
   const char* names[] = {"ins_ndt_fdie",
                          "ins_ndt_fdie_idm",
                          "ins_ndt_fdie_ground",

@@ -57,6 +57,9 @@ struct BenchReport {
   size_t target_points = 0, source_points = 0;
   double voxel_filter_ms = 0.0, map_build_ms = 0.0, window_build_ms = 0.0, pcl_target_ms = 0.0;
   double analysis_ms = 0.0;
+  /** 1-minute load average before and after the timing runs: others' jobs skew wall times
+   *  (2-thread ones most) on a shared machine. Negative: unknown. */
+  double load_before = -1.0, load_after = -1.0;
   ScanAnalysis analysis;
   std::vector<MethodStats> methods;
   std::vector<BasinStats> basins;
