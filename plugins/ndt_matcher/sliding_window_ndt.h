@@ -25,7 +25,7 @@ struct SlidingWindowNdtParams {
    * 0.077 deg -> 1.67 cm, 0.055 deg; ground points height-only 1.49 cm, 0.100 deg -> 1.19 cm,
    * 0.086 deg (0.5 and 0.75 m: similar gains; 1.5 and 2 m: none, every grid's optimum there is
    * 0.3 deg off in roll). Costs one extra map per grid and, per polish, about `grids` times one
-   * single-grid iteration (one thread: 39 -> ~70 ms). 1: off.
+   * single-grid iteration (bench ndt, one thread, ground height-only: 33.5 -> 58 ms). 1: off.
    */
   int overlapping_grids = 1;
   P2dNdtParams ndt;
