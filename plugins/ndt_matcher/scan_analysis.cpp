@@ -171,22 +171,47 @@ std::vector<int> euclideanClusterLabels(const PointCloudXYZ& points,
   UnionFind sets(cells);
   const float tolerance2 = static_cast<float>(tolerance_m * tolerance_m);
   // Cells are tolerance/sqrt(3) wide: points three cells apart are farther than tolerance.
-  // Each pair of cells once: the 62 offsets that come after (0, 0, 0) in x-y-z order.
-  std::vector<VoxelCoord> forward;
-  for (int dx = 0; dx <= 2; ++dx)
-    for (int dy = -2; dy <= 2; ++dy)
-      for (int dz = -2; dz <= 2; ++dz)
-        if (dx > 0 || dy > 0 || (dy == 0 && dz > 0)) forward.push_back({dx, dy, dz});
+  // Each pair of cells once: the cells within +-2 of a cell that come after it in x-y-z order.
+  // They are found by column (x, y): cells sorted by key are grouped by column and sorted by z
+  // within it, so one probe per neighbour column (13) replaces one per offset (62).
+  std::vector<int> sorted(cells);
+  std::iota(sorted.begin(), sorted.end(), 0);
+  std::sort(sorted.begin(), sorted.end(),
+            [&](int a, int b) { return grid.keys[a] < grid.keys[b]; });
+  constexpr uint64_t kZMask = (uint64_t{1} << 21) - 1;
+  VoxelHashIndex columns;  // column key (z bits cleared) -> first position in `sorted`
+  columns.reserve(cells / 2 + 16);
+  std::vector<int> column_end;  // by column number: one past its last position
+  std::vector<int> column_of_position(cells);
+  for (int i = 0; i < cells; ++i) {
+    bool inserted = false;
+    const int column = columns.findOrInsert(grid.keys[sorted[i]] & ~kZMask,
+                                            static_cast<int>(column_end.size()), &inserted);
+    if (inserted) column_end.push_back(i);
+    column_end[column] = i + 1;
+    column_of_position[i] = column;
+  }
+  std::vector<int> column_begin(column_end.size());
+  for (int i = cells - 1; i >= 0; --i) column_begin[column_of_position[i]] = i;
   for (int a = 0; a < cells; ++a) {
     const VoxelCoord c = unpackVoxelKey(grid.keys[a]);
-    for (const VoxelCoord& d : forward) {
-      uint64_t key = 0;
-      if (!packVoxelKey(int64_t{c.x} + d.x, int64_t{c.y} + d.y, int64_t{c.z} + d.z, &key))
-        continue;
-      const int b = grid.index.find(key);
-      if (b < 0 || sets.find(a) == sets.find(b)) continue;
-      if (cellsTouch(grid, points, indices, a, b, tolerance2)) sets.join(a, b);
-    }
+    for (int dx = 0; dx <= 2; ++dx)
+      for (int dy = -2; dy <= 2; ++dy) {
+        if (dx == 0 && dy < 0) continue;  // those columns come before this one
+        uint64_t key = 0;
+        if (!packVoxelKey(int64_t{c.x} + dx, int64_t{c.y} + dy, 0, &key)) continue;
+        const int column = columns.find(key & ~kZMask);
+        if (column < 0) continue;
+        const int z_min = dx == 0 && dy == 0 ? c.z + 1 : c.z - 2;  // own column: above only
+        for (int i = column_begin[column]; i < column_end[column]; ++i) {
+          const int b = sorted[i];
+          const int z = unpackVoxelKey(grid.keys[b]).z;
+          if (z < z_min) continue;
+          if (z > c.z + 2) break;  // sorted by z
+          if (sets.find(a) == sets.find(b)) continue;
+          if (cellsTouch(grid, points, indices, a, b, tolerance2)) sets.join(a, b);
+        }
+      }
   }
   std::vector<int> labels(indices.size(), -1), label_of_root(cells, -1);
   int next_label = 0;
