@@ -15,7 +15,7 @@ find_package(catkin REQUIRED COMPONENTS
   roscpp rosbag_storage std_msgs sensor_msgs geometry_msgs nav_msgs diagnostic_msgs
   nodelet pluginlib tf2 tf2_ros tf2_eigen pcl_conversions tf2_msgs)
 find_package(Eigen3 REQUIRED)
-find_package(OpenMP REQUIRED)
+find_package(Threads REQUIRED)
 find_package(PCL 1.13 REQUIRED COMPONENTS common io registration filters search kdtree)
 foreach(mrpt_module core rtti system containers io serialization obs poses math)
   find_package(mrpt-${mrpt_module} REQUIRED)
@@ -167,7 +167,7 @@ add_library(ins_ndt_fdie_ndt SHARED
   plugins/ndt_matcher/sliding_window_ndt.cpp
   plugins/ndt_matcher/voxel_filter.cpp)
 target_include_directories(ins_ndt_fdie_ndt PUBLIC plugins/ndt_matcher)
-target_link_libraries(ins_ndt_fdie_ndt PUBLIC ins_ndt_fdie_core OpenMP::OpenMP_CXX)
+target_link_libraries(ins_ndt_fdie_ndt PUBLIC ins_ndt_fdie_core Threads::Threads)
 target_compile_options(ins_ndt_fdie_ndt PRIVATE -O3)
 
 ins_ndt_fdie_plugin(ndt_matcher

@@ -12,6 +12,8 @@ namespace ins_ndt_fdie {
 namespace {
 
 constexpr double kQuantaPerMeter = 65536.0;  // 2^16: 15 um steps, far below LiDAR noise
+// The (i, j) of VoxelSums::sum_squares: xx xy xz yy yz zz.
+constexpr int kSumPairs[6][2] = {{0, 0}, {0, 1}, {0, 2}, {1, 1}, {1, 2}, {2, 2}};
 // A voxel whose largest eigenvalue is below (1 um)^2 holds one repeated point: no shape.
 constexpr double kDegenerateEigenvalueM2 = 1e-12;
 
@@ -111,21 +113,13 @@ void NdtVoxelMap::coarsenContribution(const ScanContribution& fine, double fine_
     }
     uint64_t key = 0;
     if (!packVoxelKey(coarse[0], coarse[1], coarse[2], &key)) continue;  // in range if fine is
-    bool inserted = false;
-    const int32_t slot =
-        scratch_index_.findOrInsert(key, static_cast<int32_t>(scan->keys.size()), &inserted);
-    if (inserted) {
-      scan->keys.push_back(key);
-      scan->sums.emplace_back();
-    }
     // Sums of q + o from those of q: n, s + n o, S + o s^T + s o^T + n o o^T.
     const VoxelSums& f = fine.sums[k];
-    VoxelSums& sums = scan->sums[slot];
+    VoxelSums& sums = sumsOfKey(key, scan);
     sums.count += f.count;
     for (int axis = 0; axis < 3; ++axis) sums.sum[axis] += f.sum[axis] + f.count * o[axis];
-    const int pairs[6][2] = {{0, 0}, {0, 1}, {0, 2}, {1, 1}, {1, 2}, {2, 2}};
     for (int p = 0; p < 6; ++p) {
-      const int i = pairs[p][0], j = pairs[p][1];
+      const int i = kSumPairs[p][0], j = kSumPairs[p][1];
       sums.sum_squares[p] += f.sum_squares[p] + o[i] * f.sum[j] + o[j] * f.sum[i] +
                              f.count * o[i] * o[j];
     }
@@ -175,14 +169,7 @@ void NdtVoxelMap::aggregateScan(const PointCloudXYZ& points_sensor,
     for (int axis = 0; axis < 3; ++axis) {
       q[axis] = std::llround((p[axis] - coord[axis] * resolution) * kQuantaPerMeter);
     }
-    bool inserted = false;
-    const int32_t slot =
-        scratch_index_.findOrInsert(key, static_cast<int32_t>(scan->keys.size()), &inserted);
-    if (inserted) {
-      scan->keys.push_back(key);
-      scan->sums.emplace_back();
-    }
-    VoxelSums& sums = scan->sums[slot];
+    VoxelSums& sums = sumsOfKey(key, scan);
     ++sums.count;
     for (int axis = 0; axis < 3; ++axis) sums.sum[axis] += q[axis];
     sums.sum_squares[0] += q[0] * q[0];
@@ -192,6 +179,17 @@ void NdtVoxelMap::aggregateScan(const PointCloudXYZ& points_sensor,
     sums.sum_squares[4] += q[1] * q[2];
     sums.sum_squares[5] += q[2] * q[2];
   }
+}
+
+VoxelSums& NdtVoxelMap::sumsOfKey(uint64_t key, ScanContribution* scan) {
+  bool inserted = false;
+  const int32_t slot =
+      scratch_index_.findOrInsert(key, static_cast<int32_t>(scan->keys.size()), &inserted);
+  if (inserted) {
+    scan->keys.push_back(key);
+    scan->sums.emplace_back();
+  }
+  return scan->sums[slot];
 }
 
 void NdtVoxelMap::applyContribution(const ScanContribution& scan, int sign) {
@@ -239,10 +237,9 @@ void NdtVoxelMap::updateGaussian(Voxel* voxel) {
   const double n = static_cast<double>(s.count);
   // n * sum(q q^T) - sum(q) sum(q)^T is computed exactly in 128 bits, then scaled once.
   const double scale = 1.0 / (n * (n - 1.0) * kQuantaPerMeter * kQuantaPerMeter);
-  const int pairs[6][2] = {{0, 0}, {0, 1}, {0, 2}, {1, 1}, {1, 2}, {2, 2}};
   Eigen::Matrix3d covariance;
   for (int k = 0; k < 6; ++k) {
-    const int i = pairs[k][0], j = pairs[k][1];
+    const int i = kSumPairs[k][0], j = kSumPairs[k][1];
     const __int128 numerator = static_cast<__int128>(s.count) * s.sum_squares[k] -
                                static_cast<__int128>(s.sum[i]) * s.sum[j];
     covariance(i, j) = covariance(j, i) = static_cast<double>(numerator) * scale;

@@ -154,6 +154,8 @@ class NdtVoxelMap {
   void coarsenContribution(const ScanContribution& fine, double fine_resolution_m,
                            ScanContribution* scan);
   size_t addContribution();  // of scans_.back(), then window, Gaussians, compaction
+  /** The sums of voxel `key` in `scan` (added if new; scratch_index_ maps keys to them). */
+  VoxelSums& sumsOfKey(uint64_t key, ScanContribution* scan);
   void applyContribution(const ScanContribution& scan, int sign);
   void markDirty(int32_t voxel_index);
   void updateDirtyGaussians();
