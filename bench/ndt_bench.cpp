@@ -211,7 +211,8 @@ StepStats measureStep(const PointCloudXYZ& source_raw, const PointCloudXYZ& map_
     const ScanAnalysis choice = analyzeScan(matched, ScanAnalysisParams());
     analysis.push_back(msSince(start));
     start = Clock::now();
-    const NdtResult result = window.align(matched, Eigen::Isometry3d::Identity(), choice.use_idm);
+    const NdtResult result =
+        window.align(matched, Eigen::Isometry3d::Identity(), choice.use_idm, choice.ground);
     align.push_back(msSince(start));
     start = Clock::now();
     window.addScan(map_version, result.pose);
@@ -273,8 +274,9 @@ int runNdtBench(const NdtBenchOptions& options) {
     matchers.back().addScan(target, Eigen::Isometry3d::Identity());
     report.window_build_ms = msSince(start);  // all IDM levels
   }
-  // The options beside the default: ground points height-only (as NdtMatcher runs by default,
-  // ground_height_only) and that plus the polish on 4 overlapping grids (1 and 2 threads).
+  // ins_ndt_fdie* rows register as NdtMatcher does by default: the selection rule's ground
+  // points height-only (ground_height_only). Beside them: every point in full (_all_full) and
+  // the polish on 4 overlapping grids (_og4, 1 and 2 threads).
   std::deque<SlidingWindowNdt> overlap_matchers;  // not movable
   for (int threads : {1, 2}) {
     overlap_matchers.emplace_back(oursParams(options, threads, 4));
@@ -309,23 +311,25 @@ int runNdtBench(const NdtBenchOptions& options) {
   };
   report.load_before = load_average();
   report.methods.push_back(
-      measure("ins_ndt_fdie", 1, oursPure(&matchers[0], source), repeats, ref));
+      measure("ins_ndt_fdie", 1, oursPure(&matchers[0], source, &ground), repeats, ref));
   report.methods.push_back(
-      measure("ins_ndt_fdie", 2, oursPure(&matchers[1], source), repeats, ref));
+      measure("ins_ndt_fdie", 2, oursPure(&matchers[1], source, &ground), repeats, ref));
   if (options.threads != 1 && options.threads != 2) {
-    report.methods.push_back(
-        measure("ins_ndt_fdie", options.threads, oursPure(&matchers[2], source), repeats, ref));
+    report.methods.push_back(measure("ins_ndt_fdie", options.threads,
+                                     oursPure(&matchers[2], source, &ground), repeats, ref));
   }
   report.methods.push_back(
-      measure("ins_ndt_fdie_idm", 1, oursIdm(&matchers[0], source), repeats, ref));
+      measure("ins_ndt_fdie_idm", 1, oursIdm(&matchers[0], source, &ground), repeats, ref));
   report.methods.push_back(
-      measure("ins_ndt_fdie_ground", 1, oursPure(&matchers[0], source, &ground), repeats, ref));
+      measure("ins_ndt_fdie_all_full", 1, oursPure(&matchers[0], source), repeats, ref));
+  report.methods.push_back(
+      measure("ins_ndt_fdie_all_full_idm", 1, oursIdm(&matchers[0], source), repeats, ref));
   for (int threads : {1, 2}) {
-    report.methods.push_back(measure("ins_ndt_fdie_ground_og4", threads,
+    report.methods.push_back(measure("ins_ndt_fdie_og4", threads,
                                      oursPure(&overlap_matchers[threads - 1], source, &ground),
                                      repeats, ref));
   }
-  report.methods.push_back(measure("ins_ndt_fdie_ground_og4_idm", 1,
+  report.methods.push_back(measure("ins_ndt_fdie_og4_idm", 1,
                                    oursIdm(&overlap_matchers[0], source, &ground), repeats, ref));
   report.methods.push_back(measure("pcl_ndt", 1, pclNdt(&pcl_ndt), std::min(repeats, 3), ref));
   report.methods.push_back(
@@ -339,13 +343,14 @@ int runNdtBench(const NdtBenchOptions& options) {
   if (options.basin && has_reference) {
     const std::vector<BasinStart> starts = basinStarts(reference);
     report.basins.push_back(
-        basin("ins_ndt_fdie", oursPure(&matchers[0], source), starts, reference));
+        basin("ins_ndt_fdie", oursPure(&matchers[0], source, &ground), starts, reference));
     report.basins.push_back(
-        basin("ins_ndt_fdie_idm", oursIdm(&matchers[0], source), starts, reference));
-    report.basins.push_back(basin("ins_ndt_fdie_ground_og4",
-                                  oursPure(&overlap_matchers[0], source, &ground), starts,
-                                  reference));
-    report.basins.push_back(basin("ins_ndt_fdie_ground_og4_idm",
+        basin("ins_ndt_fdie_idm", oursIdm(&matchers[0], source, &ground), starts, reference));
+    report.basins.push_back(
+        basin("ins_ndt_fdie_all_full", oursPure(&matchers[0], source), starts, reference));
+    report.basins.push_back(
+        basin("ins_ndt_fdie_all_full_idm", oursIdm(&matchers[0], source), starts, reference));
+    report.basins.push_back(basin("ins_ndt_fdie_og4_idm",
                                   oursIdm(&overlap_matchers[0], source, &ground), starts,
                                   reference));
     report.basins.push_back(basin("pcl_ndt", pclNdt(&pcl_ndt), starts, reference));

@@ -31,7 +31,7 @@ std::string methodJson(const MethodStats& m, const BenchReport& report) {
     out << ", \"pcl_time_ratio\": " << number(pcl->median_ms / m.median_ms)
         << ", \"pcl_cpu_ratio\": " << number(pcl->median_cpu_ms / m.median_cpu_ms);
   }
-  if (m.name == "ins_ndt_fdie" || m.name == "ins_ndt_fdie_ground_og4") {
+  if (m.name == "ins_ndt_fdie" || m.name == "ins_ndt_fdie_og4") {
     if (const MethodStats* two = find(report, m.name, 2)) {
       out << ", \"median_ms_2_threads\": " << number(two->median_ms);
     }
@@ -79,6 +79,10 @@ std::string markdownReport(const BenchReport& r) {
       << r.options.pcl_step_m << " m (pcl_ndt_default_step: 0.1 m); load average "
       << format("%.2f", r.load_before) << " before, " << format("%.2f", r.load_after)
       << " after the timing runs\n\n"
+      << "ins_ndt_fdie*: as NdtMatcher registers by default (the selection rule's ground points "
+         "height-only); _all_full: every point in full; _og4: plus one Newton step on 4 "
+         "overlapping grids (option overlapping_grids); _idm: IDM-NDT 4 -> 2 -> 1 m. Iterations "
+         "include the sparse start's (every 4th point) and, for _idm, all levels.\n\n"
       << "| method | threads | t error [m] | r error [deg] | median [ms] | CPU [ms] | iterations | "
          "ms/iteration | result | pcl time / ours (wall, CPU) |\n"
          "|---|---|---|---|---|---|---|---|---|---|\n";
@@ -139,14 +143,11 @@ bool writeJsonReport(const BenchReport& r, const std::string& path) {
       << ", \"pcl_step_m\": " << r.options.pcl_step_m << ", \"repeats\": " << r.options.repeats
       << ", \"load_before\": " << number(r.load_before)
       << ", \"load_after\": " << number(r.load_after) << "},\n  \"methods\": {";
-  const char* names[] = {"ins_ndt_fdie",
-                         "ins_ndt_fdie_idm",
-                         "ins_ndt_fdie_ground",
-                         "ins_ndt_fdie_ground_og4",
-                         "ins_ndt_fdie_ground_og4_idm",
-                         "pcl_ndt",
-                         "pcl_ndt_default_step"};
-  for (int i = 0; i < 7; ++i) {
+  const char* names[] = {"ins_ndt_fdie",         "ins_ndt_fdie_idm",
+                         "ins_ndt_fdie_all_full", "ins_ndt_fdie_all_full_idm",
+                         "ins_ndt_fdie_og4",      "ins_ndt_fdie_og4_idm",
+                         "pcl_ndt",               "pcl_ndt_default_step"};
+  for (int i = 0; i < 8; ++i) {
     if (const MethodStats* m = find(r, names[i], 1)) {
       out << (i ? ",\n    \"" : "\n    \"") << names[i] << "\": " << methodJson(*m, r);
     }

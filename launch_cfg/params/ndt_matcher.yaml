@@ -37,6 +37,10 @@ matcher:
   outlier_ratio: 0.55
   overlapping_grids: 1
   rotation_epsilon_rad: 0.0001
+  subset_epsilon_scale: 10
+  subset_min_curvature_ratio: 0.01
+  subset_min_points: 400
+  subset_stride: 4
   translation_epsilon_m: 0.001
   window_scans: 5
 max_pending_scans: 20

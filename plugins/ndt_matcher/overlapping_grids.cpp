@@ -69,6 +69,8 @@ NdtDerivatives evaluateOverlappingGrids(const P2dNdt& ndt, const std::vector<Shi
     if (with_hessian) total.hessian += d.hessian;
     total.best_likelihood_sum += d.best_likelihood_sum;
     total.matched_points += d.matched_points;
+    total.full_best_likelihood_sum += d.full_best_likelihood_sum;
+    total.full_matched_points += d.full_matched_points;
   }
   return total;
 }

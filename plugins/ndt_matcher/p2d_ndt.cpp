@@ -20,6 +20,7 @@ struct P2dNdt::NewtonOutcome {
   Eigen::Vector3d center = Eigen::Vector3d::Zero();  // chart centre: the initial sensor origin
   NdtDerivatives at_pose;                            // with Hessian, chart about `center`
   int iterations = 0;
+  int subset_iterations = 0;      // of iterations: on the sparse start's subset
   int degenerate_directions = 0;  // of the last Newton step
   std::string reason, detail;
 
@@ -80,6 +81,25 @@ bool newtonStep(const Matrix6d& hessian_f, const Vector6d& gradient_f, double le
       -(v * inverse.asDiagonal() * v.transpose()) * (scale.asDiagonal() * gradient_f);
   *step = scale.asDiagonal() * scaled_step;
   return step->allFinite();
+}
+
+/** NdtResult::nvtl from the derivatives at the result. */
+double nearestVoxelLikelihood(const NdtDerivatives& d) {
+  constexpr double kNvtlMinFullShare = 0.2;
+  if (d.full_matched_points > 0 && d.full_matched_points >= kNvtlMinFullShare * d.matched_points)
+    return d.full_best_likelihood_sum / d.full_matched_points;
+  return d.matched_points > 0 ? d.best_likelihood_sum / d.matched_points : 0.0;
+}
+
+/** The smallest over the largest |eigenvalue| of `hessian_f` with rotations scaled by
+ *  `length_m`, as newtonStep compares them (0 if the Hessian is zero or not finite). */
+double weakestCurvatureRatio(const Matrix6d& hessian_f, double length_m) {
+  Vector6d scale = Vector6d::Ones();
+  scale.tail<3>().setConstant(1.0 / std::max(length_m, 1e-3));
+  const Matrix6d scaled = scale.asDiagonal() * hessian_f * scale.asDiagonal();
+  if (!scaled.allFinite()) return 0.0;
+  const Vector6d curvature = Eigen::SelfAdjointEigenSolver<Matrix6d>(scaled).eigenvalues().cwiseAbs();
+  return curvature.maxCoeff() > 0.0 ? curvature.minCoeff() / curvature.maxCoeff() : 0.0;
 }
 
 double rotationAngle(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
@@ -179,14 +199,56 @@ P2dNdt::NewtonOutcome P2dNdt::runNewton(const NdtVoxelMap& map, const Eigen::Iso
   NewtonOutcome out;
   out.pose = guess;
   out.center = guess.translation();
-  out.at_pose = evaluateAndKeepNeighbours(map, guess, out.center, true);
-  while (newtonIteration(map, guess, &out)) {
+  const size_t stride = static_cast<size_t>(params_.subset_stride);
+  bool from_subset = stride > 1 &&
+                     points_.size() / stride >= static_cast<size_t>(params_.subset_min_points) &&
+                     approachOnSubset(map, guess, &out);
+  out.reason.clear();
+  out.detail.clear();
+  if (from_subset) {
+    out.at_pose = evaluateAndKeepNeighbours(map, out.pose, out.center, true);
+    // A scene that observes a direction weakly (a tunnel's axis) is registered from the guess
+    // on every point: along such a direction the subset's score is too flat and too noisy,
+    // its Newton run wanders off (1-2 m along the simulated tunnel) into another optimum.
+    from_subset = weakestCurvatureRatio(hessianAboutResult(out), rms_range_m_) >=
+                  params_.subset_min_curvature_ratio;
+  }
+  if (!from_subset) {
+    const int wasted = out.iterations;  // the sparse run failed or is not used
+    out = NewtonOutcome();
+    out.pose = guess;
+    out.center = guess.translation();
+    out.iterations = out.subset_iterations = wasted;
+    out.at_pose = evaluateAndKeepNeighbours(map, out.pose, out.center, true);
+  }
+  while (newtonIteration(map, guess, 1.0, &out)) {
   }
   return out;
 }
 
+bool P2dNdt::approachOnSubset(const NdtVoxelMap& map, const Eigen::Isometry3d& guess,
+                              NewtonOutcome* out) {
+  // points_ is grouped by voxel: every stride-th point takes about that share of each voxel.
+  const size_t stride = static_cast<size_t>(params_.subset_stride);
+  grouped_.clear();
+  grouped_flags_.clear();
+  for (size_t i = 0; i < points_.size(); i += stride) {
+    grouped_.push_back(points_[i]);
+    if (!height_only_.empty()) grouped_flags_.push_back(height_only_[i]);
+  }
+  points_.swap(grouped_);
+  height_only_.swap(grouped_flags_);
+  out->at_pose = evaluateAndKeepNeighbours(map, out->pose, out->center, true);
+  while (newtonIteration(map, guess, params_.subset_epsilon_scale, out)) {
+  }
+  points_.swap(grouped_);
+  height_only_.swap(grouped_flags_);
+  out->subset_iterations = out->iterations;
+  return out->reason == "converged";
+}
+
 bool P2dNdt::newtonIteration(const NdtVoxelMap& map, const Eigen::Isometry3d& guess,
-                             NewtonOutcome* out) {
+                             double epsilon_scale, NewtonOutcome* out) {
   const NdtDerivatives& d = out->at_pose;
   const double min_matched = std::max(1.0, params_.min_overlap_ratio * points_.size());
   if (d.matched_points < min_matched) {
@@ -200,10 +262,11 @@ bool P2dNdt::newtonIteration(const NdtVoxelMap& map, const Eigen::Isometry3d& gu
     return out->stop("not_positive_definite", "the Hessian has no usable curvature");
   }
   const double step_m = step.head<3>().norm(), step_rad = step.tail<3>().norm();
-  if (step_m < params_.translation_epsilon_m && step_rad < params_.rotation_epsilon_rad) {
+  if (step_m < epsilon_scale * params_.translation_epsilon_m &&
+      step_rad < epsilon_scale * params_.rotation_epsilon_rad) {
     return out->stop("converged", format("Newton step %.2g m, %.2g rad", step_m, step_rad));
   }
-  if (out->iterations >= params_.max_iterations) {
+  if (out->iterations - out->subset_iterations >= params_.max_iterations) {  // per point set
     return out->stop("max_iterations",
                      format("last Newton step %.2g m, %.2g rad", step_m, step_rad));
   }
@@ -226,8 +289,8 @@ bool P2dNdt::newtonIteration(const NdtVoxelMap& map, const Eigen::Isometry3d& gu
   } else {
     const double length = searchStepLength(*out, step, at_one);
     if (!(length > 0.0)) {
-      const bool tiny = step_m < 10.0 * params_.translation_epsilon_m &&
-                        step_rad < 10.0 * params_.rotation_epsilon_rad;
+      const bool tiny = step_m < 10.0 * epsilon_scale * params_.translation_epsilon_m &&
+                        step_rad < 10.0 * epsilon_scale * params_.rotation_epsilon_rad;
       return out->stop(
           tiny ? "converged" : "diverged",
           format("no decrease along a Newton step of %.2g m, %.2g rad", step_m, step_rad));
@@ -271,15 +334,20 @@ Matrix6d P2dNdt::hessianAboutResult(const NewtonOutcome& outcome) {
 
 void P2dNdt::takeUnobservedFrom(const Eigen::Isometry3d& anchor, const Matrix6d& hessian_f,
                                 NdtResult* result) const {
+  result->unobserved_directions = moveUnobservedTo(anchor, hessian_f, &result->pose);
+}
+
+int P2dNdt::moveUnobservedTo(const Eigen::Isometry3d& anchor, const Matrix6d& hessian_f,
+                             Eigen::Isometry3d* pose) const {
   // The same scaled curvature test as newtonStep, on the Hessian of -score in the chart about
-  // the result's sensor origin, where the increment to the anchor is taken.
+  // the pose's sensor origin, where the increment to the anchor is taken.
   const Matrix6d& h = hessian_f;
   Vector6d scale = Vector6d::Ones();
   scale.tail<3>().setConstant(1.0 / std::max(rms_range_m_, 1e-3));
   Eigen::SelfAdjointEigenSolver<Matrix6d> solver(scale.asDiagonal() * h * scale.asDiagonal());
   const Vector6d curvature = solver.eigenvalues().cwiseAbs();
   const double largest = curvature.maxCoeff();
-  if (!(largest > 0.0)) return;
+  if (!(largest > 0.0)) return 0;
   Matrix6d projector_scaled = Matrix6d::Zero();
   int unobserved = 0;
   for (int i = 0; i < 6; ++i) {
@@ -287,16 +355,16 @@ void P2dNdt::takeUnobservedFrom(const Eigen::Isometry3d& anchor, const Matrix6d&
     projector_scaled += solver.eigenvectors().col(i) * solver.eigenvectors().col(i).transpose();
     ++unobserved;
   }
-  if (unobserved == 0) return;
-  const Eigen::Vector3d center = result->pose.translation();
+  if (unobserved == 0) return 0;
+  const Eigen::Vector3d center = pose->translation();
   Vector6d to_anchor;  // anchor = applyIncrement(pose, to_anchor, center)
   to_anchor.head<3>() = anchor.translation() - center;
-  const Eigen::AngleAxisd turn(anchor.linear() * result->pose.linear().transpose());
+  const Eigen::AngleAxisd turn(anchor.linear() * pose->linear().transpose());
   to_anchor.tail<3>() = turn.angle() * turn.axis();
   const Vector6d along_unobserved = scale.asDiagonal() * projector_scaled *
                                     scale.cwiseInverse().asDiagonal() * to_anchor;
-  result->pose = applyIncrement(result->pose, along_unobserved, center);
-  result->unobserved_directions = unobserved;
+  *pose = applyIncrement(*pose, along_unobserved, center);
+  return unobserved;
 }
 
 void P2dNdt::finish(const NdtVoxelMap& map, const NewtonOutcome& outcome, NdtResult* result) const {
@@ -304,12 +372,13 @@ void P2dNdt::finish(const NdtVoxelMap& map, const NewtonOutcome& outcome, NdtRes
   result->pose = outcome.pose;
   result->pose.linear() = Eigen::Quaterniond(outcome.pose.linear()).normalized().matrix();
   result->iterations = outcome.iterations;
+  result->subset_iterations = outcome.subset_iterations;
   result->degenerate_directions = outcome.degenerate_directions;
   result->score = d.score;
   result->transformation_probability = d.score / result->valid_points;
   result->matched_points = d.matched_points;
   result->overlap_ratio = static_cast<double>(d.matched_points) / result->valid_points;
-  result->nvtl = d.matched_points > 0 ? d.best_likelihood_sum / d.matched_points : 0.0;
+  result->nvtl = nearestVoxelLikelihood(d);
   result->reason = outcome.reason;
   result->detail = outcome.detail;
 

@@ -21,7 +21,7 @@ using Matrix6d = Eigen::Matrix<double, 6, 6>;
 struct P2dNdtParams {
   double outlier_ratio = 0.55;               ///< uniform share of the score mixture (thesis, PCL)
   std::string neighbour_search = "direct7";  ///< direct1 | direct7 | direct27 voxels per point
-  int max_iterations = 30;
+  int max_iterations = 30;  ///< Newton steps on each point set (the sparse start's, the full)
   /** Converged when the Newton step is below both (after the line search it is not clipped). */
   double translation_epsilon_m = 1e-3;  ///< [m]
   double rotation_epsilon_rad = 1e-4;   ///< [rad] (0.006 deg)
@@ -59,6 +59,20 @@ struct P2dNdtParams {
    * not. 0: step along every direction (Magnusson's Newton).
    */
   double degenerate_curvature_ratio = 1e-4;
+  /**
+   * Sparse start: Newton first runs on every subset_stride-th source point (in voxel order,
+   * so about the same share of each voxel) until its step is below subset_epsilon_scale times
+   * the epsilons, then on every point from there. The first steps, which cross most of the
+   * distance from the guess, cost 1/stride as much; the result is the full source's optimum.
+   * If the sparse run ends any other way, or every point observes some direction weakly at
+   * its result (scaled curvature below subset_min_curvature_ratio of the largest, as in
+   * degenerate_curvature_ratio), the full run starts from the guess. 1: off; sources with
+   * fewer than subset_min_points points in the subset start full.
+   */
+  int subset_stride = 4;
+  double subset_epsilon_scale = 10.0;
+  int subset_min_points = 400;
+  double subset_min_curvature_ratio = 1e-2;
 
   template <class V>
   void visit(V& v) {
@@ -79,6 +93,10 @@ struct P2dNdtParams {
     v.number("min_nvtl", min_nvtl, 0.0, 100.0);
     v.choice("hessian", hessian, {"full", "gauss_newton"});
     v.number("degenerate_curvature_ratio", degenerate_curvature_ratio, 0.0, 0.5);
+    v.integer("subset_stride", subset_stride, 1, 64);
+    v.number("subset_epsilon_scale", subset_epsilon_scale, 1.0, 1e4);
+    v.integer("subset_min_points", subset_min_points, 6, 1000000);
+    v.number("subset_min_curvature_ratio", subset_min_curvature_ratio, 0.0, 1.0);
   }
 };
 
@@ -116,12 +134,20 @@ struct NdtResult {
   Vector6d hessian_eigenvalues = Vector6d::Zero();  ///< of H, ascending; small: degenerate
   double score = 0.0;  ///< eq. 18 with the mixture constants: sum of -d1 exp(-d2/2 m)
   double transformation_probability = 0.0;  ///< score / valid points (PCL's definition)
-  /** Nearest-voxel transformation likelihood: mean over matched points of max -d1 exp(...). */
+  /**
+   * Nearest-voxel transformation likelihood: mean over matched points of max -d1 exp(...),
+   * over the points constrained in 3D when height-only points are given and at least
+   * a fifth of the matched points are 3D (a height-only point's 1D residual fits
+   * about as well in a wrong optimum: on the outdoor pair they raised wrong optima from
+   * <= 0.49 to 0.71-0.76, above min_nvtl), else over all matched points.
+   */
   double nvtl = 0.0;
   double overlap_ratio = 0.0;  ///< matched (near a usable voxel) / valid points
   int valid_points = 0;
   int matched_points = 0;
-  int iterations = 0;  ///< Newton steps taken (all levels for IDM-NDT)
+  int iterations = 0;  ///< Newton steps taken (all levels for IDM-NDT), sparse start included
+  /** Of `iterations`, the steps on the sparse start's point subset (P2dNdtParams::subset_*). */
+  int subset_iterations = 0;
   /** Newton steps of the overlapping-grid polish (SlidingWindowNdtParams::overlapping_grids;
    *  0: off, or the single-grid pose kept). */
   int overlap_iterations = 0;
@@ -145,6 +171,9 @@ struct NdtDerivatives {
   Matrix6d hessian = Matrix6d::Zero();
   double best_likelihood_sum = 0.0;  ///< sum over matched points of the max voxel term (NVTL)
   int matched_points = 0;
+  /** The same over the matched points constrained in 3D (not height-only). */
+  double full_best_likelihood_sum = 0.0;
+  int full_matched_points = 0;
 };
 
 /**
@@ -234,8 +263,14 @@ class P2dNdt {
  private:
   struct NewtonOutcome;
   NewtonOutcome runNewton(const NdtVoxelMap& map, const Eigen::Isometry3d& guess);
-  /** One Newton step with its line search; false (reason set) when the run ends. */
-  bool newtonIteration(const NdtVoxelMap& map, const Eigen::Isometry3d& guess, NewtonOutcome* out);
+  /** One Newton step with its line search; false (reason set) when the run ends. Converged
+   *  below epsilon_scale times the epsilons. */
+  bool newtonIteration(const NdtVoxelMap& map, const Eigen::Isometry3d& guess,
+                       double epsilon_scale, NewtonOutcome* out);
+  /** The sparse start (P2dNdtParams::subset_stride): Newton on the point subset from the
+   *  guess; true if it converged (out->pose is then its result). points_ is restored. */
+  bool approachOnSubset(const NdtVoxelMap& map, const Eigen::Isometry3d& guess,
+                        NewtonOutcome* out);
   /** Moré–Thuente along `step` with the kept neighbours, whose full step is already
    *  evaluated (`at_full_step`); <= 0 if nothing decreases. */
   double searchStepLength(const NewtonOutcome& out, const Vector6d& step,
@@ -247,6 +282,10 @@ class P2dNdt {
    *  `hessian_f`: hessianAboutResult. */
   void takeUnobservedFrom(const Eigen::Isometry3d& anchor, const Matrix6d& hessian_f,
                           NdtResult* result) const;
+  /** Moves `pose` along the directions `hessian_f` (of -score, chart about the pose's sensor
+   *  origin) leaves unobserved to `anchor`'s value; returns their count. */
+  int moveUnobservedTo(const Eigen::Isometry3d& anchor, const Matrix6d& hessian_f,
+                       Eigen::Isometry3d* pose) const;
   /** Reorders points_ so that points in the same voxel at `pose` are consecutive. */
   void groupSourceByVoxel(const NdtVoxelMap& map, const Eigen::Isometry3d& pose);
 
@@ -256,7 +295,7 @@ class P2dNdt {
   PointCloudXYZ points_;               // finite source points
   double rms_range_m_ = 1.0;           // of points_: the rotation scale of the Newton system
   std::vector<uint8_t> height_only_;   // per point of points_ (empty: none)
-  PointCloudXYZ grouped_;              // scratch of groupSourceByVoxel
+  PointCloudXYZ grouped_;              // scratch of groupSourceByVoxel and approachOnSubset
   std::vector<uint8_t> grouped_flags_;
   VoxelHashIndex group_index_;
   NdtNeighbourCache cache_;              // reset by align(): the map may have changed

@@ -18,6 +18,8 @@ struct alignas(64) ChunkSums {  // one cache line apart: no false sharing betwee
   double score = 0.0;
   double best_likelihood_sum = 0.0;
   int matched_points = 0;
+  double full_best_likelihood_sum = 0.0;  // of the points constrained in 3D
+  int full_matched_points = 0;
 };
 
 inline Eigen::Matrix3d skew(const Eigen::Vector3d& r) {
@@ -121,6 +123,10 @@ inline void addPoint(const Eigen::Vector3d& y, const Eigen::Vector3d& r,
   }
   ++sums->matched_points;
   sums->best_likelihood_sum += best_term;
+  if constexpr (!HeightOnly) {
+    ++sums->full_matched_points;
+    sums->full_best_likelihood_sum += best_term;
+  }
   sums->gradient.head<3>() += s;
   sums->gradient.tail<3>() += r.cross(s);
   if (with_hessian) addPointHessian(r, m, gauss_newton ? Eigen::Vector3d::Zero() : s, &sums->hessian);
@@ -252,6 +258,8 @@ NdtDerivatives sumDerivatives(const SumInputs& in, const Eigen::Isometry3d& pose
     if (with_hessian) total.hessian += sums.hessian;  // upper triangles
     total.best_likelihood_sum += sums.best_likelihood_sum;
     total.matched_points += sums.matched_points;
+    total.full_best_likelihood_sum += sums.full_best_likelihood_sum;
+    total.full_matched_points += sums.full_matched_points;
   }
   if (with_hessian) total.hessian = total.hessian.selfadjointView<Eigen::Upper>();
   return total;
@@ -317,6 +325,8 @@ NdtDerivatives P2dNdt::reassociateKeptNeighbours(const Eigen::Isometry3d& pose,
   result.hessian += Matrix6d(change_upper.selfadjointView<Eigen::Upper>());
   result.best_likelihood_sum += added.best_likelihood_sum - removed.best_likelihood_sum;
   result.matched_points += added.matched_points - removed.matched_points;
+  result.full_best_likelihood_sum += added.full_best_likelihood_sum - removed.full_best_likelihood_sum;
+  result.full_matched_points += added.full_matched_points - removed.full_matched_points;
   return result;
 }
 

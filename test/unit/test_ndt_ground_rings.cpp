@@ -90,6 +90,48 @@ TEST(HeightOnlyGroundTest, RingsNoLongerPullTheScanBackToTheMapScan) {
   EXPECT_LT(rotationErrorDeg(height_only.pose, truth), 0.1);
 }
 
+/** NVTL of `points` (flags: height-only) at `pose`: over the 3D points only, or over all. */
+double nvtlOf(const NdtVoxelMap& map, const PointCloudXYZ& points,
+              const std::vector<uint8_t>& flags, const Eigen::Isometry3d& pose, bool only_3d) {
+  P2dNdt ndt;
+  ndt.setSource(points, flags);
+  const NdtDerivatives d = ndt.evaluate(map, pose, pose.translation(), false);
+  return only_3d ? d.full_best_likelihood_sum / d.full_matched_points
+                 : d.best_likelihood_sum / d.matched_points;
+}
+
+TEST(HeightOnlyGroundTest, NvtlIsOverThe3dPointsWhenAFifthOrMoreAreThere) {
+  const NdtVoxelMap map = canyonMap();
+  std::vector<uint8_t> ground;
+  const PointCloudXYZ scan = canyonScan(2, 0.4, &ground);
+  const Eigen::Isometry3d truth = makePose(0.4, 0.0, 0.0, 0, 0, 0);
+  PointCloudXYZ structure;
+  for (size_t i = 0; i < scan.size(); ++i)
+    if (!ground[i]) structure.push_back(scan[i]);
+  ASSERT_GT(structure.size(), scan.size() / 5);  // walls and poles: about half the scan
+  P2dNdt ndt;
+  const NdtResult r = ndt.align(map, scan, truth, ground);
+  ASSERT_TRUE(r.converged) << r.reason;
+  const double of_structure = nvtlOf(map, structure, {}, r.pose, false);
+  EXPECT_NEAR(r.nvtl, of_structure, 1e-9 * of_structure);
+  EXPECT_NEAR(nvtlOf(map, scan, ground, r.pose, true), of_structure, 1e-9 * of_structure);
+  // The ground's 1D fit is tighter: over all points the NVTL would be higher.
+  EXPECT_GT(nvtlOf(map, scan, ground, r.pose, false), of_structure);
+
+  // Mostly ground (every 20th structure point kept): too few 3D points, NVTL over all.
+  PointCloudXYZ mostly_ground;
+  std::vector<uint8_t> flags;
+  for (size_t i = 0, kept = 0; i < scan.size(); ++i) {
+    if (!ground[i] && kept++ % 20 != 0) continue;
+    mostly_ground.push_back(scan[i]);
+    flags.push_back(ground[i]);
+  }
+  const NdtResult m = ndt.align(map, mostly_ground, truth, flags);
+  ASSERT_NE(m.reason, "too_few_points");
+  const double of_all = nvtlOf(map, mostly_ground, flags, m.pose, false);
+  EXPECT_NEAR(m.nvtl, of_all, 1e-9 * of_all);
+}
+
 TEST(HeightOnlyGroundTest, FlagsMustMatchThePoints) {
   const NdtVoxelMap map = canyonMap();
   std::vector<uint8_t> ground;

@@ -380,6 +380,75 @@ TEST_F(P2dNdtTest, OffsetStartIsNotStoppedEarly) {
   EXPECT_LT(rotationErrorDeg(r.pose, truth_), 0.05);
 }
 
+TEST_F(P2dNdtTest, SparseStartReachesTheFullSourceOptimumWithFewerFullSteps) {
+  const Eigen::Isometry3d start = truth_ * makePose(0.6, -0.5, 0.1, 0, 0, -3);
+  P2dNdtParams full_params;
+  full_params.subset_stride = 1;
+  P2dNdt full(full_params), sparse;  // the default starts on every 4th point
+  ASSERT_GT(sparse.params().subset_stride, 1);
+  const NdtResult a = full.align(map_, scan_, start), b = sparse.align(map_, scan_, start);
+  ASSERT_TRUE(a.converged) << a.reason;
+  ASSERT_TRUE(b.converged) << b.reason;
+  EXPECT_EQ(a.subset_iterations, 0);
+  EXPECT_GT(b.subset_iterations, 2);  // the way from the start is made on the subset
+  EXPECT_LT(b.iterations - b.subset_iterations, a.iterations / 2);
+  // The same optimum: both stop within their 1 mm / 1e-4 rad Newton steps of it.
+  EXPECT_LT(translationError(a.pose, b.pose), 0.002);
+  EXPECT_LT(rotationErrorDeg(a.pose, b.pose), 0.01);
+  EXPECT_LT(translationError(b.pose, truth_), 0.01);
+  EXPECT_EQ(b.valid_points, a.valid_points);  // health fields are of the full source
+  EXPECT_NEAR(b.nvtl, a.nvtl, 0.01 * a.nvtl);
+  EXPECT_NEAR(b.matched_points, a.matched_points, 0.001 * a.matched_points);
+
+  P2dNdtParams small_subset;  // a subset below subset_min_points: the full source from the start
+  small_subset.subset_min_points = static_cast<int>(scan_.size());
+  const NdtResult c = P2dNdt(small_subset).align(map_, scan_, start);
+  EXPECT_EQ(c.subset_iterations, 0);
+  EXPECT_TRUE(c.pose.isApprox(a.pose, 0.0));
+
+  P2dNdtParams short_budget;  // the sparse run ends at max_iterations: the full run starts over
+  short_budget.max_iterations = 2;
+  const NdtResult d = P2dNdt(short_budget).align(map_, scan_, start);
+  EXPECT_EQ(d.reason, "max_iterations");
+  EXPECT_EQ(d.subset_iterations, 2);
+  EXPECT_EQ(d.iterations, 4);  // two wasted on the subset, two on the full source
+  P2dNdtParams short_full = short_budget;
+  short_full.subset_stride = 1;
+  EXPECT_TRUE(d.pose.isApprox(P2dNdt(short_full).align(map_, scan_, start).pose, 0.0));
+}
+
+TEST(P2dNdtSparseStartTest, ACorridorIsRegisteredFromTheGuessOnEveryPoint) {
+  // Two walls and a floor along x: only the walls' ends observe x (scaled curvature below
+  // subset_min_curvature_ratio), so the sparse run's result is discarded and the full run
+  // starts from the guess: the same pose, to the bit, as without the sparse start.
+  auto corridor = [](uint32_t seed) {
+    SurfaceSampler s(seed, 0.01);
+    PointCloudXYZ pts;
+    s.rectangle({-30, 3, -1.8}, {60, 0, 0}, {0, 0, 4}, 12.0, &pts);
+    s.rectangle({-30, -3, -1.8}, {60, 0, 0}, {0, 0, 4}, 12.0, &pts);
+    s.rectangle({-30, -3, -1.8}, {60, 0, 0}, {0, 6, 0}, 6.0, &pts);
+    return pts;
+  };
+  const NdtVoxelMap map = mapOf(corridor(1));
+  const Eigen::Isometry3d truth = makePose(0.0, 0.12, 0.03, 0.3, -0.2, 1.5);
+  const PointCloudXYZ scan = transformed(corridor(2), truth.inverse());
+  const Eigen::Isometry3d guess = makePose(0.4, 0.0, 0.0, 0, 0, 0);
+  P2dNdtParams full_params;
+  full_params.subset_stride = 1;
+  const NdtResult full = P2dNdt(full_params).align(map, scan, guess);
+  const NdtResult sparse = P2dNdt().align(map, scan, guess);
+  const Vector6d& eig = full.hessian_eigenvalues;  // unscaled: rotations weigh r^2 more
+  const double weakest = eig.cwiseAbs().minCoeff() / eig.cwiseAbs().maxCoeff();
+  EXPECT_LT(weakest, 1e-2) << "the scene must observe x weakly, or it tests nothing";
+  EXPECT_GT(sparse.subset_iterations, 0);  // it ran, and was not used
+  EXPECT_TRUE(sparse.pose.isApprox(full.pose, 0.0));
+  EXPECT_EQ(sparse.iterations - sparse.subset_iterations, full.iterations);
+  EXPECT_EQ(sparse.reason, full.reason);
+  P2dNdtParams unchecked;  // without the curvature check the sparse start is kept: another pose
+  unchecked.subset_min_curvature_ratio = 0.0;
+  EXPECT_FALSE(P2dNdt(unchecked).align(map, scan, guess).pose.isApprox(full.pose, 1e-9));
+}
+
 TEST_F(P2dNdtTest, EmptyNanAndTinyScansAreTooFewPoints) {
   P2dNdt ndt;
   const PointCloudXYZ nan_scan(1000, Eigen::Vector3f(NAN, NAN, NAN));

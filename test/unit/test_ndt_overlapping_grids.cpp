@@ -156,15 +156,38 @@ TEST_F(OverlappingGridsSceneTest, SlidingWindowKeepsShiftedGridsInStepAndRegiste
   EXPECT_EQ(params.check(), "");
   SlidingWindowNdt window(params);
   ASSERT_EQ(window.shiftedMaps().size(), 3u);
-  for (int k = 0; k < 3; ++k) window.addScan(map_points_, kIdentity);  // the third drops one
+  SlidingWindowNdtParams one_grid_params = params;  // the same window without the polish
+  one_grid_params.overlapping_grids = 1;
+  SlidingWindowNdt one_grid(one_grid_params);
+  for (int k = 0; k < 3; ++k) {  // the third drops one
+    window.addScan(map_points_, kIdentity);
+    one_grid.addScan(map_points_, kIdentity);
+  }
   for (const NdtVoxelMap& map : window.shiftedMaps()) {
     EXPECT_EQ(map.scanCount(), 2u);
     EXPECT_EQ(map.resolution(), window.finestMap().resolution());
   }
+  const std::vector<Eigen::Vector3d> shifts = overlappingGridShifts(4, 1.0);
+  std::vector<ShiftedGrid> grids{{&window.finestMap(), shifts[0]}};
+  for (size_t k = 0; k < window.shiftedMaps().size(); ++k)
+    grids.push_back({&window.shiftedMaps()[k], shifts[k + 1]});
+  P2dNdt summed;
+  summed.setSource(scan_);
+  auto summedScore = [&](const Eigen::Isometry3d& pose) {
+    return evaluateOverlappingGrids(summed, grids, pose, pose.translation(), false).score;
+  };
   for (bool idm : {false, true}) {
-    const NdtResult r = window.align(scan_, truth_ * makePose(0.2, -0.1, 0.05, 0, 0, 1.5), idm);
+    const Eigen::Isometry3d start = truth_ * makePose(0.2, -0.1, 0.05, 0, 0, 1.5);
+    const NdtResult r = window.align(scan_, start, idm);
+    const NdtResult single = one_grid.align(scan_, start, idm);
     EXPECT_TRUE(r.converged) << r.reason;
-    EXPECT_EQ(r.overlap_iterations, 1) << "idm " << idm;
+    // One polish step at most; it is taken only when it raises the summed score (when the
+    // single-grid optimum already sits at a higher summed score, 0 steps are right).
+    EXPECT_LE(r.overlap_iterations, 1) << "idm " << idm;
+    EXPECT_GE(summedScore(r.pose), summedScore(single.pose)) << "idm " << idm;
+    if (r.overlap_iterations == 0) {
+      EXPECT_TRUE(r.pose.isApprox(single.pose, 0.0));
+    }
     EXPECT_LT(translationError(r.pose, truth_), 0.015) << "idm " << idm;
     EXPECT_LT(rotationErrorDeg(r.pose, truth_), 0.1) << "idm " << idm;
   }
