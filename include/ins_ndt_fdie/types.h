@@ -109,9 +109,15 @@ struct ScanMatch {
   std::string selection_reason;
   int cluster_count = 0;
   double along_track_share = 0.0;
+  std::string detail;      ///< the reason explained (the matcher's NdtResult::detail)
   double score = 0.0, nvtl = 0.0, overlap_ratio = 0.0;
+  double transformation_probability = 0.0;  ///< score / points used (PCL's definition)
   double min_hessian_eigenvalue = 0.0;
-  int iterations = 0;
+  int matched_points = 0;          ///< points near a usable map voxel at the result
+  int iterations = 0;              ///< Newton steps, the sparse start's and IDM's levels included
+  int subset_iterations = 0;       ///< of them on the sparse start's point subset
+  int overlap_iterations = 0;      ///< overlapping-grid polish steps (0: off or not taken)
+  int degenerate_directions = 0;   ///< directions the last Newton step left at the guess
   int points_in = 0, points_used = 0;
   /**
    * [ms] wall time of each step of the scan (total_ms: all of them and the bookkeeping).

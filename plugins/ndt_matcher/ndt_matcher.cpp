@@ -59,7 +59,17 @@ const char* kCsvHeader =
     "time_s,matched,converged,reason,used_idm,selection_reason,cluster_count,along_track_share,"
     "score,nvtl,overlap_ratio,min_hessian_eigenvalue,iterations,points_in,points_used,"
     "x_m,y_m,z_m,prior_x_m,prior_y_m,prior_z_m,std_x_m,std_y_m,std_z_m,deskew_ms,roi_ms,"
-    "voxel_ms,selection_ms,match_ms,window_update_ms,total_ms,total_cpu_ms";
+    "voxel_ms,selection_ms,match_ms,window_update_ms,total_ms,total_cpu_ms,"
+    "qw,qx,qy,qz,prior_qw,prior_qx,prior_qy,prior_qz,std_rx_deg,std_ry_deg,std_rz_deg,"
+    "transformation_probability,matched_points,subset_iterations,overlap_iterations,"
+    "degenerate_directions,detail";
+
+/** `text` as one CSV field: quoted, inner quotes doubled. */
+std::string csvQuoted(const std::string& text) {
+  std::string out = "\"";
+  for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
 
 }  // namespace
 
@@ -304,9 +314,15 @@ Eigen::Isometry3d NdtMatcher::registerScan(const PointCloudXYZ& points,
   m->used_idm = use_idm;
   m->converged = r.converged;
   m->reason = r.reason;
+  m->detail = r.detail;
   m->score = r.score, m->nvtl = r.nvtl, m->overlap_ratio = r.overlap_ratio;
+  m->transformation_probability = r.transformation_probability;
   m->min_hessian_eigenvalue = r.hessian_eigenvalues[0];
+  m->matched_points = r.matched_points;
   m->iterations = r.iterations;
+  m->subset_iterations = r.subset_iterations;
+  m->overlap_iterations = r.overlap_iterations;
+  m->degenerate_directions = r.degenerate_directions;
   m->match_ms = r.time_ms;
   if (!r.converged) return sensor_guess;
   m->covariance = r.covariance;
@@ -338,17 +354,24 @@ void NdtMatcher::writeCsvRow(const ScanMatch& m) {
   if (!csv_) return;
   const Eigen::Vector3d p = m.body_in_map.translation(), q = m.prior_body_in_map.translation();
   const Eigen::Vector3d sd = m.covariance.diagonal().head<3>().cwiseMax(0.0).cwiseSqrt();
+  const Eigen::Vector3d sd_deg =
+      m.covariance.diagonal().tail<3>().cwiseMax(0.0).cwiseSqrt() * (180.0 / M_PI);
+  const Eigen::Quaterniond a(m.body_in_map.linear()), b(m.prior_body_in_map.linear());
   char line[1024];
   std::snprintf(line, sizeof(line),
                 "%.4f,%d,%d,%s,%d,\"%s\",%d,%.4f,%.3f,%.5f,%.4f,%.4g,%d,%d,%d,%.4f,%.4f,%.4f,"
-                "%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f\n",
+                "%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,"
+                "%.7f,%.7f,%.7f,%.7f,%.7f,%.7f,%.7f,%.7f,%.4f,%.4f,%.4f,%.5f,%d,%d,%d,%d,",
                 m.t, m.matched, m.converged, m.reason.c_str(), m.used_idm,
                 m.selection_reason.c_str(), m.cluster_count, m.along_track_share, m.score, m.nvtl,
                 m.overlap_ratio, m.min_hessian_eigenvalue, m.iterations, m.points_in,
                 m.points_used, p.x(), p.y(), p.z(), q.x(), q.y(), q.z(), sd.x(), sd.y(), sd.z(),
                 m.deskew_ms, m.roi_ms, m.voxel_ms, m.selection_ms, m.match_ms,
-                m.window_update_ms, m.total_ms, m.total_cpu_ms);
-  *csv_ << line;
+                m.window_update_ms, m.total_ms, m.total_cpu_ms, a.w(), a.x(), a.y(), a.z(),
+                b.w(), b.x(), b.y(), b.z(), sd_deg.x(), sd_deg.y(), sd_deg.z(),
+                m.transformation_probability, m.matched_points, m.subset_iterations,
+                m.overlap_iterations, m.degenerate_directions);
+  *csv_ << line << csvQuoted(m.detail) << "\n";
 }
 
 HealthReport NdtMatcher::health() const {

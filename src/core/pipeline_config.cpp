@@ -1,4 +1,4 @@
-/** @brief Parsing and validation of pipeline files (launch_cfg/pipelines/*.yaml). */
+/** @brief Parsing and validation of pipeline files (the YAML files in launch_cfg/pipelines). */
 #include <ins_ndt_fdie/config.h>
 #include <ins_ndt_fdie/pipeline.h>
 

@@ -20,7 +20,7 @@ TEST(Geodesy, EcefOfKnownPoints) {
 }
 
 TEST(Geodesy, GeodeticEcefRoundTripBelowOneMillimetre) {
-  for (const Geodetic g : {Geodetic{22.3012, 114.1790, 3.5}, Geodetic{37.721, -122.4723, 31.6},
+  for (const Geodetic& g : {Geodetic{22.3012, 114.1790, 3.5}, Geodetic{37.721, -122.4723, 31.6},
                            Geodetic{-33.9, 151.2, 1200.0}, Geodetic{89.9, 10.0, -20.0}}) {
     const Geodetic back = ecefToGeodetic(geodeticToEcef(g));
     const Eigen::Vector3d d = enuDifference(g, back);
@@ -90,7 +90,7 @@ TEST(Attitude, HeadingConventions) {
 }
 
 TEST(Attitude, EulerRoundTrip) {
-  for (const EulerNedDeg e : {EulerNedDeg{1.7, -4.3, 1.4}, EulerNedDeg{-12.0, 8.0, 227.5},
+  for (const EulerNedDeg& e : {EulerNedDeg{1.7, -4.3, 1.4}, EulerNedDeg{-12.0, 8.0, 227.5},
                               EulerNedDeg{0.0, 0.0, 359.9}}) {
     const EulerNedDeg back = eulerNedFromEnuFlu(enuFluFromEulerNed(e));
     EXPECT_NEAR(back.roll_deg, e.roll_deg, 1e-9);

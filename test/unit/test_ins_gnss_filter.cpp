@@ -650,7 +650,9 @@ TEST(NoiseScaleEstimatorTest, RecoversTheOverconfidenceFactorDespiteOutliers) {
     if (k % 5 < 2) nu += Eigen::Vector3d(30.0, -20.0, 50.0);  // NLOS jumps
     ins::Measurement::Vector innovation = nu;
     estimator.add(innovation, hpht, r);
-    if (k == 3) EXPECT_EQ(estimator.scale(), 1.0);  // fewer than min_epochs
+    if (k == 3) {
+      EXPECT_EQ(estimator.scale(), 1.0);  // fewer than min_epochs
+    }
   }
   std::printf("[ measured ] noise scale with 40 %% outliers: %.1f (true %.0f)\n", estimator.scale(),
               true_scale);

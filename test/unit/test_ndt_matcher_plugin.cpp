@@ -7,6 +7,8 @@
 #include "scan_preprocessing.h"
 #include "test_paths.h"
 
+#include <algorithm>
+#include <filesystem>
 #include <fstream>
 
 using namespace ins_ndt_fdie;
@@ -26,14 +28,50 @@ std::shared_ptr<const LidarScan> scanAt(LidarScan scan, double t) {
   return std::make_shared<const LidarScan>(std::move(scan));
 }
 
-Pipeline odometryPipeline(const std::string& extra_params = "") {
+Pipeline odometryPipeline(const std::string& extra_params = "",
+                          const std::string& output_dir = "") {
   const std::string text =
       "name: t\nsolutions: {primary: ndt}\nplugins:\n"
       "  - module: libins_ndt_fdie_ndt_matcher.so\n"
       "    class_name: ins_ndt_fdie::NdtMatcher\n"
       "    params: {prior: constant_velocity, lever_arm_body_to_lidar_m: [0, 0, 0],"
-      " write_per_scan_csv: false" + extra_params + "}\n";
-  return Pipeline(PipelineConfig::fromYaml(yaml::FromText(text), "inline.yaml"));
+      " write_per_scan_csv: " + std::string(output_dir.empty() ? "false" : "true") +
+      extra_params + "}\n";
+  return Pipeline(PipelineConfig::fromYaml(yaml::FromText(text), "inline.yaml"), output_dir);
+}
+
+/** Two walls and a floor, a scene NDT can register. */
+LidarScan roomScan() {
+  LidarScan room;
+  for (int i = 0; i < 4000; ++i) {
+    const float a = static_cast<float>(i % 100) * 0.2f, b = static_cast<float>(i / 100) * 0.1f;
+    LidarPoint p;
+    if (i % 3 == 0) p.x = 8.f, p.y = a - 10.f, p.z = b;
+    else if (i % 3 == 1) p.x = a - 10.f, p.y = 6.f, p.z = b;
+    else p.x = a - 10.f, p.y = b * 3.f - 6.f, p.z = -1.5f;
+    room.points.push_back(p);
+  }
+  return room;
+}
+
+/** The fields of one CSV line (quoted fields may hold commas; "" is a quote). */
+std::vector<std::string> csvFields(const std::string& line) {
+  std::vector<std::string> fields(1);
+  bool quoted = false;
+  for (size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (c == '"' && quoted && i + 1 < line.size() && line[i + 1] == '"') {
+      fields.back() += '"';
+      ++i;
+    } else if (c == '"') {
+      quoted = !quoted;
+    } else if (c == ',' && !quoted) {
+      fields.emplace_back();
+    } else {
+      fields.back() += c;
+    }
+  }
+  return fields;
 }
 
 }  // namespace
@@ -62,15 +100,7 @@ TEST(NdtMatcherPlugin, RegistersTheRealOutdoorPairToTheReference) {
 }
 
 TEST(NdtMatcherPlugin, EmptyAndTinyScansAreFlaggedNotCrashes) {
-  LidarScan room;
-  for (int i = 0; i < 4000; ++i) {  // two walls and a floor, a scene NDT can register
-    const float a = static_cast<float>(i % 100) * 0.2f, b = static_cast<float>(i / 100) * 0.1f;
-    LidarPoint p;
-    if (i % 3 == 0) p.x = 8.f, p.y = a - 10.f, p.z = b;
-    else if (i % 3 == 1) p.x = a - 10.f, p.y = 6.f, p.z = b;
-    else p.x = a - 10.f, p.y = b * 3.f - 6.f, p.z = -1.5f;
-    room.points.push_back(p);
-  }
+  const LidarScan room = roomScan();
   LidarScan tiny;
   tiny.points.resize(5);
   Pipeline pipeline = odometryPipeline();
@@ -85,6 +115,50 @@ TEST(NdtMatcherPlugin, EmptyAndTinyScansAreFlaggedNotCrashes) {
   EXPECT_EQ(h.values.at("scans_matched"), "3");
   EXPECT_EQ(h.values.at("scans_converged"), "1") << "only the last room scan converges";
   EXPECT_LT(poses[3].state.position_enu_m.norm(), 0.01);
+}
+
+TEST(NdtMatcherPlugin, PerScanCsvHasEveryResultFieldOfEveryScan) {
+  const std::string out = ::testing::TempDir() + "/ndt_csv_test";
+  std::filesystem::remove_all(out);
+  const LidarScan room = roomScan();
+  LidarScan tiny;
+  tiny.points.resize(5);
+  {
+    Pipeline pipeline = odometryPipeline("", out);
+    ins_ndt_fdie_test::VectorSource input({{"/lidar", scanAt(room, 1.0)},
+                                           {"/lidar", scanAt(room, 1.1)},
+                                           {"/lidar", scanAt(tiny, 1.2)}});
+    pipeline.run(input);
+  }  // the plugin closes its CSV
+  std::ifstream f(out + "/ndt_scans_ndt.csv");
+  ASSERT_TRUE(f.good()) << "no per-scan CSV in " << out;
+  std::string line;
+  std::getline(f, line);
+  const std::vector<std::string> header = csvFields(line);
+  auto column = [&](const std::string& name) {
+    const auto it = std::find(header.begin(), header.end(), name);
+    return it == header.end() ? -1 : static_cast<int>(it - header.begin());
+  };
+  for (const char* name : {"reason", "detail", "qw", "qz", "prior_qw", "std_rz_deg", "nvtl",
+                           "transformation_probability", "matched_points", "subset_iterations",
+                           "overlap_iterations", "degenerate_directions", "total_ms"}) {
+    EXPECT_GE(column(name), 0) << name;
+  }
+  std::vector<std::vector<std::string>> rows;
+  while (std::getline(f, line)) rows.push_back(csvFields(line));
+  ASSERT_EQ(rows.size(), 3u);  // one per scan, the skipped ones too
+  for (const auto& row : rows) {
+    ASSERT_EQ(row.size(), header.size()) << "every row has every column";
+    Eigen::Vector4d q;
+    for (int k = 0; k < 4; ++k) q[k] = std::stod(row[column("qw") + k]);
+    EXPECT_NEAR(q.norm(), 1.0, 1e-6);
+  }
+  EXPECT_EQ(rows[0][column("reason")], "first_scan");
+  EXPECT_EQ(rows[1][column("reason")], "converged");
+  EXPECT_GT(std::stoi(rows[1][column("matched_points")]), 100);
+  EXPECT_GT(std::stod(rows[1][column("transformation_probability")]), 0.0);
+  EXPECT_EQ(rows[2][column("reason")], "too_few_points");
+  EXPECT_NE(rows[2][column("detail")], "") << "a skip says why";
 }
 
 TEST(ScanPreprocessing, DeskewRecoversASweepTakenWhileMoving) {

@@ -78,8 +78,12 @@ TEST(SimWorldScenario, ShippedScenariosLoadAndBuild) {
     const Simulation sim = Simulation::fromFile(scenarioPath(name));
     EXPECT_GT(sim.world().primitives.size(), 50u);
     EXPECT_GT(sim.sweepCount(), 100u);
-    if (name == "smoke") EXPECT_LE(sim.duration(), 30.0);
-    if (name == "urban_loop") EXPECT_NEAR(sim.route().path().length(), 1500.0, 100.0);
+    if (name == "smoke") {
+      EXPECT_LE(sim.duration(), 30.0);
+    }
+    if (name == "urban_loop") {
+      EXPECT_NEAR(sim.route().path().length(), 1500.0, 100.0);
+    }
   }
 }
 
@@ -319,7 +323,9 @@ TEST(SimRoute, SegmentsMatchTheirEnvironment) {
   for (size_t i = 0; i < segments.size(); ++i) {
     const Segment& seg = segments[i];
     SCOPED_TRACE(seg.label);
-    if (i > 0) EXPECT_DOUBLE_EQ(seg.t_start_s, segments[i - 1].t_end_s);
+    if (i > 0) {
+      EXPECT_DOUBLE_EQ(seg.t_start_s, segments[i - 1].t_end_s);
+    }
     int matches = 0;
     const double span_s = seg.t_end_s - seg.t_start_s;
     for (int k = 0; k < 20; ++k)
