@@ -53,10 +53,16 @@ NdtVoxelMap canyonMap() {
   return map;
 }
 
-TEST(HeightOnlyGroundTest, GradientAndHessianMatchNumericDifferentiation) {
+/** The map scan at x = 0 and a scan 0.4 m further down the street (its ground flags). */
+class CanyonPairTest : public ::testing::Test {
+ protected:
   const NdtVoxelMap map = canyonMap();
   std::vector<uint8_t> ground;
   const PointCloudXYZ scan = canyonScan(2, 0.4, &ground);
+  const Eigen::Isometry3d truth = makePose(0.4, 0.0, 0.0, 0, 0, 0);
+};
+
+TEST_F(CanyonPairTest, GradientAndHessianMatchNumericDifferentiation) {
   P2dNdtParams params;
   params.hessian = "full";  // the exact Hessian; gauss_newton drops terms on purpose
   P2dNdt ndt(params);
@@ -72,14 +78,10 @@ TEST(HeightOnlyGroundTest, GradientAndHessianMatchNumericDifferentiation) {
   expectDerivativesMatchNumeric(score, d.gradient, d.hessian, 1e-6, 2e-6);
 }
 
-TEST(HeightOnlyGroundTest, RingsNoLongerPullTheScanBackToTheMapScan) {
-  // The map scan was taken at x = 0, this one 0.4 m further down the street; the guess is the
-  // truth. In full, the ring points (most of the scan) fit the map's rings best with the sensor
-  // back where the map scan was: the result "sticks". Height-only ground leaves x to the poles.
-  const NdtVoxelMap map = canyonMap();
-  std::vector<uint8_t> ground;
-  const PointCloudXYZ scan = canyonScan(2, 0.4, &ground);
-  const Eigen::Isometry3d truth = makePose(0.4, 0.0, 0.0, 0, 0, 0);
+TEST_F(CanyonPairTest, RingsNoLongerPullTheScanBackToTheMapScan) {
+  // The guess is the truth. In full, the ring points (most of the scan) fit the map's rings
+  // best with the sensor back where the map scan was: the result "sticks". Height-only ground
+  // leaves x to the poles.
   P2dNdt ndt;
   const NdtResult full = ndt.align(map, scan, truth);
   const NdtResult height_only = ndt.align(map, scan, truth, ground);
@@ -100,11 +102,7 @@ double nvtlOf(const NdtVoxelMap& map, const PointCloudXYZ& points,
                  : d.best_likelihood_sum / d.matched_points;
 }
 
-TEST(HeightOnlyGroundTest, NvtlIsOverThe3dPointsWhenAFifthOrMoreAreThere) {
-  const NdtVoxelMap map = canyonMap();
-  std::vector<uint8_t> ground;
-  const PointCloudXYZ scan = canyonScan(2, 0.4, &ground);
-  const Eigen::Isometry3d truth = makePose(0.4, 0.0, 0.0, 0, 0, 0);
+TEST_F(CanyonPairTest, NvtlIsOverThe3dPointsWhenAFifthOrMoreAreThere) {
   PointCloudXYZ structure;
   for (size_t i = 0; i < scan.size(); ++i)
     if (!ground[i]) structure.push_back(scan[i]);
@@ -132,10 +130,7 @@ TEST(HeightOnlyGroundTest, NvtlIsOverThe3dPointsWhenAFifthOrMoreAreThere) {
   EXPECT_NEAR(m.nvtl, of_all, 1e-9 * of_all);
 }
 
-TEST(HeightOnlyGroundTest, FlagsMustMatchThePoints) {
-  const NdtVoxelMap map = canyonMap();
-  std::vector<uint8_t> ground;
-  const PointCloudXYZ scan = canyonScan(2, 0.4, &ground);
+TEST_F(CanyonPairTest, FlagsMustMatchThePoints) {
   P2dNdt ndt;
   ground.pop_back();
   EXPECT_THROW(ndt.align(map, scan, Eigen::Isometry3d::Identity(), ground), std::invalid_argument);
