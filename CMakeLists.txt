@@ -239,6 +239,7 @@ if(CATKIN_ENABLE_TESTING)
     test/unit/test_evaluation.cpp
     test/unit/test_geodesy.cpp
     test/unit/test_odometry_drift.cpp
+    test/unit/test_pose_timeline.cpp
     test/unit/test_sensor_source.cpp
     test/unit/test_trajectory.cpp)
   target_link_libraries(test_core ins_ndt_fdie_core gtest_main)

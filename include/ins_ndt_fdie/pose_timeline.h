@@ -21,6 +21,15 @@ class PoseTimeline {
   /** Appends a pose; stamps that do not increase are ignored (returns false). */
   bool add(Time t, const Eigen::Isometry3d& pose);
   std::optional<Eigen::Isometry3d> at(Time t) const;
+  /**
+   * As at(), but after the newest pose it extrapolates with the motion from the newest pose at
+   * least `baseline_s` older than the newest (or the oldest) to the newest: a velocity averaged
+   * over several poses, so an error of the newest pose is extrapolated with a gain of
+   * (t - newest) / baseline instead of (t - newest) / last interval (a constant-velocity prior
+   * fed by its own registrations is then stable: with the last two poses an alternating error
+   * grows by about 2x the registration's sensitivity to its guess per scan).
+   */
+  std::optional<Eigen::Isometry3d> extrapolated(Time t, double baseline_s) const;
 
   bool empty() const { return poses_.empty(); }
   size_t size() const { return poses_.size(); }

@@ -6,6 +6,7 @@ boresight_body_to_lidar_rpy_deg:
   - 0
   - 0
   - 0
+constant_velocity_baseline_s: 0.5
 ground_height_only: true
 initial_guess: prior
 lever_arm_body_to_lidar_m:

@@ -148,7 +148,8 @@ void NdtMatcher::processReadyScans(bool flush) {
 
 std::optional<Eigen::Isometry3d> NdtMatcher::priorBodyPose(Time t) const {
   if (params_.prior == "nav_state") return nav_states_.at(t);
-  return registered_.at(t);  // extrapolates the last registered motion (constant velocity)
+  // Extrapolates the registered motion averaged over constant_velocity_baseline_s.
+  return registered_.extrapolated(t, params_.constant_velocity_baseline_s);
 }
 
 SensorPoseAt NdtMatcher::sensorPoseAt() const {

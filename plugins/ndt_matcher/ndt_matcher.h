@@ -19,8 +19,15 @@ namespace ins_ndt_fdie {
 struct NdtMatcherParams {
   std::string solution_name = "ndt";
   /** nav_state: priors and deskew from NavStateEvents (the INS/GNSS filter);
-   *  constant_velocity: LiDAR-only odometry from the last two registered poses. */
+   *  constant_velocity: LiDAR-only odometry, the prior extrapolated from the registered poses. */
   std::string prior = "nav_state";
+  /**
+   * [s] With prior constant_velocity: the velocity is that of the last registered poses over at
+   * least this long (PoseTimeline::extrapolated). With the last two poses (0) the simulated
+   * odometry oscillated from the first scans on (scan k registered next to scan k-2's pose;
+   * the extrapolation doubled each alternation) and lost track: KITTI drift 76 %.
+   */
+  double constant_velocity_baseline_s = 0.5;
   std::string prior_source = "";       ///< NavStateEvent source to follow ("" = any)
   std::string selection = "auto";      ///< auto (paper rule) | pure | idm
   /**
@@ -135,6 +142,7 @@ template <class V>
 void NdtMatcherParams::visit(V& v) {
   v.text("solution_name", solution_name);
   v.choice("prior", prior, {"nav_state", "constant_velocity"});
+  v.number("constant_velocity_baseline_s", constant_velocity_baseline_s, 0.0, 10.0);
   v.text("prior_source", prior_source);
   v.choice("selection", selection, {"auto", "pure", "idm"});
   v.choice("initial_guess", initial_guess, {"propagated", "prior"});

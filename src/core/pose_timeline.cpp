@@ -48,4 +48,14 @@ std::optional<Eigen::Isometry3d> PoseTimeline::at(Time t) const {
   return interpolatePose(lower->second, upper->second, f);
 }
 
+std::optional<Eigen::Isometry3d> PoseTimeline::extrapolated(Time t, double baseline_s) const {
+  if (poses_.size() < 3 || t <= poses_.back().first) return at(t);
+  if (t > poses_.back().first + max_extrapolation_s_) return std::nullopt;
+  const Time newest_t = poses_.back().first;
+  auto base = std::prev(poses_.end(), 2);  // the last two poses at least
+  while (base != poses_.begin() && newest_t - base->first < baseline_s) --base;
+  const double f = (t - base->first) / (newest_t - base->first);
+  return interpolatePose(base->second, poses_.back().second, f);
+}
+
 }  // namespace ins_ndt_fdie
