@@ -175,6 +175,14 @@ ins_ndt_fdie_plugin(ndt_matcher
   plugins/ndt_matcher/register.cpp)
 target_link_libraries(ins_ndt_fdie_ndt_matcher PRIVATE ins_ndt_fdie_ndt)
 
+# FDIE arbitrator algorithms (paper section 2.4: FDI for mapping, FDE for odometry, integrity).
+add_library(ins_ndt_fdie_fdie SHARED
+  plugins/fdie_arbitrator/fdie_checks.cpp
+  plugins/fdie_arbitrator/mapping_fdi.cpp
+  plugins/fdie_arbitrator/odometry_fde.cpp)
+target_include_directories(ins_ndt_fdie_fdie PUBLIC plugins/fdie_arbitrator)
+target_link_libraries(ins_ndt_fdie_fdie PUBLIC ins_ndt_fdie_core PRIVATE ins_ndt_fdie_ins)
+
 # ---------------------------------------------------------------------------------------------
 # Command-line program: ins_ndt_fdie run | eval
 # ---------------------------------------------------------------------------------------------
@@ -193,6 +201,7 @@ set_target_properties(ins_ndt_fdie PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
 
 install(TARGETS ins_ndt_fdie_core ins_ndt_fdie_io ins_ndt_fdie_ndt ins_ndt_fdie_sim ins_ndt_fdie_ins
+  ins_ndt_fdie_fdie
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(TARGETS ins_ndt_fdie RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
@@ -282,6 +291,10 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_ins_gnss_filter test/unit/test_ins_gnss_filter.cpp)
   target_link_libraries(test_ins_gnss_filter ins_ndt_fdie_ins ins_ndt_fdie_sim gtest_main)
   target_compile_definitions(test_ins_gnss_filter PRIVATE ${test_definitions})
+
+  catkin_add_gtest(test_fdie test/unit/test_fdie.cpp)
+  target_link_libraries(test_fdie ins_ndt_fdie_fdie gtest_main)
+  target_compile_definitions(test_fdie PRIVATE ${test_definitions})
 
   # Python checks (independent recomputation of results, house rules), with JUnit output.
   catkin_run_tests_target(pytest python_checks pytest-python_checks.xml

@@ -1,0 +1,181 @@
+/** @brief FDE for LiDAR odometry (paper §2.4.2): INS/GNSS or INS/GNSS/LiDAR per epoch, integrity.
+ */
+#include "odometry_fde.h"
+
+#include "chi2.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+
+#include <cmath>
+#include <cstdio>
+
+namespace ins_ndt_fdie::fdie {
+namespace {
+
+constexpr const char* kInsName = "ins_gnss";
+constexpr const char* kNdtName = "ins_gnss_lidar";
+
+std::string format(const char* fmt, double a, double b = 0.0, double c = 0.0) {
+  char text[256];
+  std::snprintf(text, sizeof(text), fmt, a, b, c);
+  return text;
+}
+
+/** [position, attitude error] 6x6 of a NavState's [p v att] 9x9. */
+Matrix6d poseCovarianceOf(const NavState& s) {
+  Matrix6d c;
+  c.topLeftCorner<3, 3>() = s.covariance.topLeftCorner<3, 3>();
+  c.topRightCorner<3, 3>() = s.covariance.topRightCorner<3, 3>();
+  c.bottomLeftCorner<3, 3>() = s.covariance.bottomLeftCorner<3, 3>();
+  c.bottomRightCorner<3, 3>() = s.covariance.bottomRightCorner<3, 3>();
+  return c;
+}
+
+Eigen::Isometry3d poseOf(const NavState& s) {
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.translation() = s.position_enu_m;
+  // A non-unit quaternion is reported by poseProblem (rotation_not_orthonormal), not normalized.
+  pose.linear() = s.attitude.toRotationMatrix();
+  return pose;
+}
+
+NavState ndtSolution(const ScanMatch& ndt, const NavState& ins) {
+  NavState s = ins;
+  s.t = ndt.t;
+  s.position_enu_m = ndt.body_in_map.translation();
+  s.attitude = Eigen::Quaterniond(ndt.body_in_map.linear());
+  const Eigen::Matrix3d velocity = ins.covariance.block<3, 3>(3, 3);
+  s.covariance.setZero();
+  s.covariance.block<3, 3>(0, 0) = ndt.covariance.topLeftCorner<3, 3>();
+  s.covariance.block<3, 3>(0, 6) = ndt.covariance.topRightCorner<3, 3>();
+  s.covariance.block<3, 3>(6, 0) = ndt.covariance.bottomLeftCorner<3, 3>();
+  s.covariance.block<3, 3>(6, 6) = ndt.covariance.bottomRightCorner<3, 3>();
+  s.covariance.block<3, 3>(3, 3) = velocity;
+  return s;
+}
+
+}  // namespace
+
+const char* toString(FdeChoice choice) {
+  switch (choice) {
+    case FdeChoice::kInsGnss:
+      return kInsName;
+    case FdeChoice::kInsGnssLidar:
+      return kNdtName;
+    case FdeChoice::kNone:
+      return "none";
+  }
+  return "unknown";
+}
+
+IntegrityStatus integrityOf(Time t, const std::string& solution,
+                            const Eigen::Matrix3d& position_covariance_enu_m2,
+                            const OdometryFdeParams& params) {
+  IntegrityStatus status;
+  status.t = t;
+  status.solution = solution;
+  status.horizontal_alert_limit_m = params.horizontal_alert_limit_m;
+  status.vertical_alert_limit_m = params.vertical_alert_limit_m;
+  const std::string problem = covarianceProblem(position_covariance_enu_m2);
+  if (!problem.empty()) {
+    status.reason = "position_covariance_" + problem;
+    return status;
+  }
+  // The largest semi-axis of the East-North error ellipse: sigma_major^2 is the larger
+  // eigenvalue of the 2x2 block, (a + b)/2 + sqrt(((a - b)/2)^2 + c^2).
+  const double a = position_covariance_enu_m2(0, 0), b = position_covariance_enu_m2(1, 1);
+  const double c = position_covariance_enu_m2(0, 1);
+  const double sigma_major_m = std::sqrt(0.5 * (a + b) + std::hypot(0.5 * (a - b), c));
+  const double sigma_up_m = std::sqrt(position_covariance_enu_m2(2, 2));
+  status.available = true;
+  status.reason = "ok";
+  status.horizontal_protection_level_m = params.horizontal_k * sigma_major_m;
+  status.vertical_protection_level_m = params.vertical_k * sigma_up_m;
+  status.horizontal_alert = status.horizontal_protection_level_m > params.horizontal_alert_limit_m;
+  status.vertical_alert = status.vertical_protection_level_m > params.vertical_alert_limit_m;
+  return status;
+}
+
+OdometryFde::OdometryFde(const OdometryFdeParams& params)
+    : params_(params), threshold_(ins::chi2Quantile(1.0 - params.false_alarm_probability, 6)) {}
+
+std::string OdometryFde::ndtHealth(const ScanMatch& ndt) const {
+  if (!ndt.matched) return "not_matched";
+  if (!ndt.converged) return "not_converged:" + ndt.reason;
+  if (!(ndt.nvtl >= params_.min_nvtl)) return "low_nvtl";
+  const std::string pose_problem = poseProblem(ndt.body_in_map);
+  if (!pose_problem.empty()) return "pose_" + pose_problem;
+  const std::string covariance_problem = covarianceProblem(ndt.covariance);
+  if (!covariance_problem.empty()) return "covariance_" + covariance_problem;
+  return "ok";
+}
+
+OdometryFdeResult OdometryFde::evaluate(const NavState& ins, const ScanMatch& ndt) const {
+  OdometryFdeResult r;
+  r.t = ndt.t;
+  r.test_threshold = threshold_;
+  r.ndt_health = ndtHealth(ndt);
+  const Eigen::Isometry3d ins_pose = poseOf(ins);
+  const Matrix6d ins_covariance = poseCovarianceOf(ins);
+  const std::string ins_pose_problem =
+      std::isfinite(ins.t) ? poseProblem(ins_pose) : std::string("stamp_not_finite");
+  const std::string ins_covariance_problem = covarianceProblem(ins_covariance);
+  r.ins_health = !ins_pose_problem.empty()         ? "pose_" + ins_pose_problem
+                 : !ins_covariance_problem.empty() ? "covariance_" + ins_covariance_problem
+                                                   : "ok";
+  const bool ndt_ok = r.ndt_health == "ok";
+  const bool ins_pose_ok = ins_pose_problem.empty();
+
+  auto choose = [&](FdeChoice choice, const std::string& reason, const std::string& detail) {
+    r.choice = choice;
+    r.reason = reason;
+    r.detail = detail;
+    if (choice == FdeChoice::kInsGnssLidar) {
+      r.solution = ndtSolution(ndt, ins);
+      r.integrity = integrityOf(r.t, kNdtName, ndt.covariance.topLeftCorner<3, 3>(), params_);
+    } else if (choice == FdeChoice::kInsGnss) {
+      r.solution = ins;
+      r.integrity = integrityOf(ins.t, kInsName, ins.covariance.topLeftCorner<3, 3>(), params_);
+    } else {
+      r.integrity.t = r.t;
+      r.integrity.reason = "no_solution";
+      r.integrity.horizontal_alert_limit_m = params_.horizontal_alert_limit_m;
+      r.integrity.vertical_alert_limit_m = params_.vertical_alert_limit_m;
+    }
+    return r;
+  };
+
+  if (!ins_pose_ok || !ins_covariance_problem.empty()) {
+    if (ndt_ok) return choose(FdeChoice::kInsGnssLidar, "ins_unusable_ndt_untested", r.ins_health);
+    if (ins_pose_ok)  // an INS pose without a usable covariance still beats no solution
+      return choose(FdeChoice::kInsGnss, "ndt_unhealthy",
+                    "ndt " + r.ndt_health + ", ins " + r.ins_health);
+    return choose(FdeChoice::kNone, "no_usable_solution",
+                  "ndt " + r.ndt_health + ", ins " + r.ins_health);
+  }
+  if (!ndt_ok) return choose(FdeChoice::kInsGnss, "ndt_unhealthy", "ndt " + r.ndt_health);
+  const double time_offset_s = ndt.t - ins.t;
+  if (!(std::abs(time_offset_s) <= params_.max_time_offset_s))
+    return choose(FdeChoice::kInsGnss, "time_offset",
+                  format("ndt - ins = %.4g s > %.4g s", time_offset_s, params_.max_time_offset_s));
+
+  r.difference.head<3>() = ndt.body_in_map.translation() - ins_pose.translation();
+  r.difference.tail<3>() = rotationDifferenceMap(ndt.body_in_map.linear(), ins_pose.linear());
+  const Matrix6d combined = ins_covariance + ndt.covariance;  // PD: both are
+  const Eigen::LLT<Matrix6d> llt(combined);
+  if (llt.info() != Eigen::Success)
+    return choose(FdeChoice::kInsGnss, "combined_covariance_not_positive_definite", "");
+  r.test_performed = true;
+  r.test_statistic = r.difference.dot(llt.solve(r.difference));
+  const std::string numbers =
+      format("D^2 = %.4g, threshold %.4g (chi2, 6 dof, alpha %.3g)", r.test_statistic, threshold_,
+             params_.false_alarm_probability) +
+      format(", |dp| = %.4g m, |dtheta| = %.4g deg", r.difference.head<3>().norm(),
+             r.difference.tail<3>().norm() * 180.0 / M_PI);
+  if (!(r.test_statistic <= threshold_))
+    return choose(FdeChoice::kInsGnss, "mahalanobis_test_failed", numbers);
+  return choose(FdeChoice::kInsGnssLidar, "ndt_consistent", numbers);
+}
+
+}  // namespace ins_ndt_fdie::fdie

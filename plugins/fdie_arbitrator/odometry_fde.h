@@ -1,0 +1,125 @@
+/** @brief FDE for LiDAR odometry (paper §2.4.2): INS/GNSS or INS/GNSS/LiDAR per epoch, integrity.
+ */
+#pragma once
+
+#include "fdie_checks.h"
+
+#include <ins_ndt_fdie/types.h>
+
+#include <string>
+
+namespace ins_ndt_fdie::fdie {
+
+/**
+ * §2.4.2 "compares INS/GNSS and INS/GNSS/LiDAR estimated solution, then outputs the relatively
+ * accurate one". Stated here as a test: the NDT (INS/GNSS/LiDAR) pose is used when
+ *  1. the NDT result is healthy: registered, converged, NVTL >= min_nvtl, finite pose and a
+ *     positive definite covariance, at the INS epoch (|dt| <= max_time_offset_s); and
+ *  2. it is consistent with the INS/GNSS pose: d = [p_ndt - p_ins, log(R_ndt R_ins^T)] (m, rad,
+ *     map axes) has D^2 = d^T (P_ins + P_ndt)^-1 d <= chi2_6(1 - false_alarm_probability).
+ *     Cross-correlation is neglected: the NDT covariance is its Hessian's (the scan against
+ *     the map), not the prior's, so the sum over-bounds neither one in a known way.
+ * Otherwise the INS/GNSS solution. A failed test means the two disagree beyond their
+ * covariances; the INS/GNSS one is kept since NDT's faults (wrong local optimum, drifting
+ * height/roll, §2.4) are the ones this scheme is there to exclude.
+ */
+struct OdometryFdeParams {
+  /** Size of the consistency test (probability of excluding a fault-free NDT pose): 1e-3 gives
+   *  the threshold chi2_6(0.999) = 22.458. */
+  double false_alarm_probability = 1e-3;
+  double min_nvtl = 0.7;            ///< NVTL below: unhealthy (P2dNdtParams::min_nvtl's default)
+  double max_time_offset_s = 0.05;  ///< [s] |t_ndt - t_ins| above: the two are not comparable
+  /**
+   * Protection levels of the chosen solution, HPL = k_h sigma_major (largest semi-axis of the
+   * East-North covariance) and VPL = k_v sigma_up, with SBAS's factors (RTCA DO-229):
+   * K_H = 6.0 (precision approach) and K_V = 5.33, i.e. about 1e-9 / 1e-7 of Gaussian tail.
+   */
+  double horizontal_k = 6.0;
+  double vertical_k = 5.33;
+  /** [m] Alert limits; the defaults are of the order of the lane-level limits derived for
+   *  passenger cars on freeways (Reid et al. 2019: lateral 0.72 m, vertical 1.47 m). */
+  double horizontal_alert_limit_m = 0.72;
+  double vertical_alert_limit_m = 1.47;
+
+  template <class V>
+  void visit(V& v) {
+    v.number("false_alarm_probability", false_alarm_probability, 1e-12, 0.5);
+    v.number("min_nvtl", min_nvtl, 0.0, 100.0);
+    v.number("max_time_offset_s", max_time_offset_s, 0.0, 10.0);
+    v.number("horizontal_k", horizontal_k, 0.1, 100.0);
+    v.number("vertical_k", vertical_k, 0.1, 100.0);
+    v.number("horizontal_alert_limit_m", horizontal_alert_limit_m, 0.0, 1e4);
+    v.number("vertical_alert_limit_m", vertical_alert_limit_m, 0.0, 1e4);
+  }
+};
+
+/** Integrity of one epoch's output (plain data; msg/IntegrityStatus's content). */
+struct IntegrityStatus {
+  Time t = 0.0;
+  std::string solution;    ///< ins_gnss | ins_gnss_lidar | "" (none)
+  bool available = false;  ///< false: no usable covariance, the levels are meaningless
+  std::string reason;      ///< ok | no_solution | position_covariance_<problem>
+  double horizontal_protection_level_m = 0.0;
+  double vertical_protection_level_m = 0.0;
+  double horizontal_alert_limit_m = 0.0;
+  double vertical_alert_limit_m = 0.0;
+  bool horizontal_alert = true;  ///< HPL > HAL (or unavailable)
+  bool vertical_alert = true;    ///< VPL > VAL (or unavailable)
+  bool alert() const { return horizontal_alert || vertical_alert; }
+};
+
+/** HPL/VPL from a position covariance (ENU, m^2) with the params' k-factors and limits. */
+IntegrityStatus integrityOf(Time t, const std::string& solution,
+                            const Eigen::Matrix3d& position_covariance_enu_m2,
+                            const OdometryFdeParams& params);
+
+enum class FdeChoice {
+  kInsGnss,       ///< the INS/GNSS solution (NDT excluded)
+  kInsGnssLidar,  ///< the NDT pose
+  kNone,          ///< neither is usable
+};
+const char* toString(FdeChoice choice);
+
+struct OdometryFdeResult {
+  Time t = 0.0;
+  FdeChoice choice = FdeChoice::kNone;
+  /**
+   * ndt_consistent | ndt_unhealthy (ndt_health says which check) | mahalanobis_test_failed |
+   * time_offset | ins_unusable_ndt_untested (the INS pose or covariance is unusable: NDT kept
+   * on its own health) | no_usable_solution
+   */
+  std::string reason;
+  std::string detail;  ///< the numbers behind the reason
+  /** ok | not_matched | not_converged:<matcher reason> | low_nvtl | pose_<problem> |
+   *  covariance_<problem> */
+  std::string ndt_health;
+  std::string ins_health;  ///< ok | pose_<problem> | covariance_<problem>
+  bool test_performed = false;
+  double test_statistic = 0.0;  ///< D^2 (dimensionless; chi2 with test_dof under no fault)
+  double test_threshold = 0.0;
+  int test_dof = 6;
+  Vector6d difference = Vector6d::Zero();  ///< NDT - INS: [position (m), rotation (rad)], map
+  /** The chosen pose; velocity from the INS state; covariance [p v att] with the chosen
+   *  solution's position/attitude blocks and the INS velocity block (no cross terms). */
+  NavState solution;
+  IntegrityStatus integrity;
+};
+
+/** Stateless per epoch: evaluate(ins state at the scan time, the scan's NDT result). */
+class OdometryFde {
+ public:
+  explicit OdometryFde(const OdometryFdeParams& params = {});
+
+  OdometryFdeResult evaluate(const NavState& ins, const ScanMatch& ndt) const;
+
+  const OdometryFdeParams& params() const { return params_; }
+  double testThreshold() const { return threshold_; }
+
+ private:
+  std::string ndtHealth(const ScanMatch& ndt) const;
+
+  OdometryFdeParams params_;
+  double threshold_ = 0.0;
+};
+
+}  // namespace ins_ndt_fdie::fdie
