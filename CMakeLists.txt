@@ -183,6 +183,11 @@ add_library(ins_ndt_fdie_fdie SHARED
 target_include_directories(ins_ndt_fdie_fdie PUBLIC plugins/fdie_arbitrator)
 target_link_libraries(ins_ndt_fdie_fdie PUBLIC ins_ndt_fdie_core PRIVATE ins_ndt_fdie_ins)
 
+ins_ndt_fdie_plugin(fdie_arbitrator
+  plugins/fdie_arbitrator/fdie_arbitrator.cpp
+  plugins/fdie_arbitrator/register.cpp)
+target_link_libraries(ins_ndt_fdie_fdie_arbitrator PRIVATE ins_ndt_fdie_fdie)
+
 # ---------------------------------------------------------------------------------------------
 # Command-line program: ins_ndt_fdie run | eval
 # ---------------------------------------------------------------------------------------------
@@ -252,7 +257,8 @@ if(CATKIN_ENABLE_TESTING)
     test/unit/test_trajectory.cpp)
   target_link_libraries(test_core ins_ndt_fdie_core gtest_main)
   target_compile_definitions(test_core PRIVATE ${test_definitions})
-  add_dependencies(test_core ins_ndt_fdie_gnss_only ins_ndt_fdie_ndt_matcher ins_ndt_fdie_ins_gnss_filter)
+  add_dependencies(test_core ins_ndt_fdie_gnss_only ins_ndt_fdie_ndt_matcher ins_ndt_fdie_ins_gnss_filter
+    ins_ndt_fdie_fdie_arbitrator)
 
   catkin_add_gtest(test_plugin_kernel test/unit/test_plugin_kernel.cpp test/unit/echo_plugin.cpp)
   target_link_libraries(test_plugin_kernel ins_ndt_fdie_core gtest_main)
@@ -292,9 +298,10 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_ins_gnss_filter ins_ndt_fdie_ins ins_ndt_fdie_sim gtest_main)
   target_compile_definitions(test_ins_gnss_filter PRIVATE ${test_definitions})
 
-  catkin_add_gtest(test_fdie test/unit/test_fdie.cpp)
+  catkin_add_gtest(test_fdie test/unit/test_fdie.cpp test/unit/test_fdie_plugin.cpp)
   target_link_libraries(test_fdie ins_ndt_fdie_fdie gtest_main)
   target_compile_definitions(test_fdie PRIVATE ${test_definitions})
+  add_dependencies(test_fdie ins_ndt_fdie_fdie_arbitrator)
 
   # Python checks (independent recomputation of results, house rules), with JUnit output.
   catkin_run_tests_target(pytest python_checks pytest-python_checks.xml
