@@ -40,17 +40,17 @@ Eigen::Isometry3d poseOf(const NavState& s) {
   return pose;
 }
 
-NavState ndtSolution(const ScanMatch& ndt, const NavState& ins) {
+NavState ndtSolution(const ScanMatch& ndt, const Matrix6d& ndt_covariance, const NavState& ins) {
   NavState s = ins;
   s.t = ndt.t;
   s.position_enu_m = ndt.body_in_map.translation();
   s.attitude = Eigen::Quaterniond(ndt.body_in_map.linear());
   const Eigen::Matrix3d velocity = ins.covariance.block<3, 3>(3, 3);
   s.covariance.setZero();
-  s.covariance.block<3, 3>(0, 0) = ndt.covariance.topLeftCorner<3, 3>();
-  s.covariance.block<3, 3>(0, 6) = ndt.covariance.topRightCorner<3, 3>();
-  s.covariance.block<3, 3>(6, 0) = ndt.covariance.bottomLeftCorner<3, 3>();
-  s.covariance.block<3, 3>(6, 6) = ndt.covariance.bottomRightCorner<3, 3>();
+  s.covariance.block<3, 3>(0, 0) = ndt_covariance.topLeftCorner<3, 3>();
+  s.covariance.block<3, 3>(0, 6) = ndt_covariance.topRightCorner<3, 3>();
+  s.covariance.block<3, 3>(6, 0) = ndt_covariance.bottomLeftCorner<3, 3>();
+  s.covariance.block<3, 3>(6, 6) = ndt_covariance.bottomRightCorner<3, 3>();
   s.covariance.block<3, 3>(3, 3) = velocity;
   return s;
 }
@@ -125,6 +125,11 @@ OdometryFdeResult OdometryFde::evaluate(const NavState& ins, const ScanMatch& nd
                  : !ins_covariance_problem.empty() ? "covariance_" + ins_covariance_problem
                                                    : "ok";
   const bool ndt_ok = r.ndt_health == "ok";
+  Vector6d floor_variance;
+  floor_variance.head<3>().setConstant(std::pow(params_.ndt_position_std_floor_m, 2));
+  floor_variance.tail<3>().setConstant(
+      std::pow(params_.ndt_attitude_std_floor_deg * M_PI / 180.0, 2));
+  const Matrix6d ndt_covariance = ndt.covariance + Matrix6d(floor_variance.asDiagonal());
   const bool ins_pose_ok = ins_pose_problem.empty();
 
   auto choose = [&](FdeChoice choice, const std::string& reason, const std::string& detail) {
@@ -132,8 +137,8 @@ OdometryFdeResult OdometryFde::evaluate(const NavState& ins, const ScanMatch& nd
     r.reason = reason;
     r.detail = detail;
     if (choice == FdeChoice::kInsGnssLidar) {
-      r.solution = ndtSolution(ndt, ins);
-      r.integrity = integrityOf(r.t, kNdtName, ndt.covariance.topLeftCorner<3, 3>(), params_);
+      r.solution = ndtSolution(ndt, ndt_covariance, ins);
+      r.integrity = integrityOf(r.t, kNdtName, ndt_covariance.topLeftCorner<3, 3>(), params_);
     } else if (choice == FdeChoice::kInsGnss) {
       r.solution = ins;
       r.integrity = integrityOf(ins.t, kInsName, ins.covariance.topLeftCorner<3, 3>(), params_);
@@ -162,7 +167,7 @@ OdometryFdeResult OdometryFde::evaluate(const NavState& ins, const ScanMatch& nd
 
   r.difference.head<3>() = ndt.body_in_map.translation() - ins_pose.translation();
   r.difference.tail<3>() = rotationDifferenceMap(ndt.body_in_map.linear(), ins_pose.linear());
-  const Matrix6d combined = ins_covariance + ndt.covariance;  // PD: both are
+  const Matrix6d combined = ins_covariance + ndt_covariance;  // PD: both are
   const Eigen::LLT<Matrix6d> llt(combined);
   if (llt.info() != Eigen::Success)
     return choose(FdeChoice::kInsGnss, "combined_covariance_not_positive_definite", "");

@@ -30,6 +30,15 @@ struct OdometryFdeParams {
   double min_nvtl = 0.7;            ///< NVTL below: unhealthy (P2dNdtParams::min_nvtl's default)
   double max_time_offset_s = 0.05;  ///< [s] |t_ndt - t_ins| above: the two are not comparable
   /**
+   * [m] Added in quadrature to each position standard deviation of the NDT covariance before
+   * the test (and in the published covariance and protection levels). The Laplace covariance
+   * of P2D-NDT treats the points as independent and leaves out the window's own error: on the
+   * simulated tunnel_height drive its median std is 1-2 mm against a true error of 0.3-0.5 m,
+   * so without a floor the test rejects nearly every scan. 0: the covariance as reported.
+   */
+  double ndt_position_std_floor_m = 0.0;
+  double ndt_attitude_std_floor_deg = 0.0;  ///< [deg] as ndt_position_std_floor_m, per axis
+  /**
    * Protection levels of the chosen solution, HPL = k_h sigma_major (largest semi-axis of the
    * East-North covariance) and VPL = k_v sigma_up, with SBAS's factors (RTCA DO-229):
    * K_H = 6.0 (precision approach) and K_V = 5.33, i.e. about 1e-9 / 1e-7 of Gaussian tail.
@@ -46,6 +55,8 @@ struct OdometryFdeParams {
     v.number("false_alarm_probability", false_alarm_probability, 1e-12, 0.5);
     v.number("min_nvtl", min_nvtl, 0.0, 100.0);
     v.number("max_time_offset_s", max_time_offset_s, 0.0, 10.0);
+    v.number("ndt_position_std_floor_m", ndt_position_std_floor_m, 0.0, 100.0);
+    v.number("ndt_attitude_std_floor_deg", ndt_attitude_std_floor_deg, 0.0, 90.0);
     v.number("horizontal_k", horizontal_k, 0.1, 100.0);
     v.number("vertical_k", vertical_k, 0.1, 100.0);
     v.number("horizontal_alert_limit_m", horizontal_alert_limit_m, 0.0, 1e4);
@@ -100,7 +111,8 @@ struct OdometryFdeResult {
   int test_dof = 6;
   Vector6d difference = Vector6d::Zero();  ///< NDT - INS: [position (m), rotation (rad)], map
   /** The chosen pose; velocity from the INS state; covariance [p v att] with the chosen
-   *  solution's position/attitude blocks and the INS velocity block (no cross terms). */
+   *  solution's position/attitude blocks (NDT's with the std floors) and the INS velocity
+   *  block (no cross terms). */
   NavState solution;
   IntegrityStatus integrity;
 };

@@ -455,6 +455,24 @@ TEST(OdometryFde, AttitudeDisagreementCountsInTheTest) {
   EXPECT_NEAR(r.test_statistic, std::pow(10.0 * kDeg, 2) / 4.01e-4, 1e-9);
 }
 
+TEST(OdometryFde, StdFloorsWidenTheNdtCovarianceInTheTestAndTheOutput) {
+  OdometryFdeParams p;
+  p.ndt_position_std_floor_m = 0.1;
+  p.ndt_attitude_std_floor_deg = 1.0;
+  const OdometryFde fde(p);
+  // 1.5 m up: D^2 = 2.25 / (0.09 + 4e-4 + 0.01) = 22.39 -> passes (without the floor 24.89).
+  auto r = fde.evaluate(insState(), ndtResult(Eigen::Vector3d(0, 0, 1.5)));
+  EXPECT_EQ(r.choice, FdeChoice::kInsGnssLidar);
+  EXPECT_NEAR(r.test_statistic, 2.25 / 0.1004, 1e-9);
+  EXPECT_NEAR(r.solution.covariance(2, 2), 4e-4 + 0.01, 1e-15);
+  EXPECT_NEAR(r.solution.covariance(6, 6), 1e-6 + std::pow(1.0 * kDeg, 2), 1e-15);
+  EXPECT_NEAR(r.integrity.vertical_protection_level_m, 5.33 * std::sqrt(0.0104), 1e-12);
+  // 10 deg of yaw: D^2 = (10 deg)^2 / (4e-4 + 1e-6 + (1 deg)^2) = 43.17 -> still the INS.
+  r = fde.evaluate(insState(), ndtResult(Eigen::Vector3d::Zero(), 10.0));
+  EXPECT_EQ(r.choice, FdeChoice::kInsGnss);
+  EXPECT_NEAR(r.test_statistic, std::pow(10.0 * kDeg, 2) / (4.01e-4 + std::pow(kDeg, 2)), 1e-9);
+}
+
 TEST(OdometryFde, UnhealthyNdtIsExcludedWithoutTesting) {
   const OdometryFde fde;
   struct Case {
