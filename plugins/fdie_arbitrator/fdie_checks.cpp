@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace ins_ndt_fdie::fdie {
 
@@ -63,6 +64,20 @@ Eigen::RowVector3d rollJacobianMapError(const Eigen::Matrix3d& body_to_map) {
 Eigen::Vector3d rotationDifferenceMap(const Eigen::Matrix3d& to, const Eigen::Matrix3d& from) {
   const Eigen::AngleAxisd difference(Eigen::Matrix3d(to * from.transpose()));
   return difference.angle() * difference.axis();
+}
+
+std::string format(const char* fmt, double a, double b, double c) {
+  char text[256];
+  std::snprintf(text, sizeof(text), fmt, a, b, c);
+  return text;
+}
+
+std::string priorUnusableWhy(const std::string& pose_problem, const Eigen::MatrixXd& covariance,
+                             double prior_std, double max_std, const std::string& std_text) {
+  if (!pose_problem.empty()) return "prior pose " + pose_problem;
+  if (max_std > 0.0 && std::isnan(prior_std)) return "prior covariance " + covarianceProblem(covariance);
+  if (max_std > 0.0 && prior_std > max_std) return std_text;
+  return "";
 }
 
 }  // namespace ins_ndt_fdie::fdie

@@ -25,6 +25,17 @@ std::string poseProblem(const Eigen::Isometry3d& pose);
  */
 std::string covarianceProblem(const Eigen::MatrixXd& covariance);
 
+/** printf of up to three numbers into a string (the reasons' and details' text). */
+std::string format(const char* fmt, double a, double b = 0.0, double c = 0.0);
+
+/**
+ * Why a prior cannot serve as one FDI channel's reference ("" if it can): its pose problem,
+ * else (when max_std > 0) its covariance's problem if `prior_std` is NaN, or its standard
+ * deviation above max_std; `std_text` prints the standard deviation and the limit.
+ */
+std::string priorUnusableWhy(const std::string& pose_problem, const Eigen::MatrixXd& covariance,
+                             double prior_std, double max_std, const std::string& std_text);
+
 /** Angle wrapped into (-pi, pi]. */
 double wrapAngle(double angle_rad);
 

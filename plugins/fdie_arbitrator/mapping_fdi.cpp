@@ -29,12 +29,6 @@ double difference(const ChannelCase& c, double a, double b) {
   return c.angular ? wrapAngle(a - b) : a - b;
 }
 
-std::string format(const char* fmt, double a, double b) {
-  char text[256];
-  std::snprintf(text, sizeof(text), fmt, a, b);
-  return text;
-}
-
 /** A channel value in its display unit: "0.5 m" or "2.4 deg". */
 std::string valueText(const ChannelCase& c, double value) {
   return format("%.4g", c.angular ? value * kDegPerRad : value, 0.0) + (c.angular ? " deg" : " m");
@@ -185,17 +179,11 @@ FdiChannel MappingFdi::decideHeight(const MappingFdiInput& input, bool use_histo
   c.prior = input.prior_body_in_map.translation().z();
   c.threshold = params_.max_height_change_m;
   c.compensation = params_.height_compensation_m;
-  const std::string pose_problem = poseProblem(input.prior_body_in_map);
-  if (!pose_problem.empty()) {
-    c.prior_unusable_why = "prior pose " + pose_problem;
-  } else if (params_.max_prior_height_std_m > 0.0 && std::isnan(prior_std)) {
-    c.prior_unusable_why = "prior covariance " + covarianceProblem(input.prior_covariance);
-  } else if (params_.max_prior_height_std_m > 0.0 && prior_std > params_.max_prior_height_std_m) {
-    c.prior_unusable_why =
-        format("prior height std %.4g m > %.4g m", prior_std, params_.max_prior_height_std_m);
-  } else {
-    c.prior_usable = true;
-  }
+  c.prior_unusable_why = priorUnusableWhy(
+      poseProblem(input.prior_body_in_map), input.prior_covariance, prior_std,
+      params_.max_prior_height_std_m,
+      format("prior height std %.4g m > %.4g m", prior_std, params_.max_prior_height_std_m));
+  c.prior_usable = c.prior_unusable_why.empty();
   if (use_history) {
     c.has_history = true;
     c.history_size = static_cast<int>(history_.size());
@@ -216,20 +204,12 @@ FdiChannel MappingFdi::decideRoll(const MappingFdiInput& input, bool use_history
   c.compensation = params_.roll_compensation_deg / kDegPerRad;
   const std::string pose_problem = poseProblem(input.prior_body_in_map);
   const double max_std_rad = params_.max_prior_roll_std_deg / kDegPerRad;
-  if (!pose_problem.empty()) {
-    c.prior = kNaN;
-    c.prior_unusable_why = "prior pose " + pose_problem;
-  } else {
-    c.prior = rollOf(input.prior_body_in_map.linear());
-    if (max_std_rad > 0.0 && std::isnan(prior_std)) {
-      c.prior_unusable_why = "prior covariance " + covarianceProblem(input.prior_covariance);
-    } else if (max_std_rad > 0.0 && prior_std > max_std_rad) {
-      c.prior_unusable_why = format("prior roll std %.4g deg > %.4g deg", prior_std * kDegPerRad,
-                                    params_.max_prior_roll_std_deg);
-    } else {
-      c.prior_usable = true;
-    }
-  }
+  c.prior = pose_problem.empty() ? rollOf(input.prior_body_in_map.linear()) : kNaN;
+  c.prior_unusable_why = priorUnusableWhy(
+      pose_problem, input.prior_covariance, prior_std, max_std_rad,
+      format("prior roll std %.4g deg > %.4g deg", prior_std * kDegPerRad,
+             params_.max_prior_roll_std_deg));
+  c.prior_usable = c.prior_unusable_why.empty();
   if (use_history) {
     c.has_history = true;
     c.history_size = static_cast<int>(history_.size());

@@ -16,12 +16,6 @@ namespace {
 constexpr const char* kInsName = "ins_gnss";
 constexpr const char* kNdtName = "ins_gnss_lidar";
 
-std::string format(const char* fmt, double a, double b = 0.0, double c = 0.0) {
-  char text[256];
-  std::snprintf(text, sizeof(text), fmt, a, b, c);
-  return text;
-}
-
 /** [position, attitude error] 6x6 of a NavState's [p v att] 9x9. */
 Matrix6d poseCovarianceOf(const NavState& s) {
   Matrix6d c;

@@ -14,18 +14,16 @@ namespace {
 /** Newton step for f = -score as in P2dNdt (|eigenvalues|, rotations scaled by length_m). */
 bool polishStep(const Matrix6d& hessian_f, const Vector6d& gradient_f, double length_m,
                 double degenerate_ratio, Vector6d* step) {
-  Vector6d scale = Vector6d::Ones();
-  scale.tail<3>().setConstant(1.0 / std::max(length_m, 1e-3));
-  Eigen::SelfAdjointEigenSolver<Matrix6d> solver(scale.asDiagonal() * hessian_f *
-                                                 scale.asDiagonal());
-  const Vector6d curvature = solver.eigenvalues().cwiseAbs();
-  const double largest = curvature.maxCoeff();
+  const ScaledCurvature scaled(hessian_f, length_m);
+  const Vector6d& scale = scaled.scale;
+  const Vector6d& curvature = scaled.curvature;
+  const double largest = scaled.largest;
   if (!(largest > 0.0) || !std::isfinite(largest)) return false;
   Vector6d inverse = Vector6d::Zero();
   for (int i = 0; i < 6; ++i) {
     if (curvature(i) >= std::max(degenerate_ratio, 1e-6) * largest) inverse(i) = 1.0 / curvature(i);
   }
-  const Matrix6d& v = solver.eigenvectors();
+  const Matrix6d& v = scaled.solver.eigenvectors();
   const Vector6d scaled_step =
       -(v * inverse.asDiagonal() * v.transpose()) * (scale.asDiagonal() * gradient_f);
   *step = scale.asDiagonal() * scaled_step;

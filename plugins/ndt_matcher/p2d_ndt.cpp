@@ -24,6 +24,13 @@ struct P2dNdt::NewtonOutcome {
   int degenerate_directions = 0;  // of the last Newton step
   std::string reason, detail;
 
+  static NewtonOutcome startingAt(const Eigen::Isometry3d& guess) {
+    NewtonOutcome out;
+    out.pose = guess;
+    out.center = guess.translation();
+    return out;
+  }
+
   /** Ends the run: records why and returns false (for `return out->stop(...)`). */
   bool stop(const char* why, const std::string& explanation) {
     reason = why;
@@ -60,12 +67,10 @@ Eigen::Matrix3d skew(const Eigen::Vector3d& r) {
  */
 bool newtonStep(const Matrix6d& hessian_f, const Vector6d& gradient_f, double length_m,
                 double degenerate_ratio, Vector6d* step, int* degenerate) {
-  Vector6d scale = Vector6d::Ones();
-  scale.tail<3>().setConstant(1.0 / std::max(length_m, 1e-3));  // delta = D delta_scaled
-  const Matrix6d scaled = scale.asDiagonal() * hessian_f * scale.asDiagonal();
-  Eigen::SelfAdjointEigenSolver<Matrix6d> solver(scaled);
-  Vector6d curvature = solver.eigenvalues().cwiseAbs();
-  const double largest = curvature.maxCoeff();
+  const ScaledCurvature scaled(hessian_f, length_m);
+  const Vector6d& scale = scaled.scale;
+  const Vector6d& curvature = scaled.curvature;
+  const double largest = scaled.largest;
   if (!(largest > 0.0) || !std::isfinite(largest)) return false;
   Vector6d inverse = Vector6d::Zero();
   *degenerate = 0;
@@ -76,7 +81,7 @@ bool newtonStep(const Matrix6d& hessian_f, const Vector6d& gradient_f, double le
       inverse(i) = 1.0 / std::max(curvature(i), kMinCurvatureRatio * largest);
     }
   }
-  const Matrix6d& v = solver.eigenvectors();
+  const Matrix6d& v = scaled.solver.eigenvectors();
   const Vector6d scaled_step =
       -(v * inverse.asDiagonal() * v.transpose()) * (scale.asDiagonal() * gradient_f);
   *step = scale.asDiagonal() * scaled_step;
@@ -94,12 +99,9 @@ double nearestVoxelLikelihood(const NdtDerivatives& d) {
 /** The smallest over the largest |eigenvalue| of `hessian_f` with rotations scaled by
  *  `length_m`, as newtonStep compares them (0 if the Hessian is zero or not finite). */
 double weakestCurvatureRatio(const Matrix6d& hessian_f, double length_m) {
-  Vector6d scale = Vector6d::Ones();
-  scale.tail<3>().setConstant(1.0 / std::max(length_m, 1e-3));
-  const Matrix6d scaled = scale.asDiagonal() * hessian_f * scale.asDiagonal();
-  if (!scaled.allFinite()) return 0.0;
-  const Vector6d curvature = Eigen::SelfAdjointEigenSolver<Matrix6d>(scaled).eigenvalues().cwiseAbs();
-  return curvature.maxCoeff() > 0.0 ? curvature.minCoeff() / curvature.maxCoeff() : 0.0;
+  if (!hessian_f.allFinite()) return 0.0;
+  const ScaledCurvature scaled(hessian_f, length_m);
+  return scaled.largest > 0.0 ? scaled.curvature.minCoeff() / scaled.largest : 0.0;
 }
 
 double rotationAngle(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
@@ -107,6 +109,20 @@ double rotationAngle(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
 }
 
 }  // namespace
+
+namespace {
+Vector6d rotationScale(double length_m) {
+  Vector6d scale = Vector6d::Ones();
+  scale.tail<3>().setConstant(1.0 / std::max(length_m, 1e-3));
+  return scale;
+}
+}  // namespace
+
+ScaledCurvature::ScaledCurvature(const Matrix6d& hessian_f, double length_m)
+    : scale(rotationScale(length_m)),
+      solver(Matrix6d(scale.asDiagonal() * hessian_f * scale.asDiagonal())),
+      curvature(solver.eigenvalues().cwiseAbs()),
+      largest(curvature.maxCoeff()) {}
 
 P2dNdt::P2dNdt(const P2dNdtParams& params)
     : params_(params),
@@ -196,9 +212,7 @@ NdtResult P2dNdt::align(const NdtVoxelMap& map, const PointCloudXYZ& source_sens
 }
 
 P2dNdt::NewtonOutcome P2dNdt::runNewton(const NdtVoxelMap& map, const Eigen::Isometry3d& guess) {
-  NewtonOutcome out;
-  out.pose = guess;
-  out.center = guess.translation();
+  NewtonOutcome out = NewtonOutcome::startingAt(guess);
   const size_t stride = static_cast<size_t>(params_.subset_stride);
   bool from_subset = stride > 1 &&
                      points_.size() / stride >= static_cast<size_t>(params_.subset_min_points) &&
@@ -215,9 +229,7 @@ P2dNdt::NewtonOutcome P2dNdt::runNewton(const NdtVoxelMap& map, const Eigen::Iso
   }
   if (!from_subset) {
     const int wasted = out.iterations;  // the sparse run failed or is not used
-    out = NewtonOutcome();
-    out.pose = guess;
-    out.center = guess.translation();
+    out = NewtonOutcome::startingAt(guess);
     out.iterations = out.subset_iterations = wasted;
     out.at_pose = evaluateAndKeepNeighbours(map, out.pose, out.center, true);
   }
@@ -334,20 +346,14 @@ Matrix6d P2dNdt::hessianAboutResult(const NewtonOutcome& outcome) {
 
 void P2dNdt::takeUnobservedFrom(const Eigen::Isometry3d& anchor, const Matrix6d& hessian_f,
                                 NdtResult* result) const {
-  result->unobserved_directions = moveUnobservedTo(anchor, hessian_f, &result->pose);
-}
-
-int P2dNdt::moveUnobservedTo(const Eigen::Isometry3d& anchor, const Matrix6d& hessian_f,
-                             Eigen::Isometry3d* pose) const {
   // The same scaled curvature test as newtonStep, on the Hessian of -score in the chart about
-  // the pose's sensor origin, where the increment to the anchor is taken.
-  const Matrix6d& h = hessian_f;
-  Vector6d scale = Vector6d::Ones();
-  scale.tail<3>().setConstant(1.0 / std::max(rms_range_m_, 1e-3));
-  Eigen::SelfAdjointEigenSolver<Matrix6d> solver(scale.asDiagonal() * h * scale.asDiagonal());
-  const Vector6d curvature = solver.eigenvalues().cwiseAbs();
-  const double largest = curvature.maxCoeff();
-  if (!(largest > 0.0)) return 0;
+  // the result's sensor origin, where the increment to the anchor is taken.
+  const ScaledCurvature scaled(hessian_f, rms_range_m_);
+  const Vector6d& scale = scaled.scale;
+  const Vector6d& curvature = scaled.curvature;
+  const double largest = scaled.largest;
+  const auto& solver = scaled.solver;
+  if (!(largest > 0.0)) return;
   Matrix6d projector_scaled = Matrix6d::Zero();
   int unobserved = 0;
   for (int i = 0; i < 6; ++i) {
@@ -355,16 +361,16 @@ int P2dNdt::moveUnobservedTo(const Eigen::Isometry3d& anchor, const Matrix6d& he
     projector_scaled += solver.eigenvectors().col(i) * solver.eigenvectors().col(i).transpose();
     ++unobserved;
   }
-  if (unobserved == 0) return 0;
-  const Eigen::Vector3d center = pose->translation();
+  if (unobserved == 0) return;
+  const Eigen::Vector3d center = result->pose.translation();
   Vector6d to_anchor;  // anchor = applyIncrement(pose, to_anchor, center)
   to_anchor.head<3>() = anchor.translation() - center;
-  const Eigen::AngleAxisd turn(anchor.linear() * pose->linear().transpose());
+  const Eigen::AngleAxisd turn(anchor.linear() * result->pose.linear().transpose());
   to_anchor.tail<3>() = turn.angle() * turn.axis();
   const Vector6d along_unobserved = scale.asDiagonal() * projector_scaled *
                                     scale.cwiseInverse().asDiagonal() * to_anchor;
-  *pose = applyIncrement(*pose, along_unobserved, center);
-  return unobserved;
+  result->pose = applyIncrement(result->pose, along_unobserved, center);
+  result->unobserved_directions = unobserved;
 }
 
 void P2dNdt::finish(const NdtVoxelMap& map, const NewtonOutcome& outcome, NdtResult* result) const {

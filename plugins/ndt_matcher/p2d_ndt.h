@@ -6,6 +6,7 @@
 #include "ndt_voxel_map.h"
 
 #include <Eigen/Core>
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
 #include <cstdint>
@@ -196,6 +197,20 @@ struct NdtNeighbourCache {
               std::vector<int32_t>* list_of_point);
 };
 
+/**
+ * The Hessian of -score with rotations scaled by `length_m` (the scan's RMS range), D H D with
+ * D = diag(1, 1, 1, 1/L, 1/L, 1/L): radians times L are metres at the points, so curvatures
+ * compare across translation and rotation. Newton's step, its degenerate-direction test and
+ * the sparse start's weak-direction test all read this decomposition.
+ */
+struct ScaledCurvature {
+  ScaledCurvature(const Matrix6d& hessian_f, double length_m);
+  Vector6d scale;                                 ///< D's diagonal: delta = D delta_scaled
+  Eigen::SelfAdjointEigenSolver<Matrix6d> solver;  ///< of D H D
+  Vector6d curvature;                             ///< |eigenvalues|, in the solver's order
+  double largest = 0.0;                           ///< max of curvature
+};
+
 /** Applies the increment delta = [v, w] about `center` (see NdtResult) to `pose`. */
 Eigen::Isometry3d applyIncrement(const Eigen::Isometry3d& pose, const Vector6d& delta,
                                  const Eigen::Vector3d& center);
@@ -282,10 +297,6 @@ class P2dNdt {
    *  `hessian_f`: hessianAboutResult. */
   void takeUnobservedFrom(const Eigen::Isometry3d& anchor, const Matrix6d& hessian_f,
                           NdtResult* result) const;
-  /** Moves `pose` along the directions `hessian_f` (of -score, chart about the pose's sensor
-   *  origin) leaves unobserved to `anchor`'s value; returns their count. */
-  int moveUnobservedTo(const Eigen::Isometry3d& anchor, const Matrix6d& hessian_f,
-                       Eigen::Isometry3d* pose) const;
   /** Reorders points_ so that points in the same voxel at `pose` are consecutive. */
   void groupSourceByVoxel(const NdtVoxelMap& map, const Eigen::Isometry3d& pose);
 
