@@ -261,7 +261,8 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(test_core ins_ndt_fdie_gnss_only ins_ndt_fdie_ndt_matcher ins_ndt_fdie_ins_gnss_filter
     ins_ndt_fdie_fdie_arbitrator)
 
-  catkin_add_gtest(test_plugin_kernel test/unit/test_plugin_kernel.cpp test/unit/echo_plugin.cpp)
+  catkin_add_gtest(test_plugin_kernel test/unit/test_plugin_kernel.cpp
+    test/unit/test_pipeline_graph.cpp test/unit/echo_plugin.cpp test/unit/relay_plugin.cpp)
   target_link_libraries(test_plugin_kernel ins_ndt_fdie_core gtest_main)
   target_compile_definitions(test_plugin_kernel PRIVATE ${test_definitions})
   add_dependencies(test_plugin_kernel ins_ndt_fdie_gnss_only)

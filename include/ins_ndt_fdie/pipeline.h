@@ -5,7 +5,9 @@
 #include <ins_ndt_fdie/sensor_source.h>
 #include <ins_ndt_fdie/trajectory.h>
 
+#include <deque>
 #include <functional>
+#include <memory>
 #include <map>
 #include <string>
 #include <vector>
@@ -16,8 +18,15 @@ struct PluginSpec {
   std::string module;      ///< e.g. libins_ndt_fdie_gnss_only.so
   std::string class_name;  ///< e.g. ins_ndt_fdie::GnssOnly
   std::string name;        ///< instance name (defaults to class_name)
+  /** Whose events the plugin receives: kSensorsNode and/or other plugins' names, in any
+   *  order (cycles allowed). The file's `observes` list, else the sensors and every plugin
+   *  listed before this one. */
+  std::vector<std::string> observes;
   mrpt::containers::yaml params = mrpt::containers::yaml::Map();  ///< merged: file + inline keys
 };
+
+/** The name under which a pipeline file's `observes` lists refer to the data source. */
+inline constexpr const char* kSensorsNode = "sensors";
 
 /** The parsed pipeline file. */
 struct PipelineConfig {
@@ -52,6 +61,16 @@ class SolutionRecorder : public mrpt::system::CObserver {
 /** Progress callback: fraction in [0, 1] of the source's time span. */
 using ProgressCallback = std::function<void(double fraction)>;
 
+/**
+ * The plugins of a pipeline file connected as its explicit graph: each plugin receives the
+ * events of the nodes it observes (PluginSpec::observes). Delivery is synchronous and
+ * deterministic: what a plugin publishes is queued and delivered, in publication order and to
+ * its observers in the file's plugin order, after the handler that published it returns; the
+ * queue is drained before the next source message. So a cycle (filter -> matcher -> FDE ->
+ * filter) delivers each event once to each observer and never recurses; a cascade that does
+ * not settle (more than max_events_per_input events for one source message) is an error that
+ * names the plugins.
+ */
 class Pipeline {
  public:
   /** Loads modules, creates and initializes every plugin; throws on any error. */
@@ -69,20 +88,28 @@ class Pipeline {
   const SolutionRecorder& recorder() const { return recorder_; }
   /** Counts of messages delivered by stream. */
   const std::map<std::string, size_t>& deliveredByRole() const { return delivered_; }
+  /** Events published by each plugin (by instance name). */
+  const std::map<std::string, size_t>& publishedByPlugin() const { return published_; }
+
+  /** Events one source message may cause before the cascade counts as runaway. */
+  static constexpr size_t kMaxEventsPerInput = 100000;
 
  private:
+  class OutputTap;
   void publish(const SensorMessage& msg);
+  /** Queues an event of node `sender` (0 = sensors, i + 1 = plugin i) for its observers. */
+  void enqueue(size_t sender, const mrpt::system::mrptEvent& e);
+  /** Delivers queued events until the queue is empty (the cascade of one input). */
+  void drain();
 
   PipelineConfig config_;
   PipelineContext context_;
   std::vector<PluginBase::Ptr> plugins_;
   SolutionRecorder recorder_;
-  std::map<std::string, size_t> delivered_;
-
-  /** The sensor side: publishes source messages to the plugins. */
-  struct SourcePublisher : public mrpt::system::CObservable {
-    using mrpt::system::CObservable::publishEvent;
-  } source_publisher_;
+  std::map<std::string, size_t> delivered_, published_;
+  std::vector<std::vector<size_t>> observers_of_;  ///< node -> indices of observing plugins
+  std::vector<std::unique_ptr<OutputTap>> taps_;   ///< one per plugin
+  std::deque<std::pair<size_t, std::shared_ptr<const TimedEvent>>> queue_;
 };
 
 }  // namespace ins_ndt_fdie

@@ -54,6 +54,10 @@ class PluginBase : public mrpt::rtti::CObject,
   /** The defaults of the plugin's Params as YAML (what `ins_ndt_fdie params` prints). */
   virtual mrpt::containers::yaml defaultParams() const = 0;
 
+  /** Hands one event to the plugin's typed handlers (what a pipeline or a nodelet host calls
+   *  for each event the plugin observes). */
+  void deliver(const mrpt::system::mrptEvent& e) { OnEvent(e); }
+
   /** The instance name in logs and outputs (defaults to the class name). */
   const std::string& name() const { return name_; }
   void setName(const std::string& name);
@@ -69,6 +73,8 @@ class PluginBase : public mrpt::rtti::CObject,
   virtual void onNavState(const NavStateEvent&) {}
   virtual void onNavSolution(const NavSolutionEvent&) {}
   virtual void onScanMatch(const ScanMatchEvent&) {}
+  virtual void onFdieDecision(const FdieDecisionEvent&) {}
+  virtual void onIntegrity(const IntegrityEvent&) {}
   /** End of input: offline solutions (e.g. an RTS smoother) publish here. */
   virtual void onEndOfData(const EndOfDataEvent&) {}
 

@@ -101,7 +101,15 @@ struct ScanMatch {
   Time t = 0.0;                                           ///< scan start (the pose's time)
   Eigen::Isometry3d body_in_map = Eigen::Isometry3d::Identity();  ///< registered body pose
   Eigen::Isometry3d prior_body_in_map = Eigen::Isometry3d::Identity();
-  Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Identity();  ///< [v w]
+  /** Of the pose as an estimate of the truth, [v w] (translation, small rotation) in map axes
+   *  at the body origin: what the FDE compares with the INS/GNSS covariance. */
+  Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Identity();
+  /** The registration's own (Laplace) covariance against the window, same axes: the error of
+   *  the scan relative to the window's scans, from which relative motions are weighted. */
+  Eigen::Matrix<double, 6, 6> registration_covariance = Eigen::Matrix<double, 6, 6>::Identity();
+  /** Which window the scan was registered in: it changes when the matcher restarts its window,
+   *  so poses of two scans are relative to one map only when their window_id is equal. */
+  int window_id = 0;
   bool matched = false;    ///< registration ran (false for the first scan / empty map)
   bool converged = false;
   std::string reason;      ///< converged | max_iterations | too_few_points | ... | first_scan
@@ -130,6 +138,46 @@ struct ScanMatch {
   /** [ms] process CPU time during the step (all threads: with a background window update
    *  still running, part of the previous scan's update). */
   double total_cpu_ms = 0.0;
+  /** The mapping FDI's branch per channel for the pose the scan entered the window at:
+   *  kept | prior | average | none (no FDI in the pipeline). */
+  std::string fdi_height_branch = "none";
+  std::string fdi_roll_branch = "none";
+};
+
+/** Integrity of one output epoch of a solution (plain data; msg/IntegrityStatus's content). */
+struct IntegrityStatus {
+  Time t = 0.0;
+  std::string solution;    ///< the solution the levels bound
+  bool available = false;  ///< false: no usable covariance, the levels are meaningless
+  std::string reason;      ///< ok | no_solution | position_covariance_<problem> | ...
+  double horizontal_protection_level_m = 0.0;
+  double vertical_protection_level_m = 0.0;
+  double lateral_protection_level_m = 0.0;       ///< across the vehicle's heading (0: not computed)
+  double longitudinal_protection_level_m = 0.0;  ///< along the vehicle's heading (0: not computed)
+  double horizontal_alert_limit_m = 0.0;
+  double vertical_alert_limit_m = 0.0;
+  double lateral_alert_limit_m = 0.0;
+  double longitudinal_alert_limit_m = 0.0;
+  bool horizontal_alert = true;  ///< HPL > HAL (or unavailable)
+  bool vertical_alert = true;    ///< VPL > VAL (or unavailable)
+  bool alert() const { return horizontal_alert || vertical_alert; }
+};
+
+/** One scan's FDE decision (plain data; msg/FdieDecision's content). */
+struct FdieDecision {
+  Time t = 0.0;
+  std::string solution;  ///< the solution the decision was published as (e.g. ndt_fde)
+  std::string choice;    ///< ins_gnss | ins_gnss_lidar | none
+  std::string reason;    ///< why (e.g. ndt_consistent, mahalanobis_test_failed, ndt_unhealthy)
+  std::string detail;    ///< the numbers behind the reason
+  std::string ndt_health;  ///< ok | not_converged:<reason> | low_nvtl | ...
+  bool test_performed = false;
+  double test_statistic = 0.0;  ///< D^2 of the consistency test
+  double test_threshold = 0.0;
+  int test_dof = 0;
+  std::string fdi_height_branch = "none";  ///< the mapping FDI's branch (see ScanMatch)
+  std::string fdi_roll_branch = "none";
+  bool fed_back = false;  ///< the registration was published for the filter to fuse
 };
 
 }  // namespace ins_ndt_fdie

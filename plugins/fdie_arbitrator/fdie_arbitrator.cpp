@@ -62,6 +62,8 @@ void FdieArbitrator::onScanMatch(const ScanMatchEvent& e) {
     return;
   }
   (r.choice == fdie::FdeChoice::kInsGnssLidar ? chose_ndt_ : chose_ins_)++;
+  // The accepted registration, for the plugins that fuse it (the LiDAR-aided filter).
+  if (r.choice == fdie::FdeChoice::kInsGnssLidar) publishEvent(ScanMatchEvent(name(), e.match));
   NavSolution out;
   out.solution = params_.solution_name;
   out.state = r.solution;

@@ -64,20 +64,7 @@ struct OdometryFdeParams {
   }
 };
 
-/** Integrity of one epoch's output (plain data; msg/IntegrityStatus's content). */
-struct IntegrityStatus {
-  Time t = 0.0;
-  std::string solution;    ///< ins_gnss | ins_gnss_lidar | "" (none)
-  bool available = false;  ///< false: no usable covariance, the levels are meaningless
-  std::string reason;      ///< ok | no_solution | position_covariance_<problem>
-  double horizontal_protection_level_m = 0.0;
-  double vertical_protection_level_m = 0.0;
-  double horizontal_alert_limit_m = 0.0;
-  double vertical_alert_limit_m = 0.0;
-  bool horizontal_alert = true;  ///< HPL > HAL (or unavailable)
-  bool vertical_alert = true;    ///< VPL > VAL (or unavailable)
-  bool alert() const { return horizontal_alert || vertical_alert; }
-};
+/** IntegrityStatus is the package-wide type (include/ins_ndt_fdie/types.h). */
 
 /** HPL/VPL from a position covariance (ENU, m^2) with the params' k-factors and limits. */
 IntegrityStatus integrityOf(Time t, const std::string& solution,

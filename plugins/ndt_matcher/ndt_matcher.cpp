@@ -204,6 +204,7 @@ void NdtMatcher::processScan(const LidarScan& scan) {
       logFmt(mrpt::system::LVL_WARN, "scan at %.3f: %.2f m from the prior, window restarted",
              scan.t, deviation_m);
       window_->clear();
+      ++window_id_;
       m.converged = false;
       m.reason = "far_from_prior";
       sensor_pose = sensor_prior;
@@ -215,6 +216,7 @@ void NdtMatcher::processScan(const LidarScan& scan) {
   if (!points.empty()) window_->addScanInBackground(std::move(points), sensor_pose);
   m.window_update_ms += millisecondsSince(update_start);
   m.body_in_map = sensor_pose * sensor_in_body_.inverse();
+  m.window_id = window_id_;
   registered_.add(scan.t, m.body_in_map);
   last_prior_and_registered_ = std::make_pair(*prior, m.body_in_map);
   m.total_ms = millisecondsSince(start);
@@ -327,6 +329,7 @@ Eigen::Isometry3d NdtMatcher::registerScan(const PointCloudXYZ& points,
   m->match_ms = r.time_ms;
   if (!r.converged) return sensor_guess;
   m->covariance = r.covariance;
+  m->registration_covariance = r.covariance;
   return r.pose;
 }
 

@@ -134,6 +134,7 @@ class NdtMatcher : public PluginBase {
   size_t scans_in_ = 0, scans_matched_ = 0, scans_converged_ = 0, scans_idm_ = 0;
   size_t scans_without_prior_ = 0, scans_dropped_ = 0, scans_not_deskewed_ = 0;
   size_t scans_prior_uncertain_ = 0, scans_restarted_ = 0;
+  int window_id_ = 0;  ///< incremented when the window restarts (ScanMatch::window_id)
   double last_total_ms_ = 0.0;
   std::string last_reason_;
 };

@@ -3,6 +3,9 @@
 #include <ins_ndt_fdie/plugin_loader.h>
 #include <ins_ndt_fdie/attitude.h>
 
+#include <ins_ndt_fdie/config.h>
+
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <stdexcept>
@@ -36,6 +39,19 @@ Trajectory SolutionRecorder::trajectory(const std::string& solution, const Datum
   return out;
 }
 
+/** Observes one plugin and queues everything it publishes. */
+class Pipeline::OutputTap : public mrpt::system::CObserver {
+ public:
+  OutputTap(Pipeline& pipeline, size_t node) : pipeline_(pipeline), node_(node) {}
+
+ protected:
+  void OnEvent(const mrpt::system::mrptEvent& e) override { pipeline_.enqueue(node_, e); }
+
+ private:
+  Pipeline& pipeline_;
+  size_t node_;
+};
+
 Pipeline::Pipeline(const PipelineConfig& config, const std::string& output_dir,
                    const std::vector<StaticTransform>& static_transforms)
     : config_(config) {
@@ -43,6 +59,9 @@ Pipeline::Pipeline(const PipelineConfig& config, const std::string& output_dir,
   context_.config_dir = std::filesystem::path(config.path).parent_path().string();
   context_.output_dir = output_dir;
   if (config.datum_source == "file") context_.datum = Datum::fromFile(config.datum_file);
+  std::map<std::string, size_t> node_by_name{{kSensorsNode, 0}};
+  for (size_t i = 0; i < config.plugins.size(); ++i) node_by_name[config.plugins[i].name] = i + 1;
+  observers_of_.resize(config.plugins.size() + 1);
   for (const PluginSpec& spec : config.plugins) {
     PluginBase::Ptr plugin = createPlugin(spec.class_name, spec.module);
     plugin->setName(spec.name);
@@ -52,15 +71,55 @@ Pipeline::Pipeline(const PipelineConfig& config, const std::string& output_dir,
       throw std::runtime_error(config.path + ": plugin '" + spec.name + "' (" + spec.class_name +
                                "): " + e.what());
     }
-    // Every plugin sees the sensors and every plugin before it; the recorder sees all plugins.
-    plugin->observeBegin(source_publisher_);
-    for (auto& upstream : plugins_) plugin->observeBegin(*upstream);
+    const size_t index = plugins_.size();
+    for (const std::string& observed : spec.observes) {
+      const auto node = node_by_name.find(observed);
+      if (node == node_by_name.end() || node->second == index + 1)
+        throw ConfigError(config.path + ": plugin '" + spec.name + "': observes '" + observed +
+                          "', which is not " + kSensorsNode + " or another plugin's name");
+      observers_of_[node->second].push_back(index);
+    }
+    taps_.push_back(std::make_unique<OutputTap>(*this, index + 1));
+    taps_.back()->observeBegin(*plugin);
     recorder_.observeBegin(*plugin);
     plugins_.push_back(plugin);
   }
+  // Within one node's observers, the file's plugin order (what a delivery loop visits).
+  for (auto& observers : observers_of_) std::sort(observers.begin(), observers.end());
 }
 
 Pipeline::~Pipeline() = default;
+
+void Pipeline::enqueue(size_t sender, const mrpt::system::mrptEvent& e) {
+  const auto* timed = dynamic_cast<const TimedEvent*>(&e);
+  if (timed == nullptr)
+    throw std::logic_error("plugin '" + plugins_[sender - 1]->name() +
+                           "' published an event that is not a TimedEvent");
+  if (sender > 0) ++published_[plugins_[sender - 1]->name()];
+  if (!observers_of_[sender].empty()) queue_.emplace_back(sender, timed->clone());
+}
+
+void Pipeline::drain() {
+  std::vector<size_t> delivered_by_sender(observers_of_.size(), 0);
+  size_t delivered = 0;
+  while (!queue_.empty()) {
+    const auto [sender, event] = std::move(queue_.front());
+    queue_.pop_front();
+    for (size_t observer : observers_of_[sender]) plugins_[observer]->deliver(*event);
+    ++delivered_by_sender[sender];
+    if (++delivered <= kMaxEventsPerInput) continue;
+    queue_.clear();
+    std::string senders;  // the plugins that produced most of the cascade
+    for (size_t node = 1; node < delivered_by_sender.size(); ++node)
+      if (delivered_by_sender[node] * 100 > delivered)
+        senders += " '" + plugins_[node - 1]->name() + "'";
+    throw std::runtime_error(config_.path + ": one input caused more than " +
+                             std::to_string(kMaxEventsPerInput) + " events: the plugins" +
+                             senders +
+                             " keep answering each other (a cycle in 'observes' that does not "
+                             "settle)");
+  }
+}
 
 void Pipeline::publish(const SensorMessage& msg) {
   ++delivered_[msg.stream];
@@ -68,18 +127,19 @@ void Pipeline::publish(const SensorMessage& msg) {
       [this](const auto& payload) {
         using T = std::decay_t<decltype(payload)>;
         if constexpr (std::is_same_v<T, ImuSample>) {
-          source_publisher_.publishEvent(ImuEvent(payload));
+          enqueue(0, ImuEvent(payload));
         } else if constexpr (std::is_same_v<T, GnssFix>) {
-          source_publisher_.publishEvent(GnssFixEvent(payload));
+          enqueue(0, GnssFixEvent(payload));
         } else if constexpr (std::is_same_v<T, GnssVelocity>) {
-          source_publisher_.publishEvent(GnssVelocityEvent(payload));
+          enqueue(0, GnssVelocityEvent(payload));
         } else if constexpr (std::is_same_v<T, WheelSpeed>) {
-          source_publisher_.publishEvent(WheelSpeedEvent(payload));
+          enqueue(0, WheelSpeedEvent(payload));
         } else {
-          source_publisher_.publishEvent(LidarScanEvent(payload));
+          enqueue(0, LidarScanEvent(payload));
         }
       },
       msg.payload);
+  drain();
 }
 
 void Pipeline::run(SensorSource& source, const ProgressCallback& progress) {
@@ -96,7 +156,13 @@ void Pipeline::run(SensorSource& source, const ProgressCallback& progress) {
     }
     if (progress && span_known) progress((last_stamp - t_begin) / (t_end - t_begin));
   }
-  source_publisher_.publishEvent(EndOfDataEvent(last_stamp));
+  // Every plugin learns that the data ended, whatever it observes, in the file's order; what
+  // one publishes then (e.g. the RTS solution) reaches its observers before the next is told.
+  const EndOfDataEvent end(last_stamp);
+  for (auto& plugin : plugins_) {
+    plugin->deliver(end);
+    drain();
+  }
   if (progress) progress(1.0);
 }
 

@@ -58,11 +58,18 @@ TopicMap parseInputs(const yaml& node, const std::string& where) {
 }
 
 PluginSpec parsePlugin(const yaml& node, const std::string& where, const fs::path& config_dir) {
-  requireKnownKeys(node, {"module", "class_name", "name", "params"}, where);
+  requireKnownKeys(node, {"module", "class_name", "name", "observes", "params"}, where);
   PluginSpec spec;
   spec.module = optionalText(node, "module", "");
   spec.class_name = requiredText(node, "class_name", where);
   spec.name = optionalText(node, "name", spec.class_name);
+  if (node.has("observes")) {
+    if (!node["observes"].isSequence())
+      throw ConfigError(where + ".observes: expected a list of '" + kSensorsNode +
+                        "' and plugin names");
+    for (const auto& observed : node["observes"].asSequence())
+      spec.observes.push_back(observed.as<std::string>());
+  }
   if (!node.has("params")) return spec;
   yaml params(node["params"].node());  // a copy: the file key is removed below
   if (params.isNullNode()) return spec;
@@ -75,6 +82,49 @@ PluginSpec parsePlugin(const yaml& node, const std::string& where, const fs::pat
   }
   spec.params = mergeYamlMaps(base, params);
   return spec;
+}
+
+/**
+ * Checks the graph of the plugins' `observes` lists (names exist, none twice, no plugin
+ * observing itself: its own output would come back to it forever) and fills the default of
+ * the plugins without one: the sensors and every plugin listed before.
+ */
+void connectGraph(std::vector<PluginSpec>& plugins, const std::vector<bool>& observes_given,
+                  const std::string& path) {
+  std::vector<std::string> names;
+  for (size_t i = 0; i < plugins.size(); ++i) {
+    const std::string where = path + ": plugins[" + std::to_string(i) + "]";
+    if (plugins[i].name == kSensorsNode)
+      throw ConfigError(where + ".name: '" + kSensorsNode + "' names the data source");
+    if (std::find(names.begin(), names.end(), plugins[i].name) != names.end())
+      throw ConfigError(where + ".name: '" + plugins[i].name +
+                        "' is the name of an earlier plugin (names must be unique)");
+    names.push_back(plugins[i].name);
+  }
+  for (size_t i = 0; i < plugins.size(); ++i) {
+    PluginSpec& spec = plugins[i];
+    const std::string where = path + ": plugins[" + std::to_string(i) + "].observes";
+    if (!observes_given[i]) {
+      spec.observes = {kSensorsNode};
+      for (size_t j = 0; j < i; ++j) spec.observes.push_back(plugins[j].name);
+      continue;
+    }
+    std::vector<std::string> seen;
+    for (const std::string& observed : spec.observes) {
+      if (observed == spec.name)
+        throw ConfigError(where + ": plugin '" + spec.name +
+                          "' cannot observe itself (its output would come back to it forever)");
+      if (observed != kSensorsNode &&
+          std::find(names.begin(), names.end(), observed) == names.end()) {
+        std::string known = kSensorsNode;
+        for (const auto& n : names) known += ", " + n;
+        throw ConfigError(where + ": unknown node '" + observed + "'; known: {" + known + "}");
+      }
+      if (std::find(seen.begin(), seen.end(), observed) != seen.end())
+        throw ConfigError(where + ": '" + observed + "' is listed twice");
+      seen.push_back(observed);
+    }
+  }
 }
 
 }  // namespace
@@ -112,9 +162,14 @@ PipelineConfig PipelineConfig::fromYaml(const yaml& y, const std::string& path) 
   if (!y.has("plugins") || !y["plugins"].isSequence() || y["plugins"].asSequence().empty())
     throw ConfigError(path + ": key 'plugins' is required (a non-empty list)");
   const auto& plugins = y["plugins"].asSequence();
-  for (size_t i = 0; i < plugins.size(); ++i)
-    c.plugins.push_back(parsePlugin(yaml(plugins[i]),
-                                    path + ": plugins[" + std::to_string(i) + "]", config_dir));
+  std::vector<bool> observes_given;
+  for (size_t i = 0; i < plugins.size(); ++i) {
+    const yaml node(plugins[i]);
+    c.plugins.push_back(
+        parsePlugin(node, path + ": plugins[" + std::to_string(i) + "]", config_dir));
+    observes_given.push_back(node.isMap() && node.has("observes"));
+  }
+  connectGraph(c.plugins, observes_given, path);
   return c;
 }
 

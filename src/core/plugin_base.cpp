@@ -31,6 +31,8 @@ void PluginBase::OnEvent(const mrpt::system::mrptEvent& e) {
   if (auto* state = e.getAs<NavStateEvent>()) return onNavState(*state);
   if (auto* solution = e.getAs<NavSolutionEvent>()) return onNavSolution(*solution);
   if (auto* match = e.getAs<ScanMatchEvent>()) return onScanMatch(*match);
+  if (auto* decision = e.getAs<FdieDecisionEvent>()) return onFdieDecision(*decision);
+  if (auto* integrity = e.getAs<IntegrityEvent>()) return onIntegrity(*integrity);
   if (auto* end = e.getAs<EndOfDataEvent>()) return onEndOfData(*end);
 }
 
