@@ -141,6 +141,8 @@ add_library(ins_ndt_fdie_ins SHARED
   plugins/ins_gnss_filter/ins_state.cpp
   plugins/ins_gnss_filter/measurement_models.cpp
   plugins/ins_gnss_filter/noise_scale_estimator.cpp
+  plugins/ins_gnss_filter/pose_clones.cpp
+  plugins/ins_gnss_filter/relative_pose_model.cpp
   plugins/ins_gnss_filter/rts_smoother.cpp
   plugins/ins_gnss_filter/stationarity_detector.cpp
   plugins/ins_gnss_filter/strapdown.cpp)
@@ -296,7 +298,9 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(test_sim_outputs ins_ndt_fdie ins_ndt_fdie_gnss_only ins_ndt_fdie_ins_gnss_filter
     ins_ndt_fdie_bench_ins_urbannav)
 
-  catkin_add_gtest(test_ins_gnss_filter test/unit/test_ins_gnss_filter.cpp)
+  catkin_add_gtest(test_ins_gnss_filter test/unit/test_ins_gnss_filter.cpp
+    test/unit/test_pose_clones.cpp)
+  target_include_directories(test_ins_gnss_filter PRIVATE src/sim)
   target_link_libraries(test_ins_gnss_filter ins_ndt_fdie_ins ins_ndt_fdie_sim gtest_main)
   target_compile_definitions(test_ins_gnss_filter PRIVATE ${test_definitions})
 

@@ -21,6 +21,7 @@ filter:
   gate_constraints: false
   gate_gnss_position: true
   gate_gnss_velocity: true
+  gate_lidar_motion: true
   gate_pose: true
   gate_vehicle_speed: true
   gnss_covariance_scale: 1
@@ -63,6 +64,7 @@ filter:
   lockout_rejection_count: 5
   max_decision_records: 1000000
   max_measurement_latency_s: 0.2
+  max_pose_clones: 8
   nhc_min_speed_mps: 0.5
   nhc_sigma_lateral_mps: 0.1
   nhc_sigma_vertical_mps: 0.1
@@ -98,6 +100,11 @@ fuse_lidar_pose: false
 gnss_frame: gnss_link
 imu_frame: base_link
 initial_state_from_reference: ''
+lidar_motion_covariance_scale: 1
+lidar_motion_max_interval_s: 0.5
+lidar_motion_min_sigma_deg: 0.05
+lidar_motion_min_sigma_m: 0.01
+lidar_motion_source: ''
 lidar_pose_min_sigma_deg: 0.1
 lidar_pose_min_sigma_m: 0.05
 lidar_pose_source: ''

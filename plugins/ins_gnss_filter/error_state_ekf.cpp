@@ -25,6 +25,8 @@ const char* toString(UpdateKind kind) {
       return "vehicle_speed";
     case UpdateKind::kPose:
       return "pose";
+    case UpdateKind::kLidarMotion:
+      return "lidar_motion";
     case UpdateKind::kGnssHorizontal:
       return "gnss_horizontal";
     case UpdateKind::kGnssVertical:
@@ -114,6 +116,7 @@ CovarianceMatrix transitionSandwich(const CovarianceMatrix& phi, const Covarianc
 
 void ErrorStateEkf::setCovariance(const CovarianceMatrix& covariance) {
   covariance_ = 0.5 * (covariance + covariance.transpose());
+  clones_.clear();  // their correlation with the replaced covariance is unknown
 }
 
 void ErrorStateEkf::accumulateStep(const InsState& state, const StrapdownStepInfo& step) {
@@ -131,6 +134,7 @@ CovarianceMatrix ErrorStateEkf::propagateCovariance() {
   p_plus_q.diagonal() += half_q;
   covariance_ = transitionSandwich(phi, p_plus_q);
   covariance_.diagonal() += half_q;
+  clones_.propagate(phi);
   return phi;
 }
 
@@ -220,6 +224,7 @@ UpdateDecision ErrorStateEkf::update(const Measurement& m, Time t, bool gated, I
   // Joseph form P+ = (I - KH) P (I - KH)^T + K R K^T, valid for any gain (also the inflated
   // re-admission), evaluated expanded as P - K(HP) - (K(HP))^T + K S K^T: O(n² m) instead of
   // two dense n³ products, symmetric by construction.
+  clones_.correctForStateUpdate(m.jacobian, hp, llt, m.innovation);  // uses P before the update
   const CovarianceMatrix khp = gain.lazyProduct(hp);
   const Eigen::Matrix<double, kStateCount, Eigen::Dynamic, 0, kStateCount, kMaxMeasurementDim>
       gain_s = gain.lazyProduct(s);
@@ -236,6 +241,55 @@ void ErrorStateEkf::inflateNavigationCovariance(double factor) {
   covariance_.topLeftCorner<kNav, kNav>() *= factor;
   covariance_.topRightCorner<kNav, kStateCount - kNav>() *= root;
   covariance_.bottomLeftCorner<kStateCount - kNav, kNav>() *= root;
+  clones_.scaleNavigationColumns(kNav, root);
+}
+
+UpdateDecision ErrorStateEkf::updateClones(UpdateKind kind, const Eigen::VectorXd& innovation,
+                                           const Eigen::MatrixXd& jacobian,
+                                           const Eigen::MatrixXd& noise, Time t, bool gated,
+                                           InsState& state) {
+  UpdateDecision decision;
+  decision.t = t;
+  decision.kind = kind;
+  decision.dim = static_cast<int>(innovation.size());
+  decision.threshold = thresholds_.at(decision.dim);
+  if (!innovation.allFinite() || !jacobian.allFinite() || !noise.allFinite() ||
+      jacobian.cols() != static_cast<Eigen::Index>(kCloneDim * clones_.size())) {
+    decision.reason = DecisionReason::kRejectedInvalid;
+    decision.lambda = std::numeric_limits<double>::quiet_NaN();
+    return decision;
+  }
+  PoseClones::CloneUpdate prepared = clones_.prepare(jacobian, noise);
+  Eigen::LLT<Eigen::MatrixXd> llt(prepared.s);
+  if (llt.info() != Eigen::Success) {
+    decision.reason = DecisionReason::kRejectedNumerical;
+    return decision;
+  }
+  decision.lambda = innovation.dot(llt.solve(innovation));
+  bool inflate_covariance = false;  // not applied: the clones' covariance would need it too
+  decision.reason = gateDecision(kind, t, gated, decision.lambda, decision.threshold,
+                                 (prepared.s - noise).trace(), decision.r_inflation,
+                                 inflate_covariance);
+  if (decision.reason == DecisionReason::kRejectedChi2) return decision;
+  if (decision.r_inflation != 1.0 || inflate_covariance) {
+    const double r_inflation =
+        inflate_covariance ? std::max(decision.r_inflation, decision.lambda / decision.threshold)
+                           : decision.r_inflation;
+    decision.r_inflation = r_inflation;
+    prepared = clones_.prepare(jacobian, r_inflation * noise);
+    llt.compute(prepared.s);
+    if (llt.info() != Eigen::Success) {
+      decision.reason = DecisionReason::kRejectedNumerical;
+      return decision;
+    }
+  }
+  decision.accepted = true;
+  Eigen::VectorXd correction;
+  const Eigen::MatrixXd state_gain = clones_.applyUpdate(prepared, llt, innovation, correction);
+  CovarianceMatrix updated = covariance_ - state_gain * prepared.h_cross;
+  covariance_ = 0.5 * (updated + updated.transpose());
+  injectErrorState(ErrorVector(correction), state);
+  return decision;
 }
 
 double ErrorStateEkf::gateCovarianceInflation(const Measurement& m, double threshold) const {

@@ -3,6 +3,7 @@
 
 #include "error_dynamics.h"
 #include "ins_state.h"
+#include "pose_clones.h"
 
 #include <array>
 #include <limits>
@@ -23,6 +24,7 @@ enum class UpdateKind : int {
   kPose,
   kGnssHorizontal,  ///< north, east rows of a fix (gnss_position_test: horizontal_vertical)
   kGnssVertical,    ///< down row of a fix
+  kLidarMotion,     ///< relative pose between two cloned poses (LiDAR registration)
   kCount
 };
 const char* toString(UpdateKind kind);
@@ -131,6 +133,19 @@ class ErrorStateEkf {
    */
   UpdateDecision update(const Measurement& measurement, Time t, bool gated, InsState& state);
 
+  /**
+   * Gate and update with a measurement of the cloned poses only (jacobian: dim x 6 n clones):
+   * x is corrected through its cross-covariance with the clones. Same gate and lock-out
+   * guard as update().
+   */
+  UpdateDecision updateClones(UpdateKind kind, const Eigen::VectorXd& innovation,
+                              const Eigen::MatrixXd& jacobian, const Eigen::MatrixXd& noise,
+                              Time t, bool gated, InsState& state);
+
+  /** The cloned past poses, part of the augmented covariance (cleared by setCovariance). */
+  PoseClones& clones() { return clones_; }
+  const PoseClones& clones() const { return clones_; }
+
   /** False on NaN/Inf anywhere, negative variances or a failed Cholesky factorization. */
   bool covarianceHealthy() const;
   /** The cheap part of covarianceHealthy() (no factorization), for use after every update. */
@@ -164,6 +179,7 @@ class ErrorStateEkf {
   ErrorVector continuous_noise_;
   TransitionAccumulator accumulator_;
   CovarianceMatrix covariance_ = CovarianceMatrix::Identity();
+  PoseClones clones_;
   std::array<double, kMaxMeasurementDim + 1> thresholds_{};
   std::array<LockoutState, static_cast<int>(UpdateKind::kCount)> lockout_{};
 };

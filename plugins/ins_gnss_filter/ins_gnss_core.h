@@ -4,6 +4,7 @@
 #include "error_state_ekf.h"
 #include "frame_boundary.h"
 #include "initial_alignment.h"
+#include "relative_pose_model.h"
 #include "ins_gnss_params.h"
 #include "rts_smoother.h"
 #include "stationarity_detector.h"
@@ -30,6 +31,12 @@ struct FilterCounters {
   long velocities_nonfinite_skipped = 0;
   long speeds_nonfinite_skipped = 0;
   long poses_invalid_skipped = 0;
+  long pose_clones = 0;                 ///< past poses cloned for relative measurements
+  long pose_clones_late_skipped = 0;    ///< requested for a time the filter had passed
+  long pose_clones_dropped = 0;         ///< beyond max_pose_clones (the oldest)
+  long lidar_motions_fused = 0;
+  long lidar_motions_rejected = 0;      ///< by the chi² gate
+  long lidar_motions_without_clone = 0; ///< a pose of the pair was never cloned (or dropped)
   long measurements_before_initialization = 0;  ///< pose / speed before alignment: not used
   long measurements_too_old_dropped = 0;
   long updates_accepted = 0;
@@ -48,7 +55,7 @@ struct DivergenceReport {
 
 /** A measurement waiting for the IMU to reach its time stamp. */
 struct PendingMeasurement {
-  enum class Type { kGnssFix, kGnssVelocity, kVehicleSpeed, kPose };
+  enum class Type { kGnssFix, kGnssVelocity, kVehicleSpeed, kPose, kPoseClone };
   Type type = Type::kGnssFix;
   Time t = 0.0;
   GnssFix fix;
@@ -103,6 +110,22 @@ class InsGnssCore {
                 const Eigen::Quaterniond& q_enu_from_flu,
                 const Eigen::Matrix<double, 6, 6>& covariance_map);
 
+  /**
+   * Clones the pose at t (the start of a LiDAR scan) when the IMU reaches t, so that a later
+   * relative measurement involving t can be fused exactly (see PoseClones). A t the filter has
+   * already passed is skipped (counted).
+   */
+  void requestPoseClone(Time t);
+  /**
+   * The relative pose of the body from t_from to t_to (both cloned), e.g. an accepted LiDAR
+   * registration of the scan at t_to against a window holding the scan at t_from. Fused now,
+   * whatever the filter's time: the clones carry the correlation with the current state.
+   * Clones older than t_to are dropped afterwards. Returns the decision (none when a clone is
+   * missing: counted).
+   */
+  std::optional<UpdateDecision> fuseLidarMotion(Time t_from, Time t_to,
+                                                const RelativePose& measured);
+
   bool isInitialized() const { return initialized_; }
   std::optional<NavState> navState() const;
   /** Interpolated from the state history (position/velocity linear, attitude slerp). */
@@ -140,8 +163,13 @@ class InsGnssCore {
   void queue(Pending pending);
   void applyDueMeasurements(Time up_to);
   void applyMeasurement(const Pending& pending);
+  /** Clones the current pose (the IMU is at the requested time; P flushed). */
+  void addPoseClone();
   /** noise_scale: the adaptive scale already applied to m's R (recorded in the decision). */
   UpdateDecision fuse(const Measurement& m, Time t, bool gate_this_kind, double noise_scale = 1.0);
+  /** Runs `update` (an EKF update, gated or not) with the bookkeeping of every update: the
+   *  decision record, counters, the forward pass for RTS and the divergence checks. */
+  UpdateDecision fuseWith(bool gated, const std::function<UpdateDecision(bool gated)>& update);
   /** fuse() with R scaled by the estimator (gnss_noise_scale_adaptive), which then learns
    *  from this epoch unless the gate re-admitted it after a lock-out or the vehicle stands. */
   void fuseWithNoiseScale(Measurement m, Time t, bool gate_this_kind,

@@ -107,6 +107,61 @@ void InsGnssCore::fusePose(Time t, const Eigen::Vector3d& position_enu_m,
   queue(p);
 }
 
+void InsGnssCore::requestPoseClone(Time t) {
+  if (!std::isfinite(t)) return;
+  if (!initialized_) {
+    ++counters_.measurements_before_initialization;
+    return;
+  }
+  if (t < state_.t) {
+    ++counters_.pose_clones_late_skipped;
+    return;
+  }
+  Pending p;
+  p.type = Pending::Type::kPoseClone;
+  p.t = t;
+  if (t == state_.t) {
+    applyMeasurement(p);
+    return;
+  }
+  auto it = pending_.end();
+  while (it != pending_.begin() && (it - 1)->t > p.t) --it;
+  pending_.insert(it, std::move(p));
+}
+
+void InsGnssCore::addPoseClone() {
+  PoseClones& clones = ekf_.clones();
+  clones.add(state_, ekf_.covariance());
+  ++counters_.pose_clones;
+  while (static_cast<int>(clones.size()) > params_.max_pose_clones) {
+    clones.remove(0);
+    ++counters_.pose_clones_dropped;
+  }
+}
+
+std::optional<UpdateDecision> InsGnssCore::fuseLidarMotion(Time t_from, Time t_to,
+                                                           const RelativePose& measured) {
+  constexpr double kSameStamp_s = 1e-6;
+  PoseClones& clones = ekf_.clones();
+  const int from = clones.indexOf(t_from, kSameStamp_s);
+  const int to = clones.indexOf(t_to, kSameStamp_s);
+  if (!initialized_ || from < 0 || to < 0 || from == to) {
+    ++counters_.lidar_motions_without_clone;
+    return std::nullopt;
+  }
+  flushCovariance();  // P_xx and P_cx at the filter's time
+  if (!initialized_) return std::nullopt;
+  const CloneMeasurement m = relativePoseMeasurement(clones, from, to, measured);
+  const UpdateDecision decision =
+      fuseWith(params_.fault_isolation_enabled && params_.gate_lidar_motion, [&](bool gated) {
+        return ekf_.updateClones(UpdateKind::kLidarMotion, m.innovation, m.jacobian, m.noise,
+                                 t_to, gated, state_);
+      });
+  ++(decision.accepted ? counters_.lidar_motions_fused : counters_.lidar_motions_rejected);
+  while (!clones.empty() && clones.clones().front().t < t_to - kSameStamp_s) clones.remove(0);
+  return decision;
+}
+
 void InsGnssCore::queue(Pending pending) {
   if (pending.t < state_.t - params_.max_measurement_latency_s) {
     ++counters_.measurements_too_old_dropped;
@@ -188,6 +243,9 @@ void InsGnssCore::applyMeasurement(const Pending& p) {
            params_.gate_vehicle_speed);
       break;
     }
+    case Pending::Type::kPoseClone:
+      addPoseClone();
+      break;
     case Pending::Type::kPose:
       fuse(map_frame_->poseMeasurementFromMap(at, p.pose_position_enu_m, p.pose_q_enu_from_flu,
                                               p.pose_covariance_map),
@@ -252,15 +310,23 @@ void InsGnssCore::fuseWithNoiseScale(Measurement m, Time t, bool gate_this_kind,
 
 UpdateDecision InsGnssCore::fuse(const Measurement& m, Time t, bool gate_this_kind,
                                  double noise_scale) {
-  const bool gated = params_.fault_isolation_enabled && gate_this_kind;
+  return fuseWith(params_.fault_isolation_enabled && gate_this_kind,
+                  [&](bool gated) {
+                    UpdateDecision decision = ekf_.update(m, t, gated, state_);
+                    decision.noise_scale = noise_scale;
+                    return decision;
+                  });
+}
+
+UpdateDecision InsGnssCore::fuseWith(bool gated,
+                                     const std::function<UpdateDecision(bool gated)>& update) {
   std::optional<InsState> before;
   std::optional<CovarianceMatrix> covariance_before;
   if (params_.store_forward_pass) {
     before = state_;
     covariance_before = ekf_.covariance();
   }
-  UpdateDecision decision = ekf_.update(m, t, gated, state_);
-  decision.noise_scale = noise_scale;
+  const UpdateDecision decision = update(gated);
   recordDecision(decision);
   if (!decision.accepted) {
     ++counters_.updates_rejected;

@@ -86,7 +86,45 @@ void InsGnssFilter::onGnssVelocity(const GnssVelocityEvent& e) {
 
 void InsGnssFilter::onWheelSpeed(const WheelSpeedEvent& e) { core_->processWheelSpeed(e.speed); }
 
+void InsGnssFilter::onLidarScan(const LidarScanEvent& e) {
+  if (!params_.lidar_motion_source.empty()) core_->requestPoseClone(e.scan->t);
+}
+
+namespace {
+/** Empty when the covariance can weight a measurement, else what is wrong with it. */
+std::string covarianceProblem(const Eigen::Matrix<double, 6, 6>& c) {
+  if (!c.allFinite()) return "covariance_not_finite";
+  Eigen::LLT<Eigen::Matrix<double, 6, 6>> llt(0.5 * (c + c.transpose()));
+  return llt.info() == Eigen::Success ? "" : "covariance_not_positive_definite";
+}
+}  // namespace
+
+void InsGnssFilter::fuseLidarMotion(const ScanMatch& match) {
+  const auto skip = [this](const std::string& reason) { ++lidar_motion_skips_[reason]; };
+  if (!match.converged) return skip("not_converged");
+  if (!match.body_in_map.matrix().allFinite()) return skip("pose_not_finite");
+  if (const std::string problem = covarianceProblem(match.registration_covariance);
+      !problem.empty())
+    return skip(problem);
+  const std::optional<ScanMatch> anchor = lidar_motion_anchor_;
+  lidar_motion_anchor_ = match;
+  if (!anchor) return skip("first_registration");
+  if (anchor->window_id != match.window_id) return skip("window_restarted");
+  if (!(match.t > anchor->t)) return skip("not_after_previous");
+  if (match.t - anchor->t > params_.lidar_motion_max_interval_s) return skip("interval_too_long");
+  Eigen::Matrix<double, 6, 6> covariance =
+      params_.lidar_motion_covariance_scale * match.registration_covariance;
+  const double min_var_m = std::pow(params_.lidar_motion_min_sigma_m, 2);
+  const double min_var_rad = std::pow(params_.lidar_motion_min_sigma_deg * M_PI / 180.0, 2);
+  for (int i = 0; i < 6; ++i) covariance(i, i) += i < 3 ? min_var_m : min_var_rad;
+  const ins::RelativePose motion =
+      ins::relativePoseFromMap(anchor->body_in_map, match.body_in_map, covariance);
+  if (!core_->fuseLidarMotion(anchor->t, match.t, motion)) skip("pose_not_cloned");
+}
+
 void InsGnssFilter::onScanMatch(const ScanMatchEvent& e) {
+  if (!params_.lidar_motion_source.empty() && e.source == params_.lidar_motion_source)
+    fuseLidarMotion(e.match);
   if (!params_.fuse_lidar_pose || !e.match.converged) return;
   if (!params_.lidar_pose_source.empty() && e.source != params_.lidar_pose_source) return;
   Eigen::Matrix<double, 6, 6> covariance = e.match.covariance;
@@ -171,6 +209,13 @@ HealthReport InsGnssFilter::health() const {
   h.values["lockout_readmissions"] = std::to_string(c.lockout_readmissions);
   h.values["divergences"] = std::to_string(c.divergences);
   h.values["lidar_poses_fused"] = std::to_string(lidar_poses_fused_);
+  h.values["lidar_motions_fused"] = std::to_string(c.lidar_motions_fused);
+  h.values["lidar_motions_rejected"] = std::to_string(c.lidar_motions_rejected);
+  h.values["pose_clones"] = std::to_string(c.pose_clones);
+  h.values["pose_clones_late_skipped"] = std::to_string(c.pose_clones_late_skipped);
+  h.values["pose_clones_dropped"] = std::to_string(c.pose_clones_dropped);
+  for (const auto& [reason, count] : lidar_motion_skips_)
+    h.values["lidar_motions_skipped_" + reason] = std::to_string(count);
   h.values["stationary"] = core_->isStationary() ? "true" : "false";
   if (!core_->isInitialized()) {
     h.level = HealthLevel::kWarn;

@@ -6,6 +6,7 @@
 #include "ins_gnss_core.h"
 
 #include <fstream>
+#include <map>
 #include <memory>
 #include <optional>
 
@@ -23,6 +24,20 @@ struct InsGnssFilterParams {
   std::string lidar_pose_source = "";  ///< ScanMatchEvent source to fuse ("" = any)
   double lidar_pose_min_sigma_m = 0.05;  ///< [m] floor of the fused position sigma
   double lidar_pose_min_sigma_deg = 0.1;  ///< [deg] floor of the fused attitude sigma
+  /**
+   * LiDAR-aided EKF: the ScanMatchEvents of this source (the FDIE arbitrator's accepted
+   * registrations; "" = off) are fused as the relative motion between consecutive ones, the
+   * pose at every LiDAR scan's start being cloned for it (stochastic cloning: exact however
+   * late the registration arrives). The pipeline must connect that plugin to this one
+   * (`observes`).
+   */
+  std::string lidar_motion_source = "";
+  /** [s] Consecutive accepted registrations farther apart are not fused (the later one starts
+   *  a new pair): the window no longer holds the earlier scan. */
+  double lidar_motion_max_interval_s = 0.5;
+  double lidar_motion_covariance_scale = 1.0;  ///< multiplies the registration covariance
+  double lidar_motion_min_sigma_m = 0.01;      ///< [m] floor of each translation sigma
+  double lidar_motion_min_sigma_deg = 0.05;    ///< [deg] floor of each rotation sigma
   bool write_decisions_csv = true;  ///< fault_isolation_<solution>.csv in the output folder
   /** tf frames: a static transform imu_frame <- gnss_frame in the data replaces the filter's
    *  lever_arm_imu_to_gnss_m. */
@@ -41,6 +56,11 @@ struct InsGnssFilterParams {
     v.text("lidar_pose_source", lidar_pose_source);
     v.number("lidar_pose_min_sigma_m", lidar_pose_min_sigma_m, 0.0, 100.0);
     v.number("lidar_pose_min_sigma_deg", lidar_pose_min_sigma_deg, 0.0, 90.0);
+    v.text("lidar_motion_source", lidar_motion_source);
+    v.number("lidar_motion_max_interval_s", lidar_motion_max_interval_s, 0.01, 60.0);
+    v.number("lidar_motion_covariance_scale", lidar_motion_covariance_scale, 1e-6, 1e6);
+    v.number("lidar_motion_min_sigma_m", lidar_motion_min_sigma_m, 0.0, 100.0);
+    v.number("lidar_motion_min_sigma_deg", lidar_motion_min_sigma_deg, 0.0, 90.0);
     v.boolean("write_decisions_csv", write_decisions_csv);
     v.text("imu_frame", imu_frame);
     v.text("gnss_frame", gnss_frame);
@@ -69,6 +89,7 @@ class InsGnssFilter : public PluginBase {
   void onGnssFix(const GnssFixEvent& e) override;
   void onGnssVelocity(const GnssVelocityEvent& e) override;
   void onWheelSpeed(const WheelSpeedEvent& e) override;
+  void onLidarScan(const LidarScanEvent& e) override;
   void onScanMatch(const ScanMatchEvent& e) override;
   void onEndOfData(const EndOfDataEvent& e) override;
 
@@ -78,6 +99,8 @@ class InsGnssFilter : public PluginBase {
   void publishOutputs(Time t);
   void writeDecisions();
   void publishSmoothed();
+  /** The relative motion from the last accepted registration to `match`, if they pair up. */
+  void fuseLidarMotion(const ScanMatch& match);
 
   InsGnssFilterParams params_;
   Datum datum_;
@@ -85,6 +108,8 @@ class InsGnssFilter : public PluginBase {
   std::unique_ptr<std::ofstream> decisions_csv_;
   Time last_nav_state_t_ = -1e300, last_solution_t_ = -1e300;
   size_t solutions_published_ = 0, lidar_poses_fused_ = 0;
+  std::optional<ScanMatch> lidar_motion_anchor_;  ///< the last accepted registration
+  std::map<std::string, size_t> lidar_motion_skips_;  ///< by reason
 };
 
 }  // namespace ins_ndt_fdie

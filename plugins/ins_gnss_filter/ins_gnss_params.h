@@ -98,6 +98,10 @@ struct InsGnssParams {
   bool gate_vehicle_speed = true;
   bool gate_constraints = false;  ///< ZUPT / ZIHR / NHC
   bool gate_pose = true;
+  bool gate_lidar_motion = true;  ///< chi² test of the relative LiDAR poses between clones
+  /** Past poses kept as stochastic clones for relative (LiDAR) measurements; beyond, the
+   *  oldest is dropped (counted). */
+  int max_pose_clones = 8;
 
   // Bookkeeping.
   double max_measurement_latency_s = 0.2;  ///< older measurements are dropped and counted
@@ -194,6 +198,8 @@ struct InsGnssParams {
     v.boolean("gate_vehicle_speed", gate_vehicle_speed);
     v.boolean("gate_constraints", gate_constraints);
     v.boolean("gate_pose", gate_pose);
+    v.boolean("gate_lidar_motion", gate_lidar_motion);
+    v.integer("max_pose_clones", max_pose_clones, 2, 64);
     v.number("max_measurement_latency_s", max_measurement_latency_s, 0.0, 10.0);
     v.number("state_history_s", state_history_s, 0.0, 1e6);
     v.boolean("store_forward_pass", store_forward_pass);

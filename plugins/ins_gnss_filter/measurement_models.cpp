@@ -36,6 +36,8 @@ BodyVelocityJacobian bodyVelocityOfPoint(const InsState& s, const Eigen::Vector3
   return j;
 }
 
+}  // namespace
+
 /** J_r^-1 of SO(3): Log(Exp(a) Exp(d)) = a + J_r^-1(a) d + O(d²). */
 Eigen::Matrix3d inverseRightJacobianSo3(const Eigen::Vector3d& a) {
   const double angle = a.norm();
@@ -45,8 +47,6 @@ Eigen::Matrix3d inverseRightJacobianSo3(const Eigen::Vector3d& a) {
       1.0 / (angle * angle) - (1.0 + std::cos(angle)) / (2.0 * angle * std::sin(angle));
   return Eigen::Matrix3d::Identity() + 0.5 * k + c * k * k;
 }
-
-}  // namespace
 
 Eigen::Vector3d nedDifference_m(const GeodeticRad& from, const GeodeticRad& to) {
   const EarthRadii radii = earthRadii(from.latitude_rad);

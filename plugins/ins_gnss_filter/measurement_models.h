@@ -106,6 +106,9 @@ Measurement poseMeasurement(const InsState& state, const GeodeticRad& position,
                             const Eigen::Quaterniond& q_ned_from_frd,
                             const Eigen::Matrix<double, 6, 6>& covariance_ned);
 
+/** J_r^-1 of SO(3): Log(Exp(a) Exp(d)) = a + J_r^-1(a) d + O(d²). */
+Eigen::Matrix3d inverseRightJacobianSo3(const Eigen::Vector3d& a);
+
 /** NED metres from `from` to `to` (local radii at `from`). */
 Eigen::Vector3d nedDifference_m(const GeodeticRad& from, const GeodeticRad& to);
 
