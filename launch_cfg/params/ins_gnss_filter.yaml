@@ -102,8 +102,8 @@ imu_frame: base_link
 initial_state_from_reference: ''
 lidar_motion_covariance_scale: 1
 lidar_motion_max_interval_s: 0.5
-lidar_motion_min_sigma_deg: 0.05
-lidar_motion_min_sigma_m: 0.01
+lidar_motion_min_sigma_deg: 0.02
+lidar_motion_min_sigma_m: 0.005
 lidar_motion_source: ''
 lidar_pose_min_sigma_deg: 0.1
 lidar_pose_min_sigma_m: 0.05

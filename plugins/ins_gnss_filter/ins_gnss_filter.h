@@ -36,8 +36,8 @@ struct InsGnssFilterParams {
    *  a new pair): the window no longer holds the earlier scan. */
   double lidar_motion_max_interval_s = 0.5;
   double lidar_motion_covariance_scale = 1.0;  ///< multiplies the registration covariance
-  double lidar_motion_min_sigma_m = 0.01;      ///< [m] floor of each translation sigma
-  double lidar_motion_min_sigma_deg = 0.05;    ///< [deg] floor of each rotation sigma
+  double lidar_motion_min_sigma_m = 0.005;     ///< [m] added in quadrature to each translation sigma
+  double lidar_motion_min_sigma_deg = 0.02;    ///< [deg] added in quadrature to each rotation sigma
   bool write_decisions_csv = true;  ///< fault_isolation_<solution>.csv in the output folder
   /** tf frames: a static transform imu_frame <- gnss_frame in the data replaces the filter's
    *  lever_arm_imu_to_gnss_m. */
