@@ -3,6 +3,7 @@
 
 #include "error_state_ekf.h"
 #include "frame_boundary.h"
+#include "gnss_generator.h"
 #include "imu_generator.h"
 #include "ins_gnss_core.h"
 #include "kinematic_trajectory.h"
@@ -13,6 +14,7 @@
 #include <cmath>
 #include <memory>
 #include <optional>
+#include <random>
 
 namespace ins_ndt_fdie {
 namespace {
@@ -260,5 +262,91 @@ TEST(PoseClonesTest, MissingCloneOrBadCovarianceIsCountedNotFused) {
     from_sample = to_sample;
   }
 }
+
+}  // namespace ins_ndt_fdie
+
+namespace ins_ndt_fdie {
+namespace {
+
+/**
+ * 30 s at 10 m/s with a tactical IMU and 10 Hz GNSS (0.5 m, reported as such), a 5 s NLOS
+ * jump of `jump_m` east from t = 12 s; with `aided`, the relative motion between scans every
+ * 0.1 s (the truth's, 5 mm / 0.02 deg noise). Returns the largest 2D error from the jump to
+ * 10 s after it.
+ */
+double largestErrorAroundAJump(bool aided, double jump_m) {
+  const sim::StraightLineTrajectory line(0.0, 40.0, {0.0, 0.0, 0.0}, 0.3, 0.0, 0.0, 10.0, 0.0);
+  sim::ImuGeneratorParams imu_params;
+  imu_params.seed = 5;
+  sim::ImuGenerator imu(kDatum, imu_params);
+  sim::GnssGeneratorParams gnss_params;
+  gnss_params.seed = 6;
+  sim::NlosEvent jump;
+  jump.window = {12.0, 5.0};
+  jump.offset_enu_m = Eigen::Vector3d(jump_m, 0.0, 0.0);
+  gnss_params.scheduled_nlos = {jump};
+  sim::GnssGenerator gnss(kDatum, gnss_params);
+  const std::vector<ImuSample> samples = imu.generate(line, 0.0, 30.0);
+  const std::vector<sim::GnssEpoch> fixes = gnss.generate(line, 0.0, 30.0);
+
+  ins::InsGnssParams params;
+  params.imu_grade = "tactical";
+  params.gate.lockout_readmission = "by_cause";  // as the tactical pipelines
+  ins::InsGnssCore core(params);
+  core.setDatum(kDatum);
+  core.initializeFromReference(line.at(0.0).navState());
+  std::mt19937 random(7);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const double sigma_m = 0.005, sigma_rad = 0.02 * M_PI / 180.0;
+  const auto pose = [&](double t) {
+    Eigen::Isometry3d p = Eigen::Isometry3d::Identity();
+    p.linear() = line.at(t).q_enu_from_flu.toRotationMatrix();
+    p.translation() = line.at(t).position_enu_m;
+    return p;
+  };
+  Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();
+  covariance.diagonal() << Eigen::Vector3d::Constant(sigma_m * sigma_m),
+      Eigen::Vector3d::Constant(sigma_rad * sigma_rad);
+  const ins::MapFrame map(kDatum);
+  size_t g = 0;
+  int last_scan = -1;
+  double largest_m = 0.0;
+  for (size_t i = 0; i < samples.size(); ++i) {
+    const double t = samples[i].t;
+    while (g < fixes.size() && fixes[g].fix.t <= t) core.processGnssFix(fixes[g++].fix);
+    const int scan = static_cast<int>(std::floor(t * 10.0 + 1e-9));
+    if (aided && scan != last_scan && t > 1.0) core.requestPoseClone(0.1 * (scan + 1));
+    core.processImu(samples[i]);
+    if (aided && scan != last_scan && last_scan >= 10) {
+      const double from = 0.1 * last_scan, to = 0.1 * scan;
+      Eigen::Isometry3d measured = pose(to);
+      measured.translation() += sigma_m * Eigen::Vector3d(normal(random), normal(random), normal(random));
+      core.fuseLidarMotion(from, to, ins::relativePoseFromMap(pose(from), measured, covariance));
+    }
+    last_scan = scan;
+    if (t >= 12.0 && t <= 27.0 && core.navState()) {
+      const Eigen::Vector3d e = core.navState()->position_enu_m - line.at(t).position_enu_m;
+      largest_m = std::max(largest_m, e.head<2>().norm());
+    }
+  }
+  return largest_m;
+}
+
+}  // namespace
+
+class AidedFilterNlosTest : public ::testing::TestWithParam<double> {};
+
+TEST_P(AidedFilterNlosTest, LidarMotionsLetTheGateRejectAGnssJump) {
+  const double unaided = largestErrorAroundAJump(false, GetParam());
+  const double aided = largestErrorAroundAJump(true, GetParam());
+  RecordProperty("unaided_max_2d_m", std::to_string(unaided));
+  RecordProperty("aided_max_2d_m", std::to_string(aided));
+  std::printf("[ measured ] %.0f m jump for 5 s: largest 2D error unaided %.2f m, aided %.2f m\n",
+              GetParam(), unaided, aided);
+  EXPECT_LT(aided, 0.5 * unaided);
+  EXPECT_LT(aided, 1.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Jumps, AidedFilterNlosTest, ::testing::Values(5.0, 10.0, 20.0, 40.0));
 
 }  // namespace ins_ndt_fdie
