@@ -13,7 +13,8 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 # ---------------------------------------------------------------------------------------------
 find_package(catkin REQUIRED COMPONENTS
   roscpp rosbag_storage std_msgs sensor_msgs geometry_msgs nav_msgs diagnostic_msgs
-  nodelet pluginlib tf2 tf2_ros tf2_eigen pcl_conversions tf2_msgs)
+  nodelet pluginlib tf2 tf2_ros tf2_eigen pcl_conversions tf2_msgs std_srvs topic_tools
+  message_generation)
 find_package(Eigen3 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(PCL 1.13 REQUIRED COMPONENTS common io registration filters search kdtree)
@@ -24,10 +25,15 @@ list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
 find_package(GeographicLib REQUIRED)
 find_package(octomap REQUIRED)
 
+# Messages (msg/): the plugins' outputs; Octomap.msg has octomap_msgs/Octomap's exact fields.
+add_message_files(FILES NavState.msg ScanMatch.msg IntegrityStatus.msg FdiChannel.msg
+  FdieDecision.msg Octomap.msg)
+generate_messages(DEPENDENCIES std_msgs geometry_msgs)
+
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ins_ndt_fdie_core ins_ndt_fdie_io
-  CATKIN_DEPENDS rosbag_storage sensor_msgs geometry_msgs std_msgs)
+  CATKIN_DEPENDS rosbag_storage sensor_msgs geometry_msgs std_msgs message_runtime)
 
 # ---------------------------------------------------------------------------------------------
 # House rule (DESIGN.md section 2): ROS-free code never includes ROS headers.
@@ -54,6 +60,8 @@ add_library(ins_ndt_fdie_core SHARED
   src/core/evaluation.cpp
   src/core/evaluation_report.cpp
   src/core/geodesy.cpp
+  src/core/input_health.cpp
+  src/core/live_pipeline.cpp
   src/core/odometry_drift.cpp
   src/core/pipeline.cpp
   src/core/pipeline_config.cpp
@@ -80,6 +88,7 @@ add_library(ins_ndt_fdie_io SHARED
   src/io/pcd_file.cpp
   src/io/pointcloud2_decoding.cpp
   src/io/rawlog_source.cpp
+  src/io/sensor_msg_decoding.cpp
   src/io/velodyne_decoding.cpp)
 target_include_directories(ins_ndt_fdie_io PUBLIC include PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(ins_ndt_fdie_io PUBLIC ins_ndt_fdie_core
@@ -187,6 +196,36 @@ ins_ndt_fdie_plugin(fdie_arbitrator
   plugins/fdie_arbitrator/fdie_arbitrator.cpp
   plugins/fdie_arbitrator/register.cpp)
 target_link_libraries(ins_ndt_fdie_fdie_arbitrator PRIVATE ins_ndt_fdie_fdie)
+
+# ---------------------------------------------------------------------------------------------
+# ROS 1 face (src/ros, the only code that includes roscpp): message conversions and nodelets
+# ---------------------------------------------------------------------------------------------
+add_library(ins_ndt_fdie_ros_conversions SHARED
+  src/ros/conversions.cpp
+  src/ros/conversions_fdie.cpp
+  src/ros/octomap_conversions.cpp)
+target_include_directories(ins_ndt_fdie_ros_conversions PUBLIC ${catkin_INCLUDE_DIRS}
+  ${CATKIN_DEVEL_PREFIX}/include ${OCTOMAP_INCLUDE_DIRS})
+target_link_libraries(ins_ndt_fdie_ros_conversions PUBLIC ins_ndt_fdie_core ins_ndt_fdie_fdie
+  ${catkin_LIBRARIES} ${OCTOMAP_LIBRARIES})
+add_dependencies(ins_ndt_fdie_ros_conversions ${PROJECT_NAME}_generate_messages_cpp)
+
+# The nodelets (nodelet_plugins.xml): the pipeline host and the trajectory recorder.
+add_library(ins_ndt_fdie_nodelets SHARED
+  src/ros/event_publisher.cpp
+  src/ros/input_subscribers.cpp
+  src/ros/pipeline_nodelet.cpp
+  src/ros/trajectory_recorder_nodelet.cpp)
+target_link_libraries(ins_ndt_fdie_nodelets PRIVATE ins_ndt_fdie_ros_conversions ins_ndt_fdie_io
+  ${catkin_LIBRARIES})
+# The host loads the plugin modules at run time; build them with it.
+add_dependencies(ins_ndt_fdie_nodelets ins_ndt_fdie_gnss_only ins_ndt_fdie_ins_gnss_filter
+  ins_ndt_fdie_ndt_matcher ins_ndt_fdie_fdie_arbitrator)
+install(TARGETS ins_ndt_fdie_ros_conversions ins_ndt_fdie_nodelets
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+catkin_install_python(PROGRAMS scripts/play_bag_driver
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # ---------------------------------------------------------------------------------------------
 # Command-line program: ins_ndt_fdie run | eval
@@ -303,6 +342,25 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_fdie ins_ndt_fdie_fdie gtest_main)
   target_compile_definitions(test_fdie PRIVATE ${test_definitions})
   add_dependencies(test_fdie ins_ndt_fdie_fdie_arbitrator)
+
+  catkin_add_gtest(test_live_pipeline test/unit/test_live_pipeline.cpp)
+  target_include_directories(test_live_pipeline PRIVATE src/sim)
+  target_link_libraries(test_live_pipeline ins_ndt_fdie_sim gtest_main)
+  target_compile_definitions(test_live_pipeline PRIVATE ${test_definitions})
+  add_dependencies(test_live_pipeline ins_ndt_fdie_ins_gnss_filter)
+
+  # The ROS face: message conversions (no master needed) and the rostests.
+  catkin_add_gtest(test_ros_conversions test/ros/test_conversions.cpp)
+  target_include_directories(test_ros_conversions PRIVATE src/ros)
+  target_link_libraries(test_ros_conversions ins_ndt_fdie_ros_conversions gtest_main)
+
+  # Every launch file passes roslaunch-check; the rostests start their own master.
+  find_package(roslaunch REQUIRED)
+  find_package(rostest REQUIRED)
+  roslaunch_add_file_check(launch_cfg/launch/localization.launch)
+  roslaunch_add_file_check(launch_cfg/launch/play_bag.launch bag=drive.bag)
+  add_rostest(test/rostest/trajectory_equality.test
+    DEPENDENCIES ins_ndt_fdie ins_ndt_fdie_nodelets)
 
   # Python checks (independent recomputation of results, house rules), with JUnit output.
   catkin_run_tests_target(pytest python_checks pytest-python_checks.xml

@@ -12,7 +12,11 @@
 
   <buildtool_depend>catkin</buildtool_depend>
 
+  <build_depend>message_generation</build_depend>
+  <exec_depend>message_runtime</exec_depend>
   <depend>roscpp</depend>
+  <depend>std_srvs</depend>
+  <depend>topic_tools</depend>
   <depend>rosbag_storage</depend>
   <depend>std_msgs</depend>
   <depend>sensor_msgs</depend>
@@ -41,6 +45,10 @@
   <test_depend>python3-pytest</test_depend>
   <test_depend>mrpt-common</test_depend>
 
+  <exec_depend>rosbag</exec_depend>
+  <exec_depend>rospy</exec_depend>
+
   <export>
+    <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
   </export>
 </package>

@@ -35,6 +35,9 @@ struct PipelineConfig {
   static PipelineConfig fromYaml(const mrpt::containers::yaml& y, const std::string& path);
 };
 
+/** Geodetic records of a solution's epochs (strictly increasing time; empty without a datum). */
+Trajectory trajectoryOf(const std::vector<NavSolution>& epochs, const Datum& datum);
+
 /** Collects NavSolution events per solution name, in arrival order. */
 class SolutionRecorder : public mrpt::system::CObserver {
  public:
@@ -63,6 +66,12 @@ class Pipeline {
   /** Feeds every message of `source` through the plugins, then an EndOfDataEvent. */
   void run(SensorSource& source, const ProgressCallback& progress = {});
 
+  /** Push interface for live hosts (the ROS nodelet), what run() does per message: delivers
+   *  one time-ordered source message and everything it causes. */
+  void feed(const SensorMessage& msg);
+  /** Push interface: the end of input (offline solutions such as RTS publish now). */
+  void endOfData(Time last_stamp);
+
   const PipelineConfig& config() const { return config_; }
   const PipelineContext& context() const { return context_; }
   const std::vector<PluginBase::Ptr>& plugins() const { return plugins_; }
@@ -71,8 +80,6 @@ class Pipeline {
   const std::map<std::string, size_t>& deliveredByRole() const { return delivered_; }
 
  private:
-  void publish(const SensorMessage& msg);
-
   PipelineConfig config_;
   PipelineContext context_;
   std::vector<PluginBase::Ptr> plugins_;

@@ -83,7 +83,9 @@ class SensorSource {
 /**
  * The checks every source applies, in one place: non-finite values, stamps that repeat or go
  * backwards within a stream, and reordering across streams within a window.
- * Messages are pushed in arrival order and popped in stamp order.
+ * Messages are pushed in arrival order and popped in stamp order; equal stamps of different
+ * streams pop in stream-name order, so the output does not depend on the arrival order within
+ * the window (a bag read from storage and the same bag played over ROS topics match).
  */
 class TimeOrderingBuffer {
  public:
@@ -99,7 +101,7 @@ class TimeOrderingBuffer {
  private:
   double window_s_;
   InputStats* stats_;
-  std::multimap<Time, SensorMessage> queue_;
+  std::map<std::pair<Time, std::string>, SensorMessage> queue_;  ///< (stamp, stream): unique
   std::map<std::string, Time> last_stamp_by_stream_;
   Time newest_ = -std::numeric_limits<double>::infinity();
   Time last_popped_ = -std::numeric_limits<double>::infinity();

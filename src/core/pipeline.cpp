@@ -13,11 +13,10 @@ void SolutionRecorder::OnEvent(const mrpt::system::mrptEvent& e) {
   if (auto* s = e.getAs<NavSolutionEvent>()) solutions_[s->solution.solution].push_back(s->solution);
 }
 
-Trajectory SolutionRecorder::trajectory(const std::string& solution, const Datum& datum) const {
+Trajectory trajectoryOf(const std::vector<NavSolution>& epochs, const Datum& datum) {
   Trajectory out;
-  auto it = solutions_.find(solution);
-  if (it == solutions_.end() || !datum.isSet()) return out;
-  for (const NavSolution& s : it->second) {
+  if (!datum.isSet()) return out;
+  for (const NavSolution& s : epochs) {
     if (!out.empty() && s.state.t <= out.back().time_s) continue;  // keep time strictly increasing
     TrajectoryRecord r;
     r.time_s = s.state.t;
@@ -34,6 +33,12 @@ Trajectory SolutionRecorder::trajectory(const std::string& solution, const Datum
     out.push_back(r);
   }
   return out;
+}
+
+Trajectory SolutionRecorder::trajectory(const std::string& solution, const Datum& datum) const {
+  auto it = solutions_.find(solution);
+  if (it == solutions_.end()) return {};
+  return trajectoryOf(it->second, datum);
 }
 
 Pipeline::Pipeline(const PipelineConfig& config, const std::string& output_dir,
@@ -62,7 +67,7 @@ Pipeline::Pipeline(const PipelineConfig& config, const std::string& output_dir,
 
 Pipeline::~Pipeline() = default;
 
-void Pipeline::publish(const SensorMessage& msg) {
+void Pipeline::feed(const SensorMessage& msg) {
   ++delivered_[msg.stream];
   std::visit(
       [this](const auto& payload) {
@@ -89,15 +94,17 @@ void Pipeline::run(SensorSource& source, const ProgressCallback& progress) {
   while (auto msg = source.next()) {
     last_stamp = stampOf(msg->payload);
     try {
-      publish(*msg);
+      feed(*msg);
     } catch (const std::exception& e) {
       throw std::runtime_error("while processing '" + msg->stream + "' at t=" +
                                std::to_string(last_stamp) + ": " + e.what());
     }
     if (progress && span_known) progress((last_stamp - t_begin) / (t_end - t_begin));
   }
-  source_publisher_.publishEvent(EndOfDataEvent(last_stamp));
+  endOfData(last_stamp);
   if (progress) progress(1.0);
 }
+
+void Pipeline::endOfData(Time last_stamp) { source_publisher_.publishEvent(EndOfDataEvent(last_stamp)); }
 
 }  // namespace ins_ndt_fdie

@@ -138,18 +138,19 @@ void TimeOrderingBuffer::push(SensorMessage msg) {
   }
   last_stamp_by_stream_[msg.stream] = t;
   newest_ = std::max(newest_, t);
-  queue_.emplace(t, std::move(msg));
+  auto key = std::make_pair(t, msg.stream);
+  queue_.emplace(std::move(key), std::move(msg));
 }
 
 std::optional<SensorMessage> TimeOrderingBuffer::popReady() {
-  if (queue_.empty() || queue_.begin()->first > newest_ - window_s_) return std::nullopt;
+  if (queue_.empty() || queue_.begin()->first.first > newest_ - window_s_) return std::nullopt;
   return popAny();
 }
 
 std::optional<SensorMessage> TimeOrderingBuffer::popAny() {
   if (queue_.empty()) return std::nullopt;
   auto it = queue_.begin();
-  last_popped_ = it->first;
+  last_popped_ = it->first.first;
   SensorMessage msg = std::move(it->second);
   queue_.erase(it);
   stats_->countAccepted(msg.stream);

@@ -1,15 +1,10 @@
 /** @brief BagSource: sensor messages from a ROS 1 bag through the rosbag storage API. */
 #include <ins_ndt_fdie/bag_source.h>
 
-#include "pointcloud2_decoding.h"
+#include "sensor_msg_decoding.h"
 
-#include <geometry_msgs/TwistStamped.h>
-#include <geometry_msgs/TwistWithCovarianceStamped.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
-#include <sensor_msgs/Imu.h>
-#include <sensor_msgs/NavSatFix.h>
-#include <tf2_msgs/TFMessage.h>
 
 #include <algorithm>
 #include <cmath>
@@ -32,65 +27,13 @@ const std::map<std::string, std::vector<std::string>>& acceptedTypesByRole() {
   return types;
 }
 
-GnssFixStatus statusFromRos(int8_t status) {
-  switch (status) {
-    case sensor_msgs::NavSatStatus::STATUS_FIX: return GnssFixStatus::kSingle;
-    case sensor_msgs::NavSatStatus::STATUS_SBAS_FIX: return GnssFixStatus::kSbas;
-    case sensor_msgs::NavSatStatus::STATUS_GBAS_FIX: return GnssFixStatus::kDgnss;
-    default: return GnssFixStatus::kNoFix;
-  }
-}
-
-ImuSample decodeImu(const sensor_msgs::Imu& m) {
-  ImuSample s;
-  s.t = m.header.stamp.toSec();
-  s.specific_force_mps2 = {m.linear_acceleration.x, m.linear_acceleration.y, m.linear_acceleration.z};
-  s.angular_rate_radps = {m.angular_velocity.x, m.angular_velocity.y, m.angular_velocity.z};
-  const Eigen::Quaterniond q(m.orientation.w, m.orientation.x, m.orientation.y, m.orientation.z);
-  // REP-145: orientation_covariance[0] == -1 means "no orientation".
-  s.has_orientation = m.orientation_covariance[0] != -1.0 && std::abs(q.norm() - 1.0) < 1e-3;
-  if (s.has_orientation) s.orientation = q.normalized();
-  return s;
-}
-
-GnssFix decodeFix(const sensor_msgs::NavSatFix& m) {
-  GnssFix f;
-  f.t = m.header.stamp.toSec();
-  f.latitude_deg = m.latitude;
-  f.longitude_deg = m.longitude;
-  f.height_m = m.altitude;
-  f.status = statusFromRos(m.status.status);
-  f.covariance_known = m.position_covariance_type != sensor_msgs::NavSatFix::COVARIANCE_TYPE_UNKNOWN;
-  for (int i = 0; i < 9; ++i) f.covariance_enu_m2(i / 3, i % 3) = m.position_covariance[i];
-  return f;
-}
-
-GnssVelocity decodeVelocity(const geometry_msgs::Twist& twist, const double* covariance6x6) {
-  GnssVelocity v;
-  v.velocity_enu_mps = {twist.linear.x, twist.linear.y, twist.linear.z};
-  if (covariance6x6) {
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c) v.covariance_enu_m2ps2(r, c) = covariance6x6[r * 6 + c];
-    v.covariance_known = v.covariance_enu_m2ps2.diagonal().minCoeff() > 0.0;
-  }
-  return v;
-}
-
 std::vector<StaticTransform> readStaticTransforms(rosbag::Bag& bag) {
   std::vector<StaticTransform> out;
   rosbag::View view(bag, rosbag::TopicQuery("/tf_static"));
   for (const rosbag::MessageInstance& m : view) {
     auto message = m.instantiate<tf2_msgs::TFMessage>();
     if (!message) continue;
-    for (const auto& t : message->transforms) {
-      StaticTransform s;
-      s.parent = t.header.frame_id, s.child = t.child_frame_id;
-      const auto& r = t.transform.rotation;
-      s.parent_from_child.linear() = Eigen::Quaterniond(r.w, r.x, r.y, r.z).normalized().toRotationMatrix();
-      s.parent_from_child.translation() = Eigen::Vector3d(
-          t.transform.translation.x, t.transform.translation.y, t.transform.translation.z);
-      out.push_back(s);
-    }
+    for (const StaticTransform& t : decodeStaticTransforms(*message)) out.push_back(t);
   }
   return out;
 }
@@ -182,34 +125,18 @@ void BagSource::Impl::decode(const rosbag::MessageInstance& m) {
   if (role == "imu") {
     buffer.push({topic, decodeImu(*m.instantiate<sensor_msgs::Imu>())});
   } else if (role == "gnss_fix") {
-    const GnssFix fix = decodeFix(*m.instantiate<sensor_msgs::NavSatFix>());
-    if (!fix.isValid()) return stats.countSkip(topic, "no_fix_status");
-    buffer.push({topic, fix});
+    if (auto fix = decodeFix(*m.instantiate<sensor_msgs::NavSatFix>(), topic, stats))
+      buffer.push({topic, *fix});
   } else if (role == "gnss_velocity" || role == "wheel_speed") {
-    GnssVelocity v;
-    Time t;
-    if (type == "geometry_msgs/TwistWithCovarianceStamped") {
-      auto msg = m.instantiate<geometry_msgs::TwistWithCovarianceStamped>();
-      v = decodeVelocity(msg->twist.twist, msg->twist.covariance.data());
-      t = msg->header.stamp.toSec();
-    } else {
-      auto msg = m.instantiate<geometry_msgs::TwistStamped>();
-      v = decodeVelocity(msg->twist, nullptr);
-      t = msg->header.stamp.toSec();
-    }
-    v.t = t;
+    const GnssVelocity v =
+        type == "geometry_msgs/TwistWithCovarianceStamped"
+            ? decodeVelocity(*m.instantiate<geometry_msgs::TwistWithCovarianceStamped>())
+            : decodeVelocity(*m.instantiate<geometry_msgs::TwistStamped>());
     if (role == "gnss_velocity") return buffer.push({topic, v});
-    WheelSpeed w;
-    w.t = t;
-    w.speed_mps = v.velocity_enu_mps.x();  // linear.x = forward speed
-    buffer.push({topic, w});
+    buffer.push({topic, wheelSpeedFrom(v)});
   } else if (role == "lidar") {
-    PointCloud2Decoding d = decodePointCloud2(*m.instantiate<sensor_msgs::PointCloud2>());
-    if (!d.error.empty()) return stats.countSkip(topic, "undecodable_cloud");
-    if (d.non_finite_points) stats.countSkip(topic, "non_finite_points", d.non_finite_points);
-    if (!d.has_time_field) stats.countSkip(topic, "no_point_time");
-    if (d.scan.points.empty()) return stats.countSkip(topic, "empty_cloud");
-    buffer.push({topic, std::make_shared<const LidarScan>(std::move(d.scan))});
+    if (auto scan = decodeScan(*m.instantiate<sensor_msgs::PointCloud2>(), topic, stats))
+      buffer.push({topic, std::move(scan)});
   }
 }
 

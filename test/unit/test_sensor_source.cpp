@@ -123,3 +123,19 @@ TEST(StaticTransforms, LookupChainsThroughTheCommonRoot) {
   EXPECT_FALSE(lookupStaticTransform(tree, "base_link", "camera").has_value());
   EXPECT_FALSE(lookupStaticTransform({}, "base_link", "velodyne").has_value());
 }
+
+/** Parameter: whether the fix arrives before the IMU sample of the same stamp. */
+class EqualStampArrival : public ::testing::TestWithParam<bool> {};
+
+TEST_P(EqualStampArrival, PopsInStreamOrderWhateverTheArrivalOrder) {
+  InputStats stats;
+  TimeOrderingBuffer buffer(0.5, &stats);
+  if (GetParam()) buffer.push(fixAt(1.0));
+  buffer.push(imuAt(1.0));
+  if (!GetParam()) buffer.push(fixAt(1.0));
+  std::vector<std::string> streams;
+  while (auto m = buffer.popAny()) streams.push_back(m->stream);
+  EXPECT_EQ(streams, (std::vector<std::string>{"/fix", "/imu"}));
+}
+
+INSTANTIATE_TEST_SUITE_P(TimeOrderingBuffer, EqualStampArrival, ::testing::Bool());

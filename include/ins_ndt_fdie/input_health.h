@@ -1,0 +1,43 @@
+/**
+ * @brief Health of a live host's inputs: messages per stream, skips by stream and reason, and
+ * the input topics that never arrived, as a HealthReport (the nodelet's /diagnostics entry).
+ */
+#pragma once
+
+#include <ins_ndt_fdie/plugin_base.h>
+#include <ins_ndt_fdie/sensor_source.h>
+
+#include <map>
+#include <string>
+
+namespace ins_ndt_fdie {
+
+class InputHealth {
+ public:
+  /** @param missing_after_s [s] of data time after which a silent topic is reported. */
+  void configure(const TopicMap& topics, double missing_after_s);
+  /** Skips counted while decoding messages (before the ordering checks). */
+  InputStats& decodeStats() { return decode_stats_; }
+  /** A message of `stream` with data stamp t arrived. */
+  void received(const std::string& stream, Time t);
+  /**
+   * "stream: reason" of a skip counted since the last call (in decodeStats() or in `ordering`,
+   * the pipeline's checks), or "" if there was none.
+   */
+  std::string newSkip(const InputStats& ordering);
+  /**
+   * ok; warn when messages were skipped or an optional topic is silent; error when a required
+   * topic is silent. Values: received and skipped counts per stream and reason.
+   */
+  HealthReport report(const InputStats& ordering) const;
+
+ private:
+  TopicMap topics_;
+  double missing_after_s_ = 5.0;
+  InputStats decode_stats_;
+  std::map<std::string, size_t> received_;
+  Time first_ = NAN, newest_ = NAN;
+  std::map<std::string, size_t> seen_skips_;
+};
+
+}  // namespace ins_ndt_fdie

@@ -1,0 +1,41 @@
+<!--
+  The localization: a nodelet manager with the pipeline host nodelet, which builds the plugins
+  of a pipeline YAML (the offline runner's file) and publishes, under /ins_ndt_fdie:
+  odometry/<solution> (and odometry: the primary), fix, datum (latched), nav_state/<source>,
+  scan_match/<source>, tf map -> base_link and /diagnostics.
+    roslaunch ins_ndt_fdie localization.launch [pipeline:=P.yaml] [lidar_topic:=/points] ...
+  An empty *_topic argument keeps the pipeline's topic.
+-->
+<launch>
+  <arg name="pipeline" default="$(find ins_ndt_fdie)/launch_cfg/pipelines/ins_gnss_fi_ndt_fde.yaml"/>
+  <arg name="imu_topic" default=""/>
+  <arg name="gnss_fix_topic" default=""/>
+  <arg name="gnss_velocity_topic" default=""/>
+  <arg name="wheel_speed_topic" default=""/>
+  <arg name="lidar_topic" default=""/>
+  <arg name="output_dir" default=""/>
+  <arg name="map_frame" default="map"/>
+  <arg name="base_frame" default="base_link"/>
+  <arg name="publish_tf" default="true"/>
+  <arg name="manager" default="ins_ndt_fdie_manager"/>
+  <arg name="start_manager" default="true"/>
+
+  <node if="$(arg start_manager)" pkg="nodelet" type="nodelet" name="$(arg manager)"
+        args="manager" output="screen">
+    <param name="num_worker_threads" value="4"/>
+  </node>
+
+  <node pkg="nodelet" type="nodelet" name="ins_ndt_fdie"
+        args="load ins_ndt_fdie/PipelineNodelet $(arg manager)" output="screen">
+    <param name="pipeline" value="$(arg pipeline)"/>
+    <param name="output_dir" value="$(arg output_dir)"/>
+    <param name="map_frame" value="$(arg map_frame)"/>
+    <param name="base_frame" value="$(arg base_frame)"/>
+    <param name="publish_tf" value="$(arg publish_tf)"/>
+    <param name="topics/imu" value="$(arg imu_topic)"/>
+    <param name="topics/gnss_fix" value="$(arg gnss_fix_topic)"/>
+    <param name="topics/gnss_velocity" value="$(arg gnss_velocity_topic)"/>
+    <param name="topics/wheel_speed" value="$(arg wheel_speed_topic)"/>
+    <param name="topics/lidar" value="$(arg lidar_topic)"/>
+  </node>
+</launch>
