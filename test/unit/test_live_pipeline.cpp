@@ -37,14 +37,19 @@ class SmokeMessages : public ::testing::Test {
     delete transforms_;
   }
 
-  /** What `ins_ndt_fdie run` records for these messages. */
+  /** What `ins_ndt_fdie run` records for these messages stored in a bag (the bag reader's
+   *  ordering buffer between the storage and the plugins). */
   static std::map<std::string, std::vector<NavSolution>> offline() {
-    class VectorSource : public SensorSource {
+    class StoredSource : public SensorSource {
      public:
-      explicit VectorSource(const std::vector<SensorMessage>& m) : m_(m) {}
+      StoredSource(const std::vector<SensorMessage>& m, double window_s)
+          : m_(m), buffer_(window_s, &stats_) {}
       std::optional<SensorMessage> next() override {
-        if (i_ == m_.size()) return std::nullopt;
-        return m_[i_++];
+        while (true) {
+          if (auto ready = buffer_.popReady()) return ready;
+          if (i_ == m_.size()) return buffer_.popAny();
+          buffer_.push(m_[i_++]);
+        }
       }
       std::pair<Time, Time> timeSpan() const override { return {NAN, NAN}; }
       const InputStats& stats() const override { return stats_; }
@@ -53,7 +58,8 @@ class SmokeMessages : public ::testing::Test {
       const std::vector<SensorMessage>& m_;
       size_t i_ = 0;
       InputStats stats_;
-    } source(*messages_);
+      TimeOrderingBuffer buffer_;
+    } source(*messages_, config_->topics.reorder_window_s);
     Pipeline pipeline(*config_, "", *transforms_);
     pipeline.run(source);
     return pipeline.recorder().solutions();
