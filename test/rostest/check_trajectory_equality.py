@@ -10,7 +10,6 @@ import math
 import os
 import shutil
 import subprocess
-import sys
 import threading
 import time
 import unittest
@@ -35,8 +34,12 @@ def program(name):
 
 
 def run(command):
-    print("+ " + " ".join(command), flush=True)
-    subprocess.run(command, check=True, stdout=sys.stdout, stderr=sys.stderr)
+    """Runs a command; its output is printed (rosunit captures stdout, which has no fileno)."""
+    print("+ " + " ".join(command))
+    done = subprocess.run(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    print(done.stdout[-4000:])
+    if done.returncode != 0:
+        raise RuntimeError("%s failed (%d): %s" % (command[0], done.returncode, done.stdout[-2000:]))
 
 
 def read_csv(path):
@@ -158,6 +161,7 @@ class TrajectoryEquality(unittest.TestCase):
                      os.path.join(self.offline_dir, f)
                      for f in os.listdir(self.offline_dir)
                      if f.startswith("trajectory_") and f.endswith(".csv")}
+        solutions["/ins_ndt_fdie/odometry"] = os.path.join(self.offline_dir, "trajectory.csv")
         for topic, csv_path in solutions.items():
             received = self.listener.received.get(topic, [])
             self.assertGreater(len(received), 10, topic + ": too few messages")
