@@ -224,8 +224,8 @@ add_dependencies(ins_ndt_fdie_nodelets ins_ndt_fdie_gnss_only ins_ndt_fdie_ins_g
 install(TARGETS ins_ndt_fdie_ros_conversions ins_ndt_fdie_nodelets
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
-catkin_install_python(PROGRAMS scripts/play_bag_driver
-  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+catkin_install_python(PROGRAMS scripts/play_bag_driver scripts/plot_report.py scripts/plot_world.py
+  bench/ros_realtime.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # ---------------------------------------------------------------------------------------------
 # Command-line program: ins_ndt_fdie run | eval
@@ -256,6 +256,8 @@ function(ins_ndt_fdie_bench name)
   add_executable(ins_ndt_fdie_bench_${name} ${ARGN})
   set_target_properties(ins_ndt_fdie_bench_${name} PROPERTIES
     RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+  # Installed beside ins_ndt_fdie, where `ins_ndt_fdie bench NAME` looks for them.
+  install(TARGETS ins_ndt_fdie_bench_${name} RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 endfunction()
 ins_ndt_fdie_bench(ins_throughput bench/ins_gnss_filter_throughput.cpp)
 target_link_libraries(ins_ndt_fdie_bench_ins_throughput PRIVATE ins_ndt_fdie_ins ins_ndt_fdie_sim)
@@ -361,6 +363,7 @@ if(CATKIN_ENABLE_TESTING)
   roslaunch_add_file_check(launch_cfg/launch/play_bag.launch bag=drive.bag)
   add_rostest(test/rostest/trajectory_equality.test
     DEPENDENCIES ins_ndt_fdie ins_ndt_fdie_nodelets)
+  add_rostest(test/rostest/bad_input.test DEPENDENCIES ins_ndt_fdie_nodelets)
 
   # Python checks (independent recomputation of results, house rules), with JUnit output.
   catkin_run_tests_target(pytest python_checks pytest-python_checks.xml

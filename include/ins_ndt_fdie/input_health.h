@@ -18,7 +18,7 @@ class InputHealth {
   void configure(const TopicMap& topics, double missing_after_s);
   /** Skips counted while decoding messages (before the ordering checks). */
   InputStats& decodeStats() { return decode_stats_; }
-  /** A message of `stream` with data stamp t arrived. */
+  /** A message of `stream` with data stamp t (NaN: unknown) arrived, before any check. */
   void received(const std::string& stream, Time t);
   /**
    * "stream: reason" of a skip counted since the last call (in decodeStats() or in `ordering`,

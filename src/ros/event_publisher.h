@@ -5,6 +5,11 @@
  * `~fix` (NavSatFix), the datum latched on `~datum` (and maps/map_origin.yaml when an output
  * folder is given), `~nav_state/<source>` and `~scan_match/<source>`. Counts every message per
  * topic (for diagnostics and topics.txt).
+ *
+ * Extension point: an event type a plugin adds (the FDIE decision and integrity status, the
+ * dynamic map's octree) gets one branch in OnEvent() and one conversion in conversions.h
+ * (FdieDecision, IntegrityStatus and Octomap conversions exist: octomap_conversions.h), e.g.
+ * latched `octomap_binary`/`octomap_full` from toBinaryOctomap()/toFullOctomap().
  */
 #pragma once
 

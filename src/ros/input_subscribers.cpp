@@ -3,6 +3,8 @@
 
 #include "../io/sensor_msg_decoding.h"
 
+#include <cmath>
+
 namespace ins_ndt_fdie::ros_host {
 namespace {
 
@@ -19,9 +21,13 @@ ros::Subscriber subscribeTo(ros::NodeHandle& nh, const std::string& topic, uint3
 
 InputSubscribers::InputSubscribers(ros::NodeHandle& nh,
                                    const std::map<std::string, std::string>& topic_by_role,
-                                   uint32_t queue_size, InputStats& decode_stats, MessageSink sink,
+                                   uint32_t queue_size, InputStats& decode_stats,
+                                   ArrivalSink arrival, MessageSink sink,
                                    TransformSink static_transforms)
-    : stats_(decode_stats), sink_(std::move(sink)), transforms_(std::move(static_transforms)) {
+    : stats_(decode_stats),
+      arrival_(std::move(arrival)),
+      sink_(std::move(sink)),
+      transforms_(std::move(static_transforms)) {
   for (const auto& [role, topic] : topic_by_role) subscribe(nh, role, topic, queue_size);
   subscribers_.push_back(subscribeTo<tf2_msgs::TFMessage>(
       nh, "/tf_static", 100,
@@ -33,10 +39,14 @@ void InputSubscribers::subscribe(ros::NodeHandle& nh, const std::string& role,
   if (role == "imu") {
     subscribers_.push_back(subscribeTo<sensor_msgs::Imu>(
         nh, topic, queue_size,
-        [this, topic](const sensor_msgs::Imu::ConstPtr& m) { sink_({topic, decodeImu(*m)}); }));
+        [this, topic](const sensor_msgs::Imu::ConstPtr& m) {
+          arrival_(topic, m->header.stamp.toSec());
+          sink_({topic, decodeImu(*m)});
+        }));
   } else if (role == "gnss_fix") {
     subscribers_.push_back(subscribeTo<sensor_msgs::NavSatFix>(
         nh, topic, queue_size, [this, topic](const sensor_msgs::NavSatFix::ConstPtr& m) {
+          arrival_(topic, m->header.stamp.toSec());
           if (auto fix = decodeFix(*m, topic, stats_)) sink_({topic, *fix});
         }));
   } else if (role == "gnss_velocity" || role == "wheel_speed") {
@@ -47,6 +57,7 @@ void InputSubscribers::subscribe(ros::NodeHandle& nh, const std::string& role,
   } else if (role == "lidar") {
     subscribers_.push_back(subscribeTo<sensor_msgs::PointCloud2>(
         nh, topic, queue_size, [this, topic](const sensor_msgs::PointCloud2::ConstPtr& m) {
+          arrival_(topic, m->header.stamp.toSec());
           if (auto scan = decodeScan(*m, topic, stats_)) sink_({topic, std::move(scan)});
         }));
   } else {
@@ -57,6 +68,7 @@ void InputSubscribers::subscribe(ros::NodeHandle& nh, const std::string& role,
 void InputSubscribers::onVelocity(const std::string& role, const std::string& topic,
                                   const topic_tools::ShapeShifter::ConstPtr& m) {
   GnssVelocity v;
+  arrival_(topic, NAN);  // the stamp is known once decoded
   if (m->getDataType() == "geometry_msgs/TwistWithCovarianceStamped") {
     v = decodeVelocity(*m->instantiate<geometry_msgs::TwistWithCovarianceStamped>());
   } else if (m->getDataType() == "geometry_msgs/TwistStamped") {

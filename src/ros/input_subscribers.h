@@ -22,11 +22,13 @@ class InputSubscribers {
  public:
   using MessageSink = std::function<void(SensorMessage)>;
   using TransformSink = std::function<void(const std::vector<StaticTransform>&)>;
+  /** Every message as it arrives, before decoding (topic, header stamp). */
+  using ArrivalSink = std::function<void(const std::string&, Time)>;
 
   /** topic_by_role: the pipeline's topics (overridden by the host's params). */
   InputSubscribers(ros::NodeHandle& nh, const std::map<std::string, std::string>& topic_by_role,
-                   uint32_t queue_size, InputStats& decode_stats, MessageSink sink,
-                   TransformSink static_transforms);
+                   uint32_t queue_size, InputStats& decode_stats, ArrivalSink arrival,
+                   MessageSink sink, TransformSink static_transforms);
 
  private:
   void subscribe(ros::NodeHandle& nh, const std::string& role, const std::string& topic,
@@ -35,6 +37,7 @@ class InputSubscribers {
                   const topic_tools::ShapeShifter::ConstPtr& m);
 
   InputStats& stats_;
+  ArrivalSink arrival_;
   MessageSink sink_;
   TransformSink transforms_;
   std::vector<ros::Subscriber> subscribers_;

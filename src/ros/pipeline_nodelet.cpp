@@ -80,7 +80,9 @@ void PipelineNodelet::onInit() {
                                           [this](const ros::WallTimerEvent&) { publishDiagnostics(); });
   inputs_ = std::make_unique<InputSubscribers>(
       nh, config.topics.topic_by_role, static_cast<uint32_t>(pnh.param("queue_size", 5000)),
-      input_health_.decodeStats(), [this](SensorMessage m) { onMessage(std::move(m)); },
+      input_health_.decodeStats(),
+      [this](const std::string& topic, Time t) { input_health_.received(topic, t); },
+      [this](SensorMessage m) { onMessage(std::move(m)); },
       [this](const std::vector<StaticTransform>& t) { live_->addStaticTransforms(t); });
   NODELET_INFO("pipeline '%s' (%s): %zu plugins, primary solution '%s'", config.name.c_str(),
                config.path.c_str(), config.plugins.size(), config.primary_solution.c_str());
@@ -89,7 +91,6 @@ void PipelineNodelet::onInit() {
 void PipelineNodelet::onMessage(SensorMessage msg) {
   if (!failure_.empty()) return;
   const std::string stream = msg.stream;
-  input_health_.received(stream, stampOf(msg.payload));
   try {
     if (!live_->push(std::move(msg)))
       NODELET_WARN("%s: time jumped backwards by more than the reset threshold: plugins restarted",
