@@ -26,7 +26,7 @@ find_package(GeographicLib REQUIRED)
 find_package(octomap REQUIRED)
 
 # Messages (msg/): the plugins' outputs; Octomap.msg has octomap_msgs/Octomap's exact fields.
-add_message_files(FILES NavState.msg ScanMatch.msg IntegrityStatus.msg FdiChannel.msg
+add_message_files(FILES NavState.msg ScanMatch.msg IntegrityStatus.msg
   FdieDecision.msg Octomap.msg)
 generate_messages(DEPENDENCIES std_msgs geometry_msgs)
 
@@ -206,8 +206,8 @@ add_library(ins_ndt_fdie_ros_conversions SHARED
   src/ros/octomap_conversions.cpp)
 target_include_directories(ins_ndt_fdie_ros_conversions PUBLIC ${catkin_INCLUDE_DIRS}
   ${CATKIN_DEVEL_PREFIX}/include ${OCTOMAP_INCLUDE_DIRS})
-target_link_libraries(ins_ndt_fdie_ros_conversions PUBLIC ins_ndt_fdie_core ins_ndt_fdie_fdie
-  ${catkin_LIBRARIES} ${OCTOMAP_LIBRARIES})
+target_link_libraries(ins_ndt_fdie_ros_conversions PUBLIC ins_ndt_fdie_core ${catkin_LIBRARIES}
+  ${OCTOMAP_LIBRARIES})
 add_dependencies(ins_ndt_fdie_ros_conversions ${PROJECT_NAME}_generate_messages_cpp)
 
 # The nodelets (nodelet_plugins.xml): the pipeline host and the trajectory recorder.
@@ -302,7 +302,8 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(test_core ins_ndt_fdie_gnss_only ins_ndt_fdie_ndt_matcher ins_ndt_fdie_ins_gnss_filter
     ins_ndt_fdie_fdie_arbitrator)
 
-  catkin_add_gtest(test_plugin_kernel test/unit/test_plugin_kernel.cpp test/unit/echo_plugin.cpp)
+  catkin_add_gtest(test_plugin_kernel test/unit/test_plugin_kernel.cpp
+    test/unit/test_pipeline_graph.cpp test/unit/echo_plugin.cpp test/unit/relay_plugin.cpp)
   target_link_libraries(test_plugin_kernel ins_ndt_fdie_core gtest_main)
   target_compile_definitions(test_plugin_kernel PRIVATE ${test_definitions})
   add_dependencies(test_plugin_kernel ins_ndt_fdie_gnss_only)

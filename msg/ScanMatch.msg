@@ -4,7 +4,9 @@ Header header
 string source                        # the matcher instance
 geometry_msgs/Pose pose              # registered body pose in the map frame
 geometry_msgs/Pose prior_pose        # the prior the registration started from
-float64[36] covariance               # [x y z rot_x rot_y rot_z], row major
+float64[36] covariance               # of the pose as an estimate of the truth, [x y z rot_x rot_y rot_z]
+float64[36] registration_covariance  # the registration's own against the window, same axes
+int32 window_id                      # poses are relative to one map only for equal window_id
 bool matched                         # registration ran (false: first scan / empty map)
 bool converged
 string reason                        # converged | max_iterations | too_few_points | first_scan | ...
@@ -34,3 +36,5 @@ float64 match_ms
 float64 window_update_ms
 float64 total_ms
 float64 total_cpu_ms
+string fdi_height_branch             # mapping FDI branch: kept | prior | average | none
+string fdi_roll_branch

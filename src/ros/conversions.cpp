@@ -196,6 +196,9 @@ ins_ndt_fdie_msgs::ScanMatch toRos(const ScanMatch& s, const std::string& source
   m.source = source;
   m.pose = toPose(s.body_in_map), m.prior_pose = toPose(s.prior_body_in_map);
   writeMatrix<6>(s.covariance, m.covariance);
+  writeMatrix<6>(s.registration_covariance, m.registration_covariance);
+  m.window_id = s.window_id;
+  m.fdi_height_branch = s.fdi_height_branch, m.fdi_roll_branch = s.fdi_roll_branch;
   m.matched = s.matched, m.converged = s.converged;
   m.reason = s.reason, m.detail = s.detail;
   m.method = s.used_idm ? "idm_ndt" : "p2d_ndt";
@@ -219,6 +222,9 @@ ScanMatch fromRos(const ins_ndt_fdie_msgs::ScanMatch& m) {
   s.t = m.header.stamp.toSec();
   s.body_in_map = fromPose(m.pose), s.prior_body_in_map = fromPose(m.prior_pose);
   s.covariance = readMatrix<6>(m.covariance);
+  s.registration_covariance = readMatrix<6>(m.registration_covariance);
+  s.window_id = m.window_id;
+  s.fdi_height_branch = m.fdi_height_branch, s.fdi_roll_branch = m.fdi_roll_branch;
   s.matched = m.matched, s.converged = m.converged;
   s.reason = m.reason, s.detail = m.detail;
   s.used_idm = m.method == "idm_ndt";

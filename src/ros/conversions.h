@@ -16,9 +16,6 @@
 #include <nav_msgs/Odometry.h>
 #include <sensor_msgs/NavSatFix.h>
 
-#include "mapping_fdi.h"
-#include "odometry_fde.h"
-
 #include <string>
 
 namespace ins_ndt_fdie::ros_conversions {
@@ -57,14 +54,10 @@ ins_ndt_fdie_msgs::ScanMatch toRos(const ScanMatch& m, const std::string& source
 ScanMatch fromRos(const ins_ndt_fdie_msgs::ScanMatch& m);
 
 // FDIE ---------------------------------------------------------------------------------------
-ins_ndt_fdie_msgs::IntegrityStatus toRos(const fdie::IntegrityStatus& s, const Frames& frames);
-fdie::IntegrityStatus fromRos(const ins_ndt_fdie_msgs::IntegrityStatus& m);
-ins_ndt_fdie_msgs::FdiChannel toRos(const fdie::FdiChannel& c);
-fdie::FdiChannel fromRos(const ins_ndt_fdie_msgs::FdiChannel& m);
-/** The FDE result, with the mapping FDI's channels when `mapping` is given. */
-ins_ndt_fdie_msgs::FdieDecision toRos(const fdie::OdometryFdeResult& r, const Frames& frames,
-                                 const fdie::MappingFdiResult* mapping = nullptr);
-fdie::OdometryFdeResult fromRos(const ins_ndt_fdie_msgs::FdieDecision& m);
+ins_ndt_fdie_msgs::IntegrityStatus toRos(const IntegrityStatus& s, const Frames& frames);
+IntegrityStatus fromRos(const ins_ndt_fdie_msgs::IntegrityStatus& m);
+ins_ndt_fdie_msgs::FdieDecision toRos(const FdieDecision& d, const Frames& frames);
+FdieDecision fromRos(const ins_ndt_fdie_msgs::FdieDecision& m);
 
 // Health -------------------------------------------------------------------------------------
 /** name: the plugin instance; hardware_id: the host's name. */

@@ -51,6 +51,10 @@ void EventPublisher::OnEvent(const mrpt::system::mrptEvent& e) {
     return publish("nav_state/" + s->source, rc::toRos(s->state, s->source, options_.frames));
   if (auto* m = e.getAs<ScanMatchEvent>())
     return publish("scan_match/" + m->source, rc::toRos(m->match, m->source, options_.frames));
+  if (auto* d = e.getAs<FdieDecisionEvent>())
+    return publish("fdie_decision/" + d->decision.solution, rc::toRos(d->decision, options_.frames));
+  if (auto* i = e.getAs<IntegrityEvent>())
+    return publish("integrity/" + i->status.solution, rc::toRos(i->status, options_.frames));
 }
 
 void EventPublisher::onSolution(const NavSolution& s) {

@@ -22,7 +22,6 @@
 #include <std_msgs/Header.h>
 
 #define ins_ndt_fdie ins_ndt_fdie_msgs
-#include <ins_ndt_fdie/FdiChannel.h>
 #include <ins_ndt_fdie/FdieDecision.h>
 #include <ins_ndt_fdie/IntegrityStatus.h>
 #include <ins_ndt_fdie/NavState.h>

@@ -124,6 +124,8 @@ TEST(RosConversions, ScanMatchRoundTrips) {
   s.body_in_map.translate(Eigen::Vector3d(1, 2, 3)).rotate(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()));
   s.prior_body_in_map.translate(Eigen::Vector3d(1.1, 2, 3));
   for (int i = 0; i < 36; ++i) s.covariance(i / 6, i % 6) = 0.001 * (i + 1);
+  for (int i = 0; i < 36; ++i) s.registration_covariance(i / 6, i % 6) = 0.002 * (i + 1);
+  s.window_id = 3, s.fdi_height_branch = "prior", s.fdi_roll_branch = "kept";
   s.matched = s.converged = true;
   s.reason = "converged", s.detail = "3 iterations";
   s.used_idm = true, s.selection_reason = "few_clusters", s.cluster_count = 4;
@@ -140,6 +142,9 @@ TEST(RosConversions, ScanMatchRoundTrips) {
   EXPECT_TRUE(b.body_in_map.isApprox(s.body_in_map, 1e-12));
   EXPECT_TRUE(b.prior_body_in_map.isApprox(s.prior_body_in_map, 1e-12));
   EXPECT_EQ(b.covariance, s.covariance);
+  EXPECT_EQ(b.registration_covariance, s.registration_covariance);
+  EXPECT_EQ(std::tie(b.window_id, b.fdi_height_branch, b.fdi_roll_branch),
+            std::tie(s.window_id, s.fdi_height_branch, s.fdi_roll_branch));
   EXPECT_EQ(std::tie(b.matched, b.converged, b.reason, b.detail, b.used_idm, b.selection_reason),
             std::tie(s.matched, s.converged, s.reason, s.detail, s.used_idm, s.selection_reason));
   EXPECT_EQ(std::tie(b.cluster_count, b.matched_points, b.iterations, b.subset_iterations,
@@ -157,48 +162,46 @@ TEST(RosConversions, ScanMatchRoundTrips) {
 }
 
 TEST(RosConversions, FdieDecisionRoundTrips) {
-  fdie::OdometryFdeResult r;
-  r.t = 55.5;
-  r.choice = fdie::FdeChoice::kInsGnssLidar;
-  r.reason = "ndt_consistent", r.detail = "D2 3.1 <= 22.5", r.ndt_health = "ok", r.ins_health = "ok";
-  r.test_performed = true, r.test_statistic = 3.1, r.test_threshold = 22.458, r.test_dof = 6;
-  r.difference << 0.1, -0.2, 0.05, 0.001, 0.002, -0.003;
-  r.solution = sampleState();
-  r.solution.t = 55.5;
-  r.integrity = fdie::integrityOf(55.5, "ins_gnss_lidar", Eigen::Matrix3d::Identity() * 0.01, {});
-  fdie::MappingFdiResult mapping;
-  mapping.height.branch = fdie::FdiBranch::kAveraged;
-  mapping.height.reason = "ndt_and_prior_beyond";
-  mapping.height.ndt_value = 1.5, mapping.height.output_value = 1.25;
-  mapping.roll.branch = fdie::FdiBranch::kKept;
-  const auto m = overTheWire(rc::toRos(r, rc::Frames{}, &mapping));
+  FdieDecision d;
+  d.t = 55.5;
+  d.solution = "ndt_fde", d.choice = "ins_gnss_lidar", d.reason = "ndt_consistent";
+  d.detail = "D2 3.1 <= 22.5", d.ndt_health = "ok";
+  d.test_performed = true, d.test_statistic = 3.1, d.test_threshold = 22.458, d.test_dof = 6;
+  d.fdi_height_branch = "average", d.fdi_roll_branch = "kept", d.fed_back = true;
+  const auto m = overTheWire(rc::toRos(d, rc::Frames{}));
   EXPECT_EQ(m.choice, ins_ndt_fdie_msgs::FdieDecision::CHOICE_INS_GNSS_LIDAR);
-  EXPECT_TRUE(m.mapping_fdi);
-  EXPECT_EQ(m.height.branch, ins_ndt_fdie_msgs::FdiChannel::BRANCH_AVERAGED);
-  const fdie::FdiChannel height = rc::fromRos(m.height);
-  EXPECT_EQ(height.branch, fdie::FdiBranch::kAveraged);
-  EXPECT_EQ(height.reason, "ndt_and_prior_beyond");
-  EXPECT_EQ(height.output_value, 1.25);
-  EXPECT_EQ(rc::fromRos(m.roll).branch, fdie::FdiBranch::kKept);
-  const fdie::OdometryFdeResult b = rc::fromRos(m);
-  EXPECT_EQ(b.choice, r.choice);
-  EXPECT_EQ(std::tie(b.reason, b.detail, b.ndt_health, b.ins_health),
-            std::tie(r.reason, r.detail, r.ndt_health, r.ins_health));
+  EXPECT_EQ(m.header.frame_id, "map");
+  const FdieDecision b = rc::fromRos(m);
+  EXPECT_NEAR(b.t, d.t, 1e-9);
+  EXPECT_EQ(std::tie(b.solution, b.choice, b.reason, b.detail, b.ndt_health),
+            std::tie(d.solution, d.choice, d.reason, d.detail, d.ndt_health));
   EXPECT_EQ(std::tie(b.test_performed, b.test_statistic, b.test_threshold, b.test_dof),
-            std::tie(r.test_performed, r.test_statistic, r.test_threshold, r.test_dof));
-  EXPECT_EQ(b.difference, r.difference);
-  EXPECT_EQ(b.solution.position_enu_m, r.solution.position_enu_m);
-  EXPECT_EQ(b.solution.covariance, r.solution.covariance);
-  EXPECT_EQ(b.integrity.solution, "ins_gnss_lidar");
-  EXPECT_EQ(b.integrity.horizontal_protection_level_m, r.integrity.horizontal_protection_level_m);
-  EXPECT_EQ(b.integrity.vertical_alert, r.integrity.vertical_alert);
-  EXPECT_EQ(b.integrity.available, r.integrity.available);
+            std::tie(d.test_performed, d.test_statistic, d.test_threshold, d.test_dof));
+  EXPECT_EQ(std::tie(b.fdi_height_branch, b.fdi_roll_branch, b.fed_back),
+            std::tie(d.fdi_height_branch, d.fdi_roll_branch, d.fed_back));
 }
 
-TEST(RosConversions, UnknownFdiBranchIsAnError) {
-  ins_ndt_fdie_msgs::FdiChannel m;
-  m.branch = 7;
-  EXPECT_THROW(rc::fromRos(m), std::invalid_argument);
+TEST(RosConversions, IntegrityStatusRoundTrips) {
+  IntegrityStatus s;
+  s.t = 12.25, s.solution = "ndt_fde", s.available = true, s.reason = "ok";
+  s.horizontal_protection_level_m = 0.61, s.vertical_protection_level_m = 0.9;
+  s.lateral_protection_level_m = 0.4, s.longitudinal_protection_level_m = 0.5;
+  s.horizontal_alert_limit_m = 0.72, s.vertical_alert_limit_m = 1.47;
+  s.lateral_alert_limit_m = 0.72, s.longitudinal_alert_limit_m = 1.4;
+  s.horizontal_alert = false, s.vertical_alert = true;
+  const IntegrityStatus b = rc::fromRos(overTheWire(rc::toRos(s, rc::Frames{})));
+  EXPECT_NEAR(b.t, s.t, 1e-9);
+  EXPECT_EQ(std::tie(b.solution, b.available, b.reason), std::tie(s.solution, s.available, s.reason));
+  EXPECT_EQ(std::tie(b.horizontal_protection_level_m, b.vertical_protection_level_m,
+                     b.lateral_protection_level_m, b.longitudinal_protection_level_m),
+            std::tie(s.horizontal_protection_level_m, s.vertical_protection_level_m,
+                     s.lateral_protection_level_m, s.longitudinal_protection_level_m));
+  EXPECT_EQ(std::tie(b.horizontal_alert_limit_m, b.vertical_alert_limit_m, b.lateral_alert_limit_m,
+                     b.longitudinal_alert_limit_m),
+            std::tie(s.horizontal_alert_limit_m, s.vertical_alert_limit_m, s.lateral_alert_limit_m,
+                     s.longitudinal_alert_limit_m));
+  EXPECT_EQ(std::tie(b.horizontal_alert, b.vertical_alert),
+            std::tie(s.horizontal_alert, s.vertical_alert));
 }
 
 TEST(RosConversions, HealthRoundTripsThroughDiagnosticStatus) {
