@@ -361,7 +361,7 @@ if(CATKIN_ENABLE_TESTING)
   find_package(roslaunch REQUIRED)
   find_package(rostest REQUIRED)
   roslaunch_add_file_check(launch_cfg/launch/localization.launch)
-  roslaunch_add_file_check(launch_cfg/launch/play_bag.launch bag=drive.bag)
+  roslaunch_add_file_check(launch_cfg/launch/play_bag.launch IGNORE_UNSET_ARGS)
   add_rostest(test/rostest/trajectory_equality.test
     DEPENDENCIES ins_ndt_fdie ins_ndt_fdie_nodelets)
   add_rostest(test/rostest/bad_input.test DEPENDENCIES ins_ndt_fdie_nodelets)

@@ -57,14 +57,14 @@ def read_csv(path):
     return rows
 
 
-# Skips of the decoder that drop the whole message (the others keep it: counted as received).
-MESSAGE_DROPPING_SKIPS = ("undecodable_cloud", "empty_cloud", "no_fix_status", "wrong_type_")
-
-
-def decode_drops(inputs, topic):
-    prefix = "skipped %s: " % topic
-    return sum(int(v) for k, v in inputs.items()
-               if k.startswith(prefix) and k[len(prefix):].startswith(MESSAGE_DROPPING_SKIPS))
+def read_latency(path):
+    """{median, p95, max} of the host's line `latency_s median A p95 B max C` (bag clock s)."""
+    with open(path) as f:
+        for line in f:
+            if line.startswith("latency_s "):
+                v = line.split()[1:]
+                return dict(zip(v[0::2], map(float, v[1::2])))
+    return {}
 
 
 def max_difference_m(a, b):
@@ -96,17 +96,17 @@ def measure(args, bag_msgs, offline, rate, tmp):
     received = {k[len("received "):]: int(v) for k, v in inputs.items() if k.startswith("received ")}
     skipped = sum(int(v) for k, v in inputs.items() if k.startswith("skipped "))
     topics = read_counts(os.path.join(out, "topics.txt"))
-    latency = inputs.get("latency_s", "").split()
-    lat = dict(zip(latency[0::2], map(float, latency[1::2])))
+    lat = read_latency(os.path.join(out, "inputs.txt"))
     lidar = args.lidar_topic
     scans_published = sum(int(v) for k, v in topics.items() if "/scan_match/" in k)
-    dropped = sum(bag_msgs[t] - received.get(t, 0) - decode_drops(inputs, t)
-                  for t in args.input_topics if t in bag_msgs)
+    # The host counts every message on arrival, before any check: the rest was dropped by a queue.
+    dropped = sum(bag_msgs[t] - received.get(t, 0) for t in args.input_topics if t in bag_msgs)
+    out_of_order = sum(int(v) for k, v in inputs.items() if k.endswith(": out_of_order"))
     return {
         "rate": rate, "wall_s": wall,
         "scans_in_bag": bag_msgs.get(lidar, 0), "scans_received": received.get(lidar, 0),
         "scans_published": scans_published,
-        "input_dropped": dropped, "input_skipped": skipped,
+        "input_dropped": dropped, "input_skipped": skipped, "input_out_of_order": out_of_order,
         "latency_bag_s": lat, "latency_wall_s": {k: v / rate for k, v in lat.items()},
         "max_difference_to_offline_m": max_difference_m(offline,
                                                         read_csv(os.path.join(out, "trajectory.csv"))),
@@ -115,14 +115,14 @@ def measure(args, bag_msgs, offline, rate, tmp):
 
 def markdown(rows, bag):
     lines = ["Nodelets under `rosbag play -r R` (%s)" % os.path.basename(bag), "",
-             "| R | scans in bag | received | published | input dropped | skipped | "
-             "latency median / p95 / max (wall s) | max diff. to offline (m) |",
+             "| R | scans in bag | received | registrations published | input dropped | "
+             "late (out of order) | latency median / p95 / max (wall s) | max diff. to offline (m) |",
              "|---:|---:|---:|---:|---:|---:|---|---:|"]
     for r in rows:
         w = r["latency_wall_s"]
         lines.append("| %g | %d | %d | %d | %d | %d | %.3f / %.3f / %.3f | %.6f |" % (
             r["rate"], r["scans_in_bag"], r["scans_received"], r["scans_published"],
-            r["input_dropped"], r["input_skipped"], w.get("median", float("nan")),
+            r["input_dropped"], r["input_out_of_order"], w.get("median", float("nan")),
             w.get("p95", float("nan")), w.get("max", float("nan")),
             r["max_difference_to_offline_m"]))
     return "\n".join(lines) + "\n"
@@ -147,15 +147,17 @@ def main():
                         "--out", os.path.join(tmp, "offline"), "--quiet"], check=True,
                        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         offline = read_csv(os.path.join(tmp, "offline", "trajectory.csv"))
+        offline_scans = sum(1 for _ in open(os.path.join(tmp, "offline", "ndt_scans_ndt.csv"))) - 1
         rows = [measure(args, bag_msgs, offline, r, tmp) for r in args.rates]
-    table = markdown(rows, args.bag)
+    table = markdown(rows, args.bag) + "\nOffline (`ins_ndt_fdie run`, the baseline): %d registrations.\n" % offline_scans
     print(table)
     if args.md:
         with open(args.md, "w") as f:
             f.write(table)
     if args.json:
         with open(args.json, "w") as f:
-            json.dump({"bag": args.bag, "pipeline": args.pipeline, "rates": rows}, f, indent=2)
+            json.dump({"bag": args.bag, "pipeline": args.pipeline, "offline_registrations": offline_scans,
+                       "rates": rows}, f, indent=2)
 
 
 if __name__ == "__main__":

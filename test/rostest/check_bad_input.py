@@ -71,10 +71,10 @@ class BadInput(unittest.TestCase):
             if i % 100 == 0:
                 fix_pub.publish(fix_without_status(t))
             time.sleep(0.001)
-        deadline = time.time() + 30
+        deadline = time.time() + 30  # until a 1 Hz report has counted every message sent
         while time.time() < deadline:
-            if cls.inputs and "skipped /velodyne_points: no_point_time" in cls.inputs[1] \
-                    and "no messages on /gnss/vel" in cls.inputs[0]:
+            if cls.inputs and cls.inputs[1].get("received /imu/data") == "801" \
+                    and cls.inputs[1].get("skipped /gnss/fix: no_fix_status") == "8":
                 break
             time.sleep(0.2)
 
