@@ -16,11 +16,10 @@ void SolutionRecorder::OnEvent(const mrpt::system::mrptEvent& e) {
   if (auto* s = e.getAs<NavSolutionEvent>()) solutions_[s->solution.solution].push_back(s->solution);
 }
 
-Trajectory SolutionRecorder::trajectory(const std::string& solution, const Datum& datum) const {
+Trajectory trajectoryOf(const std::vector<NavSolution>& epochs, const Datum& datum) {
   Trajectory out;
-  auto it = solutions_.find(solution);
-  if (it == solutions_.end() || !datum.isSet()) return out;
-  for (const NavSolution& s : it->second) {
+  if (!datum.isSet()) return out;
+  for (const NavSolution& s : epochs) {
     if (!out.empty() && s.state.t <= out.back().time_s) continue;  // keep time strictly increasing
     TrajectoryRecord r;
     r.time_s = s.state.t;
@@ -37,6 +36,12 @@ Trajectory SolutionRecorder::trajectory(const std::string& solution, const Datum
     out.push_back(r);
   }
   return out;
+}
+
+Trajectory SolutionRecorder::trajectory(const std::string& solution, const Datum& datum) const {
+  auto it = solutions_.find(solution);
+  if (it == solutions_.end()) return {};
+  return trajectoryOf(it->second, datum);
 }
 
 /** Observes one plugin and queues everything it publishes. */
@@ -121,7 +126,7 @@ void Pipeline::drain() {
   }
 }
 
-void Pipeline::publish(const SensorMessage& msg) {
+void Pipeline::feed(const SensorMessage& msg) {
   ++delivered_[msg.stream];
   std::visit(
       [this](const auto& payload) {
@@ -149,13 +154,18 @@ void Pipeline::run(SensorSource& source, const ProgressCallback& progress) {
   while (auto msg = source.next()) {
     last_stamp = stampOf(msg->payload);
     try {
-      publish(*msg);
+      feed(*msg);
     } catch (const std::exception& e) {
       throw std::runtime_error("while processing '" + msg->stream + "' at t=" +
                                std::to_string(last_stamp) + ": " + e.what());
     }
     if (progress && span_known) progress((last_stamp - t_begin) / (t_end - t_begin));
   }
+  endOfData(last_stamp);
+  if (progress) progress(1.0);
+}
+
+void Pipeline::endOfData(Time last_stamp) {
   // Every plugin learns that the data ended, whatever it observes, in the file's order; what
   // one publishes then (e.g. the RTS solution) reaches its observers before the next is told.
   const EndOfDataEvent end(last_stamp);
@@ -163,7 +173,6 @@ void Pipeline::run(SensorSource& source, const ProgressCallback& progress) {
     plugin->deliver(end);
     drain();
   }
-  if (progress) progress(1.0);
 }
 
 }  // namespace ins_ndt_fdie
