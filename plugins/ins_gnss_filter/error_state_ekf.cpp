@@ -266,14 +266,22 @@ UpdateDecision ErrorStateEkf::updateClones(UpdateKind kind, const Eigen::VectorX
     return decision;
   }
   decision.lambda = innovation.dot(llt.solve(innovation));
-  // A plain test, no lock-out guard: between two scans the INS prediction cannot drift past
-  // the gate, so a run of rejections means the registrations are wrong (a degenerate scene),
-  // and re-admitting them would pull the filter along.
-  if (gated && decision.lambda > decision.threshold) {
-    decision.reason = DecisionReason::kRejectedChi2;
-    return decision;
+  // The lock-out guard of update(), re-admitting with an inflated R only (a bounded pull): an
+  // inflated navigation covariance would leave the clones' covariance inconsistent with it.
+  bool inflate_covariance = false;
+  decision.reason = gateDecision(kind, t, gated, decision.lambda, decision.threshold,
+                                 (prepared.s - noise).trace(), decision.r_inflation,
+                                 inflate_covariance);
+  if (decision.reason == DecisionReason::kRejectedChi2) return decision;
+  if (decision.r_inflation != 1.0 || inflate_covariance) {
+    decision.r_inflation = std::max(decision.r_inflation, decision.lambda / decision.threshold);
+    prepared = clones_.prepare(jacobian, decision.r_inflation * noise);
+    llt.compute(prepared.s);
+    if (llt.info() != Eigen::Success) {
+      decision.reason = DecisionReason::kRejectedNumerical;
+      return decision;
+    }
   }
-  decision.reason = gated ? DecisionReason::kAccepted : DecisionReason::kAcceptedUngated;
   decision.accepted = true;
   Eigen::VectorXd correction;
   const Eigen::MatrixXd state_gain = clones_.applyUpdate(prepared, llt, innovation, correction);

@@ -135,8 +135,8 @@ class ErrorStateEkf {
 
   /**
    * Gate and update with a measurement of the cloned poses only (jacobian: dim x 6 n clones):
-   * x is corrected through its cross-covariance with the clones. The chi² gate of update()
-   * without its lock-out guard.
+   * x is corrected through its cross-covariance with the clones. The chi² gate and lock-out
+   * guard of update(), a re-admission always with an inflated R.
    */
   UpdateDecision updateClones(UpdateKind kind, const Eigen::VectorXd& innovation,
                               const Eigen::MatrixXd& jacobian, const Eigen::MatrixXd& noise,

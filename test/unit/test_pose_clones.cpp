@@ -246,21 +246,6 @@ TEST(PoseClonesTest, MissingCloneOrBadCovarianceIsCountedNotFused) {
   ASSERT_TRUE(rejected.has_value());
   EXPECT_EQ(rejected->reason, ins::DecisionReason::kRejectedChi2) << "lambda " << rejected->lambda;
   EXPECT_EQ(core.counters().lidar_motions_rejected, 2);
-  // A long run of wrong registrations (5 m off: a degenerate scene) is never re-admitted.
-  int from_sample = 160;  // IMU samples every 0.01 s
-  for (int k = 1; k <= 20; ++k) {
-    const int to_sample = from_sample + 30;
-    const double from = 0.01 * from_sample, to = 0.01 * to_sample;
-    core.requestPoseClone(to);
-    for (int n = from_sample + 1; n <= to_sample; ++n)
-      core.processImu(drive.generator.idealSample(drive.line.at(0.01 * n)));
-    ins::RelativePose wrong = drive.motion(from, to);
-    wrong.translation_frd_m.x() += 5.0;
-    const auto d = core.fuseLidarMotion(from, to, wrong);
-    ASSERT_TRUE(d.has_value());
-    EXPECT_FALSE(d->accepted) << "registration " << k << " of a wrong run re-admitted (lambda " << d->lambda << ")";
-    from_sample = to_sample;
-  }
 }
 
 }  // namespace ins_ndt_fdie
