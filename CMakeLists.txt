@@ -188,6 +188,24 @@ ins_ndt_fdie_plugin(fdie_arbitrator
   plugins/fdie_arbitrator/register.cpp)
 target_link_libraries(ins_ndt_fdie_fdie_arbitrator PRIVATE ins_ndt_fdie_fdie)
 
+# Dynamic map (local sliding-window OctoMap and drive map): the grid, ray casting and export in a
+# library of their own (tests, bench); the plugin reuses the NDT matcher's deskew and cropping.
+add_library(ins_ndt_fdie_map SHARED
+  plugins/dynamic_map/dynamic_map.cpp
+  plugins/dynamic_map/dynamic_map_params.cpp
+  plugins/dynamic_map/map_export.cpp
+  plugins/dynamic_map/map_quality.cpp
+  plugins/dynamic_map/occupancy_grid.cpp
+  plugins/dynamic_map/png_writer.cpp
+  plugins/dynamic_map/solution_track.cpp)
+target_include_directories(ins_ndt_fdie_map PUBLIC plugins/dynamic_map ${OCTOMAP_INCLUDE_DIRS})
+target_link_libraries(ins_ndt_fdie_map PUBLIC ins_ndt_fdie_core ${OCTOMAP_LIBRARIES}
+  PRIVATE ins_ndt_fdie_io ins_ndt_fdie_ndt z)
+target_compile_options(ins_ndt_fdie_map PRIVATE -O3)
+
+ins_ndt_fdie_plugin(dynamic_map plugins/dynamic_map/register.cpp)
+target_link_libraries(ins_ndt_fdie_dynamic_map PRIVATE ins_ndt_fdie_map)
+
 # ---------------------------------------------------------------------------------------------
 # Command-line program: ins_ndt_fdie run | eval
 # ---------------------------------------------------------------------------------------------
@@ -206,7 +224,7 @@ set_target_properties(ins_ndt_fdie PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
 
 install(TARGETS ins_ndt_fdie_core ins_ndt_fdie_io ins_ndt_fdie_ndt ins_ndt_fdie_sim ins_ndt_fdie_ins
-  ins_ndt_fdie_fdie
+  ins_ndt_fdie_fdie ins_ndt_fdie_map
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(TARGETS ins_ndt_fdie RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
@@ -234,6 +252,10 @@ target_link_libraries(ins_ndt_fdie_bench_sim PRIVATE ins_ndt_fdie_sim)
 ins_ndt_fdie_bench(ndt_sim bench/ndt_sim_bench.cpp bench/ndt_sim_report.cpp)
 target_link_libraries(ins_ndt_fdie_bench_ndt_sim PRIVATE ins_ndt_fdie_sim)
 add_dependencies(ins_ndt_fdie_bench_ndt_sim ins_ndt_fdie_ndt_matcher ins_ndt_fdie_ins_gnss_filter)
+ins_ndt_fdie_bench(map bench/map_bench.cpp bench/map_bench_report.cpp)
+target_link_libraries(ins_ndt_fdie_bench_map PRIVATE ins_ndt_fdie_map ins_ndt_fdie_sim)
+add_dependencies(ins_ndt_fdie_bench_map ins_ndt_fdie_dynamic_map ins_ndt_fdie_ndt_matcher
+  ins_ndt_fdie_ins_gnss_filter ins_ndt_fdie_fdie_arbitrator)
 install(DIRECTORY include/ins_ndt_fdie/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY launch_cfg maps DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
@@ -259,7 +281,7 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_core ins_ndt_fdie_core gtest_main)
   target_compile_definitions(test_core PRIVATE ${test_definitions})
   add_dependencies(test_core ins_ndt_fdie_gnss_only ins_ndt_fdie_ndt_matcher ins_ndt_fdie_ins_gnss_filter
-    ins_ndt_fdie_fdie_arbitrator)
+    ins_ndt_fdie_fdie_arbitrator ins_ndt_fdie_dynamic_map)
 
   catkin_add_gtest(test_plugin_kernel test/unit/test_plugin_kernel.cpp test/unit/echo_plugin.cpp)
   target_link_libraries(test_plugin_kernel ins_ndt_fdie_core gtest_main)
@@ -303,6 +325,12 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_fdie ins_ndt_fdie_fdie gtest_main)
   target_compile_definitions(test_fdie PRIVATE ${test_definitions})
   add_dependencies(test_fdie ins_ndt_fdie_fdie_arbitrator)
+
+  catkin_add_gtest(test_dynamic_map test/unit/test_occupancy_grid.cpp
+    test/unit/test_dynamic_map_plugin.cpp)
+  target_link_libraries(test_dynamic_map ins_ndt_fdie_map gtest_main)
+  target_compile_definitions(test_dynamic_map PRIVATE ${test_definitions})
+  add_dependencies(test_dynamic_map ins_ndt_fdie_dynamic_map)
 
   # Python checks (independent recomputation of results, house rules), with JUnit output.
   catkin_run_tests_target(pytest python_checks pytest-python_checks.xml

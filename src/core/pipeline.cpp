@@ -42,6 +42,7 @@ Pipeline::Pipeline(const PipelineConfig& config, const std::string& output_dir,
   context_.static_transforms = static_transforms;
   context_.config_dir = std::filesystem::path(config.path).parent_path().string();
   context_.output_dir = output_dir;
+  context_.primary_solution = config.primary_solution;
   if (config.datum_source == "file") context_.datum = Datum::fromFile(config.datum_file);
   for (const PluginSpec& spec : config.plugins) {
     PluginBase::Ptr plugin = createPlugin(spec.class_name, spec.module);

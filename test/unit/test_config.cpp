@@ -144,6 +144,7 @@ TEST(ShippedParams, EveryPluginsShippedFileEqualsItsDefaults) {
       {"libins_ndt_fdie_ndt_matcher.so", "ins_ndt_fdie::NdtMatcher", "ndt_matcher.yaml"},
       {"libins_ndt_fdie_ins_gnss_filter.so", "ins_ndt_fdie::InsGnssFilter", "ins_gnss_filter.yaml"},
       {"libins_ndt_fdie_fdie_arbitrator.so", "ins_ndt_fdie::FdieArbitrator", "fdie_arbitrator.yaml"},
+      {"libins_ndt_fdie_dynamic_map.so", "ins_ndt_fdie::DynamicMap", "dynamic_map.yaml"},
   };
   for (const auto& [module, class_name, file] : plugins) {
     const auto plugin = ins_ndt_fdie::createPlugin(class_name, module);

@@ -1,0 +1,299 @@
+/**
+ * @brief `ins_ndt_fdie bench map`: the DynamicMap on the simulator. Local-map update cost per
+ * scan against OcTree::insertPointCloud of the same scans (same run), memory, ghost cells of
+ * moving objects, and drive-map precision/recall against the static world from the truth poses
+ * and from each solution of a pipeline.
+ */
+#include "map_bench.h"
+
+#include "../src/sim/sim_source.h"
+
+#include "dynamic_map.h"
+
+#include <ins_ndt_fdie/pipeline.h>
+#include <ins_ndt_fdie/plugin_loader.h>
+
+#include <octomap/OcTree.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+namespace ins_ndt_fdie {
+namespace {
+
+const char* kUsage =
+    "usage: ins_ndt_fdie bench map [--scenario S.yaml] [--duration S] [--resolution M] [--range M]\n"
+    "         [--baseline-every N] [--pipeline P.yaml] [--solutions a,b,...] [--json F] [--md F]\n"
+    "  1. truth poses: per-scan local-map update of DynamicMap vs OcTree::insertPointCloud of\n"
+    "     the same scans (every N-th scan, default 10), memory, ghost cells 2 s after moving\n"
+    "     objects left, drive-map precision/recall against the static world;\n"
+    "  2. the pipeline (default launch_cfg/pipelines/ins_gnss_fi_ndt_fde_map.yaml) live on the\n"
+    "     scenario with one DynamicMap per solution (default ins_gnss_fi,ndt,ndt_fde,rts; '-'\n"
+    "     skips part 2): the drive map of each against the same truth.\n";
+
+struct Options {
+  std::string scenario = "launch_cfg/scenarios/urban_loop.yaml";
+  std::string pipeline = "launch_cfg/pipelines/ins_gnss_fi_ndt_fde_map.yaml";
+  std::string solutions = "ins_gnss_fi,ndt,ndt_fde,rts";
+  double duration_s = -1.0, resolution_m = 0.2, range_m = 40.0;
+  int baseline_every = 10;
+  std::string json_path, md_path;
+};
+
+class Feeder : public mrpt::system::CObservable {
+ public:
+  void send(const mrpt::system::mrptEvent& e) const { publishEvent(e); }
+};
+
+double msSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
+/** The DynamicMap params of the benchmark: resolution and range of the options. */
+mrpt::containers::yaml mapParams(const Options& o, const std::string& solution,
+                                 const std::string& drive_solution) {
+  std::ostringstream s;
+  s << "solution: " << solution << "\nmax_range_m: " << o.range_m
+    << "\nlocal_map: {map: {resolution_m: " << o.resolution_m << "}}\n"
+    << "drive_map: {solution: '" << drive_solution << "', map: {resolution_m: " << o.resolution_m
+    << "}}\n";
+  return mrpt::containers::yaml::FromText(s.str());
+}
+
+std::shared_ptr<DynamicMap> createMap(const mrpt::containers::yaml& params,
+                                      const PipelineContext& context) {
+  auto map = std::dynamic_pointer_cast<DynamicMap>(
+      createPlugin("ins_ndt_fdie::DynamicMap", "libins_ndt_fdie_dynamic_map.so"));
+  map->initialize(params, context);
+  return map;
+}
+
+NavSolutionEvent truthEpoch(const sim::Route& route, double t) {
+  const sim::VehicleState state = route.stateAt(t);
+  NavSolution s;
+  s.solution = "truth";
+  s.state.t = t;
+  s.state.position_enu_m = state.position_enu_m;
+  s.state.attitude = state.attitude;
+  s.has_attitude = true;
+  return NavSolutionEvent(s);
+}
+
+double decileMedian(const std::vector<double>& v, bool last) {
+  const size_t n = std::max<size_t>(1, v.size() / 10);
+  return last ? quantilesOf({v.end() - n, v.end()}).median
+              : quantilesOf({v.begin(), v.begin() + n}).median;
+}
+
+/** Part 1: the truth poses; fills speed, local ghosts and the truth row of `report`. */
+void runTruth(const sim::Simulation& simulation, const Options& o, const CellSet& truth,
+              MapBenchReport& report, std::vector<uint64_t>& dynamic_cells) {
+  PipelineContext context;
+  context.static_transforms.push_back({"base_link", "velodyne", simulation.lidar().bodyToLidar()});
+  const auto map = createMap(mapParams(o, "truth", ""), context);
+  Feeder feeder;
+  map->observeBegin(feeder);
+  const Eigen::Isometry3d body_to_lidar = simulation.lidar().bodyToLidar();
+  octomap::OcTree baseline(o.resolution_m);
+  GhostTracker ghosts(2.0);
+  std::vector<double> local_ms, local_on_baseline, baseline_ms, prepare, forget, points, updates;
+  double next_epoch_t = 0.0;
+  const size_t sweeps = simulation.sweepCount();
+  for (size_t k = 0; k < sweeps; ++k) {
+    const sim::SimulatedSweep sweep = simulation.sweep(k);
+    const double t0 = sweep.scan.t, period = simulation.lidar().sweepPeriod();
+    for (; next_epoch_t <= t0 + period + 1e-9; next_epoch_t += 0.01)
+      feeder.send(truthEpoch(simulation.route(), next_epoch_t));
+    const size_t inserted_before = map->timings().size();
+    feeder.send(LidarScanEvent(std::make_shared<LidarScan>(sweep.scan)));  // deskewed by the plugin
+    if (map->timings().size() == inserted_before) continue;
+    const MapUpdateTiming& timing = map->timings().back();
+    local_ms.push_back(timing.local_ms);
+    prepare.push_back(timing.prepare_ms);
+    if (timing.forget_ms > 0.0) forget.push_back(timing.forget_ms);
+    points.push_back(double(timing.points));
+    updates.push_back(double(timing.free_updates));
+    // the truth-deskewed returns in the map: the baseline's input and the moving objects' cells
+    const Eigen::Isometry3d sensor = simulation.route().poseAt(t0) * body_to_lidar;
+    octomap::Pointcloud cloud;
+    std::vector<octomap::OcTreeKey> moving;
+    for (size_t i = 0; i < sweep.undistorted.points.size(); ++i) {
+      const LidarPoint& p = sweep.undistorted.points[i];
+      const Eigen::Vector3d local(p.x, p.y, p.z);
+      const double range = local.norm();
+      if (range < 1.5 || range > o.range_m) continue;
+      const Eigen::Vector3d world = sensor * local;
+      cloud.push_back(float(world.x()), float(world.y()), float(world.z()));
+      if (sweep.hit_ids[i] >= sim::RayCaster::kDynamicIdOffset)
+        if (const auto key = map->localMap().key(world)) moving.push_back(*key);
+    }
+    ghosts.observe(moving, t0);
+    ghosts.check(map->localMap(), t0, truth);
+    for (const auto& key : moving) dynamic_cells.push_back(CellSet::code(key));
+    if (o.baseline_every > 0 && k % o.baseline_every == 0) {
+      const auto start = std::chrono::steady_clock::now();
+      const Eigen::Vector3d origin = sensor.translation();
+      baseline.insertPointCloud(cloud, octomap::point3d(origin.x(), origin.y(), origin.z()));
+      baseline_ms.push_back(msSince(start));
+      local_on_baseline.push_back(timing.local_ms);
+    }
+    if (k % 250 == 0) std::fprintf(stderr, "  truth poses: scan %zu / %zu\n", k, sweeps);
+  }
+  SpeedResult& s = report.speed;
+  s.scans = local_ms.size();
+  s.baseline_every = o.baseline_every;
+  s.local_ms = quantilesOf(local_ms);
+  s.local_ms_baseline_scans = quantilesOf(local_on_baseline);
+  s.baseline_ms = quantilesOf(baseline_ms);
+  s.prepare_ms = quantilesOf(prepare);
+  s.forget_ms = quantilesOf(forget);
+  s.points_per_scan = quantilesOf(points);
+  s.free_updates_per_scan = quantilesOf(updates);
+  s.first_decile_median_ms = decileMedian(local_ms, false);
+  s.last_decile_median_ms = decileMedian(local_ms, true);
+  s.baseline_first_decile_ms = decileMedian(baseline_ms, false);
+  s.baseline_last_decile_ms = decileMedian(baseline_ms, true);
+  s.peak_local_map_mb = map->peakLocalMapBytes() / 1e6;
+  s.final_local_map_mb = map->localMap().memoryBytes() / 1e6;
+  s.baseline_tree_mb = baseline.memoryUsage() / 1e6;
+  const auto export_start = std::chrono::steady_clock::now();
+  const OctomapBytes bytes = map->localMapBytes(true);
+  s.local_export_ms = msSince(export_start);
+  report.local_ghost_share = ghosts.share();
+  report.local_ghost_checked = ghosts.checked();
+  std::sort(dynamic_cells.begin(), dynamic_cells.end());
+  dynamic_cells.erase(std::unique(dynamic_cells.begin(), dynamic_cells.end()), dynamic_cells.end());
+  QualityRow row;
+  row.solution = "truth";
+  const double t_end = map->newestScanTime();
+  row.score = scoreAgainstTruth(map->driveMap(), t_end, truth);
+  row.drive_ghost_share = occupiedShare(map->driveMap(), t_end, dynamic_cells, truth,
+                                        &row.drive_ghost_cells);
+  row.scans_inserted = std::stoul(map->health().values.at("scans_inserted"));
+  row.scans_not_accepted = std::stoul(map->health().values.at("scans_not_accepted"));
+  report.quality.push_back(row);
+}
+
+std::vector<std::string> split(const std::string& list) {
+  std::vector<std::string> out;
+  std::stringstream s(list);
+  for (std::string item; std::getline(s, item, ',');)
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+/** Part 2: the pipeline with one DynamicMap per solution, in the simulator's ENU frame. */
+void runSolutions(const sim::Scenario& scenario, const Options& o, const CellSet& truth,
+                  const std::vector<uint64_t>& dynamic_cells, MapBenchReport& report) {
+  PipelineConfig config = PipelineConfig::fromFile(o.pipeline);
+  std::vector<PluginSpec> plugins;
+  for (const PluginSpec& spec : config.plugins)
+    if (spec.class_name != "ins_ndt_fdie::DynamicMap") plugins.push_back(spec);
+  std::string live_solution = config.baseline_solution;  // the rts map's scans wait on it
+  for (const std::string& solution : split(o.solutions)) {
+    PluginSpec spec;
+    spec.module = "libins_ndt_fdie_dynamic_map.so";
+    spec.class_name = "ins_ndt_fdie::DynamicMap";
+    spec.name = "map_" + solution;
+    spec.params = solution == "rts" ? mapParams(o, live_solution, "rts") : mapParams(o, solution, "");
+    plugins.push_back(spec);
+  }
+  config.plugins = plugins;
+  auto source = std::make_unique<sim::SimSource>(sim::Simulation(scenario),
+                                                 sim::SimSourceOptions::forTopics(config.topics));
+  Pipeline pipeline(config, "", source->staticTransforms());
+  Datum datum = pipeline.context().datum;  // shared with the plugins: the simulator's frame
+  const sim::ScenarioHeader& h = scenario.header;
+  datum.setIfUnset({h.origin_latitude_deg, h.origin_longitude_deg, h.origin_height_m});
+  int last_decile = -1;
+  pipeline.run(*source, [&](double f) {
+    if (int(f * 10) != last_decile) std::fprintf(stderr, "  %s: %d%%\n", config.name.c_str(), 10 * (last_decile = int(f * 10)));
+  });
+  for (const auto& plugin : pipeline.plugins()) {
+    const auto map = std::dynamic_pointer_cast<DynamicMap>(plugin);
+    if (!map) continue;
+    QualityRow row;
+    row.solution = plugin->name().substr(4);
+    const double t_end = map->newestScanTime();
+    row.score = scoreAgainstTruth(map->driveMap(), t_end, truth);
+    // the drive map lives in UTC stamps; the moving-object cells are positions
+    row.drive_ghost_share = occupiedShare(map->driveMap(), t_end, dynamic_cells, truth,
+                                          &row.drive_ghost_cells);
+    row.scans_inserted = std::stoul(map->health().values.at("scans_inserted"));
+    row.scans_not_accepted = std::stoul(map->health().values.at("scans_not_accepted"));
+    report.quality.push_back(row);
+  }
+}
+
+bool parse(int argc, char** argv, Options* o) {
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string flag = argv[i], value = argv[i + 1];
+    if (flag == "--scenario") o->scenario = value;
+    else if (flag == "--duration") o->duration_s = std::atof(value.c_str());
+    else if (flag == "--resolution") o->resolution_m = std::atof(value.c_str());
+    else if (flag == "--range") o->range_m = std::atof(value.c_str());
+    else if (flag == "--baseline-every") o->baseline_every = std::atoi(value.c_str());
+    else if (flag == "--pipeline") o->pipeline = value;
+    else if (flag == "--solutions") o->solutions = value;
+    else if (flag == "--json") o->json_path = value;
+    else if (flag == "--md") o->md_path = value;
+    else return false;
+  }
+  return argc % 2 == 1 && o->resolution_m > 0.0 && o->range_m > 0.0;
+}
+
+}  // namespace
+
+int runMapBench(int argc, char** argv) {
+  Options o;
+  if (argc > 1 && (std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h")) {
+    std::cout << kUsage;
+    return 0;
+  }
+  if (!parse(argc, argv, &o)) {
+    std::cerr << kUsage;
+    return 2;
+  }
+  sim::Scenario scenario = sim::loadScenario(o.scenario);
+  if (o.duration_s > 0.0) scenario.header.duration_s = o.duration_s;
+  const sim::Simulation simulation(scenario);
+  MapBenchReport report;
+  report.scenario = o.scenario;
+  report.pipeline = o.solutions == "-" ? "" : o.pipeline;
+  report.duration_s = simulation.duration();
+  report.resolution_m = o.resolution_m;
+  report.range_m = o.range_m;
+  report.azimuth_step_deg = scenario.lidar.azimuth_step_deg;
+  const OccupancyGrid keys(o.resolution_m, OccupancyModel{});
+  const CellSet truth(keys, simulation.staticWorldPoints(0.5 * o.resolution_m, o.range_m + 5.0));
+  report.truth_cells = truth.size();
+  std::fprintf(stderr, "bench map: %zu truth cells\n", truth.size());
+  std::vector<uint64_t> dynamic_cells;
+  runTruth(simulation, o, truth, report, dynamic_cells);
+  if (o.solutions != "-") runSolutions(scenario, o, truth, dynamic_cells, report);
+  double load[1] = {0.0};
+  if (getloadavg(load, 1) == 1) report.load_average_1min = load[0];
+  const std::string md = mapBenchMarkdown(report);
+  std::cout << md;
+  if (!o.md_path.empty()) std::ofstream(o.md_path) << md;
+  if (!o.json_path.empty() && !writeMapBenchJson(report, o.json_path)) {
+    std::cerr << "bench map: cannot write " << o.json_path << "\n";
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace ins_ndt_fdie
+
+int main(int argc, char** argv) {
+  try {
+    return ins_ndt_fdie::runMapBench(argc, argv);
+  } catch (const std::exception& e) {
+    std::cerr << "bench map: " << e.what() << "\n";
+    return 1;
+  }
+}

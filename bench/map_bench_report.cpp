@@ -1,0 +1,133 @@
+/** @brief `ins_ndt_fdie bench map`: Markdown and JSON of the dynamic-map benchmark. */
+#include "map_bench.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+namespace ins_ndt_fdie {
+
+Quantiles quantilesOf(std::vector<double> values) {
+  Quantiles q;
+  q.count = values.size();
+  if (values.empty()) return q;
+  std::sort(values.begin(), values.end());
+  const auto at = [&](double f) { return values[std::min(values.size() - 1, size_t(f * values.size()))]; };
+  q.median = at(0.5), q.p90 = at(0.9), q.max = values.back();
+  return q;
+}
+
+namespace {
+
+std::string format(const char* fmt, double a, double b = 0.0, double c = 0.0) {
+  char buffer[160];
+  std::snprintf(buffer, sizeof(buffer), fmt, a, b, c);
+  return buffer;
+}
+
+std::string quantilesJson(const Quantiles& q) {
+  std::ostringstream s;
+  s << "{\"median\": " << q.median << ", \"p90\": " << q.p90 << ", \"max\": " << q.max
+    << ", \"count\": " << q.count << "}";
+  return s.str();
+}
+
+}  // namespace
+
+std::string mapBenchMarkdown(const MapBenchReport& r) {
+  const SpeedResult& s = r.speed;
+  std::ostringstream md;
+  md << "# Dynamic map: " << r.scenario << " (" << r.duration_s << " s, " << s.scans
+     << " scans, VLP-16 azimuth step " << r.azimuth_step_deg << " deg)\n\n"
+     << "Resolution " << r.resolution_m << " m, ray range " << r.range_m
+     << " m, one thread; load average " << r.load_average_1min << ".\n\n"
+     << "## Local-map update per scan (truth poses)\n\n"
+     << "| step | median ms | p90 ms | max ms | scans |\n|---|---:|---:|---:|---:|\n"
+     << "| DynamicMap local update (rays + updates) | "
+     << format("%.2f | %.2f | %.2f", s.local_ms.median, s.local_ms.p90, s.local_ms.max) << " | "
+     << s.local_ms.count << " |\n"
+     << "| same, on the baseline's scans | "
+     << format("%.2f | %.2f | %.2f", s.local_ms_baseline_scans.median,
+               s.local_ms_baseline_scans.p90, s.local_ms_baseline_scans.max)
+     << " | " << s.local_ms_baseline_scans.count << " |\n"
+     << "| baseline OcTree::insertPointCloud | "
+     << format("%.2f | %.2f | %.2f", s.baseline_ms.median, s.baseline_ms.p90, s.baseline_ms.max)
+     << " | " << s.baseline_ms.count << " |\n"
+     << "| prepare (deskew, crop, georeference) | "
+     << format("%.2f | %.2f | %.2f", s.prepare_ms.median, s.prepare_ms.p90, s.prepare_ms.max)
+     << " | " << s.prepare_ms.count << " |\n"
+     << "| forgetting pass (1 per s) | "
+     << format("%.2f | %.2f | %.2f", s.forget_ms.median, s.forget_ms.p90, s.forget_ms.max)
+     << " | " << s.forget_ms.count << " |\n\n"
+     << "Speed-up on the same scans (median): "
+     << format("%.1fx", s.baseline_ms.median / std::max(1e-9, s.local_ms_baseline_scans.median))
+     << ". Flat with map size: median of the last 10 % of scans / first 10 %: DynamicMap "
+     << format("%.2f / %.2f ms = %.2f", s.last_decile_median_ms, s.first_decile_median_ms,
+               s.last_decile_median_ms / std::max(1e-9, s.first_decile_median_ms))
+     << ", baseline "
+     << format("%.1f / %.1f ms = %.2f", s.baseline_last_decile_ms, s.baseline_first_decile_ms,
+               s.baseline_last_decile_ms / std::max(1e-9, s.baseline_first_decile_ms))
+     << ".\n\nPoints per scan (after the crop) median " << s.points_per_scan.median
+     << ", distinct free cells updated per scan median " << s.free_updates_per_scan.median
+     << ". Local map memory: peak " << format("%.1f MB", s.peak_local_map_mb) << ", final "
+     << format("%.1f MB", s.final_local_map_mb) << " (baseline tree after its scans "
+     << format("%.1f MB", s.baseline_tree_mb) << "); local map to OctoMap binary bytes "
+     << format("%.1f ms", s.local_export_ms) << " at the end.\n\n"
+     << "## Quality against the simulator's static world (" << r.truth_cells
+     << " truth cells at " << r.resolution_m << " m)\n\n"
+     << "Ghost cells of moving cars and pedestrians in the local map 2 s after they left: "
+     << format("%.2f %%", 100.0 * r.local_ghost_share) << " of " << r.local_ghost_checked
+     << " cells.\n\n"
+     << "| drive map from | precision | recall | occupied cells | truth cells observed | "
+        "moving-object cells still occupied | scans inserted | not accepted |\n"
+     << "|---|---:|---:|---:|---:|---:|---:|---:|\n";
+  for (const QualityRow& q : r.quality)
+    md << "| " << q.solution << " | " << format("%.3f | %.3f", q.score.precision, q.score.recall)
+       << " | " << q.score.map_occupied << " | " << q.score.truth_observed << " | "
+       << format("%.2f %%", 100.0 * q.drive_ghost_share) << " of " << q.drive_ghost_cells << " | "
+       << q.scans_inserted << " | " << q.scans_not_accepted << " |\n";
+  return md.str();
+}
+
+bool writeMapBenchJson(const MapBenchReport& r, const std::string& path) {
+  const SpeedResult& s = r.speed;
+  std::ofstream out(path);
+  out << "{\n  \"scenario\": \"" << r.scenario << "\", \"pipeline\": \"" << r.pipeline
+      << "\", \"duration_s\": " << r.duration_s << ", \"resolution_m\": " << r.resolution_m
+      << ", \"range_m\": " << r.range_m << ", \"azimuth_step_deg\": " << r.azimuth_step_deg
+      << ", \"load_average_1min\": " << r.load_average_1min << ",\n  \"speed\": {\"scans\": "
+      << s.scans << ", \"baseline_every\": " << s.baseline_every
+      << ", \"local_ms\": " << quantilesJson(s.local_ms)
+      << ", \"local_ms_on_baseline_scans\": " << quantilesJson(s.local_ms_baseline_scans)
+      << ", \"baseline_insert_point_cloud_ms\": " << quantilesJson(s.baseline_ms)
+      << ", \"prepare_ms\": " << quantilesJson(s.prepare_ms)
+      << ", \"forget_ms\": " << quantilesJson(s.forget_ms)
+      << ", \"first_decile_median_ms\": " << s.first_decile_median_ms
+      << ", \"last_decile_median_ms\": " << s.last_decile_median_ms
+      << ", \"baseline_first_decile_ms\": " << s.baseline_first_decile_ms
+      << ", \"baseline_last_decile_ms\": " << s.baseline_last_decile_ms
+      << ", \"points_per_scan\": " << quantilesJson(s.points_per_scan)
+      << ", \"free_updates_per_scan\": " << quantilesJson(s.free_updates_per_scan)
+      << ", \"peak_local_map_mb\": " << s.peak_local_map_mb
+      << ", \"final_local_map_mb\": " << s.final_local_map_mb
+      << ", \"baseline_tree_mb\": " << s.baseline_tree_mb
+      << ", \"local_export_ms\": " << s.local_export_ms << "},\n  \"local_ghost_share\": "
+      << r.local_ghost_share << ", \"local_ghost_checked\": " << r.local_ghost_checked
+      << ", \"truth_cells\": " << r.truth_cells << ",\n  \"quality\": [";
+  for (size_t i = 0; i < r.quality.size(); ++i) {
+    const QualityRow& q = r.quality[i];
+    out << (i ? ",\n    " : "\n    ") << "{\"solution\": \"" << q.solution
+        << "\", \"precision\": " << q.score.precision << ", \"recall\": " << q.score.recall
+        << ", \"occupied_cells\": " << q.score.map_occupied
+        << ", \"truth_observed\": " << q.score.truth_observed
+        << ", \"drive_ghost_share\": " << q.drive_ghost_share
+        << ", \"drive_ghost_cells\": " << q.drive_ghost_cells
+        << ", \"scans_inserted\": " << q.scans_inserted
+        << ", \"scans_not_accepted\": " << q.scans_not_accepted << "}";
+  }
+  out << "\n  ]\n}\n";
+  return bool(out);
+}
+
+}  // namespace ins_ndt_fdie

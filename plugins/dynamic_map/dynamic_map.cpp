@@ -1,0 +1,304 @@
+/** @brief DynamicMap plugin: scans georeferenced at the followed solution into the local and drive maps. */
+#include "dynamic_map.h"
+
+#include <ins_ndt_fdie/config.h>
+
+#include "scan_preprocessing.h"
+#include "voxel_filter.h"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+
+namespace ins_ndt_fdie {
+
+IMPLEMENTS_MRPT_OBJECT(DynamicMap, PluginBase, ins_ndt_fdie)
+
+namespace {
+
+double sweepEnd(const LidarScan& scan) {
+  float max_dt = 0.f;
+  if (scan.has_point_time)
+    for (const LidarPoint& p : scan.points)
+      if (std::isfinite(p.time_offset_s)) max_dt = std::max(max_dt, p.time_offset_s);
+  return scan.t + max_dt;
+}
+
+double millisecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+      .count();
+}
+
+/** 1, 10, 100, ...: how often a repeated warning is worth a log line. */
+bool isPowerOfTen(size_t n) {
+  while (n >= 10 && n % 10 == 0) n /= 10;
+  return n == 1;
+}
+
+}  // namespace
+
+void DynamicMap::initialize(const mrpt::containers::yaml& params, const PipelineContext& context) {
+  params_ = loadParams<DynamicMapParams>(params, name() + ".params");
+  if (const std::string problem = params_.check(); !problem.empty())
+    throw ConfigError(name() + ".params: " + problem);
+  context_ = context;
+  solution_ = params_.solution.empty() ? context.primary_solution : params_.solution;
+  sensor_in_body_ = mountingTransform(params_.lever_arm_body_to_lidar_m,
+                                      params_.boresight_body_to_lidar_rpy_deg);
+  if (const auto from_tf = lookupStaticTransform(context.static_transforms, params_.base_frame,
+                                                 params_.lidar_frame);
+      from_tf && !params_.lidar_frame.empty()) {
+    sensor_in_body_ = *from_tf;
+  }
+  OccupancyModel local_model = params_.local_map.map.model();
+  local_model.decay_log_odds_per_s = static_cast<float>(params_.local_map.decay_log_odds_per_s);
+  local_ = std::make_unique<OccupancyGrid>(params_.local_map.map.resolution_m, local_model);
+  drive_ = std::make_unique<OccupancyGrid>(params_.drive_map.map.resolution_m,
+                                           params_.drive_map.map.model());
+}
+
+void DynamicMap::onNavSolution(const NavSolutionEvent& e) {
+  const NavSolution& s = e.solution;
+  if (solution_.empty()) solution_ = s.solution;  // no primary named: the first solution
+  const bool local = s.solution == solution_;
+  const bool drive = !params_.drive_map.solution.empty() && s.solution == params_.drive_map.solution;
+  if (!local && !drive) return;
+  if (!s.has_attitude) {  // a position-only solution cannot orient a scan
+    if (isPowerOfTen(++epochs_not_finite_))
+      logFmt(mrpt::system::LVL_WARN, "%s has no attitude: epochs ignored", s.solution.c_str());
+    return;
+  }
+  Eigen::Isometry3d body = Eigen::Isometry3d::Identity();
+  body.linear() = s.state.attitude.normalized().toRotationMatrix();
+  body.translation() = s.state.position_enu_m;
+  const bool finite = std::isfinite(s.state.t) && body.matrix().allFinite();
+  if (!finite && isPowerOfTen(++epochs_not_finite_))
+    logFmt(mrpt::system::LVL_WARN, "%s epoch at %.3f not finite: ignored (%zu so far)",
+           s.solution.c_str(), s.state.t, epochs_not_finite_);
+  if (!finite) return;
+  if (local) track_.add(s.state.t, body);
+  if (drive && !local) drive_track_.add(s.state.t, body);
+  if (local) processReadyScans(false);
+}
+
+void DynamicMap::onLidarScan(const LidarScanEvent& e) {
+  ++scans_in_;
+  if (!e.scan || e.scan->points.empty() || !std::isfinite(e.scan->t)) {
+    if (isPowerOfTen(++scans_empty_))
+      logFmt(mrpt::system::LVL_WARN, "empty scan (or without a finite stamp) skipped (%zu so far)",
+             scans_empty_);
+    return;
+  }
+  pending_.push_back(e.scan);
+  if (pending_.size() > static_cast<size_t>(params_.max_pending_scans)) {
+    pending_.pop_front();
+    if (isPowerOfTen(++scans_dropped_waiting_))
+      logFmt(mrpt::system::LVL_WARN, "too many scans waiting for poses: dropped the oldest");
+  }
+  processReadyScans(false);
+}
+
+void DynamicMap::onEndOfData(const EndOfDataEvent&) {
+  processReadyScans(true);
+  if (!context_.output_dir.empty()) {
+    const std::string dir = (std::filesystem::path(context_.output_dir) / "maps").string();
+    try {
+      last_export_paths_ = saveMaps(dir);
+      logFmt(mrpt::system::LVL_INFO, "maps written to %s", dir.c_str());
+    } catch (const std::exception& error) {
+      ++export_failures_;
+      last_export_error_ = error.what();
+      logFmt(mrpt::system::LVL_ERROR, "maps not written: %s (they stay in memory)", error.what());
+    }
+  }
+}
+
+void DynamicMap::processReadyScans(bool flush) {
+  while (!pending_.empty()) {
+    const LidarScan& scan = *pending_.front();
+    const bool covered = track_.newest() >= sweepEnd(scan) ||
+                         track_.newest() >= scan.t + params_.max_scan_wait_s;
+    if (!covered && !flush) return;
+    processScan(scan);
+    pending_.pop_front();
+  }
+}
+
+std::vector<Eigen::Vector3f> DynamicMap::preparePoints(const LidarScan& scan) {
+  size_t finite = 0;
+  for (const LidarPoint& p : scan.points)
+    finite += std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
+  points_not_finite_ += scan.points.size() - finite;
+  DeskewOutcome deskewed;
+  if (params_.deskew) {
+    deskewed = deskewScan(scan, [this](Time t) -> std::optional<Eigen::Isometry3d> {
+      const auto body = track_.at(t, params_.max_pose_gap_s);
+      if (!body) return std::nullopt;
+      return sensorInMap(*body, sensor_in_body_);
+    });
+    if (!deskewed.deskewed) ++scans_not_deskewed_;
+  } else {
+    deskewed.points = scanPoints(scan);
+  }
+  ScanPreprocessingParams crop;
+  crop.min_range_m = params_.min_range_m;
+  crop.max_range_m = params_.max_range_m;
+  crop.body_box_min_m = params_.body_box_min_m;
+  crop.body_box_max_m = params_.body_box_max_m;
+  crop.min_z_m = -params_.max_range_m - 1.0;  // the range band bounds the height
+  crop.max_z_m = params_.max_range_m + 1.0;
+  std::vector<Eigen::Vector3f> kept = extractRegionOfInterest(deskewed.points, crop);
+  points_outside_ += finite - std::min(finite, kept.size());
+  return kept;
+}
+
+void DynamicMap::processScan(const LidarScan& scan) {
+  MapUpdateTiming timing;
+  timing.t = scan.t;
+  const auto start = std::chrono::steady_clock::now();
+  const std::optional<Eigen::Isometry3d> body = track_.at(scan.t, params_.max_pose_gap_s);
+  if (!body) {
+    if (isPowerOfTen(++scans_not_accepted_))
+      logFmt(mrpt::system::LVL_INFO, "scan at %.3f: no accepted %s pose, not inserted (%zu so far)",
+             scan.t, solution_.c_str(), scans_not_accepted_);
+    return;
+  }
+  const std::vector<Eigen::Vector3f> points = preparePoints(scan);
+  if (points.empty()) {
+    ++scans_empty_;
+    return;
+  }
+  const Eigen::Isometry3d sensor = sensorInMap(*body, sensor_in_body_);
+  timing.prepare_ms = millisecondsSince(start);
+  timing.points = points.size();
+  insertIntoLocalMap(points, sensor, scan.t, timing);
+  if (params_.drive_map.enabled) {
+    if (params_.drive_map.solution.empty() || params_.drive_map.solution == solution_) {
+      insertIntoDriveMap(points, sensor, scan.t);
+    } else {
+      held_.push_back({scan.t, *body, voxelDownsample(points, params_.drive_map.map.resolution_m)});
+    }
+  }
+  ++scans_inserted_;
+  newest_scan_t_ = scan.t;
+  timings_.push_back(timing);
+}
+
+void DynamicMap::insertIntoLocalMap(const std::vector<Eigen::Vector3f>& points_sensor,
+                                    const Eigen::Isometry3d& sensor_in_map, Time t,
+                                    MapUpdateTiming& timing) {
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<Eigen::Vector3f> endpoints(points_sensor.size());
+  const Eigen::Isometry3f to_map = sensor_in_map.cast<float>();
+  for (size_t i = 0; i < points_sensor.size(); ++i) endpoints[i] = to_map * points_sensor[i];
+  const ScanInsertStats stats = local_->insertScan(sensor_in_map.translation(), endpoints, t,
+                                                   params_.local_map.map.early_termination);
+  timing.free_updates = stats.free_updates;
+  timing.local_ms = millisecondsSince(start);
+  if (t - last_forget_t_ >= params_.local_map.forget_interval_s) {
+    const auto forget_start = std::chrono::steady_clock::now();
+    local_->forgetBeyond(sensor_in_map.translation().head<2>(), params_.local_map.radius_m);
+    const int window = params_.local_map.max_scans;
+    if (window > 0 && local_->scansInserted() > static_cast<uint32_t>(window))
+      local_->forgetObservedBefore(local_->scansInserted() - window + 1);
+    local_->forgetDecayed(t);
+    last_forget_t_ = t;
+    timing.forget_ms = millisecondsSince(forget_start);
+  }
+  timing.local_bytes = local_->memoryBytes();
+  timing.local_cells = local_->knownCells();
+  peak_local_bytes_ = std::max(peak_local_bytes_, timing.local_bytes);
+}
+
+void DynamicMap::insertIntoDriveMap(const std::vector<Eigen::Vector3f>& points_sensor,
+                                    const Eigen::Isometry3d& sensor_in_map, Time t) {
+  std::vector<Eigen::Vector3f> endpoints(points_sensor.size());
+  const Eigen::Isometry3f to_map = sensor_in_map.cast<float>();
+  for (size_t i = 0; i < points_sensor.size(); ++i) endpoints[i] = to_map * points_sensor[i];
+  drive_->insertScan(sensor_in_map.translation(), endpoints, t,
+                     params_.drive_map.map.early_termination);
+}
+
+void DynamicMap::insertHeldScans() {
+  for (const HeldScan& held : held_) {
+    std::optional<Eigen::Isometry3d> body = drive_track_.at(held.t, params_.max_pose_gap_s);
+    if (!body) {
+      ++drive_scans_fallback_;
+      body = held.body_in_map;
+    }
+    insertIntoDriveMap(held.points_sensor, sensorInMap(*body, sensor_in_body_), held.t);
+  }
+  if (drive_scans_fallback_ > 0)
+    logFmt(mrpt::system::LVL_WARN, "%zu scans had no %s pose: in the drive map at their %s pose",
+           drive_scans_fallback_, params_.drive_map.solution.c_str(), solution_.c_str());
+  held_.clear();
+}
+
+const OccupancyGrid& DynamicMap::driveMap() {
+  insertHeldScans();
+  return *drive_;
+}
+
+std::string DynamicMap::fileStem() const {
+  if (!params_.drive_map.file_stem.empty()) return params_.drive_map.file_stem;
+  const std::string run =
+      std::filesystem::path(context_.output_dir).lexically_normal().filename().string();
+  return run.empty() || run == "." ? "drive_map" : run;
+}
+
+std::vector<std::string> DynamicMap::saveMaps(const std::string& dir) {
+  std::vector<std::string> paths;
+  if (params_.drive_map.enabled) paths = writeMapFiles(driveMap(), newest_scan_t_, dir, fileStem());
+  const std::string local_path = (std::filesystem::path(dir) / (fileStem() + "_local.bt")).string();
+  std::filesystem::create_directories(dir);
+  if (!toOcTree(*local_, newest_scan_t_)->writeBinary(local_path))
+    throw std::runtime_error(local_path + ": cannot write");
+  paths.push_back(local_path);
+  return paths;
+}
+
+OctomapBytes DynamicMap::localMapBytes(bool binary) const {
+  OctomapBytes bytes = octomapBytes(*toOcTree(*local_, newest_scan_t_), binary);
+  bytes.frame_id = params_.frame_id;
+  bytes.stamp_s = newest_scan_t_;
+  return bytes;
+}
+
+std::vector<Eigen::Vector3f> DynamicMap::localOccupiedCells() const {
+  return occupiedCenters(*local_, newest_scan_t_);
+}
+
+TopView DynamicMap::localTopView(double min_z_m, double max_z_m) const {
+  return topView(*local_, newest_scan_t_, min_z_m, max_z_m);
+}
+
+HealthReport DynamicMap::health() const {
+  HealthReport h;
+  h.values["solution"] = solution_;
+  h.values["scans_in"] = std::to_string(scans_in_);
+  h.values["scans_inserted"] = std::to_string(scans_inserted_);
+  h.values["scans_not_accepted"] = std::to_string(scans_not_accepted_);
+  h.values["scans_empty"] = std::to_string(scans_empty_);
+  h.values["scans_dropped_waiting"] = std::to_string(scans_dropped_waiting_);
+  h.values["scans_not_deskewed"] = std::to_string(scans_not_deskewed_);
+  h.values["solution_epochs_not_finite"] = std::to_string(epochs_not_finite_);
+  h.values["points_not_finite"] = std::to_string(points_not_finite_);
+  h.values["points_outside_range_or_body"] = std::to_string(points_outside_);
+  h.values["drive_scans_at_fallback_pose"] = std::to_string(drive_scans_fallback_);
+  h.values["local_map_cells"] = std::to_string(local_->knownCells());
+  h.values["local_map_peak_bytes"] = std::to_string(peak_local_bytes_);
+  h.values["drive_map_cells"] = std::to_string(drive_->knownCells());
+  if (!timings_.empty()) h.values["last_local_update_ms"] = std::to_string(timings_.back().local_ms);
+  if (export_failures_ > 0) {
+    h.level = HealthLevel::kError;
+    h.reason = "maps not written: " + last_export_error_;
+  } else if (scans_in_ > 0 && scans_inserted_ == 0) {
+    h.level = HealthLevel::kWarn;
+    h.reason = "no scan inserted (no pose of solution '" + solution_ + "')";
+  }
+  return h;
+}
+
+mrpt::containers::yaml DynamicMap::defaultParams() const { return paramsToYaml(DynamicMapParams{}); }
+
+}  // namespace ins_ndt_fdie

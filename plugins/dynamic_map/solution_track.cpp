@@ -1,0 +1,29 @@
+/** @brief SolutionTrack: timed poses with gap-limited interpolation. */
+#include "solution_track.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace ins_ndt_fdie {
+
+bool SolutionTrack::add(Time t, const Eigen::Isometry3d& body_in_map) {
+  if (!std::isfinite(t) || !body_in_map.matrix().allFinite()) return false;
+  if (!poses_.empty() && !(t > poses_.back().first)) return false;
+  poses_.emplace_back(t, body_in_map);
+  while (poses_.front().first < t - max_age_s_) poses_.pop_front();
+  return true;
+}
+
+std::optional<Eigen::Isometry3d> SolutionTrack::at(Time t, double max_gap_s) const {
+  if (poses_.empty() || !std::isfinite(t)) return std::nullopt;
+  const auto after = std::lower_bound(poses_.begin(), poses_.end(), t,
+                                      [](const auto& p, Time v) { return p.first < v; });
+  if (after != poses_.end() && after->first == t) return after->second;
+  if (after == poses_.begin() || after == poses_.end()) return std::nullopt;
+  const auto before = std::prev(after);
+  if (after->first - before->first > max_gap_s) return std::nullopt;
+  return interpolatePose(before->second, after->second,
+                         (t - before->first) / (after->first - before->first));
+}
+
+}  // namespace ins_ndt_fdie
