@@ -15,7 +15,8 @@
 
 #include <octomap/OcTree.h>
 
-#include <chrono>
+#include <time.h>
+
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -49,8 +50,11 @@ class Feeder : public mrpt::system::CObservable {
   void send(const mrpt::system::mrptEvent& e) const { publishEvent(e); }
 };
 
-double msSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+/** CPU time of this thread [ms]: both contestants run on it, one core each. */
+double threadCpuMs() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
 }
 
 /** The DynamicMap params of the benchmark: resolution and range of the options. */
@@ -112,7 +116,7 @@ void runTruth(const sim::Simulation& simulation, const Options& o, const CellSet
     feeder.send(LidarScanEvent(std::make_shared<LidarScan>(sweep.scan)));  // deskewed by the plugin
     if (map->timings().size() == inserted_before) continue;
     const MapUpdateTiming& timing = map->timings().back();
-    local_ms.push_back(timing.local_ms);
+    local_ms.push_back(timing.local_cpu_ms);
     prepare.push_back(timing.prepare_ms);
     if (timing.forget_ms > 0.0) forget.push_back(timing.forget_ms);
     points.push_back(double(timing.points));
@@ -135,11 +139,11 @@ void runTruth(const sim::Simulation& simulation, const Options& o, const CellSet
     ghosts.check(map->localMap(), t0, truth);
     for (const auto& key : moving) dynamic_cells.push_back(CellSet::code(key));
     if (o.baseline_every > 0 && k % o.baseline_every == 0) {
-      const auto start = std::chrono::steady_clock::now();
+      const double start = threadCpuMs();
       const Eigen::Vector3d origin = sensor.translation();
       baseline.insertPointCloud(cloud, octomap::point3d(origin.x(), origin.y(), origin.z()));
-      baseline_ms.push_back(msSince(start));
-      local_on_baseline.push_back(timing.local_ms);
+      baseline_ms.push_back(threadCpuMs() - start);
+      local_on_baseline.push_back(timing.local_cpu_ms);
     }
     if (k % 250 == 0) std::fprintf(stderr, "  truth poses: scan %zu / %zu\n", k, sweeps);
   }
@@ -160,9 +164,9 @@ void runTruth(const sim::Simulation& simulation, const Options& o, const CellSet
   s.peak_local_map_mb = map->peakLocalMapBytes() / 1e6;
   s.final_local_map_mb = map->localMap().memoryBytes() / 1e6;
   s.baseline_tree_mb = baseline.memoryUsage() / 1e6;
-  const auto export_start = std::chrono::steady_clock::now();
+  const double export_start = threadCpuMs();
   const OctomapBytes bytes = map->localMapBytes(true);
-  s.local_export_ms = msSince(export_start);
+  s.local_export_ms = threadCpuMs() - export_start;
   report.local_ghost_share = ghosts.share();
   report.local_ghost_checked = ghosts.checked();
   std::sort(dynamic_cells.begin(), dynamic_cells.end());

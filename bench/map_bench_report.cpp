@@ -41,7 +41,7 @@ std::string mapBenchMarkdown(const MapBenchReport& r) {
   md << "# Dynamic map: " << r.scenario << " (" << r.duration_s << " s, " << s.scans
      << " scans, VLP-16 azimuth step " << r.azimuth_step_deg << " deg)\n\n"
      << "Resolution " << r.resolution_m << " m, ray range " << r.range_m
-     << " m, one thread; load average " << r.load_average_1min << ".\n\n"
+     << " m; times are CPU ms of the one thread both run on; load average " << r.load_average_1min << ".\n\n"
      << "## Local-map update per scan (truth poses)\n\n"
      << "| step | median ms | p90 ms | max ms | scans |\n|---|---:|---:|---:|---:|\n"
      << "| DynamicMap local update (rays + updates) | "

@@ -6,6 +6,8 @@
 #include "scan_preprocessing.h"
 #include "voxel_filter.h"
 
+#include <time.h>
+
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -27,6 +29,13 @@ double sweepEnd(const LidarScan& scan) {
 double millisecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
       .count();
+}
+
+/** CPU time of the calling thread [ms]: barely affected by other jobs on the machine. */
+double threadCpuMilliseconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
 }
 
 /** 1, 10, 100, ...: how often a repeated warning is worth a log line. */
@@ -52,7 +61,8 @@ void DynamicMap::initialize(const mrpt::containers::yaml& params, const Pipeline
   }
   OccupancyModel local_model = params_.local_map.map.model();
   local_model.decay_log_odds_per_s = static_cast<float>(params_.local_map.decay_log_odds_per_s);
-  local_ = std::make_unique<OccupancyGrid>(params_.local_map.map.resolution_m, local_model);
+  local_ = std::make_unique<OccupancyGrid>(params_.local_map.map.resolution_m, local_model,
+                                           params_.local_map.max_scans > 0);
   drive_ = std::make_unique<OccupancyGrid>(params_.drive_map.map.resolution_m,
                                            params_.drive_map.map.model());
 }
@@ -188,19 +198,24 @@ void DynamicMap::insertIntoLocalMap(const std::vector<Eigen::Vector3f>& points_s
                                     const Eigen::Isometry3d& sensor_in_map, Time t,
                                     MapUpdateTiming& timing) {
   const auto start = std::chrono::steady_clock::now();
+  const double cpu_start = threadCpuMilliseconds();
   std::vector<Eigen::Vector3f> endpoints(points_sensor.size());
   const Eigen::Isometry3f to_map = sensor_in_map.cast<float>();
   for (size_t i = 0; i < points_sensor.size(); ++i) endpoints[i] = to_map * points_sensor[i];
   const ScanInsertStats stats = local_->insertScan(sensor_in_map.translation(), endpoints, t,
-                                                   params_.local_map.map.early_termination);
+                                                   params_.local_map.map.stop_after_cleared_cells);
   timing.free_updates = stats.free_updates;
   timing.local_ms = millisecondsSince(start);
+  timing.local_cpu_ms = threadCpuMilliseconds() - cpu_start;
+  local_scan_times_.push_back(t);
+  const size_t kept = std::max<size_t>(1, params_.local_map.max_scans);
+  while (local_scan_times_.size() > kept) local_scan_times_.pop_front();
   if (t - last_forget_t_ >= params_.local_map.forget_interval_s) {
     const auto forget_start = std::chrono::steady_clock::now();
     local_->forgetBeyond(sensor_in_map.translation().head<2>(), params_.local_map.radius_m);
-    const int window = params_.local_map.max_scans;
-    if (window > 0 && local_->scansInserted() > static_cast<uint32_t>(window))
-      local_->forgetObservedBefore(local_->scansInserted() - window + 1);
+    const size_t window = static_cast<size_t>(params_.local_map.max_scans);
+    if (window > 0 && local_scan_times_.size() >= window)
+      local_->forgetNotObservedSince(local_scan_times_[local_scan_times_.size() - window]);
     local_->forgetDecayed(t);
     last_forget_t_ = t;
     timing.forget_ms = millisecondsSince(forget_start);
@@ -216,7 +231,7 @@ void DynamicMap::insertIntoDriveMap(const std::vector<Eigen::Vector3f>& points_s
   const Eigen::Isometry3f to_map = sensor_in_map.cast<float>();
   for (size_t i = 0; i < points_sensor.size(); ++i) endpoints[i] = to_map * points_sensor[i];
   drive_->insertScan(sensor_in_map.translation(), endpoints, t,
-                     params_.drive_map.map.early_termination);
+                     params_.drive_map.map.stop_after_cleared_cells);
 }
 
 void DynamicMap::insertHeldScans() {
@@ -251,7 +266,7 @@ std::vector<std::string> DynamicMap::saveMaps(const std::string& dir) {
   if (params_.drive_map.enabled) paths = writeMapFiles(driveMap(), newest_scan_t_, dir, fileStem());
   const std::string local_path = (std::filesystem::path(dir) / (fileStem() + "_local.bt")).string();
   std::filesystem::create_directories(dir);
-  if (!toOcTree(*local_, newest_scan_t_)->writeBinary(local_path))
+  if (!toOcTree(*local_, newest_scan_t_)->writeBinaryConst(local_path))
     throw std::runtime_error(local_path + ": cannot write");
   paths.push_back(local_path);
   return paths;

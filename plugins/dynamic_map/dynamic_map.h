@@ -20,7 +20,8 @@ namespace ins_ndt_fdie {
 struct MapUpdateTiming {
   Time t = 0.0;
   double prepare_ms = 0.0;  ///< deskew, region of interest, georeferencing
-  double local_ms = 0.0;    ///< local-map insertion (rays + updates)
+  double local_ms = 0.0;    ///< local-map insertion (rays + updates), wall time
+  double local_cpu_ms = 0.0;  ///< the same in CPU time of the thread (robust to other jobs)
   double forget_ms = 0.0;   ///< radius / window / decay forgetting (when it ran)
   size_t points = 0, free_updates = 0, local_cells = 0, local_bytes = 0;
 };
@@ -96,6 +97,7 @@ class DynamicMap : public PluginBase {
   std::deque<std::shared_ptr<const LidarScan>> pending_;
   std::vector<HeldScan> held_;
   std::vector<MapUpdateTiming> timings_;
+  std::deque<Time> local_scan_times_;  ///< of the last max_scans scans in the local map
   Time newest_scan_t_ = 0.0, last_forget_t_ = -1e300;
   size_t peak_local_bytes_ = 0;
   size_t scans_in_ = 0, scans_inserted_ = 0, scans_not_accepted_ = 0, scans_empty_ = 0;

@@ -15,8 +15,14 @@ struct OccupancyMapParams {
   double miss_probability = 0.4;       ///< of a cell a ray passed through
   double clamp_min_probability = 0.12;
   double clamp_max_probability = 0.97;
-  /** A ray stops at the first cell an earlier ray of the scan cleared (see OccupancyGrid). */
-  bool early_termination = true;
+  /**
+   * A ray stops after this many cells in a row that earlier rays of the scan cleared (it joined
+   * their bundle, see OccupancyGrid); 0: every ray runs to the sensor. A synthetic VLP-16 scan
+   * at 0.2 m: stopping after 1 / 4 / 16 cells updates 53 / 96 / 99.96 % of the distinct cells
+   * of full rays at 20 / 57 / 89 % of the ray steps, and with 4 or 8 a box moving past a static
+   * sensor left a third of its cells occupied (the same cells skipped every scan).
+   */
+  int stop_after_cleared_cells = 0;
 
   template <class V>
   void visit(V& v) {
@@ -25,7 +31,7 @@ struct OccupancyMapParams {
     v.number("miss_probability", miss_probability, 0.0, 0.5);
     v.number("clamp_min_probability", clamp_min_probability, 0.0, 0.5);
     v.number("clamp_max_probability", clamp_max_probability, 0.5, 1.0);
-    v.boolean("early_termination", early_termination);
+    v.integer("stop_after_cleared_cells", stop_after_cleared_cells, 0, 1000);
   }
   /** The log-odds model (decay 0). */
   OccupancyModel model() const;

@@ -128,8 +128,9 @@ std::vector<std::string> writeMapFiles(const OccupancyGrid& grid, double t, cons
   if (error) throw std::runtime_error(dir + ": cannot create the map folder: " + error.message());
   const std::string base = (std::filesystem::path(dir) / stem).string();
   const std::unique_ptr<octomap::OcTree> tree = toOcTree(grid, t);
-  if (!tree->writeBinary(base + ".bt")) throw std::runtime_error(base + ".bt: cannot write");
+  // .ot first: OcTree::writeBinary turns the tree itself to maximum likelihood
   if (!tree->write(base + ".ot")) throw std::runtime_error(base + ".ot: cannot write");
+  if (!tree->writeBinary(base + ".bt")) throw std::runtime_error(base + ".bt: cannot write");
   std::vector<LidarPoint> points;
   for (const Eigen::Vector3f& c : occupiedCenters(grid, t)) {
     LidarPoint p;

@@ -12,8 +12,11 @@ namespace {
 constexpr int kKeyOffset = 32768;  // octomap::OcTree's tree_max_val at depth 16
 }
 
-OccupancyGrid::OccupancyGrid(double resolution_m, const OccupancyModel& model)
-    : resolution_(resolution_m), inverse_resolution_(1.0 / resolution_m), model_(model) {}
+OccupancyGrid::OccupancyGrid(double resolution_m, const OccupancyModel& model, bool with_stamps)
+    : resolution_(resolution_m),
+      inverse_resolution_(1.0 / resolution_m),
+      model_(model),
+      with_stamps_(with_stamps || model.decay_log_odds_per_s > 0.f) {}
 
 std::optional<octomap::OcTreeKey> OccupancyGrid::key(const Eigen::Vector3d& p) const {
   octomap::OcTreeKey k;
@@ -31,50 +34,58 @@ Eigen::Vector3d OccupancyGrid::center(const octomap::OcTreeKey& k) const {
                          (int(k[2]) - kKeyOffset + 0.5) * resolution_);
 }
 
-OccupancyGrid::Cell* OccupancyGrid::cellAt(int x, int y, int z) {
+OccupancyGrid::Block& OccupancyGrid::blockAt(int x, int y, int z) {
   const uint64_t code = blockCode(x, y, z);
   if (code != cached_code_) {
     auto& slot = blocks_[code];
-    if (!slot) slot = std::make_unique<Block>();
+    if (!slot) {
+      slot = std::make_unique<Block>();
+      if (with_stamps_) slot->stamps_s = std::make_unique<std::array<float, kBlockCells>>();
+    }
     cached_code_ = code;
     cached_block_ = slot.get();
   }
-  return &cached_block_->cells[cellIndex(x, y, z)];
+  Block& b = *cached_block_;
+  if (b.scan != scan_) {  // the first visit of this scan: its per-scan marks start empty
+    b.touched.fill(0);
+    b.hit.fill(0);
+    b.scan = scan_;
+  }
+  return b;
 }
 
-const OccupancyGrid::Cell* OccupancyGrid::findCell(const octomap::OcTreeKey& k) const {
-  const auto it = blocks_.find(blockCode(k[0], k[1], k[2]));
-  if (it == blocks_.end()) return nullptr;
-  const Cell& c = it->second->cells[cellIndex(k[0], k[1], k[2])];
-  return c.mark == 0 ? nullptr : &c;
+float OccupancyGrid::effective(const Block& b, int i, float now_s) const {
+  const float l = b.log_odds[i];
+  if (model_.decay_log_odds_per_s <= 0.f) return l;
+  const float loss = model_.decay_log_odds_per_s * std::max(0.f, now_s - (*b.stamps_s)[i]);
+  return l > 0.f ? std::max(0.f, l - loss) : std::min(0.f, l + loss);
 }
 
-float OccupancyGrid::effective(const Cell& c, float now_s) const {
-  if (model_.decay_log_odds_per_s <= 0.f) return c.log_odds;
-  const float loss = model_.decay_log_odds_per_s * std::max(0.f, now_s - c.stamp_s);
-  return c.log_odds > 0.f ? std::max(0.f, c.log_odds - loss) : std::min(0.f, c.log_odds + loss);
-}
-
-void OccupancyGrid::update(Cell& c, Block& b, float delta, float now_s) {
-  const float before = c.mark == 0 ? 0.f : effective(c, now_s);
-  if (c.mark == 0) ++b.known;
-  c.log_odds = std::clamp(before + delta, model_.clamp_min_log_odds, model_.clamp_max_log_odds);
-  c.stamp_s = now_s;
+void OccupancyGrid::update(Block& b, int i, float delta, float now_s) {
+  float before = 0.f;
+  if (bit(b.known, i)) {
+    before = effective(b, i, now_s);
+  } else {
+    setBit(b.known, i);
+    ++b.known_count;
+  }
+  b.log_odds[i] = std::clamp(before + delta, model_.clamp_min_log_odds, model_.clamp_max_log_odds);
+  if (b.stamps_s) (*b.stamps_s)[i] = now_s;
+  setBit(b.touched, i);
 }
 
 ScanInsertStats OccupancyGrid::insertScan(const Eigen::Vector3d& origin,
                                           const std::vector<Eigen::Vector3f>& endpoints, double t,
-                                          bool early_termination) {
+                                          int stop_after_cleared_cells) {
   ScanInsertStats stats;
-  if (!epoch_s_) epoch_s_ = t;
-  const float now_s = static_cast<float>(t - *epoch_s_);
   const auto origin_key = key(origin);
-  if (!origin_key) {
+  if (!origin_key || !std::isfinite(t)) {
     stats.skipped_points = endpoints.size();
     return stats;
   }
+  if (!epoch_s_) epoch_s_ = t;
+  const float now_s = static_cast<float>(t - *epoch_s_);
   ++scan_;
-  const uint32_t free_mark = 2 * scan_, hit_mark = 2 * scan_ + 1;
   std::vector<octomap::OcTreeKey> hits;
   hits.reserve(endpoints.size());
   for (const Eigen::Vector3f& p : endpoints) {  // 1. the endpoints: one hit per cell
@@ -83,10 +94,11 @@ ScanInsertStats OccupancyGrid::insertScan(const Eigen::Vector3d& origin,
       ++stats.skipped_points;
       continue;
     }
-    Cell* c = cellAt((*k)[0], (*k)[1], (*k)[2]);
-    if (c->mark == hit_mark) continue;
-    update(*c, *cached_block_, model_.hit_log_odds, now_s);
-    c->mark = hit_mark;
+    Block& b = blockAt((*k)[0], (*k)[1], (*k)[2]);
+    const int i = cellIndex((*k)[0], (*k)[1], (*k)[2]);
+    if (bit(b.hit, i)) continue;
+    update(b, i, model_.hit_log_odds, now_s);
+    setBit(b.hit, i);
     hits.push_back(*k);
   }
   stats.endpoints = hits.size();
@@ -95,13 +107,17 @@ ScanInsertStats OccupancyGrid::insertScan(const Eigen::Vector3d& origin,
   for (const octomap::OcTreeKey& k : hits) {
     const Eigen::Vector3d from(int(k[0]) - kKeyOffset + 0.5, int(k[1]) - kKeyOffset + 0.5,
                                int(k[2]) - kKeyOffset + 0.5);
+    int cleared_in_a_row = 0;
     traverseCells(from, origin_cells, [&](int x, int y, int z) {
       ++stats.cells_traversed;
-      Cell* c = cellAt(x + kKeyOffset, y + kKeyOffset, z + kKeyOffset);
-      if (c->mark == hit_mark) return true;
-      if (c->mark == free_mark) return !early_termination;
-      update(*c, *cached_block_, model_.miss_log_odds, now_s);
-      c->mark = free_mark;
+      x += kKeyOffset, y += kKeyOffset, z += kKeyOffset;
+      Block& b = blockAt(x, y, z);
+      const int i = cellIndex(x, y, z);
+      if (bit(b.hit, i)) return true;
+      if (bit(b.touched, i))
+        return stop_after_cleared_cells <= 0 || ++cleared_in_a_row < stop_after_cleared_cells;
+      cleared_in_a_row = 0;
+      update(b, i, model_.miss_log_odds, now_s);
       ++stats.free_updates;
       return true;
     });
@@ -110,9 +126,11 @@ ScanInsertStats OccupancyGrid::insertScan(const Eigen::Vector3d& origin,
 }
 
 std::optional<float> OccupancyGrid::logOdds(const octomap::OcTreeKey& k, double t) const {
-  const Cell* c = findCell(k);
-  if (!c) return std::nullopt;
-  const float l = effective(*c, epoch_s_ ? static_cast<float>(t - *epoch_s_) : 0.f);
+  const auto it = blocks_.find(blockCode(k[0], k[1], k[2]));
+  if (it == blocks_.end()) return std::nullopt;
+  const int i = cellIndex(k[0], k[1], k[2]);
+  if (!bit(it->second->known, i)) return std::nullopt;
+  const float l = effective(*it->second, i, epoch_s_ ? static_cast<float>(t - *epoch_s_) : 0.f);
   if (l == 0.f) return std::nullopt;
   return l;
 }
@@ -120,6 +138,28 @@ std::optional<float> OccupancyGrid::logOdds(const octomap::OcTreeKey& k, double 
 void OccupancyGrid::removeBlock(uint64_t code) {
   if (code == cached_code_) cached_code_ = ~uint64_t(0), cached_block_ = nullptr;
   blocks_.erase(code);
+}
+
+void OccupancyGrid::forget(Block& b, int i) {
+  clearBit(b.known, i);
+  b.log_odds[i] = 0.f;
+  --b.known_count;
+}
+
+template <class Drop>
+size_t OccupancyGrid::forgetCells(Drop&& drop) {
+  size_t forgotten = 0;
+  std::vector<uint64_t> empty;
+  for (auto& [code, block] : blocks_) {
+    for (int i = 0; i < kBlockCells; ++i) {
+      if (!bit(block->known, i) || !drop(*block, i)) continue;
+      forget(*block, i);
+      ++forgotten;
+    }
+    if (block->known_count == 0) empty.push_back(code);
+  }
+  for (uint64_t code : empty) removeBlock(code);
+  return forgotten;
 }
 
 size_t OccupancyGrid::forgetBeyond(const Eigen::Vector2d& center_xy, double radius_m) {
@@ -134,49 +174,28 @@ size_t OccupancyGrid::forgetBeyond(const Eigen::Vector2d& center_xy, double radi
   return far.size();
 }
 
-size_t OccupancyGrid::forgetObservedBefore(uint32_t first_kept_scan) {
-  size_t forgotten = 0;
-  std::vector<uint64_t> empty;
-  for (auto& [code, block] : blocks_) {
-    for (Cell& c : block->cells) {
-      if (c.mark == 0 || c.mark / 2 >= first_kept_scan) continue;
-      c = Cell{};
-      --block->known;
-      ++forgotten;
-    }
-    if (block->known == 0) empty.push_back(code);
-  }
-  for (uint64_t code : empty) removeBlock(code);
-  return forgotten;
+size_t OccupancyGrid::forgetNotObservedSince(double t) {
+  if (!with_stamps_ || !epoch_s_) return 0;
+  const float since_s = static_cast<float>(t - *epoch_s_);
+  return forgetCells([&](const Block& b, int i) { return (*b.stamps_s)[i] < since_s; });
 }
 
 size_t OccupancyGrid::forgetDecayed(double t) {
   if (model_.decay_log_odds_per_s <= 0.f || !epoch_s_) return 0;
   const float now_s = static_cast<float>(t - *epoch_s_);
-  size_t forgotten = 0;
-  std::vector<uint64_t> empty;
-  for (auto& [code, block] : blocks_) {
-    for (Cell& c : block->cells) {
-      if (c.mark == 0 || effective(c, now_s) != 0.f) continue;
-      c = Cell{};
-      --block->known;
-      ++forgotten;
-    }
-    if (block->known == 0) empty.push_back(code);
-  }
-  for (uint64_t code : empty) removeBlock(code);
-  return forgotten;
+  return forgetCells([&](const Block& b, int i) { return effective(b, i, now_s) == 0.f; });
 }
 
 size_t OccupancyGrid::knownCells() const {
   size_t n = 0;
-  for (const auto& [code, block] : blocks_) n += block->known;
+  for (const auto& [code, block] : blocks_) n += block->known_count;
   return n;
 }
 
 size_t OccupancyGrid::memoryBytes() const {
-  // the blocks, plus the hash map's nodes and buckets
-  return blocks_.size() * (sizeof(Block) + sizeof(void*) * 4 + sizeof(uint64_t)) +
+  // the blocks (and their stamps), plus the hash map's nodes and buckets
+  const size_t block_bytes = sizeof(Block) + (with_stamps_ ? kBlockCells * sizeof(float) : 0);
+  return blocks_.size() * (block_bytes + 4 * sizeof(void*) + sizeof(uint64_t)) +
          blocks_.bucket_count() * sizeof(void*);
 }
 

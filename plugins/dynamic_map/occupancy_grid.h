@@ -39,28 +39,31 @@ struct ScanInsertStats {
  * already holds, so an update costs a few memory accesses per cell, independent of the map's
  * size. Per scan (insertScan): every endpoint cell gets one hit, every other cell on the rays
  * from the sensor origin one miss (a cell gets at most one update per scan and a hit wins, as
- * OctoMap's insertPointCloud). Rays run from the endpoint toward the origin; with
- * early_termination a ray stops at the first cell an earlier ray of the same scan already
- * cleared: rays converge at the origin, so the rest of the path is the other ray's within a
- * cell (the "ray bundling" of fast OctoMap insertion), and the cost per scan becomes the
- * number of distinct free cells instead of the total ray length.
+ * OctoMap's insertPointCloud). Rays run from the endpoint toward the origin, so they converge:
+ * optionally a ray stops once it has run through a number of cells in a row that earlier rays
+ * of the scan cleared (it has joined their bundle; the rest of its path is theirs), which
+ * bounds the cost near the sensor where all rays meet. A cell costs 4 bytes (8 with stamps)
+ * and 3 bits.
  */
 class OccupancyGrid {
  public:
-  struct Cell {
-    float log_odds = 0.f;
-    float stamp_s = 0.f;  ///< of the last update, from the grid's epoch
-    uint32_t mark = 0;    ///< 2 * scan number + 1 if a hit; 0: never observed
-  };
   static constexpr int kBlockBits = 3;
   static constexpr int kBlockSide = 1 << kBlockBits;
   static constexpr int kBlockCells = kBlockSide * kBlockSide * kBlockSide;
+  using CellBits = std::array<uint64_t, kBlockCells / 64>;
+  /** 8x8x8 cells: log-odds (4 bytes a cell; + 4 for the stamp when decay is on) and bit sets. */
   struct Block {
-    std::array<Cell, kBlockCells> cells;
-    uint32_t known = 0;  ///< cells with mark != 0
+    std::array<float, kBlockCells> log_odds{};
+    std::unique_ptr<std::array<float, kBlockCells>> stamps_s;  ///< of the last update (decay)
+    CellBits known{};          ///< observed at least once
+    CellBits touched{}, hit{};  ///< updated by scan number `scan` (a miss or a hit)
+    uint32_t scan = 0;
+    uint32_t known_count = 0;
   };
 
-  OccupancyGrid(double resolution_m, const OccupancyModel& model);
+  /** @param with_stamps keep each cell's last update time (needed for decay and
+   *  forgetNotObservedSince; 4 more bytes a cell). Decay in `model` implies it. */
+  OccupancyGrid(double resolution_m, const OccupancyModel& model, bool with_stamps = false);
 
   double resolution() const { return resolution_; }
   const OccupancyModel& model() const { return model_; }
@@ -69,10 +72,12 @@ class OccupancyGrid {
   /** OcTree::keyToCoord at the finest depth. */
   Eigen::Vector3d center(const octomap::OcTreeKey& k) const;
 
-  /** Inserts one scan: endpoints in the map frame, rays from `origin` (the sensor) at time t. */
+  /** Inserts one scan: endpoints in the map frame, rays from `origin` (the sensor) at time t;
+   *  a ray stops after stop_after_cleared_cells cells in a row that this scan already cleared
+   *  (0: rays run to the origin; every cell on them is updated once). */
   ScanInsertStats insertScan(const Eigen::Vector3d& origin,
                              const std::vector<Eigen::Vector3f>& endpoints, double t,
-                             bool early_termination);
+                             int stop_after_cleared_cells = 0);
 
   /** Log-odds of a cell at time t with the decay applied; nothing if unknown. */
   std::optional<float> logOdds(const octomap::OcTreeKey& k, double t) const;
@@ -86,8 +91,8 @@ class OccupancyGrid {
 
   /** Drops the blocks whose centre is farther than radius_m from `center` in x-y. */
   size_t forgetBeyond(const Eigen::Vector2d& center_xy, double radius_m);
-  /** Makes the cells last observed before scan number `first_kept_scan` unknown. */
-  size_t forgetObservedBefore(uint32_t first_kept_scan);
+  /** Makes the cells not updated since time t unknown (needs stamps; else 0). */
+  size_t forgetNotObservedSince(double t);
   /** Makes the cells whose log-odds decayed to 0 by time t unknown (reclaims memory). */
   size_t forgetDecayed(double t);
 
@@ -97,11 +102,17 @@ class OccupancyGrid {
   size_t memoryBytes() const;
 
  private:
-  Cell* cellAt(int x, int y, int z);  ///< creates the block; keys are in range
-  const Cell* findCell(const octomap::OcTreeKey& k) const;
-  float effective(const Cell& c, float now_s) const;
-  void update(Cell& c, Block& b, float delta, float now_s);
+  /** The block of a cell (created if missing) and the cell's index; keys are in range. */
+  Block& blockAt(int x, int y, int z);
+  float effective(const Block& b, int i, float now_s) const;
+  void update(Block& b, int i, float delta, float now_s);
+  void forget(Block& b, int i);
+  template <class Drop>
+  size_t forgetCells(Drop&& drop);
   void removeBlock(uint64_t code);
+  static bool bit(const CellBits& bits, int i) { return (bits[i >> 6] >> (i & 63)) & 1u; }
+  static void setBit(CellBits& bits, int i) { bits[i >> 6] |= uint64_t(1) << (i & 63); }
+  static void clearBit(CellBits& bits, int i) { bits[i >> 6] &= ~(uint64_t(1) << (i & 63)); }
   static uint64_t blockCode(int x, int y, int z) {
     return (uint64_t(x >> kBlockBits) << 32) | (uint64_t(y >> kBlockBits) << 16) |
            uint64_t(z >> kBlockBits);
@@ -113,6 +124,7 @@ class OccupancyGrid {
 
   double resolution_, inverse_resolution_;
   OccupancyModel model_;
+  bool with_stamps_;
   std::unordered_map<uint64_t, std::unique_ptr<Block>> blocks_;
   uint64_t cached_code_ = ~uint64_t(0);
   Block* cached_block_ = nullptr;
@@ -123,16 +135,15 @@ class OccupancyGrid {
 template <class F>
 void OccupancyGrid::forEachKnown(double t, F&& f) const {
   const float now_s = epoch_s_ ? static_cast<float>(t - *epoch_s_) : 0.f;
+  const int m = kBlockSide - 1;
   for (const auto& [code, block] : blocks_) {
-    if (block->known == 0) continue;
+    if (block->known_count == 0) continue;
     const int bx = int(code >> 32) << kBlockBits, by = int((code >> 16) & 0xffff) << kBlockBits;
     const int bz = int(code & 0xffff) << kBlockBits;
     for (int i = 0; i < kBlockCells; ++i) {
-      const Cell& c = block->cells[i];
-      if (c.mark == 0) continue;
-      const float l = effective(c, now_s);
+      if (!bit(block->known, i)) continue;
+      const float l = effective(*block, i, now_s);
       if (l == 0.f) continue;
-      const int m = kBlockSide - 1;
       f(octomap::OcTreeKey(bx | (i >> (2 * kBlockBits)), by | ((i >> kBlockBits) & m), bz | (i & m)),
         l);
     }

@@ -144,17 +144,17 @@ TEST(DynamicMapPlugin, OwnBodyPointsAndPointsBeyondMaxRangeAreNotInserted) {
   auto scan = std::make_shared<LidarScan>();
   scan->t = 0.0;
   LidarPoint body, far, kept;
-  body.x = 2.0f, body.z = -1.0f;   // on the bonnet (inside the body box)
-  far.x = 30.0f, far.z = -1.0f;    // beyond 20 m
-  kept.x = 10.0f, kept.z = -1.0f;
+  body.x = 2.1f, body.y = 0.1f, body.z = -0.9f;  // on the bonnet (inside the body box)
+  far.x = 30.1f, far.y = 0.1f, far.z = -0.9f;    // beyond 20 m
+  kept.x = 10.1f, kept.y = 0.1f, kept.z = -1.1f;
   scan->points = {body, far, kept};
   h.feeder.send(epoch("fwd", 0.0));
   h.feeder.send(LidarScanEvent(scan));
   h.feeder.send(epoch("fwd", 0.1));
   const OccupancyGrid& local = h.map->localMap();
-  EXPECT_TRUE(occupiedAt(local, {10.0, 0.0, 0.8}, 0.0));
-  EXPECT_FALSE(local.logOdds(*local.key({2.0, 0.0, 0.8}), 0.0).value_or(0.f) > 0.f);
-  EXPECT_FALSE(local.logOdds(*local.key({30.0, 0.0, 0.8}), 0.0).has_value());
+  EXPECT_TRUE(occupiedAt(local, {10.1, 0.1, 0.7}, 0.0));
+  EXPECT_FALSE(local.logOdds(*local.key({2.1, 0.1, 0.9}), 0.0).has_value());
+  EXPECT_FALSE(local.logOdds(*local.key({30.1, 0.1, 0.9}), 0.0).has_value());
   EXPECT_EQ(h.value("points_outside_range_or_body"), "2");
 }
 

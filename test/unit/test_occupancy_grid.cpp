@@ -77,10 +77,10 @@ class GridKeys : public ::testing::TestWithParam<Eigen::Vector3d> {};
 TEST_P(GridKeys, EqualOctomapKeysAndCentres) {
   const OccupancyGrid grid(0.2, OccupancyModel{});
   octomap::OcTree tree(0.2);
-  const Eigen::Vector3d p = GetParam();
+  const Eigen::Vector3d p = GetParam().cast<float>().cast<double>();  // points are floats
   const auto k = grid.key(p);
   ASSERT_TRUE(k.has_value());
-  const octomap::OcTreeKey expected = tree.coordToKey(octomap::point3d(p.x(), p.y(), p.z()));
+  const octomap::OcTreeKey expected = tree.coordToKey(octomap::point3d(float(p.x()), float(p.y()), float(p.z())));
   EXPECT_EQ(*k, expected);
   const octomap::point3d c = tree.keyToCoord(expected);
   EXPECT_NEAR((grid.center(*k) - Eigen::Vector3d(c.x(), c.y(), c.z())).norm(), 0.0, 1e-5);
@@ -90,7 +90,7 @@ INSTANTIATE_TEST_SUITE_P(Points, GridKeys,
                          ::testing::Values(Eigen::Vector3d(0.05, 0.1, 0.3),
                                            Eigen::Vector3d(-0.05, -12.3, 4.0),
                                            Eigen::Vector3d(1234.5, -987.6, -3.3),
-                                           Eigen::Vector3d(-0.2, 0.2, -0.4)));
+                                           Eigen::Vector3d(-0.21, 0.23, -0.45)));
 
 TEST(OccupancyGrid, KeysOutsideTheRangeAndNonFiniteCoordinatesHaveNone) {
   const OccupancyGrid grid(0.1, OccupancyModel{});
@@ -100,8 +100,7 @@ TEST(OccupancyGrid, KeysOutsideTheRangeAndNonFiniteCoordinatesHaveNone) {
 
 TEST(OccupancyGrid, AnEndpointIsOccupiedAndTheCellsOnItsRayFree) {
   OccupancyGrid grid(0.2, OccupancyModel{});
-  const ScanInsertStats s = grid.insertScan({0.1, 0.1, 0.1}, {Eigen::Vector3f(2.1, 0.1, 0.1)}, 0.0,
-                                            true);
+  const ScanInsertStats s = grid.insertScan({0.1, 0.1, 0.1}, {Eigen::Vector3f(2.1, 0.1, 0.1)}, 0.0);
   EXPECT_EQ(s.endpoints, 1u);
   EXPECT_EQ(s.free_updates, 10u);  // cells 0..9 along x; cell 10 holds the endpoint
   EXPECT_NEAR(*grid.logOdds(*grid.key({2.1, 0.1, 0.1}), 0.0), 0.85, 1e-6);
@@ -112,12 +111,12 @@ TEST(OccupancyGrid, AnEndpointIsOccupiedAndTheCellsOnItsRayFree) {
 TEST(OccupancyGrid, RayCastingClearsACellThatALaterScanSeesThrough) {
   OccupancyGrid grid(0.2, OccupancyModel{});
   const Eigen::Vector3d origin(0.1, 0.1, 0.1);
-  grid.insertScan(origin, {Eigen::Vector3f(5.1, 0.1, 0.1)}, 0.0, true);
+  grid.insertScan(origin, {Eigen::Vector3f(5.1, 0.1, 0.1)}, 0.0);
   const auto cell = *grid.key({5.1, 0.1, 0.1});
   ASSERT_TRUE(grid.occupied(cell, 0.0));
   // log-odds 0.85 - 0.4 k: still occupied after 2 rays through it, free after 3
   for (int k = 1; k <= 3; ++k) {
-    grid.insertScan(origin, {Eigen::Vector3f(9.1, 0.1, 0.1)}, 0.1 * k, true);
+    grid.insertScan(origin, {Eigen::Vector3f(9.1, 0.1, 0.1)}, 0.1 * k);
     EXPECT_NEAR(*grid.logOdds(cell, 0.1 * k), 0.85f - 0.4f * k, 1e-5);
   }
   EXPECT_FALSE(grid.occupied(cell, 0.3));
@@ -127,8 +126,7 @@ TEST(OccupancyGrid, OccupancyIsClampedAndAHitWinsOverARayOfTheSameScan) {
   OccupancyGrid grid(0.2, OccupancyModel{});
   const Eigen::Vector3d origin(0.1, 0.1, 0.1);
   for (int k = 0; k < 10; ++k)  // the second point's ray passes the first point's cell
-    grid.insertScan(origin, {Eigen::Vector3f(3.1, 0.1, 0.1), Eigen::Vector3f(6.1, 0.1, 0.1)}, k,
-                    false);
+    grid.insertScan(origin, {Eigen::Vector3f(3.1, 0.1, 0.1), Eigen::Vector3f(6.1, 0.1, 0.1)}, k);
   EXPECT_NEAR(*grid.logOdds(*grid.key({3.1, 0.1, 0.1}), 9.0), 3.5, 1e-6);
   EXPECT_NEAR(*grid.logOdds(*grid.key({1.1, 0.1, 0.1}), 9.0), -2.0, 1e-6);
 }
@@ -141,7 +139,9 @@ std::vector<Eigen::Vector3f> wall(float x_m, float y0, float y1) {
   return points;
 }
 
-TEST(OccupancyGrid, AMovingBoxLeavesNoOccupiedCellsBehind) {
+class MovingBox : public ::testing::TestWithParam<int> {};
+
+TEST_P(MovingBox, LeavesNoOccupiedCellsBehind) {
   OccupancyGrid grid(0.2, OccupancyModel{});
   const Eigen::Vector3d origin(0.0, 0.0, 1.0);
   std::set<std::array<int, 3>> box_cells;
@@ -157,7 +157,7 @@ TEST(OccupancyGrid, AMovingBoxLeavesNoOccupiedCellsBehind) {
         const auto k = *grid.key(p.cast<double>());
         box_cells.insert({k[0], k[1], k[2]});
       }
-    grid.insertScan(origin, points, t, true);
+    grid.insertScan(origin, points, t, GetParam());
   }
   const float box_y = -10.f + 5.f * float(t - 0.1);
   size_t ghosts = 0, checked = 0;
@@ -174,11 +174,16 @@ TEST(OccupancyGrid, AMovingBoxLeavesNoOccupiedCellsBehind) {
   EXPECT_TRUE(grid.occupied(*grid.key({20.05, 0.0, 1.0}), t));  // the static wall stays
 }
 
+// rays run to the sensor (the default) and rays stopping after 16 cleared cells in a row (with
+// 4 or 8, 70-90 of the 216 cells stayed occupied: the regular rays of a static sensor bundle
+// the same way every scan and skip the same cells)
+INSTANTIATE_TEST_SUITE_P(RayStops, MovingBox, ::testing::Values(0, 16));
+
 TEST(OccupancyGrid, CellsDecayToUnknownWithoutNewObservations) {
   OccupancyModel model;
   model.decay_log_odds_per_s = 0.5f;
   OccupancyGrid grid(0.2, model);
-  grid.insertScan({0.1, 0.1, 0.1}, {Eigen::Vector3f(2.1, 0.1, 0.1)}, 100.0, true);
+  grid.insertScan({0.1, 0.1, 0.1}, {Eigen::Vector3f(2.1, 0.1, 0.1)}, 100.0);
   const auto cell = *grid.key({2.1, 0.1, 0.1});
   EXPECT_NEAR(*grid.logOdds(cell, 101.0), 0.35, 1e-5);
   EXPECT_FALSE(grid.logOdds(cell, 101.8).has_value());  // 0.85 / 0.5 = 1.7 s
@@ -187,15 +192,15 @@ TEST(OccupancyGrid, CellsDecayToUnknownWithoutNewObservations) {
   EXPECT_EQ(grid.blockCount(), 0u);
 }
 
-TEST(OccupancyGrid, ForgetsBlocksBeyondTheRadiusAndCellsOutsideTheScanWindow) {
-  OccupancyGrid grid(0.2, OccupancyModel{});
-  grid.insertScan({0.1, 0.1, 0.1}, {Eigen::Vector3f(3.1, 0.1, 0.1)}, 0.0, true);
-  grid.insertScan({50.1, 0.1, 0.1}, {Eigen::Vector3f(53.1, 0.1, 0.1)}, 1.0, true);
-  EXPECT_EQ(grid.forgetObservedBefore(1), 0u);
+TEST(OccupancyGrid, ForgetsBlocksBeyondTheRadiusAndCellsNotObservedSinceATime) {
+  OccupancyGrid grid(0.2, OccupancyModel{}, true);
+  grid.insertScan({0.1, 0.1, 0.1}, {Eigen::Vector3f(3.1, 0.1, 0.1)}, 0.0);
+  grid.insertScan({50.1, 0.1, 0.1}, {Eigen::Vector3f(53.1, 0.1, 0.1)}, 1.0);
+  EXPECT_EQ(grid.forgetNotObservedSince(0.0), 0u);
   EXPECT_TRUE(grid.occupied(*grid.key({3.1, 0.1, 0.1}), 1.0));
-  EXPECT_EQ(grid.forgetObservedBefore(2), 16u);  // scan 1's endpoint and 15 free cells
+  EXPECT_EQ(grid.forgetNotObservedSince(1.0), 16u);  // scan 1's endpoint and 15 free cells
   EXPECT_FALSE(grid.logOdds(*grid.key({3.1, 0.1, 0.1}), 1.0).has_value());
-  grid.insertScan({0.1, 0.1, 0.1}, {Eigen::Vector3f(3.1, 0.1, 0.1)}, 2.0, true);
+  grid.insertScan({0.1, 0.1, 0.1}, {Eigen::Vector3f(3.1, 0.1, 0.1)}, 2.0);
   grid.forgetBeyond({50.0, 0.0}, 10.0);
   EXPECT_FALSE(grid.logOdds(*grid.key({3.1, 0.1, 0.1}), 2.0).has_value());
   EXPECT_TRUE(grid.occupied(*grid.key({53.1, 0.1, 0.1}), 2.0));
@@ -204,7 +209,7 @@ TEST(OccupancyGrid, ForgetsBlocksBeyondTheRadiusAndCellsOutsideTheScanWindow) {
 TEST(MapExport, BinaryOctomapRoundTripsTheGridsOccupancy) {
   OccupancyGrid grid(0.2, OccupancyModel{});
   for (int k = 0; k < 3; ++k)
-    grid.insertScan({0.0, 0.0, 1.5}, wall(8.05f + k, -3.f, 3.f), k, true);
+    grid.insertScan({0.0, 0.0, 1.5}, wall(8.05f + k, -3.f, 3.f), k);
   const auto dir = std::filesystem::temp_directory_path() / "ins_ndt_fdie_map_export";
   std::filesystem::remove_all(dir);
   const auto paths = writeMapFiles(grid, 2.0, dir.string(), "drive");
@@ -235,7 +240,7 @@ TEST(MapExport, BinaryOctomapRoundTripsTheGridsOccupancy) {
 
 TEST(MapExport, OctomapBytesReadBackAsTheSameTree) {
   OccupancyGrid grid(0.2, OccupancyModel{});
-  grid.insertScan({0.0, 0.0, 1.5}, wall(6.05f, -2.f, 2.f), 0.0, true);
+  grid.insertScan({0.0, 0.0, 1.5}, wall(6.05f, -2.f, 2.f), 0.0);
   const auto tree = toOcTree(grid, 0.0);
   for (bool binary : {true, false}) {
     const OctomapBytes bytes = octomapBytes(*tree, binary);
@@ -248,7 +253,7 @@ TEST(MapExport, OctomapBytesReadBackAsTheSameTree) {
 
 TEST(MapExport, AnUnwritableFolderIsAnErrorNamingThePath) {
   OccupancyGrid grid(0.2, OccupancyModel{});
-  grid.insertScan({0.0, 0.0, 1.5}, wall(6.05f, -2.f, 2.f), 0.0, true);
+  grid.insertScan({0.0, 0.0, 1.5}, wall(6.05f, -2.f, 2.f), 0.0);
   const auto blocker = std::filesystem::temp_directory_path() / "ins_ndt_fdie_map_blocker";
   std::filesystem::remove_all(blocker);
   std::ofstream(blocker.string()) << "a file where the folder should be";
