@@ -10,6 +10,7 @@
 
 #include "dynamic_map.h"
 
+#include <ins_ndt_fdie/config.h>
 #include <ins_ndt_fdie/pipeline.h>
 #include <ins_ndt_fdie/plugin_loader.h>
 
@@ -29,6 +30,7 @@ namespace {
 const char* kUsage =
     "usage: ins_ndt_fdie bench map [--scenario S.yaml] [--duration S] [--resolution M] [--range M]\n"
     "         [--baseline-every N] [--pipeline P.yaml] [--solutions a,b,...] [--json F] [--md F]\n"
+    "         [--params YAML]  (DynamicMap params over the bench's, e.g. '{local_map: {...}}')\n"
     "  1. truth poses: per-scan local-map update of DynamicMap vs OcTree::insertPointCloud of\n"
     "     the same scans (every N-th scan, default 10), memory, ghost cells 2 s after moving\n"
     "     objects left, drive-map precision/recall against the static world;\n"
@@ -43,6 +45,7 @@ struct Options {
   double duration_s = -1.0, resolution_m = 0.2, range_m = 40.0;
   int baseline_every = 10;
   std::string json_path, md_path;
+  std::string extra_params;  ///< DynamicMap params (YAML) over the bench's, for experiments
 };
 
 class Feeder : public mrpt::system::CObservable {
@@ -65,7 +68,9 @@ mrpt::containers::yaml mapParams(const Options& o, const std::string& solution,
     << "\nlocal_map: {map: {resolution_m: " << o.resolution_m << "}}\n"
     << "drive_map: {solution: '" << drive_solution << "', map: {resolution_m: " << o.resolution_m
     << "}}\n";
-  return mrpt::containers::yaml::FromText(s.str());
+  const auto params = mrpt::containers::yaml::FromText(s.str());
+  if (o.extra_params.empty()) return params;
+  return mergeYamlMaps(params, mrpt::containers::yaml::FromText(o.extra_params));
 }
 
 std::shared_ptr<DynamicMap> createMap(const mrpt::containers::yaml& params,
@@ -88,6 +93,7 @@ NavSolutionEvent truthEpoch(const sim::Route& route, double t) {
 }
 
 double decileMedian(const std::vector<double>& v, bool last) {
+  if (v.empty()) return 0.0;
   const size_t n = std::max<size_t>(1, v.size() / 10);
   return last ? quantilesOf({v.end() - n, v.end()}).median
               : quantilesOf({v.begin(), v.begin() + n}).median;
@@ -175,6 +181,7 @@ void runTruth(const sim::Simulation& simulation, const Options& o, const CellSet
   row.solution = "truth";
   const double t_end = map->newestScanTime();
   row.score = scoreAgainstTruth(map->driveMap(), t_end, truth);
+  row.score_within_1 = scoreAgainstTruth(map->driveMap(), t_end, truth, 1);
   row.drive_ghost_share = occupiedShare(map->driveMap(), t_end, dynamic_cells, truth,
                                         &row.drive_ghost_cells);
   row.scans_inserted = std::stoul(map->health().values.at("scans_inserted"));
@@ -224,7 +231,7 @@ void runSolutions(const sim::Scenario& scenario, const Options& o, const CellSet
     row.solution = plugin->name().substr(4);
     const double t_end = map->newestScanTime();
     row.score = scoreAgainstTruth(map->driveMap(), t_end, truth);
-    // the drive map lives in UTC stamps; the moving-object cells are positions
+    row.score_within_1 = scoreAgainstTruth(map->driveMap(), t_end, truth, 1);
     row.drive_ghost_share = occupiedShare(map->driveMap(), t_end, dynamic_cells, truth,
                                           &row.drive_ghost_cells);
     row.scans_inserted = std::stoul(map->health().values.at("scans_inserted"));
@@ -245,6 +252,7 @@ bool parse(int argc, char** argv, Options* o) {
     else if (flag == "--solutions") o->solutions = value;
     else if (flag == "--json") o->json_path = value;
     else if (flag == "--md") o->md_path = value;
+    else if (flag == "--params") o->extra_params = value;
     else return false;
   }
   return argc % 2 == 1 && o->resolution_m > 0.0 && o->range_m > 0.0;

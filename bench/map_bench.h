@@ -31,7 +31,8 @@ struct SpeedResult {
 
 struct QualityRow {
   std::string solution;  ///< truth or a pipeline solution
-  OccupancyScore score;
+  OccupancyScore score;            ///< the same cell
+  OccupancyScore score_within_1;   ///< within one cell
   double drive_ghost_share = 0.0;  ///< moving-object cells occupied in the final drive map
   size_t drive_ghost_cells = 0;
   size_t scans_inserted = 0, scans_not_accepted = 0;

@@ -79,11 +79,16 @@ std::string mapBenchMarkdown(const MapBenchReport& r) {
      << "Ghost cells of moving cars and pedestrians in the local map 2 s after they left: "
      << format("%.2f %%", 100.0 * r.local_ghost_share) << " of " << r.local_ghost_checked
      << " cells.\n\n"
-     << "| drive map from | precision | recall | occupied cells | truth cells observed | "
-        "moving-object cells still occupied | scans inserted | not accepted |\n"
-     << "|---|---:|---:|---:|---:|---:|---:|---:|\n";
+     << "Precision: occupied drive-map cells that are truth cells; recall: truth cells the map "
+        "observed (rays reached them) that it has occupied; exact cell and within one cell "
+        "(a surface on a cell boundary spreads its returns over both).\n\n"
+     << "| drive map from | precision | recall | precision (1 cell) | recall (1 cell) | "
+        "occupied cells | truth cells observed | moving-object cells still occupied | "
+        "scans inserted | not accepted |\n"
+     << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const QualityRow& q : r.quality)
     md << "| " << q.solution << " | " << format("%.3f | %.3f", q.score.precision, q.score.recall)
+       << " | " << format("%.3f | %.3f", q.score_within_1.precision, q.score_within_1.recall)
        << " | " << q.score.map_occupied << " | " << q.score.truth_observed << " | "
        << format("%.2f %%", 100.0 * q.drive_ghost_share) << " of " << q.drive_ghost_cells << " | "
        << q.scans_inserted << " | " << q.scans_not_accepted << " |\n";
@@ -119,6 +124,8 @@ bool writeMapBenchJson(const MapBenchReport& r, const std::string& path) {
     const QualityRow& q = r.quality[i];
     out << (i ? ",\n    " : "\n    ") << "{\"solution\": \"" << q.solution
         << "\", \"precision\": " << q.score.precision << ", \"recall\": " << q.score.recall
+        << ", \"precision_within_1_cell\": " << q.score_within_1.precision
+        << ", \"recall_within_1_cell\": " << q.score_within_1.recall
         << ", \"occupied_cells\": " << q.score.map_occupied
         << ", \"truth_observed\": " << q.score.truth_observed
         << ", \"drive_ghost_share\": " << q.drive_ghost_share

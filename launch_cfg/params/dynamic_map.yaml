@@ -20,11 +20,13 @@ local_map:
     hit_probability: 0.7       # OctoMap's sensor model
     miss_probability: 0.4
     clamp_min_probability: 0.12
-    clamp_max_probability: 0.97
+    clamp_max_probability: 0.88  # log-odds 2: unknown 2 s after the last observation
     stop_after_cleared_cells: 0  # 0: every ray runs to the sensor (see the header)
+    protect_grazed_layer_min_drop_m: 1.2  # [m] rays to endpoints this far below the sensor
+                                          # keep the endpoint's height layer (the ground)
   radius_m: 40.0               # [m] cells farther (x-y) from the vehicle are dropped
   max_scans: 0                 # cells not observed in the last N scans are dropped (0: off)
-  decay_log_odds_per_s: 0.5    # [1/s] toward unknown for cells not observed again
+  decay_log_odds_per_s: 1.0    # [1/s] toward unknown for cells not observed again
   forget_interval_s: 1.0       # [s] how often radius, window and decay forgetting run
 drive_map:
   enabled: true
@@ -35,5 +37,6 @@ drive_map:
     clamp_min_probability: 0.12
     clamp_max_probability: 0.97
     stop_after_cleared_cells: 0
+    protect_grazed_layer_min_drop_m: 1.2
   solution: ''                 # e.g. rts ('' = the local map's solution)
   file_stem: ''                # maps/<file_stem>.bt ... ('' = the output folder's name)

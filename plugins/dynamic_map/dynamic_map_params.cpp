@@ -15,6 +15,7 @@ OccupancyModel OccupancyMapParams::model() const {
   m.miss_log_odds = logOdds(miss_probability);
   m.clamp_min_log_odds = logOdds(clamp_min_probability);
   m.clamp_max_log_odds = logOdds(clamp_max_probability);
+  m.protect_grazed_layer_min_drop_m = static_cast<float>(protect_grazed_layer_min_drop_m);
   return m;
 }
 

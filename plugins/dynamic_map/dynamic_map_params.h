@@ -23,6 +23,10 @@ struct OccupancyMapParams {
    * sensor left a third of its cells occupied (the same cells skipped every scan).
    */
   int stop_after_cleared_cells = 0;
+  /** [m] Rays to endpoints this far below the sensor keep the endpoint's height layer next to
+   *  the endpoint (OccupancyModel::protect_grazed_layer_min_drop_m): grazing rays would erase
+   *  the ground. < 0: off. */
+  double protect_grazed_layer_min_drop_m = 1.2;
 
   template <class V>
   void visit(V& v) {
@@ -32,6 +36,7 @@ struct OccupancyMapParams {
     v.number("clamp_min_probability", clamp_min_probability, 0.0, 0.5);
     v.number("clamp_max_probability", clamp_max_probability, 0.5, 1.0);
     v.integer("stop_after_cleared_cells", stop_after_cleared_cells, 0, 1000);
+    v.number("protect_grazed_layer_min_drop_m", protect_grazed_layer_min_drop_m, -1.0, 100.0);
   }
   /** The log-odds model (decay 0). */
   OccupancyModel model() const;
@@ -39,11 +44,15 @@ struct OccupancyMapParams {
 
 /** The local map for planners: a window around the vehicle. */
 struct LocalMapParams {
-  OccupancyMapParams map;
+  /** Clamped at 0.88 (log-odds 2): with the decay below, an occupied cell not observed again
+   *  is unknown after 2 s, and one seen free again is free after 5 rays through it. */
+  OccupancyMapParams map{0.2, 0.7, 0.4, 0.12, 0.88};
   double radius_m = 40.0;         ///< [m] cells farther (x-y) from the vehicle are dropped
   int max_scans = 0;              ///< cells not observed in the last max_scans scans are dropped (0: off)
-  /** [1/s] log-odds lost per second by a cell not observed again (toward unknown). */
-  double decay_log_odds_per_s = 0.5;
+  /** [1/s] log-odds lost per second by a cell not observed again (toward unknown). Moving
+   *  objects' cells still occupied 2 s after they left, simulated smoke drive: 0.5 -> 3.6 %,
+   *  0.75 -> 2.6 %, 1.0 -> 0.1 % (the rest are cells no ray saw through since). */
+  double decay_log_odds_per_s = 1.0;
   double forget_interval_s = 1.0;  ///< [s] how often radius, window and decay forgetting run
 
   template <class V>

@@ -23,16 +23,35 @@ bool CellSet::contains(const octomap::OcTreeKey& k) const {
   return std::binary_search(codes_.begin(), codes_.end(), code(k));
 }
 
-OccupancyScore scoreAgainstTruth(const OccupancyGrid& map, double t, const CellSet& truth) {
+namespace {
+/** Whether pred(key) holds for a key within `tolerance` cells of k (Chebyshev distance). */
+template <class Pred>
+bool anyNear(const octomap::OcTreeKey& k, int tolerance, Pred&& pred) {
+  for (int dx = -tolerance; dx <= tolerance; ++dx)
+    for (int dy = -tolerance; dy <= tolerance; ++dy)
+      for (int dz = -tolerance; dz <= tolerance; ++dz)
+        if (pred(octomap::OcTreeKey(k[0] + dx, k[1] + dy, k[2] + dz))) return true;
+  return false;
+}
+}  // namespace
+
+OccupancyScore scoreAgainstTruth(const OccupancyGrid& map, double t, const CellSet& truth,
+                                 int tolerance_cells) {
   OccupancyScore s;
+  const auto is_truth = [&](const octomap::OcTreeKey& k) { return truth.contains(k); };
+  const auto is_occupied = [&](const octomap::OcTreeKey& k) { return map.occupied(k, t); };
   map.forEachKnown(t, [&](const octomap::OcTreeKey& k, float log_odds) {
-    const bool occupied = log_odds > 0.f, is_truth = truth.contains(k);
-    s.map_occupied += occupied;
-    s.truth_observed += is_truth;
-    s.true_positives += occupied && is_truth;
+    if (log_odds > 0.f) {
+      ++s.map_occupied;
+      s.true_positives += anyNear(k, tolerance_cells, is_truth);
+    }
+    if (truth.contains(k)) {
+      ++s.truth_observed;
+      s.recalled += log_odds > 0.f || anyNear(k, tolerance_cells, is_occupied);
+    }
   });
   s.precision = s.map_occupied ? double(s.true_positives) / s.map_occupied : 0.0;
-  s.recall = s.truth_observed ? double(s.true_positives) / s.truth_observed : 0.0;
+  s.recall = s.truth_observed ? double(s.recalled) / s.truth_observed : 0.0;
   return s;
 }
 

@@ -30,10 +30,15 @@ class CellSet {
  * truth the sensor never reached (roofs, occluded backs) is outside what a map can recall.
  */
 struct OccupancyScore {
-  size_t map_occupied = 0, truth_observed = 0, true_positives = 0;
+  size_t map_occupied = 0, truth_observed = 0;
+  size_t true_positives = 0;  ///< occupied map cells with a truth cell within the tolerance
+  size_t recalled = 0;        ///< observed truth cells with an occupied map cell within it
   double precision = 0.0, recall = 0.0;
 };
-OccupancyScore scoreAgainstTruth(const OccupancyGrid& map, double t, const CellSet& truth);
+/** @param tolerance_cells 0: the same cell; 1: a cell of the 3x3x3 neighbourhood (a surface
+ *  on a cell boundary spreads its noisy returns over both cells). */
+OccupancyScore scoreAgainstTruth(const OccupancyGrid& map, double t, const CellSet& truth,
+                                 int tolerance_cells = 0);
 
 /**
  * Ghost cells of moving objects: cells a moving object's return fell in (and no static truth

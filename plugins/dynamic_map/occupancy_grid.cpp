@@ -16,7 +16,9 @@ OccupancyGrid::OccupancyGrid(double resolution_m, const OccupancyModel& model, b
     : resolution_(resolution_m),
       inverse_resolution_(1.0 / resolution_m),
       model_(model),
-      with_stamps_(with_stamps || model.decay_log_odds_per_s > 0.f) {}
+      with_stamps_(with_stamps || model.decay_log_odds_per_s > 0.f) {
+  clearRecentBlocks();
+}
 
 std::optional<octomap::OcTreeKey> OccupancyGrid::key(const Eigen::Vector3d& p) const {
   octomap::OcTreeKey k;
@@ -34,16 +36,23 @@ Eigen::Vector3d OccupancyGrid::center(const octomap::OcTreeKey& k) const {
                          (int(k[2]) - kKeyOffset + 0.5) * resolution_);
 }
 
-OccupancyGrid::Block& OccupancyGrid::blockAt(int x, int y, int z) {
+OccupancyGrid::Block* OccupancyGrid::lookupBlock(uint64_t code) {
+  auto& recent = recent_[(code ^ (code >> 13) ^ (code >> 29)) & (kRecentBlocks - 1)];
+  if (recent.first == code) return recent.second;
+  auto& slot = blocks_[code];
+  if (!slot) {
+    slot = std::make_unique<Block>();
+    if (with_stamps_) slot->stamps_s = std::make_unique<std::array<float, kBlockCells>>();
+  }
+  recent = {code, slot.get()};
+  return slot.get();
+}
+
+inline OccupancyGrid::Block& OccupancyGrid::blockAt(int x, int y, int z) {
   const uint64_t code = blockCode(x, y, z);
   if (code != cached_code_) {
-    auto& slot = blocks_[code];
-    if (!slot) {
-      slot = std::make_unique<Block>();
-      if (with_stamps_) slot->stamps_s = std::make_unique<std::array<float, kBlockCells>>();
-    }
+    cached_block_ = lookupBlock(code);
     cached_code_ = code;
-    cached_block_ = slot.get();
   }
   Block& b = *cached_block_;
   if (b.scan != scan_) {  // the first visit of this scan: its per-scan marks start empty
@@ -54,14 +63,7 @@ OccupancyGrid::Block& OccupancyGrid::blockAt(int x, int y, int z) {
   return b;
 }
 
-float OccupancyGrid::effective(const Block& b, int i, float now_s) const {
-  const float l = b.log_odds[i];
-  if (model_.decay_log_odds_per_s <= 0.f) return l;
-  const float loss = model_.decay_log_odds_per_s * std::max(0.f, now_s - (*b.stamps_s)[i]);
-  return l > 0.f ? std::max(0.f, l - loss) : std::min(0.f, l + loss);
-}
-
-void OccupancyGrid::update(Block& b, int i, float delta, float now_s) {
+inline void OccupancyGrid::update(Block& b, int i, float delta, float now_s) {
   float before = 0.f;
   if (bit(b.known, i)) {
     before = effective(b, i, now_s);
@@ -108,9 +110,18 @@ ScanInsertStats OccupancyGrid::insertScan(const Eigen::Vector3d& origin,
     const Eigen::Vector3d from(int(k[0]) - kKeyOffset + 0.5, int(k[1]) - kKeyOffset + 0.5,
                                int(k[2]) - kKeyOffset + 0.5);
     int cleared_in_a_row = 0;
+    const bool grazing = model_.protect_grazed_layer_min_drop_m >= 0.f &&
+                         (int((*origin_key)[2]) - int(k[2])) * resolution_ >=
+                             model_.protect_grazed_layer_min_drop_m;
+    const int grazed_layer = grazing ? k[2] : -1;
+    bool in_grazed_layer = grazed_layer >= 0;
     traverseCells(from, origin_cells, [&](int x, int y, int z) {
       ++stats.cells_traversed;
       x += kKeyOffset, y += kKeyOffset, z += kKeyOffset;
+      if (in_grazed_layer) {
+        if (z == grazed_layer) return true;  // still along the grazed surface: not cleared
+        in_grazed_layer = false;
+      }
       Block& b = blockAt(x, y, z);
       const int i = cellIndex(x, y, z);
       if (bit(b.hit, i)) return true;
@@ -135,9 +146,9 @@ std::optional<float> OccupancyGrid::logOdds(const octomap::OcTreeKey& k, double 
   return l;
 }
 
-void OccupancyGrid::removeBlock(uint64_t code) {
-  if (code == cached_code_) cached_code_ = ~uint64_t(0), cached_block_ = nullptr;
-  blocks_.erase(code);
+void OccupancyGrid::removeBlocks(const std::vector<uint64_t>& codes) {
+  for (uint64_t code : codes) blocks_.erase(code);
+  if (!codes.empty()) clearRecentBlocks();
 }
 
 void OccupancyGrid::forget(Block& b, int i) {
@@ -158,7 +169,7 @@ size_t OccupancyGrid::forgetCells(Drop&& drop) {
     }
     if (block->known_count == 0) empty.push_back(code);
   }
-  for (uint64_t code : empty) removeBlock(code);
+  removeBlocks(empty);
   return forgotten;
 }
 
@@ -170,7 +181,7 @@ size_t OccupancyGrid::forgetBeyond(const Eigen::Vector2d& center_xy, double radi
     const double by = (int((code >> 16) & 0xffff) << kBlockBits) - kKeyOffset + half_block;
     if ((Eigen::Vector2d(bx, by) * resolution_ - center_xy).norm() > radius_m) far.push_back(code);
   }
-  for (uint64_t code : far) removeBlock(code);
+  removeBlocks(far);
   return far.size();
 }
 

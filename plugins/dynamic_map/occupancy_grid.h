@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <memory>
@@ -23,6 +24,11 @@ struct OccupancyModel {
   /** [1/s] Log-odds a cell loses toward unknown (0) per second without a new observation;
    *  0: no decay. A cell that decays to 0 is unknown again. */
   float decay_log_odds_per_s = 0.0f;
+  /** [m] A ray to an endpoint at least this far below the sensor (the ground and what stands
+   *  on it) does not clear the cells of the endpoint's height layer next to the endpoint: a
+   *  ray grazing the ground would otherwise clear the ground cells it skims for metres. < 0:
+   *  off. Higher endpoints (walls) keep their whole rays, which clear what moved before them. */
+  float protect_grazed_layer_min_drop_m = 1.2f;
 };
 
 /** What one scan's insertion did. */
@@ -104,12 +110,22 @@ class OccupancyGrid {
  private:
   /** The block of a cell (created if missing) and the cell's index; keys are in range. */
   Block& blockAt(int x, int y, int z);
-  float effective(const Block& b, int i, float now_s) const;
+  Block* lookupBlock(uint64_t code);
+  void clearRecentBlocks() {
+    recent_.fill({~uint64_t(0), nullptr});
+    cached_code_ = ~uint64_t(0), cached_block_ = nullptr;
+  }
+  float effective(const Block& b, int i, float now_s) const {
+    const float l = b.log_odds[i];
+    if (model_.decay_log_odds_per_s <= 0.f) return l;
+    const float loss = model_.decay_log_odds_per_s * std::max(0.f, now_s - (*b.stamps_s)[i]);
+    return l > 0.f ? std::max(0.f, l - loss) : std::min(0.f, l + loss);
+  }
   void update(Block& b, int i, float delta, float now_s);
   void forget(Block& b, int i);
   template <class Drop>
   size_t forgetCells(Drop&& drop);
-  void removeBlock(uint64_t code);
+  void removeBlocks(const std::vector<uint64_t>& codes);
   static bool bit(const CellBits& bits, int i) { return (bits[i >> 6] >> (i & 63)) & 1u; }
   static void setBit(CellBits& bits, int i) { bits[i >> 6] |= uint64_t(1) << (i & 63); }
   static void clearBit(CellBits& bits, int i) { bits[i >> 6] &= ~(uint64_t(1) << (i & 63)); }
@@ -128,6 +144,10 @@ class OccupancyGrid {
   std::unordered_map<uint64_t, std::unique_ptr<Block>> blocks_;
   uint64_t cached_code_ = ~uint64_t(0);
   Block* cached_block_ = nullptr;
+  /** Recently used blocks by code (direct mapped): neighbouring rays share blocks, so most
+   *  block changes of a ray are found here instead of in the hash map. */
+  static constexpr size_t kRecentBlocks = 1024;
+  std::array<std::pair<uint64_t, Block*>, kRecentBlocks> recent_{};
   uint32_t scan_ = 0;
   std::optional<double> epoch_s_;
 };

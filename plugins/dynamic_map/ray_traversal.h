@@ -34,15 +34,14 @@ void traverseCells(const Eigen::Vector3d& from, const Eigen::Vector3d& to, Visit
       t_delta[a] = step[a] / d;
     }
   }
+  // An axis that reached its target cell is never stepped again (rounding near a corner
+  // cannot overshoot), so the walk ends exactly at the target.
+  for (int a = 0; a < 3; ++a)
+    if (cell[a] == target[a]) t_max[a] = std::numeric_limits<double>::infinity();
   while (remaining-- > 0) {
-    // The axis whose boundary the segment crosses first; an axis already at its target
-    // cell is not stepped again (rounding near a corner cannot overshoot).
-    int a = -1;
-    for (int i = 0; i < 3; ++i)
-      if (cell[i] != target[i] && (a < 0 || t_max[i] < t_max[a])) a = i;
-    if (a < 0) return;
+    const int a = t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
     cell[a] += step[a];
-    t_max[a] += t_delta[a];
+    t_max[a] = cell[a] == target[a] ? std::numeric_limits<double>::infinity() : t_max[a] + t_delta[a];
     if (!visit(cell[0], cell[1], cell[2])) return;
   }
 }
