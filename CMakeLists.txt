@@ -332,7 +332,7 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(test_fdie ins_ndt_fdie_fdie_arbitrator)
 
   catkin_add_gtest(test_dynamic_map test/unit/test_occupancy_grid.cpp
-    test/unit/test_dynamic_map_plugin.cpp)
+    test/unit/test_map_quality.cpp test/unit/test_dynamic_map_plugin.cpp)
   target_link_libraries(test_dynamic_map ins_ndt_fdie_map gtest_main)
   target_compile_definitions(test_dynamic_map PRIVATE ${test_definitions})
   add_dependencies(test_dynamic_map ins_ndt_fdie_dynamic_map)

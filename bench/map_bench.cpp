@@ -34,14 +34,14 @@ const char* kUsage =
     "  1. truth poses: per-scan local-map update of DynamicMap vs OcTree::insertPointCloud of\n"
     "     the same scans (every N-th scan, default 10), memory, ghost cells 2 s after moving\n"
     "     objects left, drive-map precision/recall against the static world;\n"
-    "  2. the pipeline (default launch_cfg/pipelines/ins_gnss_fi_ndt_fde_map.yaml) live on the\n"
-    "     scenario with one DynamicMap per solution (default ins_gnss_fi,ndt,ndt_fde,rts; '-'\n"
-    "     skips part 2): the drive map of each against the same truth.\n";
+    "  2. the pipeline (default launch_cfg/pipelines/ins_gnss_lidar.yaml) live on the scenario\n"
+    "     with one DynamicMap per solution (default ins_gnss_fi,ndt,ndt_fde,ins_gnss_lidar,rts;\n"
+    "     '-' skips part 2): the drive map of each against the same truth.\n";
 
 struct Options {
   std::string scenario = "launch_cfg/scenarios/urban_loop.yaml";
-  std::string pipeline = "launch_cfg/pipelines/ins_gnss_fi_ndt_fde_map.yaml";
-  std::string solutions = "ins_gnss_fi,ndt,ndt_fde,rts";
+  std::string pipeline = "launch_cfg/pipelines/ins_gnss_lidar.yaml";
+  std::string solutions = "ins_gnss_fi,ndt,ndt_fde,ins_gnss_lidar,rts";
   double duration_s = -1.0, resolution_m = 0.2, range_m = 40.0;
   int baseline_every = 10;
   std::string json_path, md_path;
@@ -202,14 +202,19 @@ void runSolutions(const sim::Scenario& scenario, const Options& o, const CellSet
                   const std::vector<uint64_t>& dynamic_cells, MapBenchReport& report) {
   PipelineConfig config = PipelineConfig::fromFile(o.pipeline);
   std::vector<PluginSpec> plugins;
+  std::vector<std::string> observed = {kSensorsNode};  // each map sees everything
   for (const PluginSpec& spec : config.plugins)
-    if (spec.class_name != "ins_ndt_fdie::DynamicMap") plugins.push_back(spec);
+    if (spec.class_name != "ins_ndt_fdie::DynamicMap") {
+      plugins.push_back(spec);
+      observed.push_back(spec.name);
+    }
   std::string live_solution = config.baseline_solution;  // the rts map's scans wait on it
   for (const std::string& solution : split(o.solutions)) {
     PluginSpec spec;
     spec.module = "libins_ndt_fdie_dynamic_map.so";
     spec.class_name = "ins_ndt_fdie::DynamicMap";
     spec.name = "map_" + solution;
+    spec.observes = observed;
     spec.params = solution == "rts" ? mapParams(o, live_solution, "rts") : mapParams(o, solution, "");
     plugins.push_back(spec);
   }

@@ -45,6 +45,7 @@ plugins:
   - module: libins_ndt_fdie_dynamic_map.so
     class_name: ins_ndt_fdie::DynamicMap
     name: map
+    observes: [sensors, fdie, ins_gnss_fi]
     params:
       file: ../params/dynamic_map.yaml
       solution: ndt_fde

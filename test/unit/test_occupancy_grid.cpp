@@ -179,6 +179,33 @@ TEST_P(MovingBox, LeavesNoOccupiedCellsBehind) {
 // the same way every scan and skip the same cells)
 INSTANTIATE_TEST_SUITE_P(RayStops, MovingBox, ::testing::Values(0, 16));
 
+class GrazedLayer : public ::testing::TestWithParam<float> {};
+
+TEST_P(GrazedLayer, RaysToTheFarGroundKeepTheGroundTheyGraze) {
+  OccupancyModel model;
+  model.protect_grazed_layer_min_drop_m = GetParam();
+  OccupancyGrid grid(0.2, model);
+  // a sensor 1.8 m above flat ground (z = 0.1) driving along x; rings hit the ground 4..30 m
+  // ahead: each ground cell is hit when a ring passes over it and grazed by farther rings
+  for (int scan = 0; scan < 250; ++scan) {  // 0.2 m a scan: every ground cell gets hits
+    const float x0 = 0.2f * scan;
+    std::vector<Eigen::Vector3f> points;
+    for (float ahead : {4.05f, 6.05f, 9.05f, 14.05f, 22.05f, 30.05f})
+      for (int j = -5; j <= 5; ++j) points.emplace_back(x0 + ahead, 0.2f * j + 0.1f, 0.1f);
+    grid.insertScan({x0, 0.1, 1.9}, points, 0.1 * scan);
+  }
+  size_t occupied = 0, cells = 0;
+  for (float x = 20.1f; x < 50.f; x += 0.2f, ++cells)
+    occupied += grid.occupied(*grid.key({x, 0.1, 0.1}), 25.0);
+  if (GetParam() >= 0.f) {
+    EXPECT_EQ(occupied, cells);  // every ground cell a ring passed over stays
+  } else {
+    EXPECT_LT(occupied, cells / 2);  // without: grazing rays clear most of the ground
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(ProtectedOrNot, GrazedLayer, ::testing::Values(1.2f, -1.f));
+
 TEST(OccupancyGrid, CellsDecayToUnknownWithoutNewObservations) {
   OccupancyModel model;
   model.decay_log_odds_per_s = 0.5f;

@@ -1,0 +1,71 @@
+# The LiDAR-aided pipeline (ins_gnss_lidar.yaml) with the dynamic map: the local sliding-window
+# OctoMap follows the aided solution (the primary); the drive map (paper Fig. 10) is built from
+# the RTS smoother of the INS/GNSS+FI filter at the end of data and written to
+# DIR/maps/<DIR name>.bt, .ot, .pcd and _top.png. Scans without an accepted pose are not inserted.
+#   ins_ndt_fdie run --pipeline launch_cfg/pipelines/ins_gnss_lidar_map.yaml --scenario S.yaml --out DIR
+name: ins_gnss_lidar_map
+datum: {source: first_fix}
+solutions: {primary: ins_gnss_lidar, baseline: ins_gnss_fi}
+inputs:
+  topics: {imu: /imu/data, gnss_fix: /gnss/fix, gnss_velocity: /gnss/vel, wheel_speed: /vehicle/speed,
+           lidar: /velodyne_points}
+  required: [imu, gnss_fix, lidar]
+  reorder_window_s: 0.5
+plugins:
+  - module: libins_ndt_fdie_ins_gnss_filter.so
+    class_name: ins_ndt_fdie::InsGnssFilter
+    name: ins_gnss_lidar
+    observes: [sensors, fdie]
+    params:
+      file: ../params/ins_gnss_filter.yaml
+      solution_name: ins_gnss_lidar
+      write_decisions_csv: true
+      lidar_motion_source: fdie
+      filter:                       # as ins_gnss_fi_tactical.yaml (urban GNSS, tactical IMU)
+        imu_grade: tactical
+        gnss_noise_scale_adaptive: true
+        gnss_position_test: horizontal_vertical
+        imu_mounting_sigma_deg: 3
+        lockout_readmission: by_cause
+  - module: libins_ndt_fdie_ins_gnss_filter.so
+    class_name: ins_ndt_fdie::InsGnssFilter
+    name: ins_gnss_fi
+    observes: [sensors]
+    params:
+      file: ../params/ins_gnss_filter.yaml
+      solution_name: ins_gnss_fi
+      rts_solution_name: rts
+      filter:                       # the same filter, not aided
+        imu_grade: tactical
+        gnss_noise_scale_adaptive: true
+        gnss_position_test: horizontal_vertical
+        imu_mounting_sigma_deg: 3
+        lockout_readmission: by_cause
+  - module: libins_ndt_fdie_ndt_matcher.so
+    class_name: ins_ndt_fdie::NdtMatcher
+    name: ndt
+    observes: [sensors, ins_gnss_lidar]
+    params:
+      file: ../params/ndt_matcher.yaml
+      solution_name: ndt
+      prior: nav_state
+      prior_source: ins_gnss_lidar
+  - module: libins_ndt_fdie_fdie_arbitrator.so
+    class_name: ins_ndt_fdie::FdieArbitrator
+    name: fdie
+    observes: [ins_gnss_lidar, ndt]
+    params:
+      file: ../params/fdie_arbitrator.yaml
+      solution_name: ndt_fde
+      nav_state_source: ins_gnss_lidar
+      scan_match_source: ndt
+      fde:
+        ndt_position_std_floor_m: 0.5
+        ndt_attitude_std_floor_deg: 1.0
+  - module: libins_ndt_fdie_dynamic_map.so
+    class_name: ins_ndt_fdie::DynamicMap
+    name: map
+    observes: [sensors, ins_gnss_lidar, ins_gnss_fi]
+    params:
+      file: ../params/dynamic_map.yaml
+      drive_map: {solution: rts}
