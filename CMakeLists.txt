@@ -194,6 +194,7 @@ target_link_libraries(ins_ndt_fdie_fdie_arbitrator PRIVATE ins_ndt_fdie_fdie)
 # library of their own (tests, bench); the plugin reuses the NDT matcher's deskew and cropping.
 add_library(ins_ndt_fdie_map SHARED
   plugins/dynamic_map/dynamic_map.cpp
+  plugins/dynamic_map/dynamic_map_outputs.cpp
   plugins/dynamic_map/dynamic_map_params.cpp
   plugins/dynamic_map/map_export.cpp
   plugins/dynamic_map/map_quality.cpp

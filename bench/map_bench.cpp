@@ -99,95 +99,122 @@ double decileMedian(const std::vector<double>& v, bool last) {
               : quantilesOf({v.begin(), v.begin() + n}).median;
 }
 
-/** Part 1: the truth poses; fills speed, local ghosts and the truth row of `report`. */
-void runTruth(const sim::Simulation& simulation, const Options& o, const CellSet& truth,
-              MapBenchReport& report, std::vector<uint64_t>& dynamic_cells) {
-  PipelineContext context;
-  context.static_transforms.push_back({"base_link", "velodyne", simulation.lidar().bodyToLidar()});
-  const auto map = createMap(mapParams(o, "truth", ""), context);
-  Feeder feeder;
-  map->observeBegin(feeder);
-  const Eigen::Isometry3d body_to_lidar = simulation.lidar().bodyToLidar();
-  octomap::OcTree baseline(o.resolution_m);
-  GhostTracker ghosts(2.0);
-  std::vector<double> local_ms, local_on_baseline, baseline_ms, prepare, forget, points, updates;
-  double next_epoch_t = 0.0;
-  const size_t sweeps = simulation.sweepCount();
-  for (size_t k = 0; k < sweeps; ++k) {
-    const sim::SimulatedSweep sweep = simulation.sweep(k);
-    const double t0 = sweep.scan.t, period = simulation.lidar().sweepPeriod();
-    for (; next_epoch_t <= t0 + period + 1e-9; next_epoch_t += 0.01)
-      feeder.send(truthEpoch(simulation.route(), next_epoch_t));
-    const size_t inserted_before = map->timings().size();
-    feeder.send(LidarScanEvent(std::make_shared<LidarScan>(sweep.scan)));  // deskewed by the plugin
-    if (map->timings().size() == inserted_before) continue;
-    const MapUpdateTiming& timing = map->timings().back();
-    local_ms.push_back(timing.local_cpu_ms);
-    prepare.push_back(timing.prepare_ms);
-    if (timing.forget_ms > 0.0) forget.push_back(timing.forget_ms);
-    points.push_back(double(timing.points));
-    updates.push_back(double(timing.free_updates));
-    // the truth-deskewed returns in the map: the baseline's input and the moving objects' cells
-    const Eigen::Isometry3d sensor = simulation.route().poseAt(t0) * body_to_lidar;
+/** The DynamicMap's drive-map row of the quality table. */
+QualityRow qualityRow(const std::string& name, DynamicMap& map, const CellSet& truth,
+                      const std::vector<uint64_t>& dynamic_cells) {
+  QualityRow row;
+  row.solution = name;
+  const double t_end = map.newestScanTime();
+  row.score = scoreAgainstTruth(map.driveMap(), t_end, truth);
+  row.score_within_1 = scoreAgainstTruth(map.driveMap(), t_end, truth, 1);
+  row.drive_ghost_share =
+      occupiedShare(map.driveMap(), t_end, dynamic_cells, truth, &row.drive_ghost_cells);
+  row.scans_inserted = std::stoul(map.health().values.at("scans_inserted"));
+  row.scans_not_accepted = std::stoul(map.health().values.at("scans_not_accepted"));
+  return row;
+}
+
+/** Part 1: the truth poses, scan by scan; the baseline gets the same points. */
+class TruthRun {
+ public:
+  TruthRun(const sim::Simulation& simulation, const Options& o, const CellSet& truth)
+      : simulation_(simulation), o_(o), truth_(truth), baseline_(o.resolution_m) {
+    PipelineContext context;
+    context.static_transforms.push_back({"base_link", "velodyne", simulation.lidar().bodyToLidar()});
+    map_ = createMap(mapParams(o, "truth", ""), context);
+    map_->observeBegin(feeder_);
+  }
+
+  void scan(size_t k) {
+    const sim::SimulatedSweep sweep = simulation_.sweep(k);
+    const double t0 = sweep.scan.t, period = simulation_.lidar().sweepPeriod();
+    for (; next_epoch_t_ <= t0 + period + 1e-9; next_epoch_t_ += 0.01)
+      feeder_.send(truthEpoch(simulation_.route(), next_epoch_t_));
+    const size_t inserted_before = map_->timings().size();
+    feeder_.send(LidarScanEvent(std::make_shared<LidarScan>(sweep.scan)));  // deskewed by the plugin
+    if (map_->timings().size() == inserted_before) return;
+    const MapUpdateTiming& timing = map_->timings().back();
+    local_ms_.push_back(timing.local_cpu_ms);
+    prepare_.push_back(timing.prepare_ms);
+    if (timing.forget_ms > 0.0) forget_.push_back(timing.forget_ms);
+    points_.push_back(double(timing.points));
+    updates_.push_back(double(timing.free_updates));
+    const Eigen::Isometry3d sensor =
+        simulation_.route().poseAt(t0) * simulation_.lidar().bodyToLidar();
     octomap::Pointcloud cloud;
+    trackMovingObjects(sweep, sensor, t0, &cloud);
+    if (o_.baseline_every > 0 && k % o_.baseline_every == 0) {
+      const double start = threadCpuMs();
+      const Eigen::Vector3d origin = sensor.translation();
+      baseline_.insertPointCloud(cloud, octomap::point3d(origin.x(), origin.y(), origin.z()));
+      baseline_ms_.push_back(threadCpuMs() - start);
+      local_on_baseline_.push_back(timing.local_cpu_ms);
+    }
+  }
+
+  void finish(MapBenchReport& report) {
+    SpeedResult& s = report.speed;
+    s.scans = local_ms_.size();
+    s.baseline_every = o_.baseline_every;
+    s.local_ms = quantilesOf(local_ms_);
+    s.local_ms_baseline_scans = quantilesOf(local_on_baseline_);
+    s.baseline_ms = quantilesOf(baseline_ms_);
+    s.prepare_ms = quantilesOf(prepare_);
+    s.forget_ms = quantilesOf(forget_);
+    s.points_per_scan = quantilesOf(points_);
+    s.free_updates_per_scan = quantilesOf(updates_);
+    s.first_decile_median_ms = decileMedian(local_ms_, false);
+    s.last_decile_median_ms = decileMedian(local_ms_, true);
+    s.baseline_first_decile_ms = decileMedian(baseline_ms_, false);
+    s.baseline_last_decile_ms = decileMedian(baseline_ms_, true);
+    s.peak_local_map_mb = map_->peakLocalMapBytes() / 1e6;
+    s.final_local_map_mb = map_->localMap().memoryBytes() / 1e6;
+    s.baseline_tree_mb = baseline_.memoryUsage() / 1e6;
+    const double export_start = threadCpuMs();
+    const OctomapBytes bytes = map_->localMapBytes(true);
+    s.local_export_ms = threadCpuMs() - export_start;
+    report.local_ghost_share = ghosts_.share();
+    report.local_ghost_checked = ghosts_.checked();
+    std::sort(dynamic_cells_.begin(), dynamic_cells_.end());
+    dynamic_cells_.erase(std::unique(dynamic_cells_.begin(), dynamic_cells_.end()),
+                         dynamic_cells_.end());
+    report.quality.push_back(qualityRow("truth", *map_, truth_, dynamic_cells_));
+  }
+  const std::vector<uint64_t>& dynamicCells() const { return dynamic_cells_; }
+
+ private:
+  /** The truth-deskewed returns in range, in the map: the baseline's input; the moving
+   *  objects' cells go to the ghost tracker. */
+  void trackMovingObjects(const sim::SimulatedSweep& sweep, const Eigen::Isometry3d& sensor,
+                          double t0, octomap::Pointcloud* cloud) {
     std::vector<octomap::OcTreeKey> moving;
     for (size_t i = 0; i < sweep.undistorted.points.size(); ++i) {
       const LidarPoint& p = sweep.undistorted.points[i];
       const Eigen::Vector3d local(p.x, p.y, p.z);
       const double range = local.norm();
-      if (range < 1.5 || range > o.range_m) continue;
+      if (range < 1.5 || range > o_.range_m) continue;
       const Eigen::Vector3d world = sensor * local;
-      cloud.push_back(float(world.x()), float(world.y()), float(world.z()));
+      cloud->push_back(float(world.x()), float(world.y()), float(world.z()));
       if (sweep.hit_ids[i] >= sim::RayCaster::kDynamicIdOffset)
-        if (const auto key = map->localMap().key(world)) moving.push_back(*key);
+        if (const auto key = map_->localMap().key(world)) moving.push_back(*key);
     }
-    ghosts.observe(moving, t0);
-    ghosts.check(map->localMap(), t0, truth);
-    for (const auto& key : moving) dynamic_cells.push_back(CellSet::code(key));
-    if (o.baseline_every > 0 && k % o.baseline_every == 0) {
-      const double start = threadCpuMs();
-      const Eigen::Vector3d origin = sensor.translation();
-      baseline.insertPointCloud(cloud, octomap::point3d(origin.x(), origin.y(), origin.z()));
-      baseline_ms.push_back(threadCpuMs() - start);
-      local_on_baseline.push_back(timing.local_cpu_ms);
-    }
-    if (k % 250 == 0) std::fprintf(stderr, "  truth poses: scan %zu / %zu\n", k, sweeps);
+    ghosts_.observe(moving, t0);
+    ghosts_.check(map_->localMap(), t0, truth_);
+    for (const auto& key : moving) dynamic_cells_.push_back(CellSet::code(key));
   }
-  SpeedResult& s = report.speed;
-  s.scans = local_ms.size();
-  s.baseline_every = o.baseline_every;
-  s.local_ms = quantilesOf(local_ms);
-  s.local_ms_baseline_scans = quantilesOf(local_on_baseline);
-  s.baseline_ms = quantilesOf(baseline_ms);
-  s.prepare_ms = quantilesOf(prepare);
-  s.forget_ms = quantilesOf(forget);
-  s.points_per_scan = quantilesOf(points);
-  s.free_updates_per_scan = quantilesOf(updates);
-  s.first_decile_median_ms = decileMedian(local_ms, false);
-  s.last_decile_median_ms = decileMedian(local_ms, true);
-  s.baseline_first_decile_ms = decileMedian(baseline_ms, false);
-  s.baseline_last_decile_ms = decileMedian(baseline_ms, true);
-  s.peak_local_map_mb = map->peakLocalMapBytes() / 1e6;
-  s.final_local_map_mb = map->localMap().memoryBytes() / 1e6;
-  s.baseline_tree_mb = baseline.memoryUsage() / 1e6;
-  const double export_start = threadCpuMs();
-  const OctomapBytes bytes = map->localMapBytes(true);
-  s.local_export_ms = threadCpuMs() - export_start;
-  report.local_ghost_share = ghosts.share();
-  report.local_ghost_checked = ghosts.checked();
-  std::sort(dynamic_cells.begin(), dynamic_cells.end());
-  dynamic_cells.erase(std::unique(dynamic_cells.begin(), dynamic_cells.end()), dynamic_cells.end());
-  QualityRow row;
-  row.solution = "truth";
-  const double t_end = map->newestScanTime();
-  row.score = scoreAgainstTruth(map->driveMap(), t_end, truth);
-  row.score_within_1 = scoreAgainstTruth(map->driveMap(), t_end, truth, 1);
-  row.drive_ghost_share = occupiedShare(map->driveMap(), t_end, dynamic_cells, truth,
-                                        &row.drive_ghost_cells);
-  row.scans_inserted = std::stoul(map->health().values.at("scans_inserted"));
-  row.scans_not_accepted = std::stoul(map->health().values.at("scans_not_accepted"));
-  report.quality.push_back(row);
-}
+
+  const sim::Simulation& simulation_;
+  const Options& o_;
+  const CellSet& truth_;
+  std::shared_ptr<DynamicMap> map_;
+  Feeder feeder_;
+  octomap::OcTree baseline_;
+  GhostTracker ghosts_{2.0};
+  std::vector<uint64_t> dynamic_cells_;
+  double next_epoch_t_ = 0.0;
+  std::vector<double> local_ms_, local_on_baseline_, baseline_ms_, prepare_, forget_, points_,
+      updates_;
+};
 
 std::vector<std::string> split(const std::string& list) {
   std::vector<std::string> out;
@@ -229,20 +256,9 @@ void runSolutions(const sim::Scenario& scenario, const Options& o, const CellSet
   pipeline.run(*source, [&](double f) {
     if (int(f * 10) != last_decile) std::fprintf(stderr, "  %s: %d%%\n", config.name.c_str(), 10 * (last_decile = int(f * 10)));
   });
-  for (const auto& plugin : pipeline.plugins()) {
-    const auto map = std::dynamic_pointer_cast<DynamicMap>(plugin);
-    if (!map) continue;
-    QualityRow row;
-    row.solution = plugin->name().substr(4);
-    const double t_end = map->newestScanTime();
-    row.score = scoreAgainstTruth(map->driveMap(), t_end, truth);
-    row.score_within_1 = scoreAgainstTruth(map->driveMap(), t_end, truth, 1);
-    row.drive_ghost_share = occupiedShare(map->driveMap(), t_end, dynamic_cells, truth,
-                                          &row.drive_ghost_cells);
-    row.scans_inserted = std::stoul(map->health().values.at("scans_inserted"));
-    row.scans_not_accepted = std::stoul(map->health().values.at("scans_not_accepted"));
-    report.quality.push_back(row);
-  }
+  for (const auto& plugin : pipeline.plugins())
+    if (const auto map = std::dynamic_pointer_cast<DynamicMap>(plugin))
+      report.quality.push_back(qualityRow(plugin->name().substr(4), *map, truth, dynamic_cells));
 }
 
 bool parse(int argc, char** argv, Options* o) {
@@ -289,9 +305,13 @@ int runMapBench(int argc, char** argv) {
   const CellSet truth(keys, simulation.staticWorldPoints(0.5 * o.resolution_m, o.range_m + 5.0));
   report.truth_cells = truth.size();
   std::fprintf(stderr, "bench map: %zu truth cells\n", truth.size());
-  std::vector<uint64_t> dynamic_cells;
-  runTruth(simulation, o, truth, report, dynamic_cells);
-  if (o.solutions != "-") runSolutions(scenario, o, truth, dynamic_cells, report);
+  TruthRun truth_run(simulation, o, truth);
+  for (size_t k = 0; k < simulation.sweepCount(); ++k) {
+    truth_run.scan(k);
+    if (k % 250 == 0) std::fprintf(stderr, "  truth poses: scan %zu / %zu\n", k, simulation.sweepCount());
+  }
+  truth_run.finish(report);
+  if (o.solutions != "-") runSolutions(scenario, o, truth, truth_run.dynamicCells(), report);
   double load[1] = {0.0};
   if (getloadavg(load, 1) == 1) report.load_average_1min = load[0];
   const std::string md = mapBenchMarkdown(report);

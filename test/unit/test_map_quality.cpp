@@ -22,8 +22,8 @@ OccupancyGrid gridWith(const std::vector<Eigen::Vector3f>& occupied,
 
 TEST(MapQuality, PrecisionAndRecallCountTheObservedTruthCells) {
   const OccupancyGrid keys(1.0, OccupancyModel{});
-  // truth: 4 cells in a row at z = 0.5; the map has 3 of them occupied, one seen free, and one
-  // false cell at y = 5
+  // truth: 4 cells in a row at z = 0.5; the map has 3 of them occupied, one seen free (by a ray
+  // to a false cell 2 below it), and one false cell at y = 5
   const std::vector<Eigen::Vector3f> truth_points = {{0.5f, 0.5f, 0.5f}, {1.5f, 0.5f, 0.5f},
                                                      {2.5f, 0.5f, 0.5f}, {3.5f, 0.5f, 0.5f}};
   const CellSet truth(keys, truth_points);
@@ -31,13 +31,15 @@ TEST(MapQuality, PrecisionAndRecallCountTheObservedTruthCells) {
                                       {0.5f, 5.5f, 0.5f}},
                                      {{3.5f, 0.5f, 0.5f}});
   const OccupancyScore exact = scoreAgainstTruth(map, 0.0, truth);
-  EXPECT_EQ(exact.map_occupied, 4u);
+  EXPECT_EQ(exact.map_occupied, 5u);
   EXPECT_EQ(exact.true_positives, 3u);
   EXPECT_EQ(exact.truth_observed, 4u);  // the free one was observed too
-  EXPECT_DOUBLE_EQ(exact.precision, 0.75);
+  EXPECT_DOUBLE_EQ(exact.precision, 0.6);
   EXPECT_DOUBLE_EQ(exact.recall, 0.75);
-  // within one cell the free truth cell has an occupied neighbour
-  EXPECT_DOUBLE_EQ(scoreAgainstTruth(map, 0.0, truth, 1).recall, 1.0);
+  // within one cell the free truth cell has an occupied neighbour; the false cells have none
+  const OccupancyScore near = scoreAgainstTruth(map, 0.0, truth, 1);
+  EXPECT_DOUBLE_EQ(near.recall, 1.0);
+  EXPECT_DOUBLE_EQ(near.precision, 0.6);
 }
 
 TEST(MapQuality, GhostTrackerChecksCellsTheDelayAfterTheObjectLeft) {
