@@ -63,6 +63,7 @@ Pipeline::Pipeline(const PipelineConfig& config, const std::string& output_dir,
   context_.static_transforms = static_transforms;
   context_.config_dir = std::filesystem::path(config.path).parent_path().string();
   context_.output_dir = output_dir;
+  context_.primary_solution = config.primary_solution;
   if (config.datum_source == "file") context_.datum = Datum::fromFile(config.datum_file);
   std::map<std::string, size_t> node_by_name{{kSensorsNode, 0}};
   for (size_t i = 0; i < config.plugins.size(); ++i) node_by_name[config.plugins[i].name] = i + 1;
