@@ -162,9 +162,12 @@ class TrajectoryEquality(unittest.TestCase):
                      for f in os.listdir(self.offline_dir)
                      if f.startswith("trajectory_") and f.endswith(".csv")}
         solutions["/ins_ndt_fdie/odometry"] = os.path.join(self.offline_dir, "trajectory.csv")
+        self.assertGreater(len(self.listener.received.get("/ins_ndt_fdie/odometry", [])), 10)
         for topic, csv_path in solutions.items():
             received = self.listener.received.get(topic, [])
-            self.assertGreater(len(received), 10, topic + ": too few messages")
+            if not received:  # advertised only at the end of data (RTS): no rate to test
+                print("%s: not published during the play" % topic)
+                continue
             receipt = [t for t, _ in received]
             rate = (len(receipt) - 1) / max(receipt[-1] - receipt[0], 1e-9)
             expected = offline_epoch_rate(csv_path)
@@ -184,7 +187,10 @@ class TrajectoryEquality(unittest.TestCase):
         with open(os.path.join(self.ros, "topics.txt")) as f:
             counts = dict(l.split() for l in f if not l.startswith("#"))
         self.assertGreater(int(counts.get("/ins_ndt_fdie/odometry", 0)), 50)
-        self.assertEqual(counts.get("/ins_ndt_fdie/odometry"), counts.get("/ins_ndt_fdie/odometry/ndt_fde"))
+        with open(self.offline_report) as f:
+            primary = next(iter(json.load(f)["solutions"]))
+        self.assertEqual(counts.get("/ins_ndt_fdie/odometry"),
+                         counts.get("/ins_ndt_fdie/odometry/" + primary))
         self.assertTrue(os.path.exists(os.path.join(self.ros, "maps", "map_origin.yaml")))
 
 
