@@ -391,6 +391,8 @@ if(CATKIN_ENABLE_TESTING)
   roslaunch_add_file_check(launch_cfg/launch/play_bag.launch IGNORE_UNSET_ARGS)
   add_rostest(test/rostest/trajectory_equality.test
     DEPENDENCIES ins_ndt_fdie ins_ndt_fdie_nodelets)
+  add_rostest(test/rostest/trajectory_equality_aided.test
+    DEPENDENCIES ins_ndt_fdie ins_ndt_fdie_nodelets)
   add_rostest(test/rostest/bad_input.test DEPENDENCIES ins_ndt_fdie_nodelets)
 
   catkin_add_gtest(test_dynamic_map test/unit/test_occupancy_grid.cpp
