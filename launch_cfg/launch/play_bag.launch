@@ -8,7 +8,7 @@
 -->
 <launch>
   <arg name="bag"/>
-  <arg name="pipeline" default="$(find ins_ndt_fdie)/launch_cfg/pipelines/ins_gnss_fi_ndt_fde.yaml"/>
+  <arg name="pipeline" default="$(find ins_ndt_fdie)/launch_cfg/pipelines/ins_gnss_lidar.yaml"/>
   <arg name="rate" default="1.0"/>
   <arg name="out" default="$(optenv PWD /tmp)/play_bag_output"/>
   <arg name="manager" default="ins_ndt_fdie_manager"/>
