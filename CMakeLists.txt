@@ -158,6 +158,7 @@ target_link_libraries(ins_ndt_fdie_ins_gnss_filter PRIVATE ins_ndt_fdie_ins)
 add_library(ins_ndt_fdie_ndt SHARED
   plugins/ndt_matcher/more_thuente.cpp
   plugins/ndt_matcher/chunk_pool.cpp
+  plugins/ndt_matcher/ndt_covariance_model.cpp
   plugins/ndt_matcher/ndt_voxel_map.cpp
   plugins/ndt_matcher/overlapping_grids.cpp
   plugins/ndt_matcher/p2d_ndt.cpp
@@ -173,11 +174,14 @@ target_compile_options(ins_ndt_fdie_ndt PRIVATE -O3)
 ins_ndt_fdie_plugin(ndt_matcher
   plugins/ndt_matcher/ndt_matcher.cpp
   plugins/ndt_matcher/register.cpp)
-target_link_libraries(ins_ndt_fdie_ndt_matcher PRIVATE ins_ndt_fdie_ndt)
+# The mapping FDI (plugins/fdie_arbitrator/mapping_fdi) runs inside the matcher, before a scan
+# enters the window.
+target_link_libraries(ins_ndt_fdie_ndt_matcher PRIVATE ins_ndt_fdie_ndt ins_ndt_fdie_fdie)
 
 # FDIE arbitrator algorithms (paper section 2.4: FDI for mapping, FDE for odometry, integrity).
 add_library(ins_ndt_fdie_fdie SHARED
   plugins/fdie_arbitrator/fdie_checks.cpp
+  plugins/fdie_arbitrator/fdie_decision_log.cpp
   plugins/fdie_arbitrator/mapping_fdi.cpp
   plugins/fdie_arbitrator/odometry_fde.cpp)
 target_include_directories(ins_ndt_fdie_fdie PUBLIC plugins/fdie_arbitrator)
@@ -234,6 +238,10 @@ target_link_libraries(ins_ndt_fdie_bench_sim PRIVATE ins_ndt_fdie_sim)
 ins_ndt_fdie_bench(ndt_sim bench/ndt_sim_bench.cpp bench/ndt_sim_report.cpp)
 target_link_libraries(ins_ndt_fdie_bench_ndt_sim PRIVATE ins_ndt_fdie_sim)
 add_dependencies(ins_ndt_fdie_bench_ndt_sim ins_ndt_fdie_ndt_matcher ins_ndt_fdie_ins_gnss_filter)
+ins_ndt_fdie_bench(fdie bench/fdie_bench.cpp bench/fdie_bench_stats.cpp bench/fdie_bench_report.cpp)
+target_link_libraries(ins_ndt_fdie_bench_fdie PRIVATE ins_ndt_fdie_sim ins_ndt_fdie_ins)
+add_dependencies(ins_ndt_fdie_bench_fdie ins_ndt_fdie_ndt_matcher ins_ndt_fdie_ins_gnss_filter
+  ins_ndt_fdie_fdie_arbitrator)
 install(DIRECTORY include/ins_ndt_fdie/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY launch_cfg maps DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
@@ -280,7 +288,7 @@ if(CATKIN_ENABLE_TESTING)
 
   catkin_add_gtest(test_ndt test/unit/test_ndt_matcher.cpp test/unit/test_ndt_matcher_plugin.cpp
     test/unit/test_ndt_ground_rings.cpp test/unit/test_ndt_overlapping_grids.cpp
-    test/unit/echo_plugin.cpp)
+    test/unit/test_ndt_covariance_model.cpp test/unit/echo_plugin.cpp)
   target_link_libraries(test_ndt ins_ndt_fdie_ndt ins_ndt_fdie_io gtest_main)
   target_compile_definitions(test_ndt PRIVATE ${test_definitions})
   add_dependencies(test_ndt ins_ndt_fdie_ndt_matcher)
@@ -304,6 +312,13 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_fdie ins_ndt_fdie_fdie gtest_main)
   target_compile_definitions(test_fdie PRIVATE ${test_definitions})
   add_dependencies(test_fdie ins_ndt_fdie_fdie_arbitrator)
+
+  # The Table 6 row (INS/GNSS+FI+NDT+FDI+FDE) on the smoke drive against INS/GNSS+FI.
+  catkin_add_gtest(test_fdie_end_to_end test/unit/test_fdie_end_to_end.cpp)
+  target_link_libraries(test_fdie_end_to_end ins_ndt_fdie_sim gtest_main)
+  target_compile_definitions(test_fdie_end_to_end PRIVATE ${test_definitions})
+  add_dependencies(test_fdie_end_to_end ins_ndt_fdie_ins_gnss_filter ins_ndt_fdie_ndt_matcher
+    ins_ndt_fdie_fdie_arbitrator)
 
   # Python checks (independent recomputation of results, house rules), with JUnit output.
   catkin_run_tests_target(pytest python_checks pytest-python_checks.xml

@@ -7,6 +7,15 @@ boresight_body_to_lidar_rpy_deg:
   - 0
   - 0
 constant_velocity_baseline_s: 0.5
+fdi:
+  average_window_scans: 10
+  height_compensation_m: 0.05
+  history_timeout_s: 2
+  max_height_change_m: 0.3
+  max_prior_height_std_m: 0.5
+  max_prior_roll_std_deg: 1
+  max_roll_change_deg: 1
+  roll_compensation_deg: 0.1
 ground_height_only: true
 initial_guess: prior
 lever_arm_body_to_lidar_m:
@@ -14,6 +23,7 @@ lever_arm_body_to_lidar_m:
   - 0
   - 1.8
 lidar_frame: velodyne
+mapping_fdi: false
 matcher:
   covariance_scale: 1
   degenerate_curvature_ratio: 0.0001
@@ -46,6 +56,16 @@ matcher:
   window_scans: 5
 max_pending_scans: 20
 max_scan_wait_s: 0.5
+pose_covariance:
+  attitude_drift_deg_per_m: 0.0005
+  attitude_floor_deg: 0.1
+  degenerate_attitude_std_deg: 0.5
+  degenerate_attitude_variance_std_deg: 5
+  degenerate_position_std_m: 0.05
+  degenerate_position_variance_std_m: 5
+  position_drift_per_m: 0.002
+  position_floor_m: 0.1
+  registration_scale: 3
 preprocessing:
   body_box_max_m:
     - 2.5

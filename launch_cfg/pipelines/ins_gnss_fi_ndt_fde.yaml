@@ -1,8 +1,7 @@
 # INS/GNSS+FI -> P2D-NDT -> FDE (paper 2.4.2): per scan the FdieArbitrator keeps the NDT pose
 # when it is healthy and consistent with the INS/GNSS+FI state (6-DoF chi-square test), else
 # the INS/GNSS+FI state; trajectory.csv is that choice (ndt_fde), with the NDT and prior
-# solutions beside it. The mapping FDI (Fig. 6) is not in this pipeline: it belongs inside the
-# matcher, before the window update.
+# solutions beside it. Without the mapping FDI (Fig. 6): ins_gnss_fi_ndt_fdie.yaml has both.
 #   ins_ndt_fdie run --pipeline launch_cfg/pipelines/ins_gnss_fi_ndt_fde.yaml --scenario S.yaml --out DIR
 name: ins_gnss_fi_ndt_fde
 datum: {source: first_fix}

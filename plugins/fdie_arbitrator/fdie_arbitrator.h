@@ -3,6 +3,7 @@
 
 #include <ins_ndt_fdie/plugin_base.h>
 
+#include "fdie_decision_log.h"
 #include "odometry_fde.h"
 
 #include <deque>
@@ -17,6 +18,7 @@ struct FdieArbitratorParams {
   std::string nav_state_source = "";   ///< NavStateEvent source to follow ("" = any)
   std::string scan_match_source = "";  ///< ScanMatchEvent source to follow ("" = any)
   double state_buffer_s = 5.0;         ///< [s] NavStates kept to find the one at a scan's time
+  bool write_decisions_csv = true;     ///< fdie_decisions_<solution>.csv in the output folder
   fdie::OdometryFdeParams fde;
 
   template <class V>
@@ -25,6 +27,7 @@ struct FdieArbitratorParams {
     v.text("nav_state_source", nav_state_source);
     v.text("scan_match_source", scan_match_source);
     v.number("state_buffer_s", state_buffer_s, 0.1, 600.0);
+    v.boolean("write_decisions_csv", write_decisions_csv);
     v.section("fde", fde);
   }
 };
@@ -38,10 +41,12 @@ std::optional<NavState> navStateAt(const std::deque<NavState>& states, Time t, d
 
 /**
  * Observes the INS/GNSS NavStates and the NDT matcher's ScanMatch results; per scan, the
- * OdometryFde decides between the INS/GNSS state at the scan time and the NDT pose and the
- * choice is published as NavSolution(solution_name) (nothing when neither is usable).
- * The mapping FDI is not here: it has to act inside the matcher, before the scan enters its
- * window (see the branch report).
+ * OdometryFde decides between the INS/GNSS state at the scan time and the NDT pose. Publishes
+ * per scan an FdieDecisionEvent (also for a scan without an INS/GNSS state: choice none) and
+ * an IntegrityEvent, the choice as NavSolution(solution_name) (nothing when neither is usable)
+ * and, for every scan the FDE did not exclude (FdieDecision::fed_back), the registration again
+ * as ScanMatchEvent(name()) for the LiDAR-aided filter. The mapping FDI acts inside the matcher
+ * (NdtMatcherParams::mapping_fdi); its branches are carried into the decision.
  */
 class FdieArbitrator : public PluginBase {
   DEFINE_MRPT_OBJECT(FdieArbitrator, ins_ndt_fdie)
@@ -58,6 +63,10 @@ class FdieArbitrator : public PluginBase {
   void onScanMatch(const ScanMatchEvent& e) override;
 
  private:
+  /** Counts by reason, logs (1, 10, 100, ... times) and records a decision of choice none. */
+  void skipScan(const ScanMatch& match, const std::string& reason, const std::string& detail);
+  void publishDecision(const FdieDecision& d, const fdie::DecisionContext& c);
+
   FdieArbitratorParams params_;
   std::optional<fdie::OdometryFde> fde_;
   std::deque<NavState> states_;
@@ -65,6 +74,8 @@ class FdieArbitrator : public PluginBase {
   size_t scans_ = 0, chose_ndt_ = 0, chose_ins_ = 0, chose_none_ = 0, no_state_ = 0;
   size_t integrity_alerts_ = 0;
   std::map<std::string, size_t> reasons_;
+  size_t out_of_order_states_ = 0;
+  fdie::DecisionLog log_;
 };
 
 }  // namespace ins_ndt_fdie

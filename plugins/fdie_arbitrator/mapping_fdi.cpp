@@ -19,7 +19,10 @@ struct ChannelCase {
   bool prior_usable = false;
   std::string prior_unusable_why;
   bool has_history = false;
-  double last_accepted = 0.0, average = kNaN;
+  /** The last accepted (window-frame) value and the prior's value at that scan: the prior's
+   *  change is measured from the latter, so an offset between the window's frame and the
+   *  prior's cancels. */
+  double last_accepted = 0.0, last_prior = 0.0, average = kNaN;
   int history_size = 0;
   double threshold = 0.0, compensation = 0.0;
   bool angular = false;  ///< differences wrapped; printed in degrees
@@ -49,7 +52,8 @@ FdiChannel decideChannel(const ChannelCase& c) {
   }
   out.reference = c.has_history ? c.last_accepted : c.prior;
   out.ndt_change = difference(c, c.ndt, out.reference);
-  out.prior_change = c.prior_usable ? difference(c, c.prior, out.reference) : kNaN;
+  const double prior_reference = c.has_history ? c.last_prior : c.prior;
+  out.prior_change = c.prior_usable ? difference(c, c.prior, prior_reference) : kNaN;
   const std::string ndt_text = "ndt change " + valueText(c, out.ndt_change) + " (threshold " +
                                valueText(c, c.threshold) + ")";
   if (std::abs(out.ndt_change) <= c.threshold) {
@@ -62,8 +66,11 @@ FdiChannel decideChannel(const ChannelCase& c) {
   if (c.prior_usable && std::abs(out.prior_change) <= c.threshold) {
     out.branch = FdiBranch::kReplacedByPrior;
     out.reason = c.has_history ? "ndt_beyond_prior_within" : "no_history_ndt_beyond";
-    out.output_value = c.prior;
-    out.detail = ndt_text + ", prior change " + valueText(c, out.prior_change) + ": prior's value";
+    // The last accepted value moved by the prior's change: in the window's frame.
+    out.output_value = c.angular ? wrapAngle(out.reference + out.prior_change)
+                                 : out.reference + out.prior_change;
+    out.detail = ndt_text + ", prior change " + valueText(c, out.prior_change) +
+                 ": last accepted + prior change";
     return out;
   }
   // Both beyond (or no usable prior): the running average, moved toward the NDT value by at
@@ -188,6 +195,7 @@ FdiChannel MappingFdi::decideHeight(const MappingFdiInput& input, bool use_histo
     c.has_history = true;
     c.history_size = static_cast<int>(history_.size());
     c.last_accepted = history_.back().height_m;
+    c.last_prior = history_.back().prior_height_m;
     double sum = 0.0;
     for (const auto& a : history_) sum += a.height_m;
     c.average = sum / history_.size();
@@ -214,6 +222,7 @@ FdiChannel MappingFdi::decideRoll(const MappingFdiInput& input, bool use_history
     c.has_history = true;
     c.history_size = static_cast<int>(history_.size());
     c.last_accepted = history_.back().roll_rad;
+    c.last_prior = history_.back().prior_roll_rad;
     // The arithmetic mean, taken of the wrapped offsets from the last value so that a history
     // straddling +-180 deg does not average to 0.
     double sum_offsets = 0.0;
@@ -224,18 +233,28 @@ FdiChannel MappingFdi::decideRoll(const MappingFdiInput& input, bool use_history
 }
 
 bool MappingFdi::commit(Time t, const Eigen::Isometry3d& accepted_body_in_map) {
+  return commit(t, accepted_body_in_map, accepted_body_in_map);
+}
+
+bool MappingFdi::commit(Time t, const Eigen::Isometry3d& accepted_body_in_map,
+                        const Eigen::Isometry3d& prior_body_in_map) {
   if (!std::isfinite(t) || !poseProblem(accepted_body_in_map).empty()) return false;
   if (!history_.empty() && t <= history_.back().t) return false;
+  // An unusable prior pose is recorded as the accepted one (its change is then not usable
+  // next scan only if the next prior is unusable too).
+  const Eigen::Isometry3d& prior =
+      poseProblem(prior_body_in_map).empty() ? prior_body_in_map : accepted_body_in_map;
   if (!historyUsable(t)) history_.clear();
-  history_.push_back(
-      {t, accepted_body_in_map.translation().z(), rollOf(accepted_body_in_map.linear())});
+  history_.push_back({t, accepted_body_in_map.translation().z(),
+                      rollOf(accepted_body_in_map.linear()), prior.translation().z(),
+                      rollOf(prior.linear())});
   while (static_cast<int>(history_.size()) > params_.average_window_scans) history_.pop_front();
   return true;
 }
 
 MappingFdiResult MappingFdi::update(const MappingFdiInput& input) {
   MappingFdiResult result = evaluate(input);
-  if (result.valid) commit(input.t, result.corrected_body_in_map);
+  if (result.valid) commit(input.t, result.corrected_body_in_map, input.prior_body_in_map);
   return result;
 }
 

@@ -13,8 +13,11 @@ namespace ins_ndt_fdie::fdie {
 
 /**
  * What Fig. 6 calls "tform height/roll" and "initial height/roll" is read here as the change of
- * height (map Up) and of roll from the last accepted pose (the FDI's own output for the
- * previous scan) to this scan's NDT pose and to this scan's INS/GNSS prior. Fig. 6 applies one
+ * height (map Up) and of roll over the interval since the last accepted scan: of the NDT pose
+ * from the last accepted pose (the FDI's own output, in the window's frame) and of the
+ * INS/GNSS prior from that scan's prior (in the prior's frame). The window's frame sits off the
+ * prior's (its first scans' prior error plus drift), so the two changes are compared, never a
+ * pose of one frame with a pose of the other (frame-consistent). Fig. 6 applies one
  * threshold to both the NDT transform and the initial value, so the quantity must be one a
  * correct pose keeps small whatever the terrain: an absolute height is not (it is the road's
  * elevation), and the NDT pose's deviation from the prior is not defined for the prior itself
@@ -22,7 +25,7 @@ namespace ins_ndt_fdie::fdie {
  * scan and its roll (banking) changes slowly, while §2.4 describes NDT's fault as height and
  * roll jumping/drifting off. Per scan and channel (height, roll) independently:
  *   |ndt change| <= threshold                     -> kept (Fig. 6 "continue")
- *   else |prior change| <= threshold, prior usable -> replaced by the prior's value
+ *   else |prior change| <= threshold, prior usable -> last accepted value + prior change
  *   else                                         -> mean of the last N accepted values,
  *                                                   moved toward the NDT value by at most
  *                                                   the compensation ("average +- compensation")
@@ -75,7 +78,7 @@ struct MappingFdiInput {
 /** Which branch of Fig. 6 a channel took. */
 enum class FdiBranch {
   kKept,             ///< within threshold (or first scan, unchecked: see FdiChannel::reason)
-  kReplacedByPrior,  ///< NDT beyond threshold, prior within: the prior's value
+  kReplacedByPrior,  ///< NDT beyond threshold, prior within: last accepted + prior's change
   kAveraged,         ///< both beyond (or prior unusable): average +- compensation
   kRejected,         ///< input unusable: nothing decided (MappingFdiResult::valid false)
 };
@@ -126,7 +129,14 @@ class MappingFdi {
   explicit MappingFdi(const MappingFdiParams& params = {});
 
   MappingFdiResult evaluate(const MappingFdiInput& input) const;
-  /** Returns false (and records nothing) for a non-finite pose or a stamp not after the last. */
+  /**
+   * Records the pose the scan entered the window at and the prior of that scan (the origin of
+   * the next scan's prior change). Returns false (and records nothing) for a non-finite pose or
+   * a stamp not after the last.
+   */
+  bool commit(Time t, const Eigen::Isometry3d& accepted_body_in_map,
+              const Eigen::Isometry3d& prior_body_in_map);
+  /** commit with the prior in the window's frame at the accepted pose (no frame offset). */
   bool commit(Time t, const Eigen::Isometry3d& accepted_body_in_map);
   MappingFdiResult update(const MappingFdiInput& input);
   void reset();
@@ -139,6 +149,8 @@ class MappingFdi {
     Time t;
     double height_m;
     double roll_rad;
+    double prior_height_m;  ///< the prior of the accepted scan (its frame may be offset)
+    double prior_roll_rad;
   };
   /** The history as the decision at time t sees it (empty after a gap). */
   bool historyUsable(Time t) const;

@@ -146,7 +146,10 @@ OdometryFdeResult OdometryFde::evaluate(const NavState& ins, const ScanMatch& nd
   };
 
   if (!ins_pose_ok || !ins_covariance_problem.empty()) {
-    if (ndt_ok) return choose(FdeChoice::kInsGnssLidar, "ins_unusable_ndt_untested", r.ins_health);
+    if (ndt_ok) {
+      r.ndt_accepted = true;
+      return choose(FdeChoice::kInsGnssLidar, "ins_unusable_ndt_untested", r.ins_health);
+    }
     if (ins_pose_ok)  // an INS pose without a usable covariance still beats no solution
       return choose(FdeChoice::kInsGnss, "ndt_unhealthy",
                     "ndt " + r.ndt_health + ", ins " + r.ins_health);
@@ -174,7 +177,14 @@ OdometryFdeResult OdometryFde::evaluate(const NavState& ins, const ScanMatch& nd
              r.difference.tail<3>().norm() * 180.0 / M_PI);
   if (!(r.test_statistic <= threshold_))
     return choose(FdeChoice::kInsGnss, "mahalanobis_test_failed", numbers);
-  return choose(FdeChoice::kInsGnssLidar, "ndt_consistent", numbers);
+  r.ndt_accepted = true;
+  const double ins_horizontal = ins_covariance.topLeftCorner<2, 2>().trace();
+  const double ndt_horizontal = ndt_covariance.topLeftCorner<2, 2>().trace();
+  const std::string variances = format(", horizontal std ins %.3g m, ndt %.3g m",
+                                       std::sqrt(ins_horizontal), std::sqrt(ndt_horizontal));
+  if (params_.choose == "smaller_horizontal_variance" && ins_horizontal < ndt_horizontal)
+    return choose(FdeChoice::kInsGnss, "ins_more_accurate", numbers + variances);
+  return choose(FdeChoice::kInsGnssLidar, "ndt_consistent", numbers + variances);
 }
 
 }  // namespace ins_ndt_fdie::fdie

@@ -39,6 +39,13 @@ struct OdometryFdeParams {
   double ndt_position_std_floor_m = 0.0;
   double ndt_attitude_std_floor_deg = 0.0;  ///< [deg] as ndt_position_std_floor_m, per axis
   /**
+   * Which of two consistent solutions is output ("the relatively accurate one", §2.4.2):
+   * smaller_horizontal_variance: the one whose East-North covariance has the smaller trace
+   * (reason ins_more_accurate when that is the INS/GNSS one; the NDT pose still counts as
+   * accepted, OdometryFdeResult::ndt_accepted); ndt_when_consistent: always the NDT pose.
+   */
+  std::string choose = "smaller_horizontal_variance";
+  /**
    * Protection levels of the chosen solution, HPL = k_h sigma_major (largest semi-axis of the
    * East-North covariance) and VPL = k_v sigma_up, with SBAS's factors (RTCA DO-229):
    * K_H = 6.0 (precision approach) and K_V = 5.33, i.e. about 1e-9 / 1e-7 of Gaussian tail.
@@ -57,6 +64,7 @@ struct OdometryFdeParams {
     v.number("max_time_offset_s", max_time_offset_s, 0.0, 10.0);
     v.number("ndt_position_std_floor_m", ndt_position_std_floor_m, 0.0, 100.0);
     v.number("ndt_attitude_std_floor_deg", ndt_attitude_std_floor_deg, 0.0, 90.0);
+    v.choice("choose", choose, {"smaller_horizontal_variance", "ndt_when_consistent"});
     v.number("horizontal_k", horizontal_k, 0.1, 100.0);
     v.number("vertical_k", vertical_k, 0.1, 100.0);
     v.number("horizontal_alert_limit_m", horizontal_alert_limit_m, 0.0, 1e4);
@@ -83,8 +91,9 @@ struct OdometryFdeResult {
   FdeChoice choice = FdeChoice::kNone;
   /**
    * ndt_consistent | ndt_unhealthy (ndt_health says which check) | mahalanobis_test_failed |
-   * time_offset | ins_unusable_ndt_untested (the INS pose or covariance is unusable: NDT kept
-   * on its own health) | no_usable_solution
+   * ins_more_accurate (both consistent, the INS/GNSS covariance the smaller) | time_offset |
+   * ins_unusable_ndt_untested (the INS pose or covariance is unusable: NDT kept on its own
+   * health) | no_usable_solution
    */
   std::string reason;
   std::string detail;  ///< the numbers behind the reason
@@ -92,6 +101,9 @@ struct OdometryFdeResult {
    *  covariance_<problem> */
   std::string ndt_health;
   std::string ins_health;  ///< ok | pose_<problem> | covariance_<problem>
+  /** The NDT pose passed every check (healthy and consistent): not excluded, whichever
+   *  solution was output. */
+  bool ndt_accepted = false;
   bool test_performed = false;
   double test_statistic = 0.0;  ///< D^2 (dimensionless; chi2 with test_dof under no fault)
   double test_threshold = 0.0;

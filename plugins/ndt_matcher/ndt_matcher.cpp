@@ -71,6 +71,12 @@ std::string csvQuoted(const std::string& text) {
   return out + "\"";
 }
 
+/** 1, 10, 100, ...: how often a repeated warning is worth a log line. */
+bool isPowerOfTen(size_t n) {
+  while (n >= 10 && n % 10 == 0) n /= 10;
+  return n == 1;
+}
+
 }  // namespace
 
 void NdtMatcher::initialize(const mrpt::containers::yaml& params, const PipelineContext& context) {
@@ -86,6 +92,10 @@ void NdtMatcher::initialize(const mrpt::containers::yaml& params, const Pipeline
     logFmt(mrpt::system::LVL_INFO, "LiDAR mounting from the data's %s <- %s transform",
            params_.base_frame.c_str(), params_.lidar_frame.c_str());
   }
+  if (params_.mapping_fdi && params_.prior != "nav_state")
+    throw ConfigError(name() + ".params.mapping_fdi: needs prior nav_state (the FDI compares "
+                      "the NDT pose's change with the prior's)");
+  fdi_ = fdie::MappingFdi(params_.fdi);
   window_ = std::make_unique<SlidingWindowNdt>(params_.matcher);
   if (params_.write_per_scan_csv && !context.output_dir.empty()) {
     std::filesystem::create_directories(context.output_dir);
@@ -109,16 +119,13 @@ void NdtMatcher::onNavState(const NavStateEvent& e) {
   prior_attitude_std_deg_ = attitude_variances.minCoeff() < 0.0
                                 ? -1.0
                                 : std::sqrt(attitude_variances.maxCoeff()) * 180.0 / M_PI;
+  prior_pose_covariance_.topLeftCorner<3, 3>() = e.state.covariance.topLeftCorner<3, 3>();
+  prior_pose_covariance_.topRightCorner<3, 3>() = e.state.covariance.topRightCorner<3, 3>();
+  prior_pose_covariance_.bottomLeftCorner<3, 3>() = e.state.covariance.bottomLeftCorner<3, 3>();
+  prior_pose_covariance_.bottomRightCorner<3, 3>() = e.state.covariance.bottomRightCorner<3, 3>();
   processReadyScans(false);
 }
 
-namespace {
-/** 1, 10, 100, ...: how often a repeated warning is worth a log line. */
-bool isPowerOfTen(size_t n) {
-  while (n >= 10 && n % 10 == 0) n /= 10;
-  return n == 1;
-}
-}  // namespace
 
 void NdtMatcher::onLidarScan(const LidarScanEvent& e) {
   ++scans_in_;
@@ -205,23 +212,93 @@ void NdtMatcher::processScan(const LidarScan& scan) {
              scan.t, deviation_m);
       window_->clear();
       ++window_id_;
+      distance_since_anchor_m_ = 0.0;
+      last_window_position_.reset();
+      fdi_.reset();
       m.converged = false;
       m.reason = "far_from_prior";
       sensor_pose = sensor_prior;
     }
   }
-  // 6. update the window with the scan at its (registered, guessed or prior) pose, in the
-  // background until the next scan needs it, 7. publish
+  // 6. mapping FDI: the height and roll the scan enters the window at
+  m.body_in_map = sensor_pose * sensor_in_body_.inverse();
+  if (params_.mapping_fdi) {
+    m.body_in_map = applyMappingFdi(m.body_in_map, *prior, &m);
+    sensor_pose = m.body_in_map * sensor_in_body_;
+  }
+  // 7. update the window with the scan at its (registered, corrected, guessed or prior) pose,
+  // in the background until the next scan needs it, 8. publish
   const auto update_start = std::chrono::steady_clock::now();
   if (!points.empty()) window_->addScanInBackground(std::move(points), sensor_pose);
   m.window_update_ms += millisecondsSince(update_start);
-  m.body_in_map = sensor_pose * sensor_in_body_.inverse();
   m.window_id = window_id_;
+  trackWindow(m);
+  setPoseCovariance(&m);
   registered_.add(scan.t, m.body_in_map);
   last_prior_and_registered_ = std::make_pair(*prior, m.body_in_map);
   m.total_ms = millisecondsSince(start);
   m.total_cpu_ms = cpuMilliseconds() - cpu_start;
   publish(m);
+}
+
+namespace {
+const char* branchName(fdie::FdiBranch branch) {
+  switch (branch) {
+    case fdie::FdiBranch::kKept:
+      return "kept";
+    case fdie::FdiBranch::kReplacedByPrior:
+      return "prior";
+    case fdie::FdiBranch::kAveraged:
+      return "average";
+    case fdie::FdiBranch::kRejected:
+      return "rejected";
+  }
+  return "none";
+}
+}  // namespace
+
+Eigen::Isometry3d NdtMatcher::applyMappingFdi(const Eigen::Isometry3d& registered_body,
+                                              const Eigen::Isometry3d& prior_body, ScanMatch* m) {
+  if (!m->converged) {  // the scan enters at its guess: the next reference, nothing decided
+    fdi_.commit(m->t, registered_body, prior_body);
+    return registered_body;
+  }
+  fdie::MappingFdiInput input;
+  input.t = m->t;
+  input.ndt_body_in_map = registered_body;
+  input.prior_body_in_map = prior_body;
+  input.prior_covariance = prior_pose_covariance_;
+  const fdie::MappingFdiResult r = fdi_.update(input);
+  m->fdi_height_branch = branchName(r.height.branch);
+  m->fdi_roll_branch = branchName(r.roll.branch);
+  ++fdi_counts_["height." + m->fdi_height_branch];
+  ++fdi_counts_["roll." + m->fdi_roll_branch];
+  if (!r.valid) {
+    if (isPowerOfTen(fdi_counts_["rejected_input"]++ + 1))
+      logFmt(mrpt::system::LVL_WARN, "scan at %.3f: mapping FDI rejected its input (%s)", m->t,
+             r.reason.c_str());
+    return registered_body;
+  }
+  if (r.corrected()) m->detail += (m->detail.empty() ? "" : "; ") + std::string("fdi: ") +
+                                  r.height.detail + " | " + r.roll.detail;
+  return r.corrected_body_in_map;
+}
+
+void NdtMatcher::trackWindow(const ScanMatch& m) {
+  const Eigen::Vector3d position = m.body_in_map.translation();
+  if (last_window_position_) distance_since_anchor_m_ += (position - *last_window_position_).norm();
+  last_window_position_ = position;
+}
+
+void NdtMatcher::setPoseCovariance(ScanMatch* m) {
+  if (!m->converged) return;  // the identity: no measurement (the FDE tests converged first)
+  const NdtCovarianceOutcome c = calibratedNdtCovariance(
+      m->registration_covariance, distance_since_anchor_m_, params_.pose_covariance);
+  if (!c.valid && isPowerOfTen(++covariance_invalid_))
+    logFmt(mrpt::system::LVL_WARN,
+           "scan at %.3f: registration covariance not finite/PD, every direction degenerate "
+           "(%zu so far)", m->t, covariance_invalid_);
+  m->covariance = c.covariance;
 }
 
 Eigen::Isometry3d NdtMatcher::initialGuess(const Eigen::Isometry3d& prior_body) const {
@@ -328,7 +405,6 @@ Eigen::Isometry3d NdtMatcher::registerScan(const PointCloudXYZ& points,
   m->degenerate_directions = r.degenerate_directions;
   m->match_ms = r.time_ms;
   if (!r.converged) return sensor_guess;
-  m->covariance = r.covariance;
   m->registration_covariance = r.covariance;
   return r.pose;
 }
@@ -391,6 +467,8 @@ HealthReport NdtMatcher::health() const {
   h.values["scans_restarted"] = std::to_string(scans_restarted_);
   h.values["last_total_ms"] = std::to_string(last_total_ms_);
   h.values["last_reason"] = last_reason_;
+  h.values["covariance_invalid"] = std::to_string(covariance_invalid_);
+  for (const auto& [key, count] : fdi_counts_) h.values["fdi." + key] = std::to_string(count);
   if (scans_matched_ > 0 && scans_converged_ < 0.8 * scans_matched_) {
     h.level = HealthLevel::kWarn;
     h.reason = "fewer than 80% of the registrations converged";

@@ -4,12 +4,15 @@
 #include <ins_ndt_fdie/plugin_base.h>
 #include <ins_ndt_fdie/pose_timeline.h>
 
+#include "mapping_fdi.h"
+#include "ndt_covariance_model.h"
 #include "scan_analysis.h"
 #include "scan_preprocessing.h"
 #include "sliding_window_ndt.h"
 
 #include <deque>
 #include <fstream>
+#include <map>
 #include <memory>
 #include <optional>
 #include <utility>
@@ -65,6 +68,16 @@ struct NdtMatcherParams {
    * toward the map scans' positions (NDT "sticks" where walls leave the motion unobserved).
    */
   bool ground_height_only = true;
+  /**
+   * The mapping FDI (paper §2.4.1, Fig. 6) on every registered scan before it enters the
+   * window: its height and roll change since the last accepted scan against the prior's change
+   * over the same interval; the scan enters the window at the corrected pose (and is published
+   * there). Needs prior nav_state.
+   */
+  bool mapping_fdi = false;
+  fdie::MappingFdiParams fdi;
+  /** ScanMatch::covariance (the pose against the truth) from the registration covariance. */
+  NdtCovarianceParams pose_covariance;
   ScanPreprocessingParams preprocessing;
   SlidingWindowNdtParams matcher;
   ScanAnalysisParams selection_rule;
@@ -117,6 +130,13 @@ class NdtMatcher : public PluginBase {
   /** Whether the window may start: see NdtMatcherParams::start_max_prior_std_m. */
   bool priorSettled() const;
   SensorPoseAt sensorPoseAt() const;
+  /** The mapping FDI on the registered body pose; the pose the scan enters the window at. */
+  Eigen::Isometry3d applyMappingFdi(const Eigen::Isometry3d& registered_body,
+                                    const Eigen::Isometry3d& prior_body, ScanMatch* m);
+  /** ScanMatch::covariance from the registration's and the distance since the window began. */
+  void setPoseCovariance(ScanMatch* m);
+  /** The distance travelled since the window's first scan, after a scan entered it. */
+  void trackWindow(const ScanMatch& m);
   void publish(const ScanMatch& match);
   void writeCsvRow(const ScanMatch& match);
 
@@ -127,6 +147,12 @@ class NdtMatcher : public PluginBase {
   PoseTimeline registered_{30.0, 1.0};  ///< body poses of registered scans (odometry prior)
   double prior_position_std_m_ = -1.0;  ///< of the newest NavState; < 0: unknown
   double prior_attitude_std_deg_ = -1.0;
+  Matrix6d prior_pose_covariance_ = Matrix6d::Identity() * -1.0;  ///< of the newest NavState
+  fdie::MappingFdi fdi_;
+  std::map<std::string, size_t> fdi_counts_;  ///< "height.<branch>" / "roll.<branch>"
+  double distance_since_anchor_m_ = 0.0;      ///< travelled since the window's first scan
+  std::optional<Eigen::Vector3d> last_window_position_;
+  size_t covariance_invalid_ = 0;
   /** Body prior and published body pose of the last scan that entered the window. */
   std::optional<std::pair<Eigen::Isometry3d, Eigen::Isometry3d>> last_prior_and_registered_;
   std::deque<std::shared_ptr<const LidarScan>> pending_;
@@ -158,6 +184,9 @@ void NdtMatcherParams::visit(V& v) {
   v.integer("max_pending_scans", max_pending_scans, 1, 1000);
   v.boolean("write_per_scan_csv", write_per_scan_csv);
   v.boolean("ground_height_only", ground_height_only);
+  v.boolean("mapping_fdi", mapping_fdi);
+  v.section("fdi", fdi);
+  v.section("pose_covariance", pose_covariance);
   v.section("preprocessing", preprocessing);
   v.section("matcher", matcher);
   v.section("selection_rule", selection_rule);

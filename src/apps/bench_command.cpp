@@ -14,6 +14,8 @@ const char* kBenchUsage =
     "  runs the benchmark program ins_ndt_fdie_bench_NAME installed beside this program, e.g.\n"
     "    bench ndt --target T.pcd --source S.pcd [--reference R.txt] --json OUT.json\n"
     "    bench ndt_sim [--scenario S.yaml] [--duration S] [--out DIR] --json OUT.json\n"
+    "    bench fdie [--scenario S.yaml ...] [--seeds own,1-10] [--pipeline P.yaml ...] [--duration S]\n"
+    "               [--md OUT.md] [--json OUT.json]\n"
     "    bench ins_throughput | ins_consistency [RUNS] [GRADE]\n"
     "    bench ins_outage PIPELINE.yaml BAG REFERENCE [OUT.json]\n"
     "    bench ins_urbannav --data DIR --pipeline P.yaml [--initial-state-from-reference] ...\n"

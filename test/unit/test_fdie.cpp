@@ -344,6 +344,52 @@ TEST(MappingFdi, PersistentHeightFaultFollowsThePriorFromTheFirstFaultyScan) {
   }
 }
 
+/** History in the window's frame (heights 10.0..10.3 m, rolls 0..0.6 deg) with priors 2 m
+ *  higher and 0.5 deg more rolled: the window's frame sits off the prior's. */
+MappingFdi fdiWithOffsetHistory() {
+  MappingFdi fdi(testFdiParams());
+  for (int i = 0; i < 4; ++i) {
+    const double z = 10.0 + 0.1 * i, roll = 0.2 * i;
+    EXPECT_TRUE(fdi.commit(0.1 * i, pose(i, 0, z, roll), pose(i, 0, z + 2.0, roll + 0.5)));
+  }
+  return fdi;
+}
+
+TEST(MappingFdi, TheWindowFramesOffsetFromThePriorCancels) {
+  MappingFdi fdi = fdiWithOffsetHistory();  // last accepted 10.3 m / 0.6 deg, its prior 12.3 / 1.1
+  // The NDT and the prior both moved up 0.1 m: kept, although they are 2 m apart.
+  auto r = fdi.evaluate(fdiInput(0.4, pose(4, 0, 10.4, 0.6), pose(4, 0, 12.4, 1.1)));
+  ASSERT_TRUE(r.valid) << r.reason;
+  EXPECT_EQ(r.height.branch, FdiBranch::kKept);
+  EXPECT_NEAR(r.height.prior_change, 0.1, 1e-12);
+  EXPECT_EQ(r.roll.branch, FdiBranch::kKept);
+  EXPECT_NEAR(r.roll.prior_change, 0.0, 1e-12);
+  // NDT jumps 0.5 m, the prior moves 0.05 m: the last accepted height plus the prior's change,
+  // in the window's frame (10.35 m), not the prior's height (12.35 m).
+  r = fdi.update(fdiInput(0.4, pose(4, 0, 10.8, 2.6), pose(4, 0, 12.35, 1.4)));
+  ASSERT_TRUE(r.valid) << r.reason;
+  EXPECT_EQ(r.height.branch, FdiBranch::kReplacedByPrior);
+  EXPECT_NEAR(r.height.prior_change, 0.05, 1e-12);
+  EXPECT_NEAR(r.corrected_body_in_map.translation().z(), 10.35, 1e-12);
+  EXPECT_EQ(r.roll.branch, FdiBranch::kReplacedByPrior);  // +2 deg; prior +0.3 deg
+  EXPECT_NEAR(r.roll.output_value, 0.9 * kDeg, 1e-12);
+  EXPECT_TRUE(r.corrected_body_in_map.linear().isApprox(rotationRpy(0.9, 0, 0), 1e-12));
+  // update() recorded the prior of that scan: the next prior change is measured from 12.35 m.
+  r = fdi.evaluate(fdiInput(0.5, pose(5, 0, 10.40, 0.9), pose(5, 0, 12.40, 1.4)));
+  EXPECT_NEAR(r.height.reference, 10.35, 1e-12);
+  EXPECT_NEAR(r.height.prior_change, 0.05, 1e-12);
+  EXPECT_EQ(r.height.branch, FdiBranch::kKept);
+}
+
+TEST(MappingFdi, BothChangesBeyondTakeTheWindowsAverageNotThePriors) {
+  MappingFdi fdi = fdiWithOffsetHistory();  // window average 10.15 m, prior average 12.15 m
+  const auto r = fdi.evaluate(fdiInput(0.4, pose(4, 0, 11.0, 0.6), pose(4, 0, 12.9, 1.1)));
+  ASSERT_TRUE(r.valid) << r.reason;
+  EXPECT_EQ(r.height.branch, FdiBranch::kAveraged);
+  EXPECT_NEAR(r.height.prior_change, 0.6, 1e-12);
+  EXPECT_NEAR(r.height.output_value, 10.20, 1e-12);  // 10.15 + 0.05 toward the NDT
+}
+
 TEST(MappingFdi, ParamsRejectUnknownKeysAndOutOfRangeValues) {
   using mrpt::containers::yaml;
   const auto p = loadParams<MappingFdiParams>(yaml::FromText("max_height_change_m: 0.2\n"), "t");
@@ -418,6 +464,27 @@ TEST(OdometryFde, ConsistentNdtIsChosenWithItsCovarianceAndProtectionLevels) {
   EXPECT_NEAR(r.integrity.horizontal_protection_level_m, 6.0 * 0.02, 1e-12);
   EXPECT_NEAR(r.integrity.vertical_protection_level_m, 5.33 * 0.02, 1e-12);
   EXPECT_FALSE(r.integrity.alert());
+}
+
+TEST(OdometryFde, OfTwoConsistentSolutionsTheOneWithTheSmallerHorizontalVarianceIsOutput) {
+  ScanMatch ndt = ndtResult(Eigen::Vector3d(0.1, 0.0, 0.0));
+  ndt.covariance.topLeftCorner<3, 3>() = Eigen::Matrix3d::Identity() * 0.09;  // 0.3 m > INS 0.2 m
+  auto r = OdometryFde().evaluate(insState(), ndt);
+  EXPECT_EQ(r.choice, FdeChoice::kInsGnss);
+  EXPECT_EQ(r.reason, "ins_more_accurate");
+  EXPECT_TRUE(r.ndt_accepted);  // consistent: not excluded, fed back
+  EXPECT_NEAR(r.test_statistic, 0.01 / 0.13, 1e-12);
+  EXPECT_NE(r.detail.find("horizontal std ins 0.283 m, ndt 0.424 m"), std::string::npos)
+      << r.detail;
+  OdometryFdeParams p;
+  p.choose = "ndt_when_consistent";
+  r = OdometryFde(p).evaluate(insState(), ndt);
+  EXPECT_EQ(r.choice, FdeChoice::kInsGnssLidar);
+  EXPECT_EQ(r.reason, "ndt_consistent");
+  // An excluded NDT pose is not accepted.
+  r = OdometryFde().evaluate(insState(), ndtResult(Eigen::Vector3d(3.0, 0.0, 0.0)));
+  EXPECT_EQ(r.reason, "mahalanobis_test_failed");
+  EXPECT_FALSE(r.ndt_accepted);
 }
 
 TEST(OdometryFde, MahalanobisTestDecidesAtTheThreshold) {

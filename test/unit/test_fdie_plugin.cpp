@@ -3,6 +3,10 @@
 #include <ins_ndt_fdie/plugin_loader.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <string>
 #include <vector>
 
 namespace ins_ndt_fdie {
@@ -16,14 +20,20 @@ class Feeder : public mrpt::system::CObservable {
   void send(const mrpt::system::mrptEvent& e) const { publishEvent(e); }
 };
 
-/** Records the NavSolutions the plugin publishes. */
+/** Records what the plugin publishes. */
 class Sink : public mrpt::system::CObserver {
  public:
   std::vector<NavSolution> solutions;
+  std::vector<FdieDecision> decisions;
+  std::vector<IntegrityStatus> integrity;
+  std::vector<ScanMatchEvent> fed_back;
 
  protected:
   void OnEvent(const mrpt::system::mrptEvent& e) override {
     if (const auto* s = dynamic_cast<const NavSolutionEvent*>(&e)) solutions.push_back(s->solution);
+    if (const auto* d = dynamic_cast<const FdieDecisionEvent*>(&e)) decisions.push_back(d->decision);
+    if (const auto* i = dynamic_cast<const IntegrityEvent*>(&e)) integrity.push_back(i->status);
+    if (const auto* m = dynamic_cast<const ScanMatchEvent*>(&e)) fed_back.push_back(*m);
   }
 };
 
@@ -100,6 +110,74 @@ TEST(FdieArbitratorPlugin, PublishesTheFdeChoiceAtEachScan) {
   EXPECT_EQ(h.values.at("reason.ndt_unhealthy"), "2");
   EXPECT_EQ(h.values.at("integrity_alerts"), "2");  // INS: HPL 6 x 0.2 m = 1.2 m > 0.72 m
   EXPECT_EQ(h.level, HealthLevel::kWarn);           // a scan without a usable solution
+}
+
+TEST(FdieArbitratorPlugin, PublishesADecisionPerScanAndLogsEveryOneIncludingTheSkipped) {
+  const auto plugin =
+      createPlugin("ins_ndt_fdie::FdieArbitrator", "libins_ndt_fdie_fdie_arbitrator.so");
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / "ins_ndt_fdie_test_fdie_decisions";
+  std::filesystem::remove_all(dir);
+  PipelineContext context;
+  context.output_dir = dir.string();
+  plugin->initialize(yaml::FromText("solution_name: ndt_fdie\n"), context);
+  Feeder feeder;
+  Sink sink;
+  plugin->observeBegin(feeder);
+  sink.observeBegin(*plugin);
+
+  feeder.send(NavStateEvent("ins", insAt(0.9)));
+  feeder.send(NavStateEvent("ins", insAt(1.1)));
+  feeder.send(NavStateEvent("ins", insAt(1.0)));  // out of order: ignored, counted
+  // Consistent, fed back; the FDI branches are carried into the decision.
+  ScanMatch good = ndtAt(1.0, Eigen::Vector3d(110.1, 205.0, 10.0));
+  good.fdi_height_branch = "prior";
+  good.fdi_roll_branch = "kept";
+  feeder.send(ScanMatchEvent("ndt", good));
+  // NaN in the covariance: unhealthy, the INS/GNSS state, not fed back.
+  ScanMatch nan = ndtAt(1.02, Eigen::Vector3d(110.2, 205.1, 10.0));
+  nan.covariance(1, 1) = std::numeric_limits<double>::quiet_NaN();
+  feeder.send(ScanMatchEvent("ndt", nan));
+  // Not positive definite: the same.
+  ScanMatch indefinite = ndtAt(1.04, Eigen::Vector3d(110.4, 205.2, 10.0));
+  indefinite.covariance(0, 1) = indefinite.covariance(1, 0) = 1.0;
+  feeder.send(ScanMatchEvent("ndt", indefinite));
+  // No INS/GNSS state at the scan time: a decision of choice none, no solution.
+  feeder.send(ScanMatchEvent("ndt", ndtAt(3.0, Eigen::Vector3d(130.0, 215.0, 10.0))));
+
+  ASSERT_EQ(sink.decisions.size(), 4u);
+  EXPECT_EQ(sink.decisions[0].choice, "ins_gnss_lidar");
+  EXPECT_EQ(sink.decisions[0].reason, "ndt_consistent");
+  EXPECT_EQ(sink.decisions[0].fdi_height_branch, "prior");
+  EXPECT_TRUE(sink.decisions[0].fed_back);
+  EXPECT_EQ(sink.decisions[1].choice, "ins_gnss");
+  EXPECT_EQ(sink.decisions[1].ndt_health, "covariance_not_finite");
+  EXPECT_FALSE(sink.decisions[1].fed_back);
+  EXPECT_EQ(sink.decisions[2].ndt_health, "covariance_not_positive_definite");
+  EXPECT_EQ(sink.decisions[3].choice, "none");
+  EXPECT_EQ(sink.decisions[3].reason, "no_nav_state");
+  EXPECT_EQ(sink.integrity.size(), 3u);  // one per decided scan
+  EXPECT_EQ(sink.integrity[0].solution, "ins_gnss_lidar");
+  EXPECT_EQ(sink.integrity[1].solution, "ins_gnss");
+  ASSERT_EQ(sink.fed_back.size(), 1u);  // the accepted registration, unchanged
+  EXPECT_DOUBLE_EQ(sink.fed_back[0].match.t, 1.0);
+  EXPECT_TRUE(sink.fed_back[0].match.registration_covariance.isApprox(good.registration_covariance));
+  EXPECT_EQ(sink.solutions.size(), 3u);
+
+  const HealthReport h = plugin->health();
+  EXPECT_EQ(h.values.at("out_of_order_nav_states"), "1");
+  EXPECT_EQ(h.values.at("scans_without_nav_state"), "1");
+  EXPECT_EQ(h.values.at("reason.ndt_unhealthy"), "2");
+
+  std::ifstream csv(dir / "fdie_decisions_ndt_fdie.csv");
+  ASSERT_TRUE(csv.good());
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(csv, line);) lines.push_back(line);
+  ASSERT_EQ(lines.size(), 5u);  // header + every decision
+  EXPECT_EQ(lines[0].rfind("time_s,choice,reason,ndt_health", 0), 0u) << lines[0];
+  EXPECT_EQ(lines[1].rfind("1.0000,ins_gnss_lidar,ndt_consistent,\"ok\",1,", 0), 0u) << lines[1];
+  EXPECT_NE(lines[1].find(",prior,kept,1,"), std::string::npos) << lines[1];
+  EXPECT_EQ(lines[4].rfind("3.0000,none,no_nav_state,", 0), 0u) << lines[4];
 }
 
 }  // namespace
