@@ -142,6 +142,8 @@ void FdieArbitrator::onScanMatch(const ScanMatchEvent& e) {
   publishEvent(NavSolutionEvent(out));
 }
 
+void FdieArbitrator::onEndOfData(const EndOfDataEvent&) { log_.flush(); }
+
 HealthReport FdieArbitrator::health() const {
   HealthReport h;
   h.values["scans"] = std::to_string(scans_);

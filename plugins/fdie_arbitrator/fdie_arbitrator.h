@@ -61,6 +61,7 @@ class FdieArbitrator : public PluginBase {
  protected:
   void onNavState(const NavStateEvent& e) override;
   void onScanMatch(const ScanMatchEvent& e) override;
+  void onEndOfData(const EndOfDataEvent& e) override;
 
  private:
   /** Counts by reason, logs (1, 10, 100, ... times) and records a decision of choice none. */

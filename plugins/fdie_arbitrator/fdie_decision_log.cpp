@@ -38,4 +38,8 @@ void DecisionLog::write(const FdieDecision& d, const DecisionContext& c) {
         << quoted(d.detail) << "\n";
 }
 
+void DecisionLog::flush() {
+  if (out_) out_->flush();
+}
+
 }  // namespace ins_ndt_fdie::fdie

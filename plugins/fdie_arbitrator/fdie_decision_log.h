@@ -26,6 +26,7 @@ class DecisionLog {
   /** Throws std::runtime_error naming the file when it cannot be written. */
   explicit DecisionLog(const std::string& path);
   void write(const FdieDecision& d, const DecisionContext& c);
+  void flush();
   bool isOpen() const { return out_ != nullptr; }
 
  private:

@@ -49,6 +49,26 @@ NavState ndtSolution(const ScanMatch& ndt, const Matrix6d& ndt_covariance, const
   return s;
 }
 
+/**
+ * The covariance-weighted combination of two consistent pose estimates, treated as independent:
+ * x = x_ins + K (x_ndt - x_ins) with K = P_ins (P_ins + P_ndt)^-1 over [position, attitude],
+ * P = (I - K) P_ins. Velocity and its covariance stay the INS's.
+ */
+NavState fusedSolution(const NavState& ins, const Matrix6d& ins_covariance, const ScanMatch& ndt,
+                       const Matrix6d& ndt_covariance, const Vector6d& difference) {
+  const Matrix6d gain = ins_covariance * (ins_covariance + ndt_covariance).inverse();
+  const Vector6d correction = gain * difference;
+  const Matrix6d covariance = (Matrix6d::Identity() - gain) * ins_covariance;
+  NavState s = ndtSolution(ndt, 0.5 * (covariance + covariance.transpose()), ins);
+  s.position_enu_m = ins.position_enu_m + correction.head<3>();
+  const Eigen::Vector3d w = correction.tail<3>();
+  const Eigen::Matrix3d turn = w.norm() > 0.0
+                                   ? Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix()
+                                   : Eigen::Matrix3d::Identity();
+  s.attitude = Eigen::Quaterniond(turn * ins.attitude.toRotationMatrix());
+  return s;
+}
+
 }  // namespace
 
 const char* toString(FdeChoice choice) {
@@ -111,7 +131,11 @@ OdometryFdeResult OdometryFde::evaluate(const NavState& ins, const ScanMatch& nd
   r.test_threshold = threshold_;
   r.ndt_health = ndtHealth(ndt);
   const Eigen::Isometry3d ins_pose = poseOf(ins);
-  const Matrix6d ins_covariance = poseCovarianceOf(ins);
+  Matrix6d ins_covariance = poseCovarianceOf(ins);
+  const double k = params_.ins_position_std_scale;
+  ins_covariance.topLeftCorner<3, 3>() *= k * k;
+  ins_covariance.topRightCorner<3, 3>() *= k;
+  ins_covariance.bottomLeftCorner<3, 3>() *= k;
   const std::string ins_pose_problem =
       std::isfinite(ins.t) ? poseProblem(ins_pose) : std::string("stamp_not_finite");
   const std::string ins_covariance_problem = covarianceProblem(ins_covariance);
@@ -184,6 +208,12 @@ OdometryFdeResult OdometryFde::evaluate(const NavState& ins, const ScanMatch& nd
                                        std::sqrt(ins_horizontal), std::sqrt(ndt_horizontal));
   if (params_.choose == "smaller_horizontal_variance" && ins_horizontal < ndt_horizontal)
     return choose(FdeChoice::kInsGnss, "ins_more_accurate", numbers + variances);
+  if (params_.choose == "fused") {
+    choose(FdeChoice::kInsGnssLidar, "fused", numbers + variances);
+    r.solution = fusedSolution(ins, ins_covariance, ndt, ndt_covariance, r.difference);
+    r.integrity = integrityOf(r.t, kNdtName, r.solution.covariance.topLeftCorner<3, 3>(), params_);
+    return r;
+  }
   return choose(FdeChoice::kInsGnssLidar, "ndt_consistent", numbers + variances);
 }
 

@@ -39,10 +39,17 @@ struct OdometryFdeParams {
   double ndt_position_std_floor_m = 0.0;
   double ndt_attitude_std_floor_deg = 0.0;  ///< [deg] as ndt_position_std_floor_m, per axis
   /**
+   * Multiplies the INS/GNSS position standard deviations before the test and the choice (the
+   * INS/GNSS solution published keeps its own covariance): the filter's covariance as a model of
+   * its real error, which the FDE compares with the NDT's. 1: as reported.
+   */
+  double ins_position_std_scale = 1.0;
+  /**
    * Which of two consistent solutions is output ("the relatively accurate one", §2.4.2):
    * smaller_horizontal_variance: the one whose East-North covariance has the smaller trace
    * (reason ins_more_accurate when that is the INS/GNSS one; the NDT pose still counts as
-   * accepted, OdometryFdeResult::ndt_accepted); ndt_when_consistent: always the NDT pose.
+   * accepted, OdometryFdeResult::ndt_accepted); ndt_when_consistent: always the NDT pose;
+   * fused: their covariance-weighted combination (reason fused; both treated as independent).
    */
   std::string choose = "smaller_horizontal_variance";
   /**
@@ -64,7 +71,8 @@ struct OdometryFdeParams {
     v.number("max_time_offset_s", max_time_offset_s, 0.0, 10.0);
     v.number("ndt_position_std_floor_m", ndt_position_std_floor_m, 0.0, 100.0);
     v.number("ndt_attitude_std_floor_deg", ndt_attitude_std_floor_deg, 0.0, 90.0);
-    v.choice("choose", choose, {"smaller_horizontal_variance", "ndt_when_consistent"});
+    v.number("ins_position_std_scale", ins_position_std_scale, 0.01, 100.0);
+    v.choice("choose", choose, {"smaller_horizontal_variance", "ndt_when_consistent", "fused"});
     v.number("horizontal_k", horizontal_k, 0.1, 100.0);
     v.number("vertical_k", vertical_k, 0.1, 100.0);
     v.number("horizontal_alert_limit_m", horizontal_alert_limit_m, 0.0, 1e4);

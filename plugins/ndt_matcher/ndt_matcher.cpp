@@ -195,31 +195,7 @@ void NdtMatcher::processScan(const LidarScan& scan) {
   PointCloudXYZ points = preprocess(scan, &m);  // while the last scan enters the window
   m.points_used = static_cast<int>(points.size());
   // 4. select pure / IDM NDT, 5. align to the window
-  const Eigen::Isometry3d sensor_prior = sensorInMap(*prior, sensor_in_body_);
-  Eigen::Isometry3d sensor_pose = sensor_prior;
-  if (window_->scanCount() == 0) {
-    m.reason = "first_scan";
-  } else {
-    m.window_update_ms = window_->waitForUpdate();  // the last scan's update, if still running
-    // A propagated guess keeps the prior along the directions the scan leaves unobserved.
-    const bool propagated = params_.prior == "nav_state" && params_.initial_guess == "propagated";
-    sensor_pose = registerScan(points, sensorInMap(initialGuess(*prior), sensor_in_body_),
-                               propagated ? &sensor_prior : nullptr, &m);
-    const double deviation_m = (sensor_pose.translation() - sensor_prior.translation()).norm();
-    if (params_.prior == "nav_state" && deviation_m > params_.restart_deviation_m) {
-      ++scans_restarted_;
-      logFmt(mrpt::system::LVL_WARN, "scan at %.3f: %.2f m from the prior, window restarted",
-             scan.t, deviation_m);
-      window_->clear();
-      ++window_id_;
-      distance_since_anchor_m_ = 0.0;
-      last_window_position_.reset();
-      fdi_.reset();
-      m.converged = false;
-      m.reason = "far_from_prior";
-      sensor_pose = sensor_prior;
-    }
-  }
+  Eigen::Isometry3d sensor_pose = alignOrRestart(points, *prior, &m);
   // 6. mapping FDI: the height and roll the scan enters the window at
   m.body_in_map = sensor_pose * sensor_in_body_.inverse();
   if (params_.mapping_fdi) {
@@ -299,6 +275,35 @@ void NdtMatcher::setPoseCovariance(ScanMatch* m) {
            "scan at %.3f: registration covariance not finite/PD, every direction degenerate "
            "(%zu so far)", m->t, covariance_invalid_);
   m->covariance = c.covariance;
+}
+
+Eigen::Isometry3d NdtMatcher::alignOrRestart(const PointCloudXYZ& points,
+                                             const Eigen::Isometry3d& prior_body, ScanMatch* m) {
+  const Eigen::Isometry3d sensor_prior = sensorInMap(prior_body, sensor_in_body_);
+  if (window_->scanCount() == 0) {
+    m->reason = "first_scan";
+    return sensor_prior;
+  }
+  m->window_update_ms = window_->waitForUpdate();  // the last scan's update, if still running
+  // A propagated guess keeps the prior along the directions the scan leaves unobserved.
+  const bool propagated = params_.prior == "nav_state" && params_.initial_guess == "propagated";
+  const Eigen::Isometry3d sensor_pose =
+      registerScan(points, sensorInMap(initialGuess(prior_body), sensor_in_body_),
+                   propagated ? &sensor_prior : nullptr, m);
+  const double deviation_m = (sensor_pose.translation() - sensor_prior.translation()).norm();
+  if (params_.prior != "nav_state" || deviation_m <= params_.restart_deviation_m)
+    return sensor_pose;
+  ++scans_restarted_;
+  logFmt(mrpt::system::LVL_WARN, "scan at %.3f: %.2f m from the prior, window restarted", m->t,
+         deviation_m);
+  window_->clear();
+  ++window_id_;
+  distance_since_anchor_m_ = 0.0;
+  last_window_position_.reset();
+  fdi_.reset();
+  m->converged = false;
+  m->reason = "far_from_prior";
+  return sensor_prior;
 }
 
 Eigen::Isometry3d NdtMatcher::initialGuess(const Eigen::Isometry3d& prior_body) const {

@@ -115,6 +115,12 @@ class NdtMatcher : public PluginBase {
   PointCloudXYZ preprocess(const LidarScan& scan, ScanMatch* m);
   /** Sensor-frame points in the vehicle frame (the selection rule's frame). */
   PointCloudXYZ vehicleFrame(const PointCloudXYZ& points_sensor) const;
+  /**
+   * The scan's sensor pose: the prior for a window's first scan, else the registration; a
+   * registration farther than restart_deviation_m from the prior restarts the window at it.
+   */
+  Eigen::Isometry3d alignOrRestart(const PointCloudXYZ& points, const Eigen::Isometry3d& prior_body,
+                                   ScanMatch* m);
   /** Selection rule and registration; the registered sensor pose, or the guess if it failed. */
   Eigen::Isometry3d registerScan(const PointCloudXYZ& points, const Eigen::Isometry3d& sensor_guess,
                                  const Eigen::Isometry3d* unobserved_from, ScanMatch* m);

@@ -327,7 +327,9 @@ TEST(MappingFdi, BadInputIsRejectedWithAReasonAndLeavesTheHistory) {
 
 TEST(MappingFdi, PersistentHeightFaultFollowsThePriorFromTheFirstFaultyScan) {
   // A 10 Hz drive up a 5 % grade at 10 m/s (+0.05 m per scan); from scan 10 on, NDT sits 0.6 m
-  // high (a wrong optimum carried by the map). Every faulty scan takes the prior's height.
+  // high (a wrong optimum carried by the map). The window sits 1 cm off the prior's frame: every
+  // faulty scan takes the last accepted height plus the prior's change, i.e. the truth's height
+  // in the window's frame (+0.01 m), not the prior's (+0.02 m).
   MappingFdi fdi(testFdiParams());
   for (int k = 0; k < 20; ++k) {
     const double truth = 0.05 * k;
@@ -339,7 +341,7 @@ TEST(MappingFdi, PersistentHeightFaultFollowsThePriorFromTheFirstFaultyScan) {
       EXPECT_NEAR(r.corrected_body_in_map.translation().z(), ndt_z, 1e-12);
     } else {
       EXPECT_EQ(r.height.branch, FdiBranch::kReplacedByPrior) << "scan " << k;
-      EXPECT_NEAR(r.corrected_body_in_map.translation().z(), truth + 0.02, 1e-12);
+      EXPECT_NEAR(r.corrected_body_in_map.translation().z(), truth + 0.01, 1e-12);
     }
   }
 }
@@ -481,10 +483,37 @@ TEST(OdometryFde, OfTwoConsistentSolutionsTheOneWithTheSmallerHorizontalVariance
   r = OdometryFde(p).evaluate(insState(), ndt);
   EXPECT_EQ(r.choice, FdeChoice::kInsGnssLidar);
   EXPECT_EQ(r.reason, "ndt_consistent");
+  // The INS/GNSS std modelled twice as large (0.4 m > 0.3 m): the NDT pose; the INS solution
+  // itself would keep its own covariance.
+  p.choose = "smaller_horizontal_variance";
+  p.ins_position_std_scale = 2.0;
+  r = OdometryFde(p).evaluate(insState(), ndt);
+  EXPECT_EQ(r.reason, "ndt_consistent");
+  EXPECT_NEAR(r.test_statistic, 0.01 / (0.16 + 0.09), 1e-12);
   // An excluded NDT pose is not accepted.
   r = OdometryFde().evaluate(insState(), ndtResult(Eigen::Vector3d(3.0, 0.0, 0.0)));
   EXPECT_EQ(r.reason, "mahalanobis_test_failed");
   EXPECT_FALSE(r.ndt_accepted);
+}
+
+TEST(OdometryFde, FusedIsTheCovarianceWeightedMeanOfTheTwoPoses) {
+  ScanMatch ndt = ndtResult(Eigen::Vector3d(0.1, 0.0, -0.2), 0.4);
+  ndt.covariance.topLeftCorner<3, 3>() = Eigen::Vector3d(0.04, 0.04, 0.27).asDiagonal();
+  ndt.covariance.bottomRightCorner<3, 3>() = Eigen::Vector3d(1e-4, 1e-4, 4e-4).asDiagonal();
+  OdometryFdeParams p;
+  p.choose = "fused";
+  const auto r = OdometryFde(p).evaluate(insState(), ndt);
+  EXPECT_EQ(r.choice, FdeChoice::kInsGnssLidar);
+  EXPECT_EQ(r.reason, "fused");
+  // Equal East variances: halfway; Up 0.09 against 0.27: a quarter of the way to the NDT.
+  const Eigen::Vector3d ins = insState().position_enu_m;
+  EXPECT_TRUE(r.solution.position_enu_m.isApprox(ins + Eigen::Vector3d(0.05, 0.0, -0.05), 1e-12));
+  EXPECT_NEAR(r.solution.covariance(0, 0), 0.02, 1e-12);
+  EXPECT_NEAR(r.solution.covariance(2, 2), 0.09 * 0.27 / 0.36, 1e-12);
+  // Yaw: 0.4 deg apart with equal variances (4e-4 rad^2 each): 0.2 deg from the INS.
+  const Eigen::Matrix3d expected =
+      Eigen::AngleAxisd(0.2 * kDeg, Eigen::Vector3d::UnitZ()) * insState().attitude.toRotationMatrix();
+  EXPECT_TRUE(r.solution.attitude.toRotationMatrix().isApprox(expected, 1e-9));
 }
 
 TEST(OdometryFde, MahalanobisTestDecidesAtTheThreshold) {

@@ -144,6 +144,7 @@ TEST(FdieArbitratorPlugin, PublishesADecisionPerScanAndLogsEveryOneIncludingTheS
   feeder.send(ScanMatchEvent("ndt", indefinite));
   // No INS/GNSS state at the scan time: a decision of choice none, no solution.
   feeder.send(ScanMatchEvent("ndt", ndtAt(3.0, Eigen::Vector3d(130.0, 215.0, 10.0))));
+  feeder.send(EndOfDataEvent(3.0));  // the decisions file is complete
 
   ASSERT_EQ(sink.decisions.size(), 4u);
   EXPECT_EQ(sink.decisions[0].choice, "ins_gnss_lidar");

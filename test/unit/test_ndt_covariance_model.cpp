@@ -46,7 +46,7 @@ TEST(NdtCovarianceModel, ScaledRegistrationPlusFloorPlusDriftSinceTheAnchor) {
     EXPECT_NEAR(c.covariance(i + 3, i + 3), attitude, 1e-15);
   }
   EXPECT_NEAR(c.covariance(0, 1), 0.0, 1e-15);
-  EXPECT_TRUE(c.covariance.topRightCorner<3, 3>().isZero());
+  EXPECT_TRUE((c.covariance.topRightCorner<3, 3>().isZero()));
   // At the anchor only the floor remains beside the registration.
   const auto at_anchor = calibratedNdtCovariance(diagonal(0.001, 0.001 * kDeg), 0.0, testParams());
   EXPECT_NEAR(at_anchor.covariance(0, 0), 9e-6 + 0.01, 1e-12);
