@@ -8,6 +8,17 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
+# Sanitizer and fuzzing builds (scripts/fuzz; the normal build has neither).
+option(INS_NDT_FDIE_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(INS_NDT_FDIE_FUZZ "Build the libFuzzer harnesses fuzz_* (clang; implies the sanitizers)" OFF)
+if(INS_NDT_FDIE_SANITIZE OR INS_NDT_FDIE_FUZZ)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(INS_NDT_FDIE_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 # ---------------------------------------------------------------------------------------------
 # Dependencies
 # ---------------------------------------------------------------------------------------------
@@ -61,6 +72,7 @@ add_library(ins_ndt_fdie_core SHARED
   src/core/plugin_base.cpp
   src/core/plugin_loader.cpp
   src/core/sensor_source.cpp
+  src/core/time_ordering_buffer.cpp
   src/core/trajectory.cpp
   src/core/types.cpp)
 target_include_directories(ins_ndt_fdie_core PUBLIC include ${EIGEN3_INCLUDE_DIR}
@@ -80,6 +92,7 @@ add_library(ins_ndt_fdie_io SHARED
   src/io/pcd_file.cpp
   src/io/pointcloud2_decoding.cpp
   src/io/rawlog_source.cpp
+  src/io/ros_message_decoding.cpp
   src/io/velodyne_decoding.cpp)
 target_include_directories(ins_ndt_fdie_io PUBLIC include PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(ins_ndt_fdie_io PUBLIC ins_ndt_fdie_core
@@ -255,6 +268,7 @@ if(CATKIN_ENABLE_TESTING)
     test/unit/test_odometry_drift.cpp
     test/unit/test_pose_timeline.cpp
     test/unit/test_sensor_source.cpp
+    test/unit/test_stamp_jumps.cpp
     test/unit/test_trajectory.cpp)
   target_link_libraries(test_core ins_ndt_fdie_core gtest_main)
   target_compile_definitions(test_core PRIVATE ${test_definitions})
@@ -266,7 +280,8 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_plugin_kernel PRIVATE ${test_definitions})
   add_dependencies(test_plugin_kernel ins_ndt_fdie_gnss_only)
 
-  catkin_add_gtest(test_io test/unit/test_bag_source.cpp test/unit/test_rawlog_source.cpp)
+  catkin_add_gtest(test_io test/unit/test_bag_source.cpp test/unit/test_rawlog_source.cpp
+    test/unit/test_bag_bad_messages.cpp)
   target_include_directories(test_io PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_io ins_ndt_fdie_io ${catkin_LIBRARIES} mrpt::obs gtest_main)
   target_compile_definitions(test_io PRIVATE ${test_definitions})
@@ -310,3 +325,5 @@ if(CATKIN_ENABLE_TESTING)
     COMMAND "${PROJECT_SOURCE_DIR}/test/python/run_checks ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-python_checks.xml ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}/ins_ndt_fdie"
     DEPENDENCIES ins_ndt_fdie ins_ndt_fdie_gnss_only)
 endif()
+
+include(fuzz/fuzz.cmake)

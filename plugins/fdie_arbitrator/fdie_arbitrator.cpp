@@ -38,7 +38,10 @@ void FdieArbitrator::initialize(const mrpt::containers::yaml& params,
 
 void FdieArbitrator::onNavState(const NavStateEvent& e) {
   if (!params_.nav_state_source.empty() && e.source != params_.nav_state_source) return;
-  if (!states_.empty() && !(e.state.t > states_.back().t)) return;  // out of order: ignored
+  if (!states_.empty() && !(e.state.t > states_.back().t)) {  // out of order: counted, ignored
+    ++nav_states_out_of_order_;
+    return;
+  }
   states_.push_back(e.state);
   while (states_.front().t < e.state.t - params_.state_buffer_s) states_.pop_front();
 }
@@ -78,6 +81,7 @@ HealthReport FdieArbitrator::health() const {
   h.values["chose_ins_gnss"] = std::to_string(chose_ins_);
   h.values["chose_none"] = std::to_string(chose_none_);
   h.values["scans_without_nav_state"] = std::to_string(no_state_);
+  h.values["nav_states_out_of_order"] = std::to_string(nav_states_out_of_order_);
   h.values["integrity_alerts"] = std::to_string(integrity_alerts_);
   for (const auto& [reason, count] : reasons_) h.values["reason." + reason] = std::to_string(count);
   if (last_) {

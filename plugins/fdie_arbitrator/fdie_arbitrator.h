@@ -63,7 +63,7 @@ class FdieArbitrator : public PluginBase {
   std::deque<NavState> states_;
   std::optional<fdie::OdometryFdeResult> last_;
   size_t scans_ = 0, chose_ndt_ = 0, chose_ins_ = 0, chose_none_ = 0, no_state_ = 0;
-  size_t integrity_alerts_ = 0;
+  size_t integrity_alerts_ = 0, nav_states_out_of_order_ = 0;
   std::map<std::string, size_t> reasons_;
 };
 

@@ -147,6 +147,7 @@ std::unique_ptr<SensorSource> openSource(const CommandLine& cl, const TopicMap& 
   if (cl.has("scenario")) return openScenario(cl.get("scenario"), topics);
   RawlogSourceOptions options;
   options.reorder_window_s = topics.reorder_window_s;
+  options.max_stamp_jump_s = topics.max_stamp_jump_s;
   auto rawlog = std::make_unique<RawlogSource>(cl.get("rawlog"), options);
   if (cl.getAll("topic").empty()) return rawlog;  // every sensor of the rawlog
   std::set<std::string> streams;

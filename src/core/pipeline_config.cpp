@@ -36,7 +36,7 @@ std::string optionalText(const yaml& node, const std::string& key, const std::st
 
 TopicMap parseInputs(const yaml& node, const std::string& where) {
   TopicMap topics;
-  requireKnownKeys(node, {"topics", "required", "reorder_window_s"}, where);
+  requireKnownKeys(node, {"topics", "required", "reorder_window_s", "max_stamp_jump_s"}, where);
   if (node.has("topics")) {
     requireKnownKeys(node["topics"], TopicMap::knownRoles(), where + ".topics");
     for (const auto& [role, topic] : node["topics"].asMap())
@@ -54,6 +54,7 @@ TopicMap parseInputs(const yaml& node, const std::string& where) {
   }
   ParamLoader loader(node, where);  // keys were checked above; only the number is read here
   loader.number("reorder_window_s", topics.reorder_window_s, 0.0, 60.0);
+  loader.number("max_stamp_jump_s", topics.max_stamp_jump_s, 0.01, 3600.0);
   return topics;
 }
 

@@ -1,4 +1,4 @@
-/** @brief Input hygiene shared by all sources: counted skips and stamp ordering. */
+/** @brief Input hygiene shared by all sources: finiteness, counted skips, static transforms. */
 #include <ins_ndt_fdie/sensor_source.h>
 
 #include <algorithm>
@@ -43,6 +43,17 @@ struct FiniteVisitor {
   }
 };
 
+/** Values that are finite but impossible (a latitude beyond the pole). */
+struct InRangeVisitor {
+  bool operator()(const GnssFix& s) const {
+    return std::abs(s.latitude_deg) <= 90.0 && std::abs(s.longitude_deg) <= 360.0;
+  }
+  template <class Payload>
+  bool operator()(const Payload&) const {
+    return true;
+  }
+};
+
 }  // namespace
 
 namespace {
@@ -77,6 +88,8 @@ Time stampOf(const SensorPayload& payload) { return std::visit(StampVisitor{}, p
 
 bool isFinite(const SensorPayload& payload) { return std::visit(FiniteVisitor{}, payload); }
 
+bool isInRange(const SensorPayload& payload) { return std::visit(InRangeVisitor{}, payload); }
+
 const std::vector<std::string>& TopicMap::knownRoles() {
   static const std::vector<std::string> roles = {"imu", "gnss_fix", "gnss_velocity", "wheel_speed",
                                                  "lidar"};
@@ -110,50 +123,6 @@ std::string InputStats::summary() const {
     for (const auto& [key, count] : skipped_) s << "\n  " << key << ": " << count;
   }
   return s.str();
-}
-
-TimeOrderingBuffer::TimeOrderingBuffer(double window_s, InputStats* stats)
-    : window_s_(window_s), stats_(stats) {}
-
-void TimeOrderingBuffer::push(SensorMessage msg) {
-  if (!isFinite(msg.payload)) {
-    stats_->countSkip(msg.stream, "non_finite");
-    return;
-  }
-  const Time t = stampOf(msg.payload);
-  auto last = last_stamp_by_stream_.find(msg.stream);
-  if (last != last_stamp_by_stream_.end()) {
-    if (t == last->second) {
-      stats_->countSkip(msg.stream, "duplicate_stamp");
-      return;
-    }
-    if (t < last->second) {
-      stats_->countSkip(msg.stream, "stamp_backwards");
-      return;
-    }
-  }
-  if (t < last_popped_) {  // arrived later than the reorder window allows
-    stats_->countSkip(msg.stream, "out_of_order");
-    return;
-  }
-  last_stamp_by_stream_[msg.stream] = t;
-  newest_ = std::max(newest_, t);
-  queue_.emplace(t, std::move(msg));
-}
-
-std::optional<SensorMessage> TimeOrderingBuffer::popReady() {
-  if (queue_.empty() || queue_.begin()->first > newest_ - window_s_) return std::nullopt;
-  return popAny();
-}
-
-std::optional<SensorMessage> TimeOrderingBuffer::popAny() {
-  if (queue_.empty()) return std::nullopt;
-  auto it = queue_.begin();
-  last_popped_ = it->first;
-  SensorMessage msg = std::move(it->second);
-  queue_.erase(it);
-  stats_->countAccepted(msg.stream);
-  return msg;
 }
 
 }  // namespace ins_ndt_fdie

@@ -2,13 +2,12 @@
 #include <ins_ndt_fdie/bag_source.h>
 
 #include "pointcloud2_decoding.h"
+#include "ros_message_decoding.h"
 
 #include <geometry_msgs/TwistStamped.h>
 #include <geometry_msgs/TwistWithCovarianceStamped.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
-#include <sensor_msgs/Imu.h>
-#include <sensor_msgs/NavSatFix.h>
 #include <tf2_msgs/TFMessage.h>
 
 #include <algorithm>
@@ -32,55 +31,22 @@ const std::map<std::string, std::vector<std::string>>& acceptedTypesByRole() {
   return types;
 }
 
-GnssFixStatus statusFromRos(int8_t status) {
-  switch (status) {
-    case sensor_msgs::NavSatStatus::STATUS_FIX: return GnssFixStatus::kSingle;
-    case sensor_msgs::NavSatStatus::STATUS_SBAS_FIX: return GnssFixStatus::kSbas;
-    case sensor_msgs::NavSatStatus::STATUS_GBAS_FIX: return GnssFixStatus::kDgnss;
-    default: return GnssFixStatus::kNoFix;
-  }
-}
-
-ImuSample decodeImu(const sensor_msgs::Imu& m) {
-  ImuSample s;
-  s.t = m.header.stamp.toSec();
-  s.specific_force_mps2 = {m.linear_acceleration.x, m.linear_acceleration.y, m.linear_acceleration.z};
-  s.angular_rate_radps = {m.angular_velocity.x, m.angular_velocity.y, m.angular_velocity.z};
-  const Eigen::Quaterniond q(m.orientation.w, m.orientation.x, m.orientation.y, m.orientation.z);
-  // REP-145: orientation_covariance[0] == -1 means "no orientation".
-  s.has_orientation = m.orientation_covariance[0] != -1.0 && std::abs(q.norm() - 1.0) < 1e-3;
-  if (s.has_orientation) s.orientation = q.normalized();
-  return s;
-}
-
-GnssFix decodeFix(const sensor_msgs::NavSatFix& m) {
-  GnssFix f;
-  f.t = m.header.stamp.toSec();
-  f.latitude_deg = m.latitude;
-  f.longitude_deg = m.longitude;
-  f.height_m = m.altitude;
-  f.status = statusFromRos(m.status.status);
-  f.covariance_known = m.position_covariance_type != sensor_msgs::NavSatFix::COVARIANCE_TYPE_UNKNOWN;
-  for (int i = 0; i < 9; ++i) f.covariance_enu_m2(i / 3, i % 3) = m.position_covariance[i];
-  return f;
-}
-
-GnssVelocity decodeVelocity(const geometry_msgs::Twist& twist, const double* covariance6x6) {
-  GnssVelocity v;
-  v.velocity_enu_mps = {twist.linear.x, twist.linear.y, twist.linear.z};
-  if (covariance6x6) {
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c) v.covariance_enu_m2ps2(r, c) = covariance6x6[r * 6 + c];
-    v.covariance_known = v.covariance_enu_m2ps2.diagonal().minCoeff() > 0.0;
-  }
-  return v;
+bool acceptsType(const std::string& role, const std::string& datatype) {
+  const auto types = acceptedTypesByRole().find(role);
+  return types != acceptedTypesByRole().end() &&
+         std::find(types->second.begin(), types->second.end(), datatype) != types->second.end();
 }
 
 std::vector<StaticTransform> readStaticTransforms(rosbag::Bag& bag) {
   std::vector<StaticTransform> out;
   rosbag::View view(bag, rosbag::TopicQuery("/tf_static"));
   for (const rosbag::MessageInstance& m : view) {
-    auto message = m.instantiate<tf2_msgs::TFMessage>();
+    boost::shared_ptr<tf2_msgs::TFMessage> message;
+    try {
+      message = m.instantiate<tf2_msgs::TFMessage>();
+    } catch (const ros::serialization::StreamOverrunException&) {
+      continue;  // a message of another type on /tf_static: its transforms are unknown
+    }
     if (!message) continue;
     for (const auto& t : message->transforms) {
       StaticTransform s;
@@ -122,8 +88,13 @@ std::vector<BagTopicInfo> BagSource::listTopics(const std::string& path) {
   std::map<std::string, BagTopicInfo> by_topic;
   rosbag::View all(bag);
   for (const rosbag::ConnectionInfo* c : all.getConnections()) {
-    by_topic[c->topic].topic = c->topic;
-    by_topic[c->topic].datatype = c->datatype;
+    BagTopicInfo& info = by_topic[c->topic];
+    info.topic = c->topic;
+    if (info.datatype.empty()) {
+      info.datatype = c->datatype;
+    } else if (info.datatype.find(c->datatype) == std::string::npos) {
+      info.datatype += " + " + c->datatype;  // a topic written with messages of two types
+    }
   }
   for (auto& [topic, info] : by_topic) info.message_count = rosbag::View(bag, rosbag::TopicQuery(topic)).size();
   std::vector<BagTopicInfo> out;
@@ -140,10 +111,17 @@ std::string BagSource::describeTopics(const std::vector<BagTopicInfo>& topics) {
 
 BagSource::BagSource(const std::string& path, const TopicMap& topics) : impl_(std::make_unique<Impl>()) {
   impl_->path = path;
-  impl_->buffer = TimeOrderingBuffer(topics.reorder_window_s, &impl_->stats);
+  impl_->buffer = TimeOrderingBuffer(topics.reorder_window_s, &impl_->stats, topics.max_stamp_jump_s);
   const std::vector<BagTopicInfo> available = listTopics(path);
-  std::map<std::string, std::string> type_by_topic;
-  for (const auto& t : available) type_by_topic[t.topic] = t.datatype;
+  impl_->bag.open(path, rosbag::bagmode::Read);
+  std::map<std::string, std::string> type_by_topic;  // the accepted type when any connection has it
+  for (const rosbag::ConnectionInfo* c : rosbag::View(impl_->bag).getConnections()) {
+    const auto role = std::find_if(topics.topic_by_role.begin(), topics.topic_by_role.end(),
+                                   [c](const auto& r) { return r.second == c->topic; });
+    const bool accepted = role != topics.topic_by_role.end() &&
+                          acceptsType(role->first, c->datatype);
+    if (accepted || !type_by_topic.count(c->topic)) type_by_topic[c->topic] = c->datatype;
+  }
   std::vector<std::string> wanted;
   for (const auto& [role, topic] : topics.topic_by_role) {
     auto found = type_by_topic.find(topic);
@@ -155,14 +133,13 @@ BagSource::BagSource(const std::string& path, const TopicMap& topics) : impl_(st
                                  ") is not in the bag; the bag has:" + describeTopics(available));
       continue;
     }
-    const auto& accepted = acceptedTypesByRole().at(role);
-    if (std::find(accepted.begin(), accepted.end(), found->second) == accepted.end())
+    if (!acceptsType(role, found->second))
       throw std::runtime_error(path + ": topic '" + topic + "' has type " + found->second +
-                               ", but role '" + role + "' needs " + accepted.front());
+                               ", but role '" + role + "' needs " +
+                               acceptedTypesByRole().at(role).front());
     impl_->role_by_topic[topic] = role;
     wanted.push_back(topic);
   }
-  impl_->bag.open(path, rosbag::bagmode::Read);
   if (type_by_topic.count("/tf_static") && type_by_topic["/tf_static"] == "tf2_msgs/TFMessage")
     impl_->static_transforms = readStaticTransforms(impl_->bag);
   impl_->view = std::make_unique<rosbag::View>(impl_->bag, rosbag::TopicQuery(wanted));
@@ -175,25 +152,48 @@ BagSource::BagSource(const std::string& path, const TopicMap& topics) : impl_(st
 
 BagSource::~BagSource() = default;
 
+/**
+ * The message as T; nullptr (and a counted skip) when its connection has another type or its
+ * bytes do not deserialize as T (a message of another type written under T's connection).
+ * Errors of the bag itself (a broken chunk) are not caught here: they end the reading.
+ */
+template <class T>
+boost::shared_ptr<T> instantiateOrSkip(const rosbag::MessageInstance& m, InputStats& stats) {
+  if (!m.isType<T>()) {
+    stats.countSkip(m.getTopic(), "wrong_message_type");
+    return nullptr;
+  }
+  try {
+    return m.instantiate<T>();
+  } catch (const ros::serialization::StreamOverrunException&) {
+    stats.countSkip(m.getTopic(), "undecodable_message");
+    return nullptr;
+  }
+}
+
 void BagSource::Impl::decode(const rosbag::MessageInstance& m) {
   const std::string& topic = m.getTopic();
   const std::string& role = role_by_topic.at(topic);
   const std::string& type = m.getDataType();
   if (role == "imu") {
-    buffer.push({topic, decodeImu(*m.instantiate<sensor_msgs::Imu>())});
+    if (auto msg = instantiateOrSkip<sensor_msgs::Imu>(m, stats)) buffer.push({topic, decodeImu(*msg)});
   } else if (role == "gnss_fix") {
-    const GnssFix fix = decodeFix(*m.instantiate<sensor_msgs::NavSatFix>());
-    if (!fix.isValid()) return stats.countSkip(topic, "no_fix_status");
+    auto msg = instantiateOrSkip<sensor_msgs::NavSatFix>(m, stats);
+    if (!msg) return;
+    const GnssFix fix = decodeFix(*msg);
+    if (!fix.isValid()) return stats.countSkip(topic, skip_reason::kNoFixStatus);
     buffer.push({topic, fix});
   } else if (role == "gnss_velocity" || role == "wheel_speed") {
     GnssVelocity v;
     Time t;
     if (type == "geometry_msgs/TwistWithCovarianceStamped") {
-      auto msg = m.instantiate<geometry_msgs::TwistWithCovarianceStamped>();
+      auto msg = instantiateOrSkip<geometry_msgs::TwistWithCovarianceStamped>(m, stats);
+      if (!msg) return;
       v = decodeVelocity(msg->twist.twist, msg->twist.covariance.data());
       t = msg->header.stamp.toSec();
     } else {
-      auto msg = m.instantiate<geometry_msgs::TwistStamped>();
+      auto msg = instantiateOrSkip<geometry_msgs::TwistStamped>(m, stats);
+      if (!msg) return;
       v = decodeVelocity(msg->twist, nullptr);
       t = msg->header.stamp.toSec();
     }
@@ -204,11 +204,13 @@ void BagSource::Impl::decode(const rosbag::MessageInstance& m) {
     w.speed_mps = v.velocity_enu_mps.x();  // linear.x = forward speed
     buffer.push({topic, w});
   } else if (role == "lidar") {
-    PointCloud2Decoding d = decodePointCloud2(*m.instantiate<sensor_msgs::PointCloud2>());
-    if (!d.error.empty()) return stats.countSkip(topic, "undecodable_cloud");
-    if (d.non_finite_points) stats.countSkip(topic, "non_finite_points", d.non_finite_points);
-    if (!d.has_time_field) stats.countSkip(topic, "no_point_time");
-    if (d.scan.points.empty()) return stats.countSkip(topic, "empty_cloud");
+    auto msg = instantiateOrSkip<sensor_msgs::PointCloud2>(m, stats);
+    if (!msg) return;
+    PointCloud2Decoding d = decodePointCloud2(*msg);
+    if (!d.error.empty()) return stats.countSkip(topic, skip_reason::kUndecodableScan);
+    if (d.non_finite_points) stats.countSkip(topic, skip_reason::kNonFinitePoint, d.non_finite_points);
+    if (!d.has_time_field) stats.countSkip(topic, skip_reason::kNoPointTime);
+    if (d.scan.points.empty()) return stats.countSkip(topic, skip_reason::kEmptyScan);
     buffer.push({topic, std::make_shared<const LidarScan>(std::move(d.scan))});
   }
 }

@@ -2,6 +2,7 @@
 #include "pointcloud2_decoding.h"
 
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 
 namespace ins_ndt_fdie {
@@ -34,6 +35,11 @@ size_t scalarSize(uint8_t datatype) {
   return 0;
 }
 
+/** A ring field's value as a ring number; 0 when it is none (negative, too large or NaN). */
+uint16_t ringNumber(double value) {
+  return value >= 0.0 && value <= 65535.0 ? static_cast<uint16_t>(value) : 0;
+}
+
 struct FieldRef {
   const PointField* field = nullptr;
   explicit operator bool() const { return field != nullptr; }
@@ -43,7 +49,8 @@ struct FieldRef {
 FieldRef findField(const sensor_msgs::PointCloud2& cloud, const std::string& name,
                    uint32_t point_step) {
   for (const auto& f : cloud.fields) {
-    if (f.name == name && scalarSize(f.datatype) > 0 && f.offset + scalarSize(f.datatype) <= point_step)
+    if (f.name == name && scalarSize(f.datatype) > 0 &&
+        static_cast<uint64_t>(f.offset) + scalarSize(f.datatype) <= point_step)
       return FieldRef{&f};
   }
   return FieldRef{};
@@ -61,7 +68,11 @@ PointCloud2Decoding decodePointCloud2(const sensor_msgs::PointCloud2& cloud) {
   }
   const uint32_t step = cloud.point_step;
   const size_t count = static_cast<size_t>(cloud.width) * cloud.height;
-  if (step == 0 || cloud.row_step < cloud.width * step || cloud.data.size() < cloud.row_step * cloud.height) {
+  // 64-bit products: width, height, point_step and row_step are 32-bit each, so their
+  // products overflow 32 bits on a corrupt header (and would pass a 32-bit check).
+  const uint64_t row_bytes = static_cast<uint64_t>(cloud.width) * step;
+  const uint64_t data_bytes = static_cast<uint64_t>(cloud.row_step) * cloud.height;
+  if (step == 0 || cloud.row_step < row_bytes || cloud.data.size() < data_bytes) {
     out.error = "PointCloud2 data size does not match width/height/point_step";
     return out;
   }
@@ -91,7 +102,7 @@ PointCloud2Decoding decodePointCloud2(const sensor_msgs::PointCloud2& cloud) {
       pt.y = static_cast<float>(y.read(p));
       pt.z = static_cast<float>(z.read(p));
       pt.intensity = intensity ? static_cast<float>(intensity.read(p)) : 0.f;
-      pt.ring = ring ? static_cast<uint16_t>(ring.read(p)) : 0;
+      pt.ring = ring ? ringNumber(ring.read(p)) : 0;
       pt.time_offset_s = time ? static_cast<float>(time.read(p) * time_scale) : 0.f;
       if (!std::isfinite(pt.x) || !std::isfinite(pt.y) || !std::isfinite(pt.z) ||
           !std::isfinite(pt.time_offset_s)) {

@@ -173,7 +173,7 @@ struct RawlogSource::Impl {
 };
 
 RawlogSource::Impl::Impl(const std::string& rawlog_path, const RawlogSourceOptions& source_options)
-    : path(rawlog_path), options(source_options), buffer(source_options.reorder_window_s, &stats) {
+    : path(rawlog_path), options(source_options), buffer(source_options.reorder_window_s, &stats, source_options.max_stamp_jump_s) {
   try {
     calibration = loadVelodyneCalibration(options.velodyne_calibration);
   } catch (const VelodyneCalibrationError& error) {
@@ -299,16 +299,15 @@ void RawlogSource::Impl::handleVelodyne(const CObservationVelodyneScan& velodyne
     // Every scan would fail the same way: a configuration error, not a bad scan.
     throw std::runtime_error("RawlogSource '" + path + "': " + error.what());
   } catch (const std::exception&) {
-    stats.countSkip(stream, "decode_error");
+    stats.countSkip(stream, skip_reason::kUndecodableScan);
     return;
   }
   // Counted per point (the scan itself is kept): these reasons name points, not messages.
-  for (size_t i = 0; i < dropped.non_finite_points; ++i) {
-    stats.countSkip(stream, "non_finite_point");
-  }
-  for (size_t i = 0; i < dropped.late_points; ++i) stats.countSkip(stream, "bad_point_time");
+  if (dropped.non_finite_points)
+    stats.countSkip(stream, skip_reason::kNonFinitePoint, dropped.non_finite_points);
+  if (dropped.late_points) stats.countSkip(stream, skip_reason::kBadPointTime, dropped.late_points);
   if (scan->points.empty()) {
-    stats.countSkip(stream, "empty_scan");
+    stats.countSkip(stream, skip_reason::kEmptyScan);
     return;
   }
   push(stream, std::shared_ptr<const LidarScan>(std::move(scan)));

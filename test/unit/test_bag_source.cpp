@@ -173,9 +173,9 @@ TEST(BagSource, LidarScansFromABag) {
     ++scans;
   }
   EXPECT_EQ(scans, 2u);
-  EXPECT_EQ(source.stats().skipped("/velodyne_points", "non_finite_points"), 1u);
+  EXPECT_EQ(source.stats().skipped("/velodyne_points", "non_finite_point"), 1u);
   EXPECT_EQ(source.stats().skipped("/velodyne_points", "no_point_time"), 1u);
-  EXPECT_EQ(source.stats().skipped("/velodyne_points", "empty_cloud"), 1u);
+  EXPECT_EQ(source.stats().skipped("/velodyne_points", "empty_scan"), 1u);
 }
 
 TEST(BagSource, ReadsStaticTransformsFromTfStatic) {

@@ -100,6 +100,20 @@ TEST(FdieArbitratorPlugin, PublishesTheFdeChoiceAtEachScan) {
   EXPECT_EQ(h.values.at("reason.ndt_unhealthy"), "2");
   EXPECT_EQ(h.values.at("integrity_alerts"), "2");  // INS: HPL 6 x 0.2 m = 1.2 m > 0.72 m
   EXPECT_EQ(h.level, HealthLevel::kWarn);           // a scan without a usable solution
+  EXPECT_EQ(h.values.at("nav_states_out_of_order"), "0");
+}
+
+TEST(FdieArbitratorPlugin, CountsNavStatesThatRepeatOrGoBack) {
+  const auto plugin =
+      createPlugin("ins_ndt_fdie::FdieArbitrator", "libins_ndt_fdie_fdie_arbitrator.so");
+  plugin->initialize(yaml::FromText("nav_state_source: ins\n"), PipelineContext{});
+  Feeder feeder;
+  plugin->observeBegin(feeder);
+  feeder.send(NavStateEvent("ins", insAt(1.0)));
+  feeder.send(NavStateEvent("ins", insAt(1.0)));  // repeated
+  feeder.send(NavStateEvent("ins", insAt(0.5)));  // backwards
+  feeder.send(NavStateEvent("ins", insAt(1.1)));
+  EXPECT_EQ(plugin->health().values.at("nav_states_out_of_order"), "2");
 }
 
 }  // namespace
