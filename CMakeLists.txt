@@ -87,6 +87,8 @@ target_compile_definitions(ins_ndt_fdie_core PRIVATE
 # Data sources: rosbag (storage API only, no master) and MRPT rawlog
 # ---------------------------------------------------------------------------------------------
 add_library(ins_ndt_fdie_io SHARED
+  src/io/bag_fault_injection.cpp
+  src/io/bag_fault_spec.cpp
   src/io/bag_source.cpp
   src/io/bag_writer.cpp
   src/io/pcd_file.cpp
@@ -211,7 +213,8 @@ add_executable(ins_ndt_fdie
   src/apps/params_command.cpp
   src/apps/bench_command.cpp
   src/apps/run_command.cpp
-  src/apps/sim_command.cpp)
+  src/apps/sim_command.cpp
+  src/apps/inject_command.cpp)
 target_link_libraries(ins_ndt_fdie PRIVATE ins_ndt_fdie_core ins_ndt_fdie_io ins_ndt_fdie_sim
   ${OCTOMAP_LIBRARIES})
 target_include_directories(ins_ndt_fdie PRIVATE ${OCTOMAP_INCLUDE_DIRS})
@@ -281,7 +284,7 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(test_plugin_kernel ins_ndt_fdie_gnss_only)
 
   catkin_add_gtest(test_io test/unit/test_bag_source.cpp test/unit/test_rawlog_source.cpp
-    test/unit/test_bag_bad_messages.cpp)
+    test/unit/test_bag_bad_messages.cpp test/unit/test_bag_fault_injection.cpp)
   target_include_directories(test_io PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_io ins_ndt_fdie_io ${catkin_LIBRARIES} mrpt::obs gtest_main)
   target_compile_definitions(test_io PRIVATE ${test_definitions})

@@ -57,5 +57,6 @@ int evalCommand(const std::vector<std::string>& args);
 int paramsCommand(const std::vector<std::string>& args);
 int benchCommand(const std::vector<std::string>& args);
 int simCommand(const std::vector<std::string>& args);
+int injectCommand(const std::vector<std::string>& args);
 
 }  // namespace ins_ndt_fdie::apps

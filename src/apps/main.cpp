@@ -15,6 +15,7 @@ const char* kUsage =
     "  params --class CLASS [--module libX.so]         print a plugin's default parameters\n"
     "  bench NAME [ARGS...]                            run a benchmark (ndt, ins_throughput, ...)\n"
     "  sim   --scenario S.yaml --out DIR              simulate a drive: bag, truth, world\n"
+    "  inject --in B.bag --out B2.bag --fault KIND[:k=v,...]   a bag copy with sensor faults\n"
     "run 'ins_ndt_fdie <command> --help' for the options of a command\n";
 
 }  // namespace
@@ -31,6 +32,7 @@ int main(int argc, char** argv) {
   if (command == "params") return ins_ndt_fdie::apps::paramsCommand(args);
   if (command == "bench") return ins_ndt_fdie::apps::benchCommand(args);
   if (command == "sim") return ins_ndt_fdie::apps::simCommand(args);
+  if (command == "inject") return ins_ndt_fdie::apps::injectCommand(args);
   std::cerr << "ins_ndt_fdie: unknown command '" << command << "'\n" << kUsage;
   return 2;
 }
