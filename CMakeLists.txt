@@ -250,6 +250,10 @@ target_link_libraries(ins_ndt_fdie_bench_sim PRIVATE ins_ndt_fdie_sim)
 ins_ndt_fdie_bench(ndt_sim bench/ndt_sim_bench.cpp bench/ndt_sim_report.cpp)
 target_link_libraries(ins_ndt_fdie_bench_ndt_sim PRIVATE ins_ndt_fdie_sim)
 add_dependencies(ins_ndt_fdie_bench_ndt_sim ins_ndt_fdie_ndt_matcher ins_ndt_fdie_ins_gnss_filter)
+# The fault matrix (bench faults) is a Python driver of sim, inject, run and their outputs.
+get_filename_component(FAULT_MATRIX_SOURCE_DIR ${PROJECT_SOURCE_DIR} REALPATH)
+configure_file(bench/fault_matrix.py
+  ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}/ins_ndt_fdie_bench_faults @ONLY)
 install(DIRECTORY include/ins_ndt_fdie/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY launch_cfg maps DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 

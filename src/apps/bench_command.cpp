@@ -18,6 +18,7 @@ const char* kBenchUsage =
     "    bench ins_outage PIPELINE.yaml BAG REFERENCE [OUT.json]\n"
     "    bench ins_urbannav --data DIR --pipeline P.yaml [--initial-state-from-reference] ...\n"
     "    bench sim [SCENARIO] [--azimuth-step DEG (0.2; 0: the scenario's)] [--stride N] [--json F]\n"
+    "    bench faults [--scenario S.yaml] [--pipelines A.yaml,B.yaml] [--faults F;G] [--md F]\n"
     "  benchmarks print Markdown tables and write JSON (see bench/results/)\n";
 }  // namespace
 
