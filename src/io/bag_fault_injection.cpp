@@ -165,7 +165,7 @@ class FaultWriter {
       return true;
     } else if (f.kind == "reorder") {
       if (!held_) {
-        held_ = m;
+        held_.emplace(m);
         return true;
       }
       const ros::Time held_time = held_->getTime();
