@@ -1,0 +1,108 @@
+# InsGnssFilter defaults (plugins/ins_gnss_filter/ins_gnss_filter.h, ins_gnss_params.h); regenerate with
+#   ins_ndt_fdie params --class ins_ndt_fdie::InsGnssFilter --module libins_ndt_fdie_ins_gnss_filter.so
+# Units are in the key names. imu_grade: tactical = NovAtel PwrPak7 (paper Table 2).
+filter:
+  alignment_max_fix_age_s: 1
+  alignment_min_speed_mps: 3
+  covariance_propagation_interval_s: 0.05
+  custom_accel_bias_correlation_time_s: 3600
+  custom_accel_bias_instability_mg: 0.012
+  custom_accel_random_walk_mps_per_sqrt_h: 0.025
+  custom_accel_scale_factor_ppm: 300
+  custom_accel_turn_on_bias_mg: 0.5
+  custom_gyro_bias_correlation_time_s: 3600
+  custom_gyro_bias_instability_degph: 0.8
+  custom_gyro_random_walk_deg_per_sqrt_h: 0.06
+  custom_gyro_scale_factor_ppm: 300
+  custom_gyro_turn_on_bias_degph: 10
+  custom_scale_factor_correlation_time_s: 3600
+  fault_isolation_enabled: true
+  fault_isolation_probability: 0.99
+  gate_constraints: false
+  gate_gnss_position: true
+  gate_gnss_velocity: true
+  gate_pose: true
+  gate_vehicle_speed: true
+  gnss_covariance_scale: 1
+  gnss_default_horizontal_sigma_m: 2
+  gnss_default_vertical_sigma_m: 4
+  gnss_min_sigma_m: 0.02
+  gnss_noise_scale_adaptive: false
+  gnss_noise_scale_max: 10000
+  gnss_noise_scale_min_epochs: 5
+  gnss_noise_scale_window_epochs: 30
+  gnss_position_test: joint
+  gnss_velocity_default_sigma_mps: 0.2
+  gnss_velocity_default_vertical_sigma_mps: 1
+  gnss_velocity_min_sigma_mps: 0.02
+  imu_grade: tactical
+  imu_max_gap_s: 0.05
+  imu_max_step_s: 0.02
+  imu_mounting_rpy_deg:
+    - 0
+    - 0
+    - 0
+  imu_mounting_sigma_deg: 0
+  imu_rate_interpolation: linear
+  initial_heading_sigma_deg: 5
+  initial_position_sigma_m: 5
+  initial_roll_pitch_sigma_deg: 2
+  initial_velocity_sigma_mps: 0.5
+  lever_arm_imu_to_gnss_m:
+    - 0
+    - 0
+    - 0
+  lever_arm_imu_to_rear_axle_m:
+    - 0
+    - 0
+    - 0
+  lockout_covariance_growth_ratio: 1.5
+  lockout_min_duration_s: 3
+  lockout_min_r_inflation: 4
+  lockout_readmission: inflate_covariance
+  lockout_rejection_count: 5
+  max_decision_records: 1000000
+  max_measurement_latency_s: 0.2
+  nhc_min_speed_mps: 0.5
+  nhc_sigma_lateral_mps: 0.1
+  nhc_sigma_vertical_mps: 0.1
+  nhc_update_interval_s: 0.1
+  sensor_error_process: gauss_markov
+  state_history_s: 3600
+  stationary_gnss_speed_timeout_s: 1.5
+  stationary_max_accel_std_mps2: 0.05
+  stationary_max_gnss_speed_mps: 0.5
+  stationary_max_gyro_mean_radps: 0.1
+  stationary_max_gyro_std_radps: 0.005
+  stationary_max_horizontal_accel_mps2: 0.15
+  stationary_max_speed_mps: 0.05
+  stationary_speed_timeout_s: 0.5
+  stationary_window_s: 0.5
+  store_forward_pass: false
+  use_gnss_velocity: true
+  use_nhc: true
+  use_vehicle_speed: true
+  use_zihr: true
+  use_zupt: true
+  vehicle_speed_scale_initial: 0
+  vehicle_speed_scale_mode: estimate
+  vehicle_speed_scale_random_walk_per_sqrt_s: 0
+  vehicle_speed_scale_sigma: 0.02
+  vehicle_speed_sigma_mps: 0.1
+  vehicle_speed_update_interval_s: 0.1
+  zihr_update_interval_s: 1
+  zupt_max_filter_speed_mps: 1
+  zupt_sigma_mps: 0.02
+  zupt_update_interval_s: 0.1
+fuse_lidar_pose: false
+gnss_frame: gnss_link
+imu_frame: base_link
+initial_state_from_reference: ''
+lidar_pose_min_sigma_deg: 0.1
+lidar_pose_min_sigma_m: 0.05
+lidar_pose_source: ''
+nav_state_rate_hz: 50
+rts_solution_name: ''
+solution_name: ins_gnss_fi
+solution_rate_hz: 10
+write_decisions_csv: true
