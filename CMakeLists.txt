@@ -94,6 +94,7 @@ add_library(ins_ndt_fdie_io SHARED
   src/io/pcd_file.cpp
   src/io/pointcloud2_decoding.cpp
   src/io/rawlog_source.cpp
+  src/io/ros_message_bounds.cpp
   src/io/ros_message_decoding.cpp
   src/io/velodyne_decoding.cpp)
 target_include_directories(ins_ndt_fdie_io PUBLIC include PRIVATE ${catkin_INCLUDE_DIRS})

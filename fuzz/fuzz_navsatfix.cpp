@@ -8,11 +8,13 @@
 #include <ins_ndt_fdie/sensor_source.h>
 
 #include "../src/io/ros_message_decoding.h"
+#include "../src/io/ros_message_bounds.h"
 #include "fuzz_target.h"
 
 INS_NDT_FDIE_FUZZ_TARGET(navsatfix) {
   using namespace ins_ndt_fdie;
   sensor_msgs::NavSatFix message;
+  if (!ins_ndt_fdie::headerLengthFits(data, size)) return 0;  // the reader skips it too
   try {
     ros::serialization::IStream stream(const_cast<uint8_t*>(data), static_cast<uint32_t>(size));
     ros::serialization::deserialize(stream, message);

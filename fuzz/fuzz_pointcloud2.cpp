@@ -1,9 +1,11 @@
 /** @brief Fuzzes PointCloud2 decoding: the bytes are a serialized sensor_msgs/PointCloud2. */
 #include "../src/io/pointcloud2_decoding.h"
+#include "../src/io/ros_message_bounds.h"
 #include "fuzz_target.h"
 
 INS_NDT_FDIE_FUZZ_TARGET(pointcloud2) {
   sensor_msgs::PointCloud2 cloud;
+  if (!ins_ndt_fdie::pointCloud2LengthsFit(data, size)) return 0;  // the reader skips it too
   try {
     ros::serialization::IStream stream(const_cast<uint8_t*>(data), static_cast<uint32_t>(size));
     ros::serialization::deserialize(stream, cloud);

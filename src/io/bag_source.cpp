@@ -2,6 +2,7 @@
 #include <ins_ndt_fdie/bag_source.h>
 
 #include "pointcloud2_decoding.h"
+#include "ros_message_bounds.h"
 #include "ros_message_decoding.h"
 
 #include <geometry_msgs/TwistStamped.h>
@@ -15,6 +16,7 @@
 #include <filesystem>
 #include <map>
 #include <sstream>
+#include <type_traits>
 
 namespace ins_ndt_fdie {
 namespace {
@@ -152,10 +154,29 @@ BagSource::BagSource(const std::string& path, const TopicMap& topics) : impl_(st
 
 BagSource::~BagSource() = default;
 
+/** The bytes of the message (read from the bag once). */
+std::vector<uint8_t> serializedBytes(const rosbag::MessageInstance& m) {
+  std::vector<uint8_t> bytes(m.size());
+  ros::serialization::OStream stream(bytes.data(), static_cast<uint32_t>(bytes.size()));
+  m.write(stream);
+  return bytes;
+}
+
+/** The length checks that fit each type (see ros_message_bounds.h). */
+template <class T>
+bool lengthsFit(const std::vector<uint8_t>& bytes) {
+  if constexpr (std::is_same_v<T, sensor_msgs::PointCloud2>) {
+    return pointCloud2LengthsFit(bytes.data(), bytes.size());
+  } else {
+    return headerLengthFits(bytes.data(), bytes.size());
+  }
+}
+
 /**
  * The message as T; nullptr (and a counted skip) when its connection has another type or its
- * bytes do not deserialize as T (a message of another type written under T's connection).
- * Errors of the bag itself (a broken chunk) are not caught here: they end the reading.
+ * bytes do not deserialize as T (a message of another type written under T's connection, a
+ * corrupt length). Errors of the bag itself (a broken chunk) are not caught here: they end the
+ * reading.
  */
 template <class T>
 boost::shared_ptr<T> instantiateOrSkip(const rosbag::MessageInstance& m, InputStats& stats) {
@@ -163,12 +184,17 @@ boost::shared_ptr<T> instantiateOrSkip(const rosbag::MessageInstance& m, InputSt
     stats.countSkip(m.getTopic(), "wrong_message_type");
     return nullptr;
   }
+  std::vector<uint8_t> bytes = serializedBytes(m);
+  auto message = boost::make_shared<T>();
   try {
-    return m.instantiate<T>();
+    if (!lengthsFit<T>(bytes)) throw ros::serialization::StreamOverrunException("length prefix");
+    ros::serialization::IStream stream(bytes.data(), static_cast<uint32_t>(bytes.size()));
+    ros::serialization::deserialize(stream, *message);
   } catch (const ros::serialization::StreamOverrunException&) {
     stats.countSkip(m.getTopic(), "undecodable_message");
     return nullptr;
   }
+  return message;
 }
 
 void BagSource::Impl::decode(const rosbag::MessageInstance& m) {

@@ -3,10 +3,14 @@
 #include <ins_ndt_fdie/bag_source.h>
 
 #include "../../src/io/pointcloud2_decoding.h"
+#include "../../src/io/ros_message_bounds.h"
 #include "bag_fixtures.h"
 
 #include <ros/message_traits.h>
 #include <std_msgs/String.h>
+
+#include <cstring>
+#include <fstream>
 
 using namespace ins_ndt_fdie;
 
@@ -160,4 +164,54 @@ TEST(PointCloud2Decoding, RingValuesOutsideUint16AreRingZero) {
   ASSERT_EQ(d.scan.points.size(), 2u);
   EXPECT_EQ(d.scan.points[0].ring, 0);
   EXPECT_EQ(d.scan.points[1].ring, 0);
+}
+
+namespace {
+
+template <class Message>
+std::vector<uint8_t> serialized(const Message& m) {
+  std::vector<uint8_t> bytes(ros::serialization::serializationLength(m));
+  ros::serialization::OStream stream(bytes.data(), static_cast<uint32_t>(bytes.size()));
+  ros::serialization::serialize(stream, m);
+  return bytes;
+}
+
+void setU32(std::vector<uint8_t>& bytes, size_t at, uint32_t value) {
+  std::memcpy(bytes.data() + at, &value, 4);
+}
+
+}  // namespace
+
+TEST(RosMessageBounds, ALengthPrefixBeyondTheBytesIsCaughtBeforeAnyAllocation) {
+  const sensor_msgs::PointCloud2 cloud = test::makeCloud(1.0, 4);
+  std::vector<uint8_t> bytes = serialized(cloud);
+  EXPECT_TRUE(pointCloud2LengthsFit(bytes.data(), bytes.size()));
+  EXPECT_TRUE(headerLengthFits(bytes.data(), bytes.size()));
+  EXPECT_FALSE(pointCloud2LengthsFit(bytes.data(), bytes.size() - 1)) << "cut by one byte";
+  std::vector<uint8_t> huge_frame_id = bytes;
+  setU32(huge_frame_id, 12, 0x7fffffffu);  // after seq, stamp.sec, stamp.nsec
+  EXPECT_FALSE(headerLengthFits(huge_frame_id.data(), huge_frame_id.size()));
+  EXPECT_FALSE(pointCloud2LengthsFit(huge_frame_id.data(), huge_frame_id.size()));
+  std::vector<uint8_t> huge_data = bytes;
+  setU32(huge_data, bytes.size() - 1 - cloud.data.size() - 4, 0x7fffffffu);  // data's length
+  EXPECT_TRUE(headerLengthFits(huge_data.data(), huge_data.size()));
+  EXPECT_FALSE(pointCloud2LengthsFit(huge_data.data(), huge_data.size()));
+}
+
+TEST(BagBadMessages, ACloudWithACorruptLengthPrefixIsSkippedWithoutAllocatingIt) {
+  // Written with a recognisable data length, then that length is corrupted in the file.
+  const std::string path = writeDrive("corrupt_length.bag", [](rosbag::Bag& bag, double t) {
+    bag.write("/points", ros::Time(t), test::makeCloud(t, 21));  // 21 * 22 = 462 bytes of data
+  });
+  std::fstream file(path, std::ios::in | std::ios::out | std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  const std::string row_steps("\xce\x01\x00\x00\xce\x01\x00\x00", 8);  // row_step, data length
+  const size_t at = bytes.find(row_steps);
+  ASSERT_NE(at, std::string::npos);
+  file.seekp(static_cast<std::streamoff>(at + 4));
+  file.write("\xff\xff\xff\x7f", 4);
+  file.close();
+  const ReadCounts c = readAll(path);
+  EXPECT_EQ(c.scans, 20u);
+  EXPECT_EQ(c.stats.skipped("/points", "undecodable_message"), 1u) << c.stats.summary();
 }
