@@ -88,6 +88,7 @@ target_compile_definitions(ins_ndt_fdie_core PRIVATE
 # ---------------------------------------------------------------------------------------------
 add_library(ins_ndt_fdie_io SHARED
   src/io/bag_fault_injection.cpp
+  src/io/bag_file_check.cpp
   src/io/bag_fault_spec.cpp
   src/io/bag_source.cpp
   src/io/bag_writer.cpp
@@ -277,6 +278,7 @@ if(CATKIN_ENABLE_TESTING)
     test/unit/test_pose_timeline.cpp
     test/unit/test_sensor_source.cpp
     test/unit/test_stamp_jumps.cpp
+    test/unit/test_config_malformed.cpp
     test/unit/test_trajectory.cpp)
   target_link_libraries(test_core ins_ndt_fdie_core gtest_main)
   target_compile_definitions(test_core PRIVATE ${test_definitions})

@@ -178,8 +178,11 @@ def main():
             skipped, health, epochs = summary_counts(out)
             cell = {"fault": spec, "pipeline": name, "exit_code": rc, "seconds": round(seconds, 1),
                     "skipped": skipped, "health": health, "epochs": epochs,
-                    "clean_max_2d_m": clean[name]["max_2d_m"]}
+                    "clean_exit_code": clean[name]["rc"]}
             cell.update(cell_metrics(errors, begin, end, clean[name]["last_t"]))
+            baseline = cell_metrics(clean[name]["errors"], begin, end, clean[name]["last_t"])
+            cell["clean_max_2d_during_m"] = baseline["max_2d_during_m"]
+            cell["clean_max_2d_after_m"] = baseline["max_2d_after_m"]
             cells.append(cell)
             print(f"{spec} x {name}: exit {rc}, max 2D during {fmt(cell['max_2d_during_m'])} m, "
                   f"after {fmt(cell['max_2d_after_m'])} m, recovery {fmt(cell['recovery_s'])} s",
@@ -207,14 +210,16 @@ def markdown(cells, scenario):
     lines = [f"Fault matrix on `{os.path.basename(scenario)}`: 2D errors of the primary solution "
              f"[m] during the fault and in the {AFTER_WINDOW_S:.0f} s after, recovery = time "
              f"after the fault's end until the 2D error is under {RECOVERED_2D_M} m, lag = the "
-             "clean run's last epoch minus this run's (0: nothing lost at the end).", "",
-             "| fault | pipeline | exit | max 2D during | max 2D after | recovery s | lag s | "
-             "skipped | health |", "|---|---|---:|---:|---:|---:|---:|---|---|"]
+             "clean run's last epoch minus this run's (0: nothing lost at the end); in "
+             "parentheses the clean run's value over the same window (the baseline).", "",
+             "| fault | pipeline | exit | max 2D during (clean) | max 2D after (clean) | "
+             "recovery s | lag s | skipped | health |", "|---|---|---:|---:|---:|---:|---:|---|---|"]
     for c in cells:
         skipped = ", ".join(f"{k}: {v}" for k, v in c["skipped"].items()) or "none"
         health = ", ".join(f"{k}: {v}" for k, v in c["health"].items())
         lines.append(f"| `{c['fault']}` | {c['pipeline']} | {c['exit_code']} | "
-                     f"{fmt(c['max_2d_during_m'])} | {fmt(c['max_2d_after_m'])} | "
+                     f"{fmt(c['max_2d_during_m'])} ({fmt(c['clean_max_2d_during_m'])}) | "
+                     f"{fmt(c['max_2d_after_m'])} ({fmt(c['clean_max_2d_after_m'])}) | "
                      f"{fmt(c['recovery_s'])} | {fmt(c['last_epoch_lag_s'])} | {skipped} | {health} |")
     return "\n".join(lines) + "\n"
 

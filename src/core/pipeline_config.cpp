@@ -80,11 +80,35 @@ PluginSpec parsePlugin(const yaml& node, const std::string& where, const fs::pat
 
 }  // namespace
 
+namespace {
+
+/** The "Message:" line of an MRPT exception's text (the whole text when it has none). */
+std::string mrptMessage(const std::string& what) {
+  const size_t at = what.find("Message:");
+  if (at == std::string::npos) return what;
+  const size_t begin = what.find_first_not_of(' ', at + 8);
+  return what.substr(begin, what.find('\n', begin) - begin);
+}
+
+}  // namespace
+
+static PipelineConfig parsePipeline(const yaml& y, const std::string& path);
+
 PipelineConfig PipelineConfig::fromFile(const std::string& path) {
   return fromYaml(loadYamlFile(path), path);
 }
 
 PipelineConfig PipelineConfig::fromYaml(const yaml& y, const std::string& path) {
+  try {
+    return parsePipeline(y, path);
+  } catch (const std::logic_error& e) {
+    // MRPT's yaml reports a value of the wrong shape (a map where a text is expected) as a
+    // logic_error: a configuration error like any other.
+    throw ConfigError(path + ": a value has the wrong form: " + mrptMessage(e.what()));
+  }
+}
+
+static PipelineConfig parsePipeline(const yaml& y, const std::string& path) {
   PipelineConfig c;
   c.path = path;
   const fs::path config_dir = fs::path(path).parent_path();

@@ -1,6 +1,7 @@
 /** @brief BagSource: sensor messages from a ROS 1 bag through the rosbag storage API. */
 #include <ins_ndt_fdie/bag_source.h>
 
+#include "bag_file_check.h"
 #include "pointcloud2_decoding.h"
 #include "ros_message_bounds.h"
 #include "ros_message_decoding.h"
@@ -81,6 +82,9 @@ struct BagSource::Impl {
 
 std::vector<BagTopicInfo> BagSource::listTopics(const std::string& path) {
   if (!std::filesystem::exists(path)) throw std::runtime_error(path + ": bag file does not exist");
+  const std::string length_error = bagRecordLengthError(path);
+  if (!length_error.empty())
+    throw std::runtime_error(path + ": cannot read the bag (truncated or corrupt): " + length_error);
   rosbag::Bag bag;
   try {
     bag.open(path, rosbag::bagmode::Read);

@@ -92,6 +92,8 @@ PointCloud2Decoding decodePointCloud2(const sensor_msgs::PointCloud2& cloud) {
   }
   out.has_time_field = static_cast<bool>(time);
   out.scan.has_point_time = out.has_time_field;
+  // No points: a width of 0 with any height (up to 2^32 rows of nothing) passes the size check.
+  if (count == 0) return out;
   out.scan.points.reserve(count);
   for (uint32_t row = 0; row < cloud.height; ++row) {
     const uint8_t* row_data = cloud.data.data() + static_cast<size_t>(row) * cloud.row_step;

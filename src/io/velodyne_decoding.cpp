@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <numeric>
 
@@ -22,6 +23,25 @@ constexpr double kVlp16LaserUs = 2.304;    // between two lasers of one firing
 constexpr double kHdl32FiringUs = 46.08;   // a block holds one firing of the 32 lasers
 constexpr double kHdl32LaserUs = 1.152;
 constexpr uint32_t kHourUs = 3600u * 1000000u;  // the packets' GPS clock wraps every hour
+
+// MRPT's packet accessors bind references to members of packed structs, which are misaligned
+// inside a vector of 1206-byte packets (undefined behaviour): these read the bytes instead.
+static_assert(sizeof(Velodyne::TVelodyneRawPacket) == 1206, "VLP-16/HDL-32 data packet layout");
+static_assert(sizeof(Velodyne::raw_block_t) == 100, "header, rotation, 32 returns of 3 bytes");
+
+/** The packet's GPS time [us after the top of the hour], little-endian at byte 1200. */
+uint32_t gpsTimestampUs(const Velodyne::TVelodyneRawPacket& packet) {
+  uint32_t us = 0;
+  std::memcpy(&us, reinterpret_cast<const uint8_t*>(&packet) + sizeof(packet.blocks), sizeof(us));
+  return us;
+}
+
+/** A block's azimuth [0.01 deg], little-endian at byte 2 of the block. */
+uint16_t blockRotation(const Velodyne::raw_block_t& block) {
+  uint16_t rotation = 0;
+  std::memcpy(&rotation, reinterpret_cast<const uint8_t*>(&block) + 2, sizeof(rotation));
+  return rotation;
+}
 
 /** Laser count implied by the packets' model id byte, or 0 when the id is unknown / absent. */
 size_t laserCountOfModel(uint8_t model_id) {
@@ -71,8 +91,8 @@ struct PacketTiming {
 int medianRotationStep(const Velodyne::TVelodyneRawPacket& packet, int blocks_per_step) {
   std::vector<int> steps;
   for (int i = 0; i + blocks_per_step < Velodyne::BLOCKS_PER_PACKET; ++i) {
-    steps.push_back((Velodyne::ROTATION_MAX_UNITS + packet.blocks[i + blocks_per_step].rotation() -
-                     packet.blocks[i].rotation()) %
+    steps.push_back((Velodyne::ROTATION_MAX_UNITS + blockRotation(packet.blocks[i + blocks_per_step]) -
+                     blockRotation(packet.blocks[i])) %
                     Velodyne::ROTATION_MAX_UNITS);
   }
   std::nth_element(steps.begin(), steps.begin() + steps.size() / 2, steps.end());
@@ -82,16 +102,16 @@ int medianRotationStep(const Velodyne::TVelodyneRawPacket& packet, int blocks_pe
 std::vector<PacketTiming> packetTimings(const Velodyne& scan, size_t lasers) {
   std::vector<PacketTiming> timings;
   if (scan.scan_packets.empty()) return timings;
-  const uint32_t first_us = scan.scan_packets.front().gps_timestamp();
+  const uint32_t first_us = gpsTimestampUs(scan.scan_packets.front());
   for (const auto& packet : scan.scan_packets) {
-    const uint32_t this_us = packet.gps_timestamp();
+    const uint32_t this_us = gpsTimestampUs(packet);
     // Same arithmetic as MRPT, so that mrpt_stamp equals the stamp MRPT hands to add_point().
     const uint32_t elapsed_us =
         this_us >= first_us ? this_us - first_us : kHourUs + this_us - first_us;
     PacketTiming timing;
     timing.mrpt_stamp = mrpt::system::timestampAdd(scan.timestamp, elapsed_us * 1e-6);
     timing.offset_us = elapsed_us;
-    timing.first_rotation = packet.blocks[0].rotation();
+    timing.first_rotation = blockRotation(packet.blocks[0]);
     const bool dual = packet.laser_return_mode == Velodyne::RETMODE_DUAL;
     const int blocks_per_step = dual ? 2 : 1;  // dual return: two blocks per azimuth
     // HDL-64: MRPT has no firing model, its points keep the packet stamp.

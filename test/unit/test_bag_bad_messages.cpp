@@ -215,3 +215,12 @@ TEST(BagBadMessages, ACloudWithACorruptLengthPrefixIsSkippedWithoutAllocatingIt)
   EXPECT_EQ(c.scans, 20u);
   EXPECT_EQ(c.stats.skipped("/points", "undecodable_message"), 1u) << c.stats.summary();
 }
+
+TEST(PointCloud2Decoding, ACloudOfNoColumnsAndABillionRowsIsEmptyAtOnce) {
+  // Found by fuzz_pointcloud2: width 0, row_step 0 passes the size check for any height.
+  sensor_msgs::PointCloud2 cloud = test::makeCloud(1.0, 1);
+  cloud.width = 0, cloud.height = 1459617946u, cloud.row_step = 0;
+  const auto d = decodePointCloud2(cloud);
+  EXPECT_TRUE(d.error.empty());
+  EXPECT_TRUE(d.scan.points.empty());
+}
