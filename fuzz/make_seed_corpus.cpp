@@ -25,7 +25,8 @@ namespace {
 void writeBytes(const fs::path& path, const std::vector<uint8_t>& bytes) {
   fs::create_directories(path.parent_path());
   std::ofstream(path, std::ios::binary)
-      .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+      .write(reinterpret_cast<const char*>(bytes.data()),
+             static_cast<std::streamsize>(bytes.size()));
 }
 
 template <class Message>
@@ -41,7 +42,8 @@ void writeMessageSeeds(const fs::path& out) {
   writeBytes(out / "pointcloud2/no_time_field", serialized(test::makeCloud(10.0, 4, false)));
   writeBytes(out / "pointcloud2/nan_point", serialized(test::makeCloud(10.0, 4, true, true)));
   writeBytes(out / "navsatfix/single", serialized(test::makeFix(10.0, 22.3, 114.1, 5.0)));
-  auto unknown = test::makeFix(11.0, -33.9, 151.2, 40.0, sensor_msgs::NavSatStatus::STATUS_GBAS_FIX);
+  auto unknown =
+      test::makeFix(11.0, -33.9, 151.2, 40.0, sensor_msgs::NavSatStatus::STATUS_GBAS_FIX);
   unknown.position_covariance_type = sensor_msgs::NavSatFix::COVARIANCE_TYPE_UNKNOWN;
   writeBytes(out / "navsatfix/dgnss_unknown_covariance", serialized(unknown));
   writeBytes(out / "navsatfix/no_fix", serialized(test::makeFix(12.0, 0, 0, 0, -1)));
@@ -66,8 +68,9 @@ std::vector<mrpt::obs::CObservation::Ptr> firstObservations(const std::string& p
 void writeMrptSeeds(const fs::path& out) {
   const std::string datasets = "/usr/share/mrpt/datasets/";
   auto velodyne = firstObservations(datasets + "test_velodyne_VLP16.rawlog", 1);
+  using mrpt::obs::CObservationVelodyneScan;
   auto scan = velodyne.empty() ? nullptr
-                               : std::dynamic_pointer_cast<mrpt::obs::CObservationVelodyneScan>(velodyne[0]);
+                               : std::dynamic_pointer_cast<CObservationVelodyneScan>(velodyne[0]);
   if (!scan) {
     std::cerr << "no Velodyne scan in " << datasets << " (package mrpt-common): skipped\n";
     return;

@@ -84,7 +84,8 @@ std::vector<BagTopicInfo> BagSource::listTopics(const std::string& path) {
   if (!std::filesystem::exists(path)) throw std::runtime_error(path + ": bag file does not exist");
   const std::string length_error = bagRecordLengthError(path);
   if (!length_error.empty())
-    throw std::runtime_error(path + ": cannot read the bag (truncated or corrupt): " + length_error);
+    throw std::runtime_error(path + ": cannot read the bag (truncated or corrupt): " +
+                             length_error);
   rosbag::Bag bag;
   try {
     bag.open(path, rosbag::bagmode::Read);
@@ -206,7 +207,8 @@ void BagSource::Impl::decode(const rosbag::MessageInstance& m) {
   const std::string& role = role_by_topic.at(topic);
   const std::string& type = m.getDataType();
   if (role == "imu") {
-    if (auto msg = instantiateOrSkip<sensor_msgs::Imu>(m, stats)) buffer.push({topic, decodeImu(*msg)});
+    if (auto msg = instantiateOrSkip<sensor_msgs::Imu>(m, stats))
+      buffer.push({topic, decodeImu(*msg)});
   } else if (role == "gnss_fix") {
     auto msg = instantiateOrSkip<sensor_msgs::NavSatFix>(m, stats);
     if (!msg) return;
@@ -238,7 +240,8 @@ void BagSource::Impl::decode(const rosbag::MessageInstance& m) {
     if (!msg) return;
     PointCloud2Decoding d = decodePointCloud2(*msg);
     if (!d.error.empty()) return stats.countSkip(topic, skip_reason::kUndecodableScan);
-    if (d.non_finite_points) stats.countSkip(topic, skip_reason::kNonFinitePoint, d.non_finite_points);
+    if (d.non_finite_points)
+      stats.countSkip(topic, skip_reason::kNonFinitePoint, d.non_finite_points);
     if (!d.has_time_field) stats.countSkip(topic, skip_reason::kNoPointTime);
     if (d.scan.points.empty()) return stats.countSkip(topic, skip_reason::kEmptyScan);
     buffer.push({topic, std::make_shared<const LidarScan>(std::move(d.scan))});

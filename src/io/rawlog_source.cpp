@@ -173,7 +173,9 @@ struct RawlogSource::Impl {
 };
 
 RawlogSource::Impl::Impl(const std::string& rawlog_path, const RawlogSourceOptions& source_options)
-    : path(rawlog_path), options(source_options), buffer(source_options.reorder_window_s, &stats, source_options.max_stamp_jump_s) {
+    : path(rawlog_path),
+      options(source_options),
+      buffer(source_options.reorder_window_s, &stats, source_options.max_stamp_jump_s) {
   try {
     calibration = loadVelodyneCalibration(options.velodyne_calibration);
   } catch (const VelodyneCalibrationError& error) {

@@ -91,8 +91,9 @@ struct PacketTiming {
 int medianRotationStep(const Velodyne::TVelodyneRawPacket& packet, int blocks_per_step) {
   std::vector<int> steps;
   for (int i = 0; i + blocks_per_step < Velodyne::BLOCKS_PER_PACKET; ++i) {
-    steps.push_back((Velodyne::ROTATION_MAX_UNITS + blockRotation(packet.blocks[i + blocks_per_step]) -
-                     blockRotation(packet.blocks[i])) %
+    const int step_start = blockRotation(packet.blocks[i]);
+    const int step_end = blockRotation(packet.blocks[i + blocks_per_step]);
+    steps.push_back((Velodyne::ROTATION_MAX_UNITS + step_end - step_start) %
                     Velodyne::ROTATION_MAX_UNITS);
   }
   std::nth_element(steps.begin(), steps.begin() + steps.size() / 2, steps.end());
