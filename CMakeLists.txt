@@ -87,9 +87,11 @@ target_compile_definitions(ins_ndt_fdie_core PRIVATE
 # Data sources: rosbag (storage API only, no master) and MRPT rawlog
 # ---------------------------------------------------------------------------------------------
 add_library(ins_ndt_fdie_io SHARED
+  src/io/bag_chunk_scanner.cpp
   src/io/bag_fault_injection.cpp
   src/io/bag_file_check.cpp
   src/io/bag_fault_spec.cpp
+  src/io/bag_message_decoding.cpp
   src/io/bag_source.cpp
   src/io/bag_writer.cpp
   src/io/pcd_file.cpp
@@ -100,7 +102,7 @@ add_library(ins_ndt_fdie_io SHARED
   src/io/velodyne_decoding.cpp)
 target_include_directories(ins_ndt_fdie_io PUBLIC include PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(ins_ndt_fdie_io PUBLIC ins_ndt_fdie_core
-  PRIVATE mrpt::obs mrpt::io mrpt::serialization mrpt::poses ${catkin_LIBRARIES})
+  PRIVATE mrpt::obs mrpt::io mrpt::serialization mrpt::poses ${catkin_LIBRARIES} bz2)
 
 # ---------------------------------------------------------------------------------------------
 # Scenario simulator: procedural world, route, VLP-16 ray casting (ROS-free)

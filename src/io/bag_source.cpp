@@ -1,13 +1,10 @@
 /** @brief BagSource: sensor messages from a ROS 1 bag through the rosbag storage API. */
 #include <ins_ndt_fdie/bag_source.h>
 
+#include "bag_chunk_scanner.h"
 #include "bag_file_check.h"
-#include "pointcloud2_decoding.h"
-#include "ros_message_bounds.h"
-#include "ros_message_decoding.h"
+#include "bag_message_decoding.h"
 
-#include <geometry_msgs/TwistStamped.h>
-#include <geometry_msgs/TwistWithCovarianceStamped.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
 #include <tf2_msgs/TFMessage.h>
@@ -17,7 +14,6 @@
 #include <filesystem>
 #include <map>
 #include <sstream>
-#include <type_traits>
 
 namespace ins_ndt_fdie {
 namespace {
@@ -64,6 +60,15 @@ std::vector<StaticTransform> readStaticTransforms(rosbag::Bag& bag) {
   return out;
 }
 
+/** The message as the decoder takes it (its bytes read from the bag once). */
+RawBagMessage rawMessage(const rosbag::MessageInstance& m) {
+  RawBagMessage raw{m.getTopic(), m.getDataType(), m.getMD5Sum(), m.getTime().toSec(),
+                    std::vector<uint8_t>(m.size())};
+  ros::serialization::OStream stream(raw.bytes.data(), static_cast<uint32_t>(raw.bytes.size()));
+  m.write(stream);
+  return raw;
+}
+
 }  // namespace
 
 struct BagSource::Impl {
@@ -76,8 +81,16 @@ struct BagSource::Impl {
   Time begin = NAN, end = NAN;
   std::string path;
   std::vector<StaticTransform> static_transforms;
+  std::unique_ptr<BagChunkScanner> scanner;  ///< a bag cut mid-way: read without the index
+  size_t messages_read = 0;
 
-  void decode(const rosbag::MessageInstance& m);
+  std::optional<RawBagMessage> readRaw() {
+    if (scanner) return scanner->next();
+    if (it == view->end()) return std::nullopt;
+    RawBagMessage raw = rawMessage(*it);
+    ++it;
+    return raw;
+  }
 };
 
 std::vector<BagTopicInfo> BagSource::listTopics(const std::string& path) {
@@ -119,6 +132,13 @@ std::string BagSource::describeTopics(const std::vector<BagTopicInfo>& topics) {
 BagSource::BagSource(const std::string& path, const TopicMap& topics) : impl_(std::make_unique<Impl>()) {
   impl_->path = path;
   impl_->buffer = TimeOrderingBuffer(topics.reorder_window_s, &impl_->stats, topics.max_stamp_jump_s);
+  if (std::filesystem::exists(path) && !bagRecordLengthError(path).empty()) {
+    // Cut mid-way (or corrupt): the messages before the damage, read chunk by chunk. The types
+    // are checked per message; required topics and /tf_static cannot be known in advance.
+    impl_->scanner = std::make_unique<BagChunkScanner>(path);
+    for (const auto& [role, topic] : topics.topic_by_role) impl_->role_by_topic[topic] = role;
+    return;
+  }
   const std::vector<BagTopicInfo> available = listTopics(path);
   impl_->bag.open(path, rosbag::bagmode::Read);
   std::map<std::string, std::string> type_by_topic;  // the accepted type when any connection has it
@@ -159,105 +179,28 @@ BagSource::BagSource(const std::string& path, const TopicMap& topics) : impl_(st
 
 BagSource::~BagSource() = default;
 
-/** The bytes of the message (read from the bag once). */
-std::vector<uint8_t> serializedBytes(const rosbag::MessageInstance& m) {
-  std::vector<uint8_t> bytes(m.size());
-  ros::serialization::OStream stream(bytes.data(), static_cast<uint32_t>(bytes.size()));
-  m.write(stream);
-  return bytes;
-}
-
-/** The length checks that fit each type (see ros_message_bounds.h). */
-template <class T>
-bool lengthsFit(const std::vector<uint8_t>& bytes) {
-  if constexpr (std::is_same_v<T, sensor_msgs::PointCloud2>) {
-    return pointCloud2LengthsFit(bytes.data(), bytes.size());
-  } else {
-    return headerLengthFits(bytes.data(), bytes.size());
-  }
-}
-
-/**
- * The message as T; nullptr (and a counted skip) when its connection has another type or its
- * bytes do not deserialize as T (a message of another type written under T's connection, a
- * corrupt length). Errors of the bag itself (a broken chunk) are not caught here: they end the
- * reading.
- */
-template <class T>
-boost::shared_ptr<T> instantiateOrSkip(const rosbag::MessageInstance& m, InputStats& stats) {
-  if (!m.isType<T>()) {
-    stats.countSkip(m.getTopic(), "wrong_message_type");
-    return nullptr;
-  }
-  std::vector<uint8_t> bytes = serializedBytes(m);
-  auto message = boost::make_shared<T>();
-  try {
-    if (!lengthsFit<T>(bytes)) throw ros::serialization::StreamOverrunException("length prefix");
-    ros::serialization::IStream stream(bytes.data(), static_cast<uint32_t>(bytes.size()));
-    ros::serialization::deserialize(stream, *message);
-  } catch (const ros::serialization::StreamOverrunException&) {
-    stats.countSkip(m.getTopic(), "undecodable_message");
-    return nullptr;
-  }
-  return message;
-}
-
-void BagSource::Impl::decode(const rosbag::MessageInstance& m) {
-  const std::string& topic = m.getTopic();
-  const std::string& role = role_by_topic.at(topic);
-  const std::string& type = m.getDataType();
-  if (role == "imu") {
-    if (auto msg = instantiateOrSkip<sensor_msgs::Imu>(m, stats))
-      buffer.push({topic, decodeImu(*msg)});
-  } else if (role == "gnss_fix") {
-    auto msg = instantiateOrSkip<sensor_msgs::NavSatFix>(m, stats);
-    if (!msg) return;
-    const GnssFix fix = decodeFix(*msg);
-    if (!fix.isValid()) return stats.countSkip(topic, skip_reason::kNoFixStatus);
-    buffer.push({topic, fix});
-  } else if (role == "gnss_velocity" || role == "wheel_speed") {
-    GnssVelocity v;
-    Time t;
-    if (type == "geometry_msgs/TwistWithCovarianceStamped") {
-      auto msg = instantiateOrSkip<geometry_msgs::TwistWithCovarianceStamped>(m, stats);
-      if (!msg) return;
-      v = decodeVelocity(msg->twist.twist, msg->twist.covariance.data());
-      t = msg->header.stamp.toSec();
-    } else {
-      auto msg = instantiateOrSkip<geometry_msgs::TwistStamped>(m, stats);
-      if (!msg) return;
-      v = decodeVelocity(msg->twist, nullptr);
-      t = msg->header.stamp.toSec();
-    }
-    v.t = t;
-    if (role == "gnss_velocity") return buffer.push({topic, v});
-    WheelSpeed w;
-    w.t = t;
-    w.speed_mps = v.velocity_enu_mps.x();  // linear.x = forward speed
-    buffer.push({topic, w});
-  } else if (role == "lidar") {
-    auto msg = instantiateOrSkip<sensor_msgs::PointCloud2>(m, stats);
-    if (!msg) return;
-    PointCloud2Decoding d = decodePointCloud2(*msg);
-    if (!d.error.empty()) return stats.countSkip(topic, skip_reason::kUndecodableScan);
-    if (d.non_finite_points)
-      stats.countSkip(topic, skip_reason::kNonFinitePoint, d.non_finite_points);
-    if (!d.has_time_field) stats.countSkip(topic, skip_reason::kNoPointTime);
-    if (d.scan.points.empty()) return stats.countSkip(topic, skip_reason::kEmptyScan);
-    buffer.push({topic, std::make_shared<const LidarScan>(std::move(d.scan))});
-  }
-}
-
 std::optional<SensorMessage> BagSource::next() {
   while (true) {
     if (auto ready = impl_->buffer.popReady()) return ready;
-    if (impl_->it == impl_->view->end()) return impl_->buffer.popAny();
+    std::optional<RawBagMessage> raw;
     try {
-      impl_->decode(*impl_->it);
-      ++impl_->it;
+      raw = impl_->readRaw();
     } catch (const std::exception& e) {
       throw std::runtime_error(impl_->path + ": the bag could not be read to the end: " + e.what());
     }
+    if (!raw) {
+      if (auto rest = impl_->buffer.popAny()) return rest;
+      if (impl_->scanner && !impl_->scanner->stopReason().empty())
+        throw std::runtime_error(impl_->path + ": the bag could not be read to the end: " +
+                                 impl_->scanner->stopReason() + " (no index; " +
+                                 std::to_string(impl_->messages_read) +
+                                 " messages read before it)");
+      return std::nullopt;
+    }
+    ++impl_->messages_read;
+    const auto role = impl_->role_by_topic.find(raw->topic);
+    if (role != impl_->role_by_topic.end())
+      decodeBagMessage(role->second, *raw, impl_->buffer, impl_->stats);
   }
 }
 

@@ -10,6 +10,7 @@
 #include <std_msgs/String.h>
 
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 
 using namespace ins_ndt_fdie;
@@ -223,4 +224,43 @@ TEST(PointCloud2Decoding, ACloudOfNoColumnsAndABillionRowsIsEmptyAtOnce) {
   const auto d = decodePointCloud2(cloud);
   EXPECT_TRUE(d.error.empty());
   EXPECT_TRUE(d.scan.points.empty());
+}
+
+TEST(BagBadMessages, ABagCutMidWayIsReadUpToTheCutThenAnError) {
+  for (const auto compression : {rosbag::compression::Uncompressed, rosbag::compression::LZ4,
+                                 rosbag::compression::BZ2}) {
+    SCOPED_TRACE(static_cast<int>(compression));
+    const std::string path = tempPath("cut.bag");
+    {
+      rosbag::Bag bag(path, rosbag::bagmode::Write);
+      bag.setCompression(compression);
+      bag.setChunkThreshold(2048);  // many chunks: the cut leaves the first ones whole
+      for (int i = 0; i < 200; ++i) {
+        const double t = 1000.0 + 0.1 * i;
+        bag.write("/imu/data", ros::Time(t), test::makeImu(t));
+        if (i % 10 == 0) bag.write("/gnss/fix", ros::Time(t), test::makeFix(t, 22.3, 114.1, 5.0));
+      }
+    }
+    std::filesystem::resize_file(path, std::filesystem::file_size(path) * 6 / 10);
+    BagSource source(path, driveTopics());
+    size_t imus = 0, fixes = 0;
+    double last_t = 0.0;
+    std::string error;
+    try {
+      while (auto m = source.next()) {
+        imus += std::holds_alternative<ImuSample>(m->payload);
+        fixes += std::holds_alternative<GnssFix>(m->payload);
+        last_t = stampOf(m->payload);
+      }
+    } catch (const std::runtime_error& e) {
+      error = e.what();
+    }
+    EXPECT_NE(error.find("cut.bag: the bag could not be read to the end"), std::string::npos)
+        << error;
+    EXPECT_GT(imus, 60u) << "the whole chunks before the cut";
+    EXPECT_LT(imus, 200u);
+    EXPECT_GT(fixes, 5u);
+    EXPECT_GT(last_t, 1006.0);
+    EXPECT_EQ(source.stats().totalSkipped(), 0u) << source.stats().summary();
+  }
 }
