@@ -7,8 +7,8 @@
 #include <ins_ndt_fdie/geodesy.h>
 #include <ins_ndt_fdie/sensor_source.h>
 
-#include "../src/io/ros_message_decoding.h"
 #include "../src/io/ros_message_bounds.h"
+#include "../src/io/sensor_msg_decoding.h"
 #include "fuzz_target.h"
 
 INS_NDT_FDIE_FUZZ_TARGET(navsatfix) {
@@ -21,11 +21,11 @@ INS_NDT_FDIE_FUZZ_TARGET(navsatfix) {
   } catch (const ros::Exception&) {
     return 0;
   }
-  const GnssFix fix = decodeFix(message);
-  if (!fix.isValid()) return 0;
   InputStats stats;
+  const std::optional<GnssFix> fix = decodeFix(message, "/gnss/fix", stats);
+  if (!fix) return 0;  // no fix status: skipped and counted
   TimeOrderingBuffer buffer(0.5, &stats);
-  buffer.push({"/gnss/fix", fix});
+  buffer.push({"/gnss/fix", *fix});
   const auto accepted = buffer.popAny();
   if (!accepted) return 0;  // skipped and counted
   const GnssFix& f = std::get<GnssFix>(accepted->payload);

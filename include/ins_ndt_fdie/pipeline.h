@@ -44,6 +44,9 @@ struct PipelineConfig {
   static PipelineConfig fromYaml(const mrpt::containers::yaml& y, const std::string& path);
 };
 
+/** Geodetic records of a solution's epochs (strictly increasing time; empty without a datum). */
+Trajectory trajectoryOf(const std::vector<NavSolution>& epochs, const Datum& datum);
+
 /** Collects NavSolution events per solution name, in arrival order. */
 class SolutionRecorder : public mrpt::system::CObserver {
  public:
@@ -82,6 +85,12 @@ class Pipeline {
   /** Feeds every message of `source` through the plugins, then an EndOfDataEvent. */
   void run(SensorSource& source, const ProgressCallback& progress = {});
 
+  /** Push interface for live hosts (the ROS nodelet), what run() does per message: delivers
+   *  one time-ordered source message and the whole cascade it causes. */
+  void feed(const SensorMessage& msg);
+  /** Push interface: the end of input (offline solutions such as RTS publish now). */
+  void endOfData(Time last_stamp);
+
   const PipelineConfig& config() const { return config_; }
   const PipelineContext& context() const { return context_; }
   const std::vector<PluginBase::Ptr>& plugins() const { return plugins_; }
@@ -96,7 +105,6 @@ class Pipeline {
 
  private:
   class OutputTap;
-  void publish(const SensorMessage& msg);
   /** Queues an event of node `sender` (0 = sensors, i + 1 = plugin i) for its observers. */
   void enqueue(size_t sender, const mrpt::system::mrptEvent& e);
   /** Delivers queued events until the queue is empty (the cascade of one input). */

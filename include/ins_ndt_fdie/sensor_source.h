@@ -8,6 +8,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -101,7 +102,9 @@ class SensorSource {
 /**
  * The checks every source applies, in one place: non-finite values, stamps that repeat or go
  * backwards within a stream, reordering across streams within a window, and clock jumps.
- * Messages are pushed in arrival order and popped in stamp order.
+ * Messages are pushed in arrival order and popped in stamp order; equal stamps of different
+ * streams pop in stream-name order, so the output does not depend on the arrival order within
+ * the window (a bag read from storage and the same bag played over ROS topics match).
  *
  * Clock jumps: a message stamped more than `max_stamp_jump_s` ahead of the newest accepted
  * stamp of all streams is held, not accepted, until the data decide what it is:
@@ -147,7 +150,7 @@ class TimeOrderingBuffer {
   double window_s_;
   InputStats* stats_;
   double max_stamp_jump_s_;
-  std::multimap<Time, SensorMessage> queue_;
+  std::map<std::pair<Time, std::string>, SensorMessage> queue_;  ///< (stamp, stream): unique
   std::map<std::string, Time> last_stamp_by_stream_;
   HeldJump held_;
   Time newest_ = -std::numeric_limits<double>::infinity();

@@ -266,17 +266,16 @@ UpdateDecision ErrorStateEkf::updateClones(UpdateKind kind, const Eigen::VectorX
     return decision;
   }
   decision.lambda = innovation.dot(llt.solve(innovation));
-  bool inflate_covariance = false;  // not applied: the clones' covariance would need it too
+  // The lock-out guard of update(), re-admitting with an inflated R only (a bounded pull): an
+  // inflated navigation covariance would leave the clones' covariance inconsistent with it.
+  bool inflate_covariance = false;
   decision.reason = gateDecision(kind, t, gated, decision.lambda, decision.threshold,
                                  (prepared.s - noise).trace(), decision.r_inflation,
                                  inflate_covariance);
   if (decision.reason == DecisionReason::kRejectedChi2) return decision;
   if (decision.r_inflation != 1.0 || inflate_covariance) {
-    const double r_inflation =
-        inflate_covariance ? std::max(decision.r_inflation, decision.lambda / decision.threshold)
-                           : decision.r_inflation;
-    decision.r_inflation = r_inflation;
-    prepared = clones_.prepare(jacobian, r_inflation * noise);
+    decision.r_inflation = std::max(decision.r_inflation, decision.lambda / decision.threshold);
+    prepared = clones_.prepare(jacobian, decision.r_inflation * noise);
     llt.compute(prepared.s);
     if (llt.info() != Eigen::Success) {
       decision.reason = DecisionReason::kRejectedNumerical;

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace ins_ndt_fdie {
 
@@ -90,11 +91,12 @@ void TimeOrderingBuffer::dropHeld() {
 void TimeOrderingBuffer::accept(SensorMessage msg, Time t) {
   last_stamp_by_stream_[msg.stream] = t;
   newest_ = std::max(newest_, t);
-  queue_.emplace(t, std::move(msg));
+  auto key = std::make_pair(t, msg.stream);  // stream stamps strictly increase: keys are unique
+  queue_.emplace(std::move(key), std::move(msg));
 }
 
 std::optional<SensorMessage> TimeOrderingBuffer::popReady() {
-  if (queue_.empty() || queue_.begin()->first > newest_ - window_s_) return std::nullopt;
+  if (queue_.empty() || queue_.begin()->first.first > newest_ - window_s_) return std::nullopt;
   return popAny();
 }
 
@@ -102,7 +104,7 @@ std::optional<SensorMessage> TimeOrderingBuffer::popAny() {
   if (queue_.empty()) releaseHeld();  // the end of input: nothing contradicted the held run
   if (queue_.empty()) return std::nullopt;
   auto it = queue_.begin();
-  last_popped_ = it->first;
+  last_popped_ = it->first.first;
   SensorMessage msg = std::move(it->second);
   queue_.erase(it);
   stats_->countAccepted(msg.stream);

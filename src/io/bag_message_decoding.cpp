@@ -1,12 +1,8 @@
 /** @brief One bag message of a sensor role -> the source's buffer, or a counted skip. */
 #include "bag_message_decoding.h"
 
-#include "pointcloud2_decoding.h"
 #include "ros_message_bounds.h"
-#include "ros_message_decoding.h"
-
-#include <geometry_msgs/TwistStamped.h>
-#include <geometry_msgs/TwistWithCovarianceStamped.h>
+#include "sensor_msg_decoding.h"
 
 #include <boost/make_shared.hpp>
 
@@ -57,46 +53,30 @@ boost::shared_ptr<T> instantiateOrSkip(const RawBagMessage& m, InputStats& stats
 void decodeBagMessage(const std::string& role, const RawBagMessage& m, TimeOrderingBuffer& buffer,
                       InputStats& stats) {
   const std::string& topic = m.topic;
-  const std::string& type = m.datatype;
   if (role == "imu") {
     if (auto msg = instantiateOrSkip<sensor_msgs::Imu>(m, stats))
       buffer.push({topic, decodeImu(*msg)});
   } else if (role == "gnss_fix") {
     auto msg = instantiateOrSkip<sensor_msgs::NavSatFix>(m, stats);
     if (!msg) return;
-    const GnssFix fix = decodeFix(*msg);
-    if (!fix.isValid()) return stats.countSkip(topic, skip_reason::kNoFixStatus);
-    buffer.push({topic, fix});
+    if (auto fix = decodeFix(*msg, topic, stats)) buffer.push({topic, *fix});
   } else if (role == "gnss_velocity" || role == "wheel_speed") {
     GnssVelocity v;
-    Time t;
-    if (type == "geometry_msgs/TwistWithCovarianceStamped") {
+    if (m.datatype == "geometry_msgs/TwistWithCovarianceStamped") {
       auto msg = instantiateOrSkip<geometry_msgs::TwistWithCovarianceStamped>(m, stats);
       if (!msg) return;
-      v = decodeVelocity(msg->twist.twist, msg->twist.covariance.data());
-      t = msg->header.stamp.toSec();
+      v = decodeVelocity(*msg);
     } else {
       auto msg = instantiateOrSkip<geometry_msgs::TwistStamped>(m, stats);
       if (!msg) return;
-      v = decodeVelocity(msg->twist, nullptr);
-      t = msg->header.stamp.toSec();
+      v = decodeVelocity(*msg);
     }
-    v.t = t;
     if (role == "gnss_velocity") return buffer.push({topic, v});
-    WheelSpeed w;
-    w.t = t;
-    w.speed_mps = v.velocity_enu_mps.x();  // linear.x = forward speed
-    buffer.push({topic, w});
+    buffer.push({topic, wheelSpeedFrom(v)});
   } else if (role == "lidar") {
     auto msg = instantiateOrSkip<sensor_msgs::PointCloud2>(m, stats);
     if (!msg) return;
-    PointCloud2Decoding d = decodePointCloud2(*msg);
-    if (!d.error.empty()) return stats.countSkip(topic, skip_reason::kUndecodableScan);
-    if (d.non_finite_points)
-      stats.countSkip(topic, skip_reason::kNonFinitePoint, d.non_finite_points);
-    if (!d.has_time_field) stats.countSkip(topic, skip_reason::kNoPointTime);
-    if (d.scan.points.empty()) return stats.countSkip(topic, skip_reason::kEmptyScan);
-    buffer.push({topic, std::make_shared<const LidarScan>(std::move(d.scan))});
+    if (auto scan = decodeScan(*msg, topic, stats)) buffer.push({topic, std::move(scan)});
   }
 }
 

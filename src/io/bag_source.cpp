@@ -4,10 +4,10 @@
 #include "bag_chunk_scanner.h"
 #include "bag_file_check.h"
 #include "bag_message_decoding.h"
+#include "sensor_msg_decoding.h"
 
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
-#include <tf2_msgs/TFMessage.h>
 
 #include <algorithm>
 #include <cmath>
@@ -47,15 +47,7 @@ std::vector<StaticTransform> readStaticTransforms(rosbag::Bag& bag) {
       continue;  // a message of another type on /tf_static: its transforms are unknown
     }
     if (!message) continue;
-    for (const auto& t : message->transforms) {
-      StaticTransform s;
-      s.parent = t.header.frame_id, s.child = t.child_frame_id;
-      const auto& r = t.transform.rotation;
-      s.parent_from_child.linear() = Eigen::Quaterniond(r.w, r.x, r.y, r.z).normalized().toRotationMatrix();
-      s.parent_from_child.translation() = Eigen::Vector3d(
-          t.transform.translation.x, t.transform.translation.y, t.transform.translation.z);
-      out.push_back(s);
-    }
+    for (const StaticTransform& t : decodeStaticTransforms(*message)) out.push_back(t);
   }
   return out;
 }
