@@ -8,6 +8,17 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
+# Sanitizer and fuzzing builds (scripts/fuzz; the normal build has neither).
+option(INS_NDT_FDIE_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(INS_NDT_FDIE_FUZZ "Build the libFuzzer harnesses fuzz_* (clang; implies the sanitizers)" OFF)
+if(INS_NDT_FDIE_SANITIZE OR INS_NDT_FDIE_FUZZ)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(INS_NDT_FDIE_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 # ---------------------------------------------------------------------------------------------
 # Dependencies
 # ---------------------------------------------------------------------------------------------
@@ -69,6 +80,7 @@ add_library(ins_ndt_fdie_core SHARED
   src/core/plugin_base.cpp
   src/core/plugin_loader.cpp
   src/core/sensor_source.cpp
+  src/core/time_ordering_buffer.cpp
   src/core/trajectory.cpp
   src/core/types.cpp)
 target_include_directories(ins_ndt_fdie_core PUBLIC include ${EIGEN3_INCLUDE_DIR}
@@ -83,16 +95,22 @@ target_compile_definitions(ins_ndt_fdie_core PRIVATE
 # Data sources: rosbag (storage API only, no master) and MRPT rawlog
 # ---------------------------------------------------------------------------------------------
 add_library(ins_ndt_fdie_io SHARED
+  src/io/bag_chunk_scanner.cpp
+  src/io/bag_fault_injection.cpp
+  src/io/bag_file_check.cpp
+  src/io/bag_fault_spec.cpp
+  src/io/bag_message_decoding.cpp
   src/io/bag_source.cpp
   src/io/bag_writer.cpp
   src/io/pcd_file.cpp
   src/io/pointcloud2_decoding.cpp
   src/io/rawlog_source.cpp
+  src/io/ros_message_bounds.cpp
   src/io/sensor_msg_decoding.cpp
   src/io/velodyne_decoding.cpp)
 target_include_directories(ins_ndt_fdie_io PUBLIC include PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(ins_ndt_fdie_io PUBLIC ins_ndt_fdie_core
-  PRIVATE mrpt::obs mrpt::io mrpt::serialization mrpt::poses ${catkin_LIBRARIES})
+  PRIVATE mrpt::obs mrpt::io mrpt::serialization mrpt::poses ${catkin_LIBRARIES} bz2)
 
 # ---------------------------------------------------------------------------------------------
 # Scenario simulator: procedural world, route, VLP-16 ray casting (ROS-free)
@@ -262,7 +280,8 @@ add_executable(ins_ndt_fdie
   src/apps/params_command.cpp
   src/apps/bench_command.cpp
   src/apps/run_command.cpp
-  src/apps/sim_command.cpp)
+  src/apps/sim_command.cpp
+  src/apps/inject_command.cpp)
 target_link_libraries(ins_ndt_fdie PRIVATE ins_ndt_fdie_core ins_ndt_fdie_io ins_ndt_fdie_sim
   ${OCTOMAP_LIBRARIES})
 target_include_directories(ins_ndt_fdie PRIVATE ${OCTOMAP_INCLUDE_DIRS})
@@ -308,6 +327,10 @@ ins_ndt_fdie_bench(fdie bench/fdie_bench.cpp bench/fdie_bench_stats.cpp bench/fd
 target_link_libraries(ins_ndt_fdie_bench_fdie PRIVATE ins_ndt_fdie_sim ins_ndt_fdie_ins)
 add_dependencies(ins_ndt_fdie_bench_fdie ins_ndt_fdie_ndt_matcher ins_ndt_fdie_ins_gnss_filter
   ins_ndt_fdie_fdie_arbitrator)
+# The fault matrix (bench faults) is a Python driver of sim, inject, run and their outputs.
+get_filename_component(FAULT_MATRIX_SOURCE_DIR ${PROJECT_SOURCE_DIR} REALPATH)
+configure_file(bench/fault_matrix.py
+  ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}/ins_ndt_fdie_bench_faults @ONLY)
 install(DIRECTORY include/ins_ndt_fdie/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY launch_cfg maps DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
@@ -329,6 +352,8 @@ if(CATKIN_ENABLE_TESTING)
     test/unit/test_odometry_drift.cpp
     test/unit/test_pose_timeline.cpp
     test/unit/test_sensor_source.cpp
+    test/unit/test_stamp_jumps.cpp
+    test/unit/test_config_malformed.cpp
     test/unit/test_trajectory.cpp)
   target_link_libraries(test_core ins_ndt_fdie_core gtest_main)
   target_compile_definitions(test_core PRIVATE ${test_definitions})
@@ -341,7 +366,8 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_plugin_kernel PRIVATE ${test_definitions})
   add_dependencies(test_plugin_kernel ins_ndt_fdie_gnss_only)
 
-  catkin_add_gtest(test_io test/unit/test_bag_source.cpp test/unit/test_rawlog_source.cpp)
+  catkin_add_gtest(test_io test/unit/test_bag_source.cpp test/unit/test_rawlog_source.cpp
+    test/unit/test_bag_bad_messages.cpp test/unit/test_bag_fault_injection.cpp)
   target_include_directories(test_io PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_io ins_ndt_fdie_io ${catkin_LIBRARIES} mrpt::obs gtest_main)
   target_compile_definitions(test_io PRIVATE ${test_definitions})
@@ -421,3 +447,5 @@ if(CATKIN_ENABLE_TESTING)
     COMMAND "${PROJECT_SOURCE_DIR}/test/python/run_checks ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-python_checks.xml ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}/ins_ndt_fdie"
     DEPENDENCIES ins_ndt_fdie ins_ndt_fdie_gnss_only)
 endif()
+
+include(fuzz/fuzz.cmake)

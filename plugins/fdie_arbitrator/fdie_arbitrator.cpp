@@ -152,7 +152,7 @@ HealthReport FdieArbitrator::health() const {
   h.values["chose_none"] = std::to_string(chose_none_);
   h.values["scans_without_nav_state"] = std::to_string(no_state_);
   h.values["integrity_alerts"] = std::to_string(integrity_alerts_);
-  h.values["out_of_order_nav_states"] = std::to_string(out_of_order_states_);
+  h.values["nav_states_out_of_order"] = std::to_string(out_of_order_states_);
   for (const auto& [reason, count] : reasons_) h.values["reason." + reason] = std::to_string(count);
   if (last_) {
     h.values["last_test_statistic"] = std::to_string(last_->test_statistic);

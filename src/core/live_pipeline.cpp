@@ -9,7 +9,8 @@ LivePipeline::LivePipeline(PipelineConfig config, std::string output_dir, double
     : config_(std::move(config)),
       output_dir_(std::move(output_dir)),
       time_jump_reset_s_(time_jump_reset_s),
-      buffer_(std::make_unique<TimeOrderingBuffer>(config_.topics.reorder_window_s, &stats_)) {}
+      buffer_(std::make_unique<TimeOrderingBuffer>(config_.topics.reorder_window_s, &stats_,
+                                                   config_.topics.max_stamp_jump_s)) {}
 
 LivePipeline::~LivePipeline() = default;
 
@@ -21,7 +22,8 @@ void LivePipeline::restart() {
   ++restarts_;
   pipeline_.reset();
   stats_ = InputStats();
-  buffer_ = std::make_unique<TimeOrderingBuffer>(config_.topics.reorder_window_s, &stats_);
+  buffer_ = std::make_unique<TimeOrderingBuffer>(config_.topics.reorder_window_s, &stats_,
+                                                 config_.topics.max_stamp_jump_s);
   last_delivered_ = -1e300;
   finished_ = false;
 }

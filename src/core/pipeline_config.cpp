@@ -36,7 +36,7 @@ std::string optionalText(const yaml& node, const std::string& key, const std::st
 
 TopicMap parseInputs(const yaml& node, const std::string& where) {
   TopicMap topics;
-  requireKnownKeys(node, {"topics", "required", "reorder_window_s"}, where);
+  requireKnownKeys(node, {"topics", "required", "reorder_window_s", "max_stamp_jump_s"}, where);
   if (node.has("topics")) {
     requireKnownKeys(node["topics"], TopicMap::knownRoles(), where + ".topics");
     for (const auto& [role, topic] : node["topics"].asMap())
@@ -54,6 +54,7 @@ TopicMap parseInputs(const yaml& node, const std::string& where) {
   }
   ParamLoader loader(node, where);  // keys were checked above; only the number is read here
   loader.number("reorder_window_s", topics.reorder_window_s, 0.0, 60.0);
+  loader.number("max_stamp_jump_s", topics.max_stamp_jump_s, 0.01, 3600.0);
   return topics;
 }
 
@@ -129,11 +130,35 @@ void connectGraph(std::vector<PluginSpec>& plugins, const std::vector<bool>& obs
 
 }  // namespace
 
+namespace {
+
+/** The "Message:" line of an MRPT exception's text (the whole text when it has none). */
+std::string mrptMessage(const std::string& what) {
+  const size_t at = what.find("Message:");
+  if (at == std::string::npos) return what;
+  const size_t begin = what.find_first_not_of(' ', at + 8);
+  return what.substr(begin, what.find('\n', begin) - begin);
+}
+
+}  // namespace
+
+static PipelineConfig parsePipeline(const yaml& y, const std::string& path);
+
 PipelineConfig PipelineConfig::fromFile(const std::string& path) {
   return fromYaml(loadYamlFile(path), path);
 }
 
 PipelineConfig PipelineConfig::fromYaml(const yaml& y, const std::string& path) {
+  try {
+    return parsePipeline(y, path);
+  } catch (const std::logic_error& e) {
+    // MRPT's yaml reports a value of the wrong shape (a map where a text is expected) as a
+    // logic_error: a configuration error like any other.
+    throw ConfigError(path + ": a value has the wrong form: " + mrptMessage(e.what()));
+  }
+}
+
+static PipelineConfig parsePipeline(const yaml& y, const std::string& path) {
   PipelineConfig c;
   c.path = path;
   const fs::path config_dir = fs::path(path).parent_path();

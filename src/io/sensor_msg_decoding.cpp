@@ -52,7 +52,7 @@ std::optional<GnssFix> decodeFix(const sensor_msgs::NavSatFix& m, const std::str
   f.covariance_known = m.position_covariance_type != sensor_msgs::NavSatFix::COVARIANCE_TYPE_UNKNOWN;
   for (int i = 0; i < 9; ++i) f.covariance_enu_m2(i / 3, i % 3) = m.position_covariance[i];
   if (!f.isValid()) {
-    stats.countSkip(stream, "no_fix_status");
+    stats.countSkip(stream, skip_reason::kNoFixStatus);
     return std::nullopt;
   }
   return f;
@@ -81,13 +81,14 @@ std::shared_ptr<const LidarScan> decodeScan(const sensor_msgs::PointCloud2& m,
                                             const std::string& stream, InputStats& stats) {
   PointCloud2Decoding d = decodePointCloud2(m);
   if (!d.error.empty()) {
-    stats.countSkip(stream, "undecodable_cloud");
+    stats.countSkip(stream, skip_reason::kUndecodableScan);
     return nullptr;
   }
-  if (d.non_finite_points) stats.countSkip(stream, "non_finite_points", d.non_finite_points);
-  if (!d.has_time_field) stats.countSkip(stream, "no_point_time");
+  if (d.non_finite_points)
+    stats.countSkip(stream, skip_reason::kNonFinitePoint, d.non_finite_points);
+  if (!d.has_time_field) stats.countSkip(stream, skip_reason::kNoPointTime);
   if (d.scan.points.empty()) {
-    stats.countSkip(stream, "empty_cloud");
+    stats.countSkip(stream, skip_reason::kEmptyScan);
     return nullptr;
   }
   return std::make_shared<const LidarScan>(std::move(d.scan));

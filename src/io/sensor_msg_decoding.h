@@ -32,7 +32,7 @@ GnssVelocity decodeVelocity(const geometry_msgs::TwistStamped& m);
 WheelSpeed wheelSpeedFrom(const GnssVelocity& twist);
 /**
  * The scan of a Velodyne-driver cloud, or nullptr for an undecodable or empty cloud; the
- * skips (undecodable_cloud, empty_cloud, non_finite_points, no_point_time) are counted.
+ * skips (undecodable_scan, empty_scan, non_finite_point, no_point_time) are counted.
  */
 std::shared_ptr<const LidarScan> decodeScan(const sensor_msgs::PointCloud2& m,
                                             const std::string& stream, InputStats& stats);

@@ -89,7 +89,7 @@ class BadInput(unittest.TestCase):
         values = self.inputs[1]
         print(values)
         for key in ["skipped /imu/data: non_finite", "skipped /imu/data: stamp_backwards",
-                    "skipped /velodyne_points: empty_cloud",
+                    "skipped /velodyne_points: empty_scan",
                     "skipped /velodyne_points: no_point_time"]:
             self.assertEqual(values.get(key), "1", key)
         self.assertEqual(values.get("skipped /gnss/fix: no_fix_status"), "8")

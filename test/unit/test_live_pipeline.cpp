@@ -172,12 +172,12 @@ TEST(InputHealth, SilentRequiredTopicIsAnErrorAndSkipsAWarning) {
   EXPECT_NE(silent.reason.find("no messages on /points (lidar, required)"), std::string::npos)
       << silent.reason;
   EXPECT_EQ(health.newSkip(ordering), "");
-  health.decodeStats().countSkip("/points", "empty_cloud");
-  EXPECT_EQ(health.newSkip(ordering), "/points: empty_cloud");
+  health.decodeStats().countSkip("/points", "empty_scan");
+  EXPECT_EQ(health.newSkip(ordering), "/points: empty_scan");
   EXPECT_EQ(health.newSkip(ordering), "") << "reported once";
   ordering.countSkip("/imu", "stamp_backwards");
   EXPECT_EQ(health.newSkip(ordering), "/imu: stamp_backwards");
   const HealthReport skipped = health.report(ordering);
-  EXPECT_EQ(skipped.values.at("skipped /points: empty_cloud"), "1");
+  EXPECT_EQ(skipped.values.at("skipped /points: empty_scan"), "1");
   EXPECT_EQ(skipped.values.at("received /imu"), "2");
 }
