@@ -246,6 +246,7 @@ target_link_libraries(ins_ndt_fdie_dynamic_map PRIVATE ins_ndt_fdie_map)
 add_library(ins_ndt_fdie_ros_conversions SHARED
   src/ros/conversions.cpp
   src/ros/conversions_fdie.cpp
+  src/ros/conversions_scan_match.cpp
   src/ros/octomap_conversions.cpp)
 target_include_directories(ins_ndt_fdie_ros_conversions PUBLIC ${catkin_INCLUDE_DIRS}
   ${CATKIN_DEVEL_PREFIX}/include ${OCTOMAP_INCLUDE_DIRS})

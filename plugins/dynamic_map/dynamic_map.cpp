@@ -18,14 +18,6 @@ IMPLEMENTS_MRPT_OBJECT(DynamicMap, PluginBase, ins_ndt_fdie)
 
 namespace {
 
-double sweepEnd(const LidarScan& scan) {
-  float max_dt = 0.f;
-  if (scan.has_point_time)
-    for (const LidarPoint& p : scan.points)
-      if (std::isfinite(p.time_offset_s)) max_dt = std::max(max_dt, p.time_offset_s);
-  return scan.t + max_dt;
-}
-
 double millisecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
       .count();

@@ -17,13 +17,6 @@ IMPLEMENTS_MRPT_OBJECT(NdtMatcher, PluginBase, ins_ndt_fdie)
 
 namespace {
 
-double sweepEnd(const LidarScan& scan) {
-  float max_dt = 0.f;
-  if (scan.has_point_time)
-    for (const LidarPoint& p : scan.points) max_dt = std::max(max_dt, p.time_offset_s);
-  return scan.t + max_dt;
-}
-
 /** Process CPU time [ms]: unlike wall time, barely affected by other jobs on the machine. */
 double cpuMilliseconds() {
   timespec t{};

@@ -104,4 +104,12 @@ SensorPoseAt constantVelocityPoseAt(Time t0, const Eigen::Isometry3d& pose0, Tim
   };
 }
 
+Time sweepEnd(const LidarScan& scan) {
+  float max_dt = 0.f;
+  if (scan.has_point_time)
+    for (const LidarPoint& p : scan.points)
+      if (std::isfinite(p.time_offset_s)) max_dt = std::max(max_dt, p.time_offset_s);
+  return scan.t + max_dt;
+}
+
 }  // namespace ins_ndt_fdie

@@ -87,6 +87,9 @@ Eigen::Isometry3d mountingTransform(const std::vector<double>& lever_arm_m,
 /** Points of a LidarScan as float xyz (no motion correction). */
 PointCloudXYZ scanPoints(const LidarScan& scan);
 
+/** The time of the sweep's last point (its start when the scan has no per-point time). */
+Time sweepEnd(const LidarScan& scan);
+
 /** Constant-velocity model from two timed poses, usable as SensorPoseAt. */
 SensorPoseAt constantVelocityPoseAt(Time t0, const Eigen::Isometry3d& pose0, Time t1,
                                     const Eigen::Isometry3d& pose1);
