@@ -1,6 +1,8 @@
 /** @brief DynamicMap plugin: scans georeferenced at the followed solution into the local and drive maps. */
 #include "dynamic_map.h"
 
+#include <ins_ndt_fdie/log_throttle.h>
+#include <ins_ndt_fdie/stopwatch.h>
 #include <ins_ndt_fdie/config.h>
 
 #include "scan_preprocessing.h"
@@ -18,22 +20,11 @@ IMPLEMENTS_MRPT_OBJECT(DynamicMap, PluginBase, ins_ndt_fdie)
 
 namespace {
 
-double millisecondsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-      .count();
-}
-
 /** CPU time of the calling thread [ms]: barely affected by other jobs on the machine. */
 double threadCpuMilliseconds() {
   timespec t{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
   return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
-}
-
-/** 1, 10, 100, ...: how often a repeated warning is worth a log line. */
-bool isPowerOfTen(size_t n) {
-  while (n >= 10 && n % 10 == 0) n /= 10;
-  return n == 1;
 }
 
 }  // namespace

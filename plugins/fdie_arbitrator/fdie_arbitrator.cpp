@@ -1,6 +1,7 @@
 /** @brief FdieArbitrator plugin: per scan, the FDE's choice of INS/GNSS or NDT (paper §2.4.2). */
 #include "fdie_arbitrator.h"
 
+#include <ins_ndt_fdie/log_throttle.h>
 #include <ins_ndt_fdie/config.h>
 
 #include <cmath>
@@ -44,12 +45,6 @@ void FdieArbitrator::initialize(const mrpt::containers::yaml& params,
 }
 
 namespace {
-/** 1, 10, 100, ...: how often a repeated warning is worth a log line. */
-bool isPowerOfTen(size_t n) {
-  while (n >= 10 && n % 10 == 0) n /= 10;
-  return n == 1;
-}
-
 double horizontalStd(const Eigen::Matrix3d& c) {
   return std::sqrt(std::max(c.topLeftCorner<2, 2>().trace(), 0.0));
 }

@@ -1,6 +1,8 @@
 /** @brief NdtMatcher plugin implementation: the per-scan pipeline of paper §2.3. */
 #include "ndt_matcher.h"
 
+#include <ins_ndt_fdie/log_throttle.h>
+#include <ins_ndt_fdie/stopwatch.h>
 #include <ins_ndt_fdie/config.h>
 
 #include "voxel_filter.h"
@@ -43,11 +45,6 @@ PointCloudXYZ filterByClass(const PointCloudXYZ& points, double ground_leaf_m,
   return result;
 }
 
-double millisecondsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-      .count();
-}
-
 const char* kCsvHeader =
     "time_s,matched,converged,reason,used_idm,selection_reason,cluster_count,along_track_share,"
     "score,nvtl,overlap_ratio,min_hessian_eigenvalue,iterations,points_in,points_used,"
@@ -62,12 +59,6 @@ std::string csvQuoted(const std::string& text) {
   std::string out = "\"";
   for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
   return out + "\"";
-}
-
-/** 1, 10, 100, ...: how often a repeated warning is worth a log line. */
-bool isPowerOfTen(size_t n) {
-  while (n >= 10 && n % 10 == 0) n /= 10;
-  return n == 1;
 }
 
 }  // namespace
