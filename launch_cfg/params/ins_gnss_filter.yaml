@@ -29,6 +29,7 @@ filter:
   gnss_default_vertical_sigma_m: 4
   gnss_min_sigma_m: 0.02
   gnss_noise_scale_adaptive: false
+  gnss_noise_scale_learn_from: all
   gnss_noise_scale_max: 10000
   gnss_noise_scale_min_epochs: 5
   gnss_noise_scale_window_epochs: 30

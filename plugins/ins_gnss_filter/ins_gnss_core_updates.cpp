@@ -304,8 +304,14 @@ void InsGnssCore::fuseWithNoiseScale(Measurement m, Time t, bool gate_this_kind,
   // innovation is INS error, not receiver noise, and must not inflate the receiver's R. While
   // the vehicle stands, the antenna's multipath error is frozen and the filter sits on it:
   // the innovations are ~0 whatever the receiver's real error, so they would deflate R.
-  if (decision.reason != DecisionReason::kReadmittedAfterLockout && !was_stationary_)
+  if (decision.reason == DecisionReason::kReadmittedAfterLockout || was_stationary_) return;
+  if (params_.gnss_noise_scale.learn_from == "all") {
     estimator.add(m.innovation, predicted_hpht, reported_r);
+  } else if (decision.reason == DecisionReason::kAccepted) {
+    estimator.add(m.innovation, predicted_hpht, reported_r, params_.gate.probability);
+  } else if (decision.reason == DecisionReason::kAcceptedUngated) {
+    estimator.add(m.innovation, predicted_hpht, reported_r);
+  }
 }
 
 UpdateDecision InsGnssCore::fuse(const Measurement& m, Time t, bool gate_this_kind,

@@ -153,6 +153,7 @@ struct InsGnssParams {
     v.integer("gnss_noise_scale_window_epochs", gnss_noise_scale.window_epochs, 1, 100000);
     v.integer("gnss_noise_scale_min_epochs", gnss_noise_scale.min_epochs, 1, 100000);
     v.number("gnss_noise_scale_max", gnss_noise_scale.max_scale, 1.0, 1e8);
+    v.choice("gnss_noise_scale_learn_from", gnss_noise_scale.learn_from, {"all", "gate_passed"});
     v.vector("imu_mounting_rpy_deg", imu_mounting_rpy_deg, 3);
     v.number("imu_mounting_sigma_deg", imu_mounting_sigma_deg, 0.0, 20.0);
     v.vector("lever_arm_imu_to_rear_axle_m", lever_arm_imu_to_rear_axle_m, 3);

@@ -20,8 +20,9 @@ void NoiseScaleEstimator::reset() {
 
 void NoiseScaleEstimator::add(const Measurement::Vector& innovation,
                               const Measurement::Noise& predicted_hpht,
-                              const Measurement::Noise& reported_r) {
+                              const Measurement::Noise& reported_r, double gate_probability) {
   if (!innovation.allFinite() || !predicted_hpht.allFinite() || !reported_r.allFinite()) return;
+  gate_probability_ = std::clamp(gate_probability, 1e-6, 1.0);
   if (!window_.empty() && window_.front().innovation.size() != innovation.size()) window_.clear();
   window_.push_back({innovation, predicted_hpht, reported_r});
   while (static_cast<int>(window_.size()) > params_.window_epochs) window_.pop_front();
@@ -44,7 +45,9 @@ double NoiseScaleEstimator::medianNis(double s) const {
 }
 
 double NoiseScaleEstimator::solve() const {
-  const double target = chi2Quantile(0.5, static_cast<int>(window_.front().innovation.size()));
+  // The median of chi² truncated at the gate's quantile p is chi²'s quantile at p / 2.
+  const double target =
+      chi2Quantile(0.5 * gate_probability_, static_cast<int>(window_.front().innovation.size()));
   if (medianNis(1.0) <= target) return 1.0;  // never more confident than the receiver says
   if (medianNis(params_.max_scale) >= target) return params_.max_scale;
   double low = 0.0, high = std::log(params_.max_scale);  // bracket in log s

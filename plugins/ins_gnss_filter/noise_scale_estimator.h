@@ -4,6 +4,7 @@
 #include "error_state_ekf.h"
 
 #include <deque>
+#include <string>
 
 namespace ins_ndt_fdie::ins {
 
@@ -11,6 +12,10 @@ struct NoiseScaleParams {
   int window_epochs = 30;  ///< innovations kept (the most recent)
   int min_epochs = 5;      ///< fewer: scale 1 (the reported covariance as it is)
   double max_scale = 1e4;  ///< bound of the variance scale (100x in sigma)
+  /** "all": every innovation is an epoch; "gate_passed": only those the chi² test let through
+   *  (a run of NLOS fixes then cannot inflate R into admitting itself); the target median is
+   *  then that of chi² truncated at the gate. */
+  std::string learn_from = "all";
 };
 
 /**
@@ -28,9 +33,11 @@ class NoiseScaleEstimator {
  public:
   explicit NoiseScaleEstimator(const NoiseScaleParams& params = {});
 
-  /** Adds one epoch: its innovation, predicted H P H^T and reported R (same dimension). */
+  /** Adds one epoch: its innovation, predicted H P H^T and reported R (same dimension).
+   *  gate_probability: the chi² probability of the test the epoch passed (1: not tested);
+   *  the window's NIS then follow chi² truncated there. */
   void add(const Measurement::Vector& innovation, const Measurement::Noise& predicted_hpht,
-           const Measurement::Noise& reported_r);
+           const Measurement::Noise& reported_r, double gate_probability = 1.0);
   /** The current variance scale (1 with fewer than min_epochs epochs). */
   double scale() const { return scale_; }
   size_t epochs() const { return window_.size(); }
@@ -48,6 +55,7 @@ class NoiseScaleEstimator {
   NoiseScaleParams params_;
   std::deque<Epoch> window_;
   double scale_ = 1.0;
+  double gate_probability_ = 1.0;
 };
 
 }  // namespace ins_ndt_fdie::ins

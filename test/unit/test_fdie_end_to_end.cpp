@@ -1,4 +1,5 @@
-/** @brief The paper's Table 6 row end to end on the smoke drive, against INS/GNSS+FI. */
+/** @brief End to end against INS/GNSS+FI: the Table 6 row (smoke drive), the LiDAR-aided EKF (loop). */
+#include "../../src/sim/scenario.h"
 #include "../../src/sim/sim_source.h"
 #include "test_paths.h"
 
@@ -49,6 +50,34 @@ TEST(FdieEndToEnd, TheTable6RowIsNotWorseThanInsGnssFiOnTheSmokeDrive) {
                 std::stoi(arbitrator.values.at("chose_none")) +
                 std::stoi(arbitrator.values.at("scans_without_nav_state")),
             scans);
+}
+
+/**
+ * The LiDAR-aided EKF (ins_gnss_lidar.yaml, the shipped primary) on the first 160 s of the
+ * default loop: open sky, the feature-poor road, an intersection with traffic, a canyon and the
+ * tunnel. The NDT window starts once the prior settles (~25 s after the start), so about 100 s
+ * are aided. The aided filter must be clearly better than INS/GNSS+FI of the same run (which
+ * admits the canyon's NLOS fixes), and its registrations must have been fused.
+ */
+TEST(AidedEkfEndToEnd, TheAidedFilterIsBetterThanInsGnssFiOnTheFirst160sOfTheLoop) {
+  const std::string dir = test::sourceDir() + "/launch_cfg";
+  const PipelineConfig config = PipelineConfig::fromFile(dir + "/pipelines/ins_gnss_lidar.yaml");
+  sim::Scenario scenario = sim::loadScenario(dir + "/scenarios/urban_loop.yaml");
+  scenario.header.duration_s = 160.0;
+  sim::SimSource source(sim::Simulation(scenario), sim::SimSourceOptions::forTopics(config.topics));
+  Pipeline pipeline(config, "", source.staticTransforms());
+  pipeline.run(source, {});
+  ASSERT_TRUE(pipeline.context().datum.isSet());
+  const Trajectory truth = sim::truthReference(source.simulation(), 100.0);
+  const double baseline = rmse2d(pipeline, truth, "ins_gnss_fi");
+  const double aided = rmse2d(pipeline, truth, "ins_gnss_lidar");
+  RecordProperty("ins_gnss_fi_rmse_2d_m", std::to_string(baseline));
+  RecordProperty("ins_gnss_lidar_rmse_2d_m", std::to_string(aided));
+  std::printf("[ measured ] 2D RMSE over 160 s: INS/GNSS+FI %.3f m, LiDAR-aided %.3f m\n", baseline,
+              aided);
+  EXPECT_LT(aided, 0.8 * baseline) << "INS/GNSS+FI " << baseline << " m, aided " << aided;
+  const HealthReport filter = pipeline.plugins().front()->health();
+  EXPECT_GT(std::stoi(filter.values.at("lidar_motions_fused")), 300);
 }
 
 }  // namespace

@@ -763,6 +763,49 @@ TEST(ErrorStateEkfNoiseScaleTest, EachFixStatusLearnsItsOwnScale) {
   EXPECT_LT(max_single_scale, 4.0);
 }
 
+/** A 20 s NLOS street (every fix 15 m east) after 60 s of good fixes, per learn_from. */
+class NoiseScaleLearnFromTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(NoiseScaleLearnFromTest, ARunOfNlosFixesIsAdmittedOnlyWhenEveryInnovationIsLearnt) {
+  const sim::SplineTrajectory loop =
+      sim::SplineTrajectory::rectangleLoop(0.0, 300.0, 150.0, 10.0, 2);
+  SimulatedDrive drive = simulateLoop(85.0, 5, 10.0, nominalGnss(), loop);
+  const auto nlos = [](Time t) { return t >= 60.0 && t < 80.0; };
+  for (sim::GnssEpoch& e : drive.gnss)
+    if (nlos(e.fix.t))
+      e.fix.longitude_deg += 15.0 / (111.32e3 * std::cos(kDatum.latitude_deg * M_PI / 180.0));
+  ins::InsGnssParams params = tacticalParams();
+  params.gnss_noise_scale_adaptive = true;
+  params.gnss_position_test = "horizontal_vertical";
+  params.gnss_noise_scale.learn_from = GetParam();
+  params.gate.lockout_min_duration_s = 60.0;  // the estimator alone decides (no guard)
+  ins::InsGnssCore core(params);
+  core.setDatum(kDatum);
+  core.initializeFromReference(loop.at(0.0).navState());
+  double max_error_m = 0.0;
+  feedInOrder(core, drive.imu, drive.gnss, true, [&](const ImuSample& sample) {
+    if (sample.t < 60.0 || sample.t >= 80.0 || std::fmod(sample.t, 1.0) > 0.005) return;
+    const std::optional<NavState> nav = core.navState();
+    if (!nav) return;
+    const Eigen::Vector3d error = nav->position_enu_m - loop.at(nav->t).position_enu_m;
+    max_error_m = std::max(max_error_m, error.head<2>().norm());
+  });
+  int nlos_accepted = 0;
+  for (const ins::UpdateDecision& d : core.decisions())
+    if (d.kind == ins::UpdateKind::kGnssHorizontal && nlos(d.t) && d.accepted) ++nlos_accepted;
+  std::printf("[ measured ] learn_from %s: %d of 200 NLOS fixes fused, largest 2D error %.2f m\n",
+              GetParam().c_str(), nlos_accepted, max_error_m);
+  if (GetParam() == "gate_passed") {
+    EXPECT_EQ(nlos_accepted, 0);
+    EXPECT_LT(max_error_m, 1.0);
+  } else {  // the median over 3 s of NLOS innovations makes R as large as the jump
+    EXPECT_GT(nlos_accepted, 100);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(LearnFrom, NoiseScaleLearnFromTest,
+                         ::testing::Values("all", "gate_passed"));
+
 TEST(ErrorStateEkfBadInputTest, HorizontalVerticalTestKeepsTheHorizontalOfAHeightOutlier) {
   const sim::SplineTrajectory loop =
       sim::SplineTrajectory::rectangleLoop(0.0, 300.0, 150.0, 10.0, 2);
