@@ -138,6 +138,8 @@ RunStats runOne(const std::string& pipeline_path, const std::string& scenario_pa
     for (const EpochError& epoch : e.epochs) labels.push_back(labelAt(segments, epoch.time_s - t0));
     run.solutions.push_back(solutionStats(e, labels));
     errors[name] = errorsByTime(e);
+    addPositionNees(run.solutions.back(), solutions, errors[name],
+                    [&](double t) { return labelAt(segments, t - t0); });
   }
   // Matchers: their scans with the truth; a matcher's solution is named by its params.
   std::map<std::string, std::vector<TruthScan>> scans_by_solution;

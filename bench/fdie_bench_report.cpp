@@ -1,6 +1,8 @@
 /** @brief `bench fdie` report: aggregates over seeds, Markdown tables and JSON. */
 #include "fdie_bench_report.h"
 
+#include "fdie_bench_nees_report.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -290,6 +292,7 @@ std::string fdieBenchMarkdown(const FdieBenchReport& report) {
     segmentTable(md, runs);
     fdeTables(md, runs);
     matcherTables(md, runs);
+    positionNeesTable(md, runs);
     seedTable(md, runs);
     paperTables(md, runs);
   }
@@ -354,6 +357,14 @@ void runJson(std::ostringstream& j, const RunStats& r) {
     componentJson(j, s.all);
     j << ",\"by_segment\":";
     mapJson(j, s.by_segment, [&](const ComponentStats& c) { componentJson(j, c); });
+    if (s.position_nees.count > 0) {
+      j << ",\"position_nees\":";
+      neesJson(j, s.position_nees);
+      j << ",\"horizontal_nees\":";
+      neesJson(j, s.horizontal_nees);
+      j << ",\"position_nees_by_segment\":";
+      mapJson(j, s.position_nees_by_segment, [&](const NeesStats& n) { neesJson(j, n); });
+    }
     j << "}";
   }
   j << "},\"matchers\":{";

@@ -84,6 +84,30 @@ NeesStats neesOf(const std::vector<double>& values, int dof) {
   return s;
 }
 
+void addPositionNees(SolutionStats& stats, const std::vector<NavSolution>& states,
+                     const std::map<double, Eigen::Vector3d>& position_error_enu,
+                     const std::function<std::string(double)>& segment_at) {
+  std::vector<double> spatial, horizontal;
+  std::map<std::string, std::vector<double>> by_segment;
+  for (const NavSolution& s : states) {
+    const Eigen::Matrix3d c = s.state.covariance.topLeftCorner<3, 3>();
+    if (!(c.diagonal().array() > 0.0).all()) continue;  // unknown
+    const Eigen::Vector3d* e = errorAt(position_error_enu, s.state.t);
+    if (!e) continue;
+    const double v = nees(*e, c);
+    spatial.push_back(v);
+    by_segment[segment_at(s.state.t)].push_back(v);
+    const Eigen::LLT<Eigen::Matrix2d> llt(c.topLeftCorner<2, 2>());
+    horizontal.push_back(llt.info() == Eigen::Success
+                             ? e->head<2>().dot(llt.solve(e->head<2>()))
+                             : std::nan(""));
+  }
+  stats.position_nees = neesOf(spatial, 3);
+  stats.horizontal_nees = neesOf(horizontal, 2);
+  for (const auto& [label, values] : by_segment)
+    stats.position_nees_by_segment[label] = neesOf(values, 3);
+}
+
 MatcherStats matcherStats(const std::string& name, const std::vector<TruthScan>& scans,
                           const std::map<double, Eigen::Vector3d>& position_error_enu) {
   MatcherStats out;

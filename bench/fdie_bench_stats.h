@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 
 #include <array>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -60,6 +61,10 @@ struct SolutionStats {
   std::string name;
   ComponentStats all;
   std::map<std::string, ComponentStats> by_segment;
+  /** The solution's own position covariance against its error (filters publish one):
+   *  3-dof NEES, and the 2-dof NEES of the horizontal block; count 0 when it has none. */
+  NeesStats position_nees, horizontal_nees;
+  std::map<std::string, NeesStats> position_nees_by_segment;
 };
 
 /** Everything measured on one drive by one pipeline. */
@@ -79,6 +84,15 @@ SolutionStats solutionStats(const SolutionEvaluation& evaluation,
 
 /** NEES of covariance (3x3 or 2x2 block) against errors (rows); the 95 % band of its mean. */
 NeesStats neesOf(const std::vector<double>& nees, int dof);
+
+/**
+ * Fills stats' position NEES from the solution's states (NavState::covariance, ENU) and its
+ * errors by epoch time (estimate - truth); states without a known covariance are left out.
+ * segment_at labels an epoch time.
+ */
+void addPositionNees(SolutionStats& stats, const std::vector<NavSolution>& states,
+                     const std::map<double, Eigen::Vector3d>& position_error_enu,
+                     const std::function<std::string(double)>& segment_at);
 
 /**
  * A matcher's scan statistics. `position_error_enu` maps a scan time to its position error
