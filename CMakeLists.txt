@@ -39,6 +39,7 @@ find_package(octomap REQUIRED)
 # Messages (msg/): the plugins' outputs; Octomap.msg has octomap_msgs/Octomap's exact fields.
 add_message_files(FILES NavState.msg ScanMatch.msg IntegrityStatus.msg
   FdieDecision.msg Octomap.msg)
+add_service_files(FILES SaveMap.srv)
 generate_messages(DEPENDENCIES std_msgs geometry_msgs)
 
 catkin_package(
@@ -86,7 +87,7 @@ add_library(ins_ndt_fdie_core SHARED
 target_include_directories(ins_ndt_fdie_core PUBLIC include ${EIGEN3_INCLUDE_DIR}
   ${GeographicLib_INCLUDE_DIRS})
 target_link_libraries(ins_ndt_fdie_core PUBLIC mrpt::core mrpt::rtti mrpt::system
-  mrpt::containers ${GeographicLib_LIBRARIES})
+  mrpt::containers ${GeographicLib_LIBRARIES} PRIVATE ${CMAKE_DL_LIBS})
 target_compile_definitions(ins_ndt_fdie_core PRIVATE
   INS_NDT_FDIE_PLUGIN_DIR_AT_BUILD="${PLUGIN_DIR_AT_BUILD}"
   INS_NDT_FDIE_PLUGIN_DIR_INSTALLED="${PLUGIN_DIR_INSTALLED}")
@@ -247,24 +248,29 @@ add_library(ins_ndt_fdie_ros_conversions SHARED
   src/ros/conversions.cpp
   src/ros/conversions_fdie.cpp
   src/ros/conversions_scan_match.cpp
+  src/ros/map_conversions.cpp
   src/ros/octomap_conversions.cpp)
 target_include_directories(ins_ndt_fdie_ros_conversions PUBLIC ${catkin_INCLUDE_DIRS}
   ${CATKIN_DEVEL_PREFIX}/include ${OCTOMAP_INCLUDE_DIRS})
-target_link_libraries(ins_ndt_fdie_ros_conversions PUBLIC ins_ndt_fdie_core ${catkin_LIBRARIES}
-  ${OCTOMAP_LIBRARIES})
+# ins_ndt_fdie_map: the dynamic map's output types (OctomapBytes, TopView).
+target_link_libraries(ins_ndt_fdie_ros_conversions PUBLIC ins_ndt_fdie_core ins_ndt_fdie_map
+  ${catkin_LIBRARIES} ${OCTOMAP_LIBRARIES})
 add_dependencies(ins_ndt_fdie_ros_conversions ${PROJECT_NAME}_generate_messages_cpp)
 
-# The nodelets (nodelet_plugins.xml): the pipeline host and the trajectory recorder.
+# The nodelets (nodelet_plugins.xml): the pipeline host and the trajectory recorder. The host
+# publishes a DynamicMap's maps through its accessors: it links the map library that the
+# dynamic_map module links (one copy of the class when the module is loaded).
 add_library(ins_ndt_fdie_nodelets SHARED
   src/ros/event_publisher.cpp
   src/ros/input_subscribers.cpp
+  src/ros/map_publisher.cpp
   src/ros/pipeline_nodelet.cpp
   src/ros/trajectory_recorder_nodelet.cpp)
 target_link_libraries(ins_ndt_fdie_nodelets PRIVATE ins_ndt_fdie_ros_conversions ins_ndt_fdie_io
-  ${catkin_LIBRARIES})
+  ins_ndt_fdie_map ${catkin_LIBRARIES})
 # The host loads the plugin modules at run time; build them with it.
 add_dependencies(ins_ndt_fdie_nodelets ins_ndt_fdie_gnss_only ins_ndt_fdie_ins_gnss_filter
-  ins_ndt_fdie_ndt_matcher ins_ndt_fdie_fdie_arbitrator)
+  ins_ndt_fdie_ndt_matcher ins_ndt_fdie_fdie_arbitrator ins_ndt_fdie_dynamic_map)
 install(TARGETS ins_ndt_fdie_ros_conversions ins_ndt_fdie_nodelets
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
@@ -415,7 +421,8 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(test_live_pipeline ins_ndt_fdie_ins_gnss_filter)
 
   # The ROS face: message conversions (no master needed) and the rostests.
-  catkin_add_gtest(test_ros_conversions test/ros/test_conversions.cpp)
+  catkin_add_gtest(test_ros_conversions test/ros/test_conversions.cpp
+    test/ros/test_map_conversions.cpp)
   target_include_directories(test_ros_conversions PRIVATE src/ros)
   target_link_libraries(test_ros_conversions ins_ndt_fdie_ros_conversions gtest_main)
 
@@ -429,6 +436,14 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/rostest/trajectory_equality_aided.test
     DEPENDENCIES ins_ndt_fdie ins_ndt_fdie_nodelets)
   add_rostest(test/rostest/bad_input.test DEPENDENCIES ins_ndt_fdie_nodelets)
+  # The dynamic map's topics and ~save_map; the latched octomap against the simulator's world.
+  add_executable(check_octomap_overlap test/rostest/check_octomap_overlap.cpp)
+  target_include_directories(check_octomap_overlap PRIVATE src/ros src/sim)
+  target_link_libraries(check_octomap_overlap ins_ndt_fdie_ros_conversions ins_ndt_fdie_sim)
+  set_target_properties(check_octomap_overlap PROPERTIES
+    RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
+  add_rostest(test/rostest/map_outputs.test
+    DEPENDENCIES ins_ndt_fdie ins_ndt_fdie_nodelets check_octomap_overlap)
 
   catkin_add_gtest(test_dynamic_map test/unit/test_occupancy_grid.cpp
     test/unit/test_map_quality.cpp test/unit/test_dynamic_map_plugin.cpp)

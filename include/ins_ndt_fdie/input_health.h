@@ -1,6 +1,8 @@
 /**
  * @brief Health of a live host's inputs: messages per stream, skips by stream and reason, and
- * the input topics that never arrived, as a HealthReport (the nodelet's /diagnostics entry).
+ * the input topics that never arrived, inputs in an unexpected frame and inputs whose
+ * extrinsics are not in the static transforms, as a HealthReport (the nodelet's /diagnostics
+ * entry).
  */
 #pragma once
 
@@ -9,6 +11,7 @@
 
 #include <map>
 #include <string>
+#include <vector>
 
 namespace ins_ndt_fdie {
 
@@ -20,6 +23,19 @@ class InputHealth {
   InputStats& decodeStats() { return decode_stats_; }
   /** A message of `stream` with data stamp t (NaN: unknown) arrived, before any check. */
   void received(const std::string& stream, Time t);
+
+  /**
+   * Messages of `stream` must be in `frame` (the frame the plugins' extrinsics are for): others
+   * are counted skips (wrong_frame_id). Unless frame is `base_frame`, the static transform
+   * base_frame <- frame is expected too: messages arriving while it is unknown are counted
+   * (the plugins then use their params' mounting).
+   */
+  void expectFrame(const std::string& stream, const std::string& frame, const std::string& base_frame);
+  /** False (a counted skip) when `stream` expects another frame than frame_id. */
+  bool acceptFrame(const std::string& stream, const std::string& frame_id);
+  void transformsReceived(const std::vector<StaticTransform>& transforms);
+  /** "no tf PARENT <- CHILD for STREAM" while the stream's expected transform is unknown. */
+  std::string missingTransform(const std::string& stream) const;
   /**
    * "stream: reason" of a skip counted since the last call (in decodeStats() or in `ordering`,
    * the pipeline's checks), or "" if there was none.
@@ -38,6 +54,12 @@ class InputHealth {
   std::map<std::string, size_t> received_;
   Time first_ = NAN, newest_ = NAN;
   std::map<std::string, size_t> seen_skips_;
+  struct ExpectedFrame {
+    std::string frame, base_frame;
+    size_t without_transform = 0;  ///< messages arrived while base_frame <- frame was unknown
+  };
+  std::map<std::string, ExpectedFrame> expected_frames_;  ///< by stream
+  std::vector<StaticTransform> transforms_;
 };
 
 }  // namespace ins_ndt_fdie

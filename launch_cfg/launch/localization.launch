@@ -2,7 +2,9 @@
   The localization: a nodelet manager with the pipeline host nodelet, which builds the plugins
   of a pipeline YAML (the offline runner's file) and publishes, under /ins_ndt_fdie:
   odometry/<solution> (and odometry: the primary), fix, datum (latched), nav_state/<source>,
-  scan_match/<source>, tf map -> base_link and /diagnostics.
+  scan_match/<source>, tf map -> odom -> base_link (or map -> base_link with odom_frame:=''),
+  /diagnostics and, for a pipeline with a DynamicMap, octomap_binary, octomap_full,
+  occupied_cells, occupancy_grid (latched) and the ~save_map service.
     roslaunch ins_ndt_fdie localization.launch [pipeline:=P.yaml] [lidar_topic:=/points] ...
   An empty *_topic argument keeps the pipeline's topic.
 -->
@@ -17,6 +19,11 @@
   <arg name="map_frame" default="map"/>
   <arg name="base_frame" default="base_link"/>
   <arg name="publish_tf" default="true"/>
+  <!-- REP-105 tf map -> odom (identity, /tf_static) -> base_link; "" for map -> base_link -->
+  <arg name="odom_frame" default="odom"/>
+  <!-- frame_id the LiDAR clouds must have (the params' lidar_frame: the extrinsics are for it;
+       other clouds are counted skips, a missing tf base_frame <- lidar_frame is reported) -->
+  <arg name="lidar_frame" default="velodyne"/>
   <arg name="manager" default="ins_ndt_fdie_manager"/>
   <arg name="start_manager" default="true"/>
 
@@ -32,6 +39,8 @@
     <param name="map_frame" value="$(arg map_frame)"/>
     <param name="base_frame" value="$(arg base_frame)"/>
     <param name="publish_tf" value="$(arg publish_tf)"/>
+    <param name="odom_frame" value="$(arg odom_frame)"/>
+    <param name="frames/lidar" value="$(arg lidar_frame)"/>
     <param name="topics/imu" value="$(arg imu_topic)"/>
     <param name="topics/gnss_fix" value="$(arg gnss_fix_topic)"/>
     <param name="topics/gnss_velocity" value="$(arg gnss_velocity_topic)"/>

@@ -55,6 +55,8 @@ class DynamicMap : public PluginBase {
   /** The drive map; scans still waiting for the drive solution are inserted first. */
   const OccupancyGrid& driveMap();
   Time newestScanTime() const { return newest_scan_t_; }
+  /** The newest inserted scan, deskewed and cropped, in the map frame (at newestScanTime()). */
+  const std::vector<Eigen::Vector3f>& newestScanInMap() const { return newest_scan_in_map_; }
   /**
    * Writes dir/<stem>.bt/.ot/.pcd/_top.png (drive map) and dir/<stem>_local.bt; returns the
    * paths. Throws std::runtime_error naming the path that could not be written; the maps stay
@@ -97,6 +99,7 @@ class DynamicMap : public PluginBase {
   std::deque<std::shared_ptr<const LidarScan>> pending_;
   std::vector<HeldScan> held_;
   std::vector<MapUpdateTiming> timings_;
+  std::vector<Eigen::Vector3f> newest_scan_in_map_;
   std::deque<Time> local_scan_times_;  ///< of the last max_scans scans in the local map
   Time newest_scan_t_ = 0.0, last_forget_t_ = -1e300;
   size_t peak_local_bytes_ = 0;

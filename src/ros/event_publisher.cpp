@@ -66,13 +66,26 @@ void EventPublisher::onSolution(const NavSolution& s) {
   publishDatumOnce();
   const Datum& datum = pipeline_->context().datum;
   if (datum.isSet()) publish("fix", rc::toNavSatFix(s, datum, options_.frames));
+  if (options_.publish_tf) broadcastTf(s);
+}
+
+void EventPublisher::broadcastTf(const NavSolution& s) {
   const ros::Time stamp = rc::toRosTime(s.state.t);
   // tf needs increasing stamps per frame pair and an attitude; solutions of the past (RTS at
   // the end of data) are not broadcast.
-  if (options_.publish_tf && s.has_attitude && stamp > last_tf_stamp_) {
-    tf_.sendTransform(rc::toTransform(s.state, options_.frames));
-    last_tf_stamp_ = stamp;
+  if (!s.has_attitude || stamp <= last_tf_stamp_) return;
+  last_tf_stamp_ = stamp;
+  if (options_.odom_frame.empty()) return tf_.sendTransform(rc::toTransform(s.state, options_.frames));
+  if (!map_to_odom_sent_) {
+    geometry_msgs::TransformStamped identity;
+    identity.header.stamp = stamp;
+    identity.header.frame_id = options_.frames.map;
+    identity.child_frame_id = options_.odom_frame;
+    identity.transform.rotation.w = 1.0;
+    static_tf_.sendTransform(identity);
+    map_to_odom_sent_ = true;
   }
+  tf_.sendTransform(rc::toTransform(s.state, rc::Frames{options_.odom_frame, options_.frames.body}));
 }
 
 void EventPublisher::publishDatumOnce() {

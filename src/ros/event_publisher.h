@@ -1,8 +1,9 @@
 /**
  * @brief Publishes the plugins' events as ROS messages (REP-103/105): per solution
  * `~odometry/<solution>` (nav_msgs/Odometry), for the primary solution also `~odometry`, the tf
- * map -> body and
- * `~fix` (NavSatFix), the datum latched on `~datum` (and maps/map_origin.yaml when an output
+ * (REP-105: map -> odom latched on /tf_static as the identity and odom -> body the primary
+ * pose, since no pipeline has a separate continuous odometry; or map -> body when odom_frame is
+ * "", never both), `~fix` (NavSatFix), the datum latched on `~datum` (and maps/map_origin.yaml when an output
  * folder is given), `~nav_state/<source>`, `~scan_match/<source>`, `~fdie_decision/<solution>`
  * and `~integrity/<solution>`. Counts every message per
  * topic (for diagnostics and topics.txt).
@@ -18,6 +19,7 @@
 #include <ins_ndt_fdie/pipeline.h>
 
 #include <ros/ros.h>
+#include <tf2_ros/static_transform_broadcaster.h>
 #include <tf2_ros/transform_broadcaster.h>
 
 #include <map>
@@ -30,6 +32,7 @@ struct EventPublisherOptions {
   ros_conversions::Frames frames;
   std::string primary_solution;
   bool publish_tf = true;
+  std::string odom_frame = "odom";  ///< "" = tf map -> body instead of map -> odom -> body
   std::string output_dir;  ///< "" = no files
   uint32_t queue_size = 1000;
 };
@@ -55,10 +58,13 @@ class EventPublisher : public mrpt::system::CObserver {
   void publish(const std::string& relative_topic, const Message& m, bool latch = false);
   void onSolution(const NavSolution& s);
   void publishDatumOnce();
+  void broadcastTf(const NavSolution& s);
 
   ros::NodeHandle nh_;
   EventPublisherOptions options_;
   tf2_ros::TransformBroadcaster tf_;
+  tf2_ros::StaticTransformBroadcaster static_tf_;
+  bool map_to_odom_sent_ = false;
   std::map<std::string, ros::Publisher> publishers_;
   std::map<std::string, size_t> counts_;
   const Pipeline* pipeline_ = nullptr;

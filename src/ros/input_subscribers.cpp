@@ -40,13 +40,13 @@ void InputSubscribers::subscribe(ros::NodeHandle& nh, const std::string& role,
     subscribers_.push_back(subscribeTo<sensor_msgs::Imu>(
         nh, topic, queue_size,
         [this, topic](const sensor_msgs::Imu::ConstPtr& m) {
-          arrival_(topic, m->header.stamp.toSec());
-          sink_({topic, decodeImu(*m)});
+          if (arrival_(topic, m->header.stamp.toSec(), m->header.frame_id))
+            sink_({topic, decodeImu(*m)});
         }));
   } else if (role == "gnss_fix") {
     subscribers_.push_back(subscribeTo<sensor_msgs::NavSatFix>(
         nh, topic, queue_size, [this, topic](const sensor_msgs::NavSatFix::ConstPtr& m) {
-          arrival_(topic, m->header.stamp.toSec());
+          if (!arrival_(topic, m->header.stamp.toSec(), m->header.frame_id)) return;
           if (auto fix = decodeFix(*m, topic, stats_)) sink_({topic, *fix});
         }));
   } else if (role == "gnss_velocity" || role == "wheel_speed") {
@@ -57,7 +57,7 @@ void InputSubscribers::subscribe(ros::NodeHandle& nh, const std::string& role,
   } else if (role == "lidar") {
     subscribers_.push_back(subscribeTo<sensor_msgs::PointCloud2>(
         nh, topic, queue_size, [this, topic](const sensor_msgs::PointCloud2::ConstPtr& m) {
-          arrival_(topic, m->header.stamp.toSec());
+          if (!arrival_(topic, m->header.stamp.toSec(), m->header.frame_id)) return;
           if (auto scan = decodeScan(*m, topic, stats_)) sink_({topic, std::move(scan)});
         }));
   } else {
@@ -68,7 +68,7 @@ void InputSubscribers::subscribe(ros::NodeHandle& nh, const std::string& role,
 void InputSubscribers::onVelocity(const std::string& role, const std::string& topic,
                                   const topic_tools::ShapeShifter::ConstPtr& m) {
   GnssVelocity v;
-  arrival_(topic, NAN);  // the stamp is known once decoded
+  arrival_(topic, NAN, "");  // stamp and frame are known once decoded (frame not checked)
   if (m->getDataType() == "geometry_msgs/TwistWithCovarianceStamped") {
     v = decodeVelocity(*m->instantiate<geometry_msgs::TwistWithCovarianceStamped>());
   } else if (m->getDataType() == "geometry_msgs/TwistStamped") {

@@ -22,8 +22,9 @@ class InputSubscribers {
  public:
   using MessageSink = std::function<void(SensorMessage)>;
   using TransformSink = std::function<void(const std::vector<StaticTransform>&)>;
-  /** Every message as it arrives, before decoding (topic, header stamp). */
-  using ArrivalSink = std::function<void(const std::string&, Time)>;
+  /** Every message as it arrives, before decoding (topic, header stamp, header frame_id; ""
+   *  when not known before decoding); false: drop it (the sink counted why). */
+  using ArrivalSink = std::function<bool(const std::string&, Time, const std::string&)>;
 
   /** topic_by_role: the pipeline's topics (overridden by the host's params). */
   InputSubscribers(ros::NodeHandle& nh, const std::map<std::string, std::string>& topic_by_role,

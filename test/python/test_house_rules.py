@@ -26,7 +26,7 @@ def test_generated_messages_are_included_only_through_messages_h():
     """src/ros/messages.h renames the generated messages' namespace (see there): a direct
     include elsewhere would give a second, clashing type."""
     generated = re.compile(
-        r'#include\s*[<"]ins_ndt_fdie/(NavState|ScanMatch|FdieDecision|IntegrityStatus|Octomap)\.h')
+        r'#include\s*[<"]ins_ndt_fdie/(NavState|ScanMatch|FdieDecision|IntegrityStatus|Octomap|SaveMap)\.h')
     offenders = []
     for d in ["src", "test", "plugins", "include", "bench"]:
         for path in (SOURCE_DIR / d).rglob("*"):

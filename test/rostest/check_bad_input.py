@@ -1,5 +1,9 @@
 #!/usr/bin/python3
-"""rostest: bad input messages are counted skips with a reason in /diagnostics, never a crash."""
+"""rostest: bad input messages are counted skips with a reason in /diagnostics, never a crash.
+
+NaN fields, an empty cloud, a cloud without the `time` field, a cloud in another frame than
+the LiDAR's, a fix without a fix status, stamps going backwards, a topic that never arrives
+and no tf for the LiDAR's extrinsics."""
 import math
 import struct
 import time
@@ -23,10 +27,10 @@ def imu(t, nan=False):
     return m
 
 
-def cloud(t, points, with_time=True):
+def cloud(t, points, with_time=True, frame_id="velodyne"):
     m = PointCloud2()
     m.header.stamp = rospy.Time.from_sec(t)
-    m.header.frame_id = "velodyne"
+    m.header.frame_id = frame_id
     names = ["x", "y", "z", "intensity"] + (["time"] if with_time else [])
     m.fields = [PointField(name=n, offset=4 * i, datatype=PointField.FLOAT32, count=1)
                 for i, n in enumerate(names)]
@@ -68,6 +72,8 @@ class BadInput(unittest.TestCase):
                 imu_pub.publish(imu(t - 0.2))  # stamp backwards within the stream
             if i % 10 == 0:
                 lidar_pub.publish(cloud(t, 0) if i == 200 else cloud(t, 50, with_time=(i != 400)))
+            if i == 505:
+                lidar_pub.publish(cloud(t, 50, frame_id="camera"))  # not the LiDAR's frame
             if i % 100 == 0:
                 fix_pub.publish(fix_without_status(t))
             time.sleep(0.001)
@@ -93,11 +99,18 @@ class BadInput(unittest.TestCase):
                     "skipped /velodyne_points: no_point_time"]:
             self.assertEqual(values.get(key), "1", key)
         self.assertEqual(values.get("skipped /gnss/fix: no_fix_status"), "8")
+        self.assertEqual(values.get(
+            "skipped /velodyne_points: wrong_frame_id 'camera' (expected 'velodyne')"), "1")
         self.assertEqual(values.get("received /imu/data"), "801")
 
     def test_a_topic_that_never_arrives_is_reported(self):
         self.assertIn("no messages on /gnss/vel (gnss_velocity)", self.inputs[0])
         self.assertGreaterEqual(self.inputs[2], 1)  # warn or error
+
+    def test_missing_extrinsics_tf_is_reported_and_counted(self):
+        """No /tf_static here: the LiDAR's mounting comes from the params, which is said."""
+        self.assertIn("no tf base_link <- velodyne for /velodyne_points", self.inputs[0])
+        self.assertGreaterEqual(int(self.inputs[1].get("without tf /velodyne_points", 0)), 81)
 
     def test_the_host_is_still_running(self):
         rospy.wait_for_service("/ins_ndt_fdie/finish", timeout=5)

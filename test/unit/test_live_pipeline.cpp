@@ -181,3 +181,34 @@ TEST(InputHealth, SilentRequiredTopicIsAnErrorAndSkipsAWarning) {
   EXPECT_EQ(skipped.values.at("skipped /points: empty_scan"), "1");
   EXPECT_EQ(skipped.values.at("received /imu"), "2");
 }
+
+TEST(InputHealth, WrongFrameIsASkipAndMissingExtrinsicsAreCounted) {
+  TopicMap topics;
+  topics.topic_by_role = {{"imu", "/imu"}, {"lidar", "/points"}};
+  InputHealth health;
+  health.configure(topics, 5.0);
+  health.expectFrame("/points", "velodyne", "base_link");
+  health.expectFrame("/imu", "base_link", "base_link");  // the body frame needs no tf
+  EXPECT_TRUE(health.acceptFrame("/points", "velodyne"));
+  EXPECT_FALSE(health.acceptFrame("/points", "camera"));
+  EXPECT_TRUE(health.acceptFrame("/other", "anything")) << "streams without expectation";
+  InputStats ordering;
+  EXPECT_EQ(health.newSkip(ordering), "/points: wrong_frame_id 'camera' (expected 'velodyne')");
+  EXPECT_EQ(health.missingTransform("/imu"), "");
+  EXPECT_EQ(health.missingTransform("/points"), "no tf base_link <- velodyne for /points");
+  health.received("/points", 0.0);
+  health.received("/points", 0.1);
+  health.received("/imu", 0.1);
+  HealthReport h = health.report(ordering);
+  EXPECT_EQ(h.level, HealthLevel::kWarn);
+  EXPECT_EQ(h.values.at("without tf /points"), "2");
+  EXPECT_EQ(h.values.count("without tf /imu"), 0u);
+  EXPECT_NE(h.reason.find("no tf base_link <- velodyne for /points (2 messages)"),
+            std::string::npos) << h.reason;
+  StaticTransform lidar;
+  lidar.parent = "base_link", lidar.child = "velodyne";
+  health.transformsReceived({lidar});
+  EXPECT_EQ(health.missingTransform("/points"), "");
+  health.received("/points", 0.2);
+  EXPECT_EQ(health.report(ordering).values.at("without tf /points"), "2") << "counts stop";
+}
