@@ -15,7 +15,9 @@ class PluginLoadError : public std::runtime_error {
 
 /**
  * Folders searched for a module given by file name: $INS_NDT_FDIE_PLUGIN_PATH (':'-separated),
- * then the folder of the package's libraries at build time, then the current folder.
+ * then the folder holding this library (libins_ndt_fdie_core.so: the modules are installed
+ * beside it, so an installed or moved prefix finds its own modules), then the folders of the
+ * build and of the configured install prefix, then the current folder.
  */
 std::vector<std::string> pluginSearchPath();
 

@@ -4,6 +4,8 @@
 #include <mrpt/rtti/CObject.h>
 #include <mrpt/system/os.h>
 
+#include <dlfcn.h>
+
 #include <cstdlib>
 #include <filesystem>
 #include <mutex>
@@ -13,6 +15,18 @@
 namespace ins_ndt_fdie {
 namespace fs = std::filesystem;
 
+namespace {
+
+/** The folder of the shared library this function is compiled into ("" if unknown). */
+std::string folderOfThisLibrary() {
+  Dl_info info{};
+  if (dladdr(reinterpret_cast<void*>(&folderOfThisLibrary), &info) == 0 || !info.dli_fname)
+    return "";
+  return fs::path(info.dli_fname).parent_path().string();
+}
+
+}  // namespace
+
 std::vector<std::string> pluginSearchPath() {
   std::vector<std::string> dirs;
   if (const char* env = std::getenv("INS_NDT_FDIE_PLUGIN_PATH")) {
@@ -21,6 +35,7 @@ std::vector<std::string> pluginSearchPath() {
     while (std::getline(s, dir, ':'))
       if (!dir.empty()) dirs.push_back(dir);
   }
+  if (const std::string own = folderOfThisLibrary(); !own.empty()) dirs.push_back(own);
   dirs.push_back(INS_NDT_FDIE_PLUGIN_DIR_AT_BUILD);
   dirs.push_back(INS_NDT_FDIE_PLUGIN_DIR_INSTALLED);
   dirs.push_back(".");
