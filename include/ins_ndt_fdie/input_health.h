@@ -27,14 +27,16 @@ class InputHealth {
   /**
    * Messages of `stream` must be in `frame` (the frame the plugins' extrinsics are for): others
    * are counted skips (wrong_frame_id). Unless frame is `base_frame`, the static transform
-   * base_frame <- frame is expected too: messages arriving while it is unknown are counted
-   * (the plugins then use their params' mounting).
+   * base_frame <- frame is expected too: when the plugins are built without it (they then use
+   * their params' mounting), the stream's messages they get are counted.
    */
   void expectFrame(const std::string& stream, const std::string& frame, const std::string& base_frame);
   /** False (a counted skip) when `stream` expects another frame than frame_id. */
   bool acceptFrame(const std::string& stream, const std::string& frame_id);
   void transformsReceived(const std::vector<StaticTransform>& transforms);
-  /** "no tf PARENT <- CHILD for STREAM" while the stream's expected transform is unknown. */
+  /** The plugins were built now, with the transforms received so far. */
+  void pipelineCreated();
+  /** "no tf PARENT <- CHILD for STREAM" when the running plugins were built without it. */
   std::string missingTransform(const std::string& stream) const;
   /**
    * "stream: reason" of a skip counted since the last call (in decodeStats() or in `ordering`,
@@ -56,8 +58,10 @@ class InputHealth {
   std::map<std::string, size_t> seen_skips_;
   struct ExpectedFrame {
     std::string frame, base_frame;
-    size_t without_transform = 0;  ///< messages arrived while base_frame <- frame was unknown
+    bool pipeline_without_transform = false;  ///< the running plugins were built without it
+    size_t without_transform = 0;  ///< messages of the stream those plugins got
   };
+  bool transformKnown(const ExpectedFrame& e) const;
   std::map<std::string, ExpectedFrame> expected_frames_;  ///< by stream
   std::vector<StaticTransform> transforms_;
 };

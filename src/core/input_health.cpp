@@ -28,13 +28,22 @@ void InputHealth::transformsReceived(const std::vector<StaticTransform>& transfo
   transforms_.insert(transforms_.end(), transforms.begin(), transforms.end());
 }
 
+bool InputHealth::transformKnown(const ExpectedFrame& e) const {
+  return e.frame == e.base_frame || lookupStaticTransform(transforms_, e.base_frame, e.frame);
+}
+
+void InputHealth::pipelineCreated() {
+  for (auto& [stream, e] : expected_frames_) {
+    e.pipeline_without_transform = !transformKnown(e);
+    // The messages received so far are buffered for these plugins.
+    if (e.pipeline_without_transform) e.without_transform += received_[stream];
+  }
+}
+
 std::string InputHealth::missingTransform(const std::string& stream) const {
   const auto it = expected_frames_.find(stream);
-  if (it == expected_frames_.end()) return "";
-  const ExpectedFrame& e = it->second;
-  if (e.frame == e.base_frame || lookupStaticTransform(transforms_, e.base_frame, e.frame))
-    return "";
-  return "no tf " + e.base_frame + " <- " + e.frame + " for " + stream;
+  if (it == expected_frames_.end() || !it->second.pipeline_without_transform) return "";
+  return "no tf " + it->second.base_frame + " <- " + it->second.frame + " for " + stream;
 }
 
 void InputHealth::received(const std::string& stream, Time t) {

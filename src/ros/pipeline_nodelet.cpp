@@ -88,6 +88,7 @@ void PipelineNodelet::onInit() {
   live_->onPipelineCreated([this](Pipeline& p) {
     events_->attach(p);
     maps_->attach(p);
+    input_health_.pipelineCreated();
   });
   input_health_.configure(config.topics, pnh.param("missing_input_timeout_s", 5.0));
   for (const auto& [role, topic] : config.topics.topic_by_role) {

@@ -15,6 +15,7 @@ import unittest
 
 import rospy
 import rostest
+import tf2_ros
 from nav_msgs.msg import OccupancyGrid
 from sensor_msgs.msg import PointCloud2
 
@@ -40,8 +41,12 @@ class MapOutputs(unittest.TestCase):
         cls.ros = os.path.join(cls.out, "ros")
         cls.world = os.path.join(sim, "world.bt")
         run([program(PACKAGE), "sim", "--scenario", cls.scenario, "--out", sim, "--quiet"])
-        cls.received = {"occupied_cells": [], "occupancy_grid": []}
+        cls.received = {"occupied_cells": [], "occupancy_grid": [], "registered_scan": []}
+        cls.tf_buffer = tf2_ros.Buffer(cache_time=rospy.Duration(600))
+        cls.tf_listener = tf2_ros.TransformListener(cls.tf_buffer)
         cls.subscribers = [
+            rospy.Subscriber(HOST + "/registered_scan", PointCloud2,
+                             lambda m: cls.received["registered_scan"].append(m.header.stamp)),
             rospy.Subscriber(HOST + "/occupied_cells", PointCloud2,
                              lambda m: cls.received["occupied_cells"].append(m)),
             rospy.Subscriber(HOST + "/occupancy_grid", OccupancyGrid,
@@ -80,6 +85,15 @@ class MapOutputs(unittest.TestCase):
             counts = dict(line.split() for line in f if not line.startswith("#"))
         for topic in ("octomap_binary", "octomap_full", "occupied_cells", "occupancy_grid"):
             self.assertGreater(int(counts.get(HOST + "/" + topic, 0)), 1, topic)
+
+    def test_tf_map_odom_base_link_at_scan_times(self):
+        """REP-105: map -> odom (static identity) -> base_link, looked up at each scan's stamp."""
+        stamps = self.received["registered_scan"]
+        self.assertGreater(len(stamps), 50)
+        odom = self.tf_buffer.lookup_transform("map", "odom", rospy.Time(0))
+        self.assertEqual(odom.transform.rotation.w, 1.0)
+        for stamp in stamps[::5]:
+            self.tf_buffer.lookup_transform("map", "base_link", stamp)  # raises if unknown
 
     def test_save_map_writes_bt_ot_pcd(self):
         target = os.path.join(self.out, "saved")

@@ -194,21 +194,27 @@ TEST(InputHealth, WrongFrameIsASkipAndMissingExtrinsicsAreCounted) {
   EXPECT_TRUE(health.acceptFrame("/other", "anything")) << "streams without expectation";
   InputStats ordering;
   EXPECT_EQ(health.newSkip(ordering), "/points: wrong_frame_id 'camera' (expected 'velodyne')");
+  health.received("/points", 0.0);
+  EXPECT_EQ(health.missingTransform("/points"), "") << "no plugins built yet";
+  health.pipelineCreated();  // without the transform
   EXPECT_EQ(health.missingTransform("/imu"), "");
   EXPECT_EQ(health.missingTransform("/points"), "no tf base_link <- velodyne for /points");
-  health.received("/points", 0.0);
   health.received("/points", 0.1);
   health.received("/imu", 0.1);
   HealthReport h = health.report(ordering);
   EXPECT_EQ(h.level, HealthLevel::kWarn);
-  EXPECT_EQ(h.values.at("without tf /points"), "2");
+  EXPECT_EQ(h.values.at("without tf /points"), "2") << "the buffered one and the later one";
   EXPECT_EQ(h.values.count("without tf /imu"), 0u);
   EXPECT_NE(h.reason.find("no tf base_link <- velodyne for /points (2 messages)"),
             std::string::npos) << h.reason;
   StaticTransform lidar;
   lidar.parent = "base_link", lidar.child = "velodyne";
   health.transformsReceived({lidar});
-  EXPECT_EQ(health.missingTransform("/points"), "");
   health.received("/points", 0.2);
-  EXPECT_EQ(health.report(ordering).values.at("without tf /points"), "2") << "counts stop";
+  EXPECT_EQ(health.report(ordering).values.at("without tf /points"), "3")
+      << "the running plugins still have no tf";
+  health.pipelineCreated();  // a restart: built with it
+  EXPECT_EQ(health.missingTransform("/points"), "");
+  health.received("/points", 0.3);
+  EXPECT_EQ(health.report(ordering).values.at("without tf /points"), "3") << "counts stop";
 }
