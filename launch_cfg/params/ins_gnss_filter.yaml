@@ -36,6 +36,7 @@ filter:
   gnss_velocity_default_sigma_mps: 0.2
   gnss_velocity_default_vertical_sigma_mps: 1
   gnss_velocity_min_sigma_mps: 0.02
+  gnss_velocity_vertical: auto
   imu_grade: tactical
   imu_max_gap_s: 0.05
   imu_max_step_s: 0.02

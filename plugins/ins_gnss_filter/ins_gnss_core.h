@@ -28,6 +28,7 @@ struct FilterCounters {
   long fixes_without_status_ignored = 0;
   long fixes_nonfinite_skipped = 0;
   long fixes_default_covariance = 0;  ///< covariance unknown: the parameter was used
+  long gnss_velocities_horizontal_only = 0;  ///< no up component (gnss_velocity_vertical)
   long velocities_nonfinite_skipped = 0;
   long speeds_nonfinite_skipped = 0;
   long poses_invalid_skipped = 0;

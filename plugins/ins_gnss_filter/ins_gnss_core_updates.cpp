@@ -19,6 +19,15 @@ bool usableCovariance(bool known, const Eigen::Matrix3d& covariance) {
   return known && covariance.allFinite() && (covariance.diagonal().array() > 0.0).all();
 }
 
+/** The rows [first, first + count) of a measurement, as a measurement of `kind`. */
+Measurement rowsOf(const Measurement& m, int first, int count, UpdateKind kind) {
+  Measurement out(kind, count);
+  out.innovation = m.innovation.segment(first, count);
+  out.jacobian = m.jacobian.middleRows(first, count);
+  out.noise_covariance = m.noise_covariance.block(first, first, count, count);
+  return out;
+}
+
 }  // namespace
 
 void InsGnssCore::processGnssFix(const GnssFix& fix) {
@@ -229,10 +238,15 @@ void InsGnssCore::applyMeasurement(const Pending& p) {
       break;
     }
     case Pending::Type::kGnssVelocity: {
-      fuseWithNoiseScale(gnssVelocityMeasurement(at, nedFromEnu(p.velocity.velocity_enu_mps),
-                                                 gnssVelocityCovariance(p.velocity),
-                                                 lever_arm_imu_to_gnss_frd_m_, current_raw_),
-                         p.t, params_.gate_gnss_velocity, gnss_velocity_noise_scale_);
+      const Measurement m = gnssVelocityMeasurement(at, nedFromEnu(p.velocity.velocity_enu_mps),
+                                                    gnssVelocityCovariance(p.velocity),
+                                                    lever_arm_imu_to_gnss_frd_m_, current_raw_);
+      const bool vertical_measured =
+          params_.gnss_velocity_vertical == "fuse" ||
+          (params_.gnss_velocity_vertical == "auto" && p.velocity.velocity_enu_mps.z() != 0.0);
+      if (!vertical_measured) ++counters_.gnss_velocities_horizontal_only;
+      fuseWithNoiseScale(vertical_measured ? m : rowsOf(m, 0, 2, UpdateKind::kGnssVelocity), p.t,
+                         params_.gate_gnss_velocity, gnss_velocity_noise_scale_);
       break;
     }
     case Pending::Type::kVehicleSpeed: {
@@ -253,19 +267,6 @@ void InsGnssCore::applyMeasurement(const Pending& p) {
       break;
   }
 }
-
-namespace {
-
-/** The rows [first, first + count) of a measurement, as a measurement of `kind`. */
-Measurement rowsOf(const Measurement& m, int first, int count, UpdateKind kind) {
-  Measurement out(kind, count);
-  out.innovation = m.innovation.segment(first, count);
-  out.jacobian = m.jacobian.middleRows(first, count);
-  out.noise_covariance = m.noise_covariance.block(first, first, count, count);
-  return out;
-}
-
-}  // namespace
 
 void InsGnssCore::fuseGnssPosition(const Measurement& m, Time t, GnssFixStatus status) {
   const int status_class =

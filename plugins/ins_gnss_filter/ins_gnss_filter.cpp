@@ -204,6 +204,7 @@ HealthReport InsGnssFilter::health() const {
   h.values["imu_gaps"] = std::to_string(c.imu_gaps);
   h.values["imu_skipped"] = std::to_string(c.imu_nonfinite_skipped + c.imu_backwards_skipped);
   h.values["fixes_received"] = std::to_string(c.fixes_received);
+  h.values["gnss_velocities_horizontal_only"] = std::to_string(c.gnss_velocities_horizontal_only);
   h.values["updates_accepted"] = std::to_string(c.updates_accepted);
   h.values["updates_rejected"] = std::to_string(c.updates_rejected);
   h.values["lockout_readmissions"] = std::to_string(c.lockout_readmissions);

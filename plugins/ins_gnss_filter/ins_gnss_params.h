@@ -49,6 +49,11 @@ struct InsGnssParams {
   /** NMEA-derived velocities (RMC) carry no vertical component (up = 0): weak by default. */
   double gnss_velocity_default_vertical_sigma_mps = 1.0;
   double gnss_velocity_min_sigma_mps = 0.02;
+  /** Whether the up component of a GNSS velocity is fused: "auto" skips an up of exactly 0
+   *  (speed-and-course velocities, NMEA RMC/VTG, carry none and report 0: fused, even weakly at
+   *  10 Hz, it pulls the vertical velocity to level on every grade), "fuse" always, "ignore"
+   *  never. The horizontal part is fused either way. */
+  std::string gnss_velocity_vertical = "auto";
   /** Scale overconfident reported GNSS covariances from the recent innovations (robust
    *  covariance matching, noise_scale_estimator.h), one scale per fix status; off: the
    *  reported covariance as it is. */
@@ -148,6 +153,7 @@ struct InsGnssParams {
     v.number("gnss_velocity_default_vertical_sigma_mps", gnss_velocity_default_vertical_sigma_mps,
              1e-4, 100.0);
     v.number("gnss_velocity_min_sigma_mps", gnss_velocity_min_sigma_mps, 0.0, 100.0);
+    v.choice("gnss_velocity_vertical", gnss_velocity_vertical, {"auto", "fuse", "ignore"});
     v.choice("gnss_position_test", gnss_position_test, {"joint", "horizontal_vertical"});
     v.boolean("gnss_noise_scale_adaptive", gnss_noise_scale_adaptive);
     v.integer("gnss_noise_scale_window_epochs", gnss_noise_scale.window_epochs, 1, 100000);

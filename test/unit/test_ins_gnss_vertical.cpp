@@ -1,0 +1,129 @@
+/**
+ * @brief The vertical channel of the INS/GNSS filter with a consumer IMU on a hilly road:
+ * speed-and-course GNSS velocities (up reported as 0) must not pull the height off the fixes.
+ */
+#include "gnss_generator.h"
+#include "imu_generator.h"
+#include "ins_gnss_core.h"
+#include "reference_trajectory.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace ins_ndt_fdie {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+const Geodetic kOrigin{37.72, -122.47, 30.0};
+
+/** 60 s north at 20 m/s over crests and dips (height 8 sin(2 pi t / 40) m, up to 1.3 m/s up
+ *  and a 3.6 deg grade), the body pitched with the road. */
+Trajectory hillyHighway() {
+  Trajectory epochs;
+  for (int k = 0; k <= 700; ++k) {
+    const double t = 0.1 * k;
+    const double w = 2.0 * kPi / 40.0;
+    TrajectoryRecord r;
+    r.time_s = t;
+    r.position = {kOrigin.latitude_deg + 20.0 * t / 111000.0, kOrigin.longitude_deg,
+                  kOrigin.height_m + 8.0 * std::sin(w * t)};
+    const double up_mps = 8.0 * w * std::cos(w * t);
+    r.vel_east_mps = 0.0;
+    r.vel_north_mps = 20.0;
+    r.vel_up_mps = up_mps;
+    r.roll_deg = 0.0;
+    r.pitch_deg = std::atan2(up_mps, 20.0) * 180.0 / kPi;
+    r.heading_deg = 0.0;
+    epochs.push_back(r);
+  }
+  return epochs;
+}
+
+struct HeightErrors {
+  double filter_rmse_m = 0.0;
+  double fixes_rmse_m = 0.0;
+};
+
+/** Height RMSE over 10-60 s of the filter and of the fixes it fuses. */
+HeightErrors heightErrors(const std::string& gnss_velocity_vertical) {
+  const Datum datum = Datum::fromOrigin(kOrigin);
+  const sim::ReferenceTrajectory road(hillyHighway(), datum);
+  sim::ImuGeneratorParams imu_params;
+  imu_params.grade = ins::consumerGradeMems();
+  imu_params.seed = 5;
+  const std::vector<ImuSample> imu = sim::ImuGenerator(kOrigin, imu_params)
+                                         .generate(road, 0.0, 60.0);
+  sim::GnssGeneratorParams gnss_params;  // a u-blox at 10 Hz with the nominal 2 m / 4 m
+  gnss_params.white_sigma_horizontal_m = 0.3;
+  gnss_params.white_sigma_vertical_m = 0.5;
+  gnss_params.reported_sigma_horizontal_m = 2.0;
+  gnss_params.reported_sigma_vertical_m = 4.0;
+  gnss_params.reported_velocity_sigma_mps = 0.5;
+  gnss_params.seed = 6;
+  std::vector<sim::GnssEpoch> gnss =
+      sim::GnssGenerator(kOrigin, gnss_params).generate(road, 0.0, 60.0);
+  for (sim::GnssEpoch& e : gnss) {  // speed and course only (NMEA RMC): up reported as 0
+    e.velocity.velocity_enu_mps.z() = 0.0;
+    e.velocity.covariance_enu_m2ps2(2, 2) = 1.0;
+  }
+  ins::InsGnssParams params;
+  params.imu_grade = "consumer";
+  params.imu_mounting_sigma_deg = 3.0;
+  params.gnss_velocity_vertical = gnss_velocity_vertical;
+  ins::InsGnssCore core(params);
+  core.setDatum(kOrigin);
+  core.initializeFromReference(road.at(0.0).navState());
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> speed_noise(0.0, 0.05);
+  double filter_sum = 0.0, fixes_sum = 0.0;
+  int filter_count = 0, fixes_count = 0;
+  size_t g = 0;
+  for (const ImuSample& sample : imu) {
+    while (g < gnss.size() && gnss[g].fix.t <= sample.t) {
+      core.processGnssFix(gnss[g].fix);
+      core.processGnssVelocity(gnss[g].velocity);
+      if (gnss[g].fix.t >= 10.0) {
+        fixes_sum += std::pow(gnss[g].position_error_enu_m.z(), 2);
+        ++fixes_count;
+      }
+      ++g;
+    }
+    core.processImu(sample);
+    const sim::TrajectorySample truth = road.at(sample.t);
+    if (std::lround(sample.t * 100.0) % 2 == 0) {  // 50 Hz CAN speed
+      WheelSpeed w;
+      w.t = sample.t;
+      w.speed_mps = truth.velocity_enu_mps.norm() + speed_noise(rng);
+      core.processWheelSpeed(w);
+    }
+    if (sample.t >= 10.0 && core.navState()) {
+      filter_sum += std::pow(core.navState()->position_enu_m.z() - truth.position_enu_m.z(), 2);
+      ++filter_count;
+    }
+  }
+  EXPECT_GT(filter_count, 4000);
+  EXPECT_GT(fixes_count, 400);
+  return {std::sqrt(filter_sum / std::max(filter_count, 1)),
+          std::sqrt(fixes_sum / std::max(fixes_count, 1))};
+}
+
+TEST(InsGnssVerticalTest, SpeedAndCourseVelocitiesDoNotPullTheHeightToLevel) {
+  const HeightErrors fused = heightErrors("fuse");
+  const HeightErrors automatic = heightErrors("auto");
+  std::printf("[ measured ] height RMSE, hilly road, consumer IMU: up 0 fused %.3f m, "
+              "skipped (auto) %.3f m, fixes %.3f m\n",
+              fused.filter_rmse_m, automatic.filter_rmse_m, automatic.fixes_rmse_m);
+  // The fault: a zero up velocity fused at 10 Hz holds the vertical velocity near level on
+  // every grade, and the height leaves the fixes that are four times better than reported.
+  EXPECT_GT(fused.filter_rmse_m, automatic.fixes_rmse_m);
+  // Skipped, the height follows the fixes and the IMU smooths their noise.
+  EXPECT_LT(automatic.filter_rmse_m, automatic.fixes_rmse_m);
+}
+
+}  // namespace
+}  // namespace ins_ndt_fdie
