@@ -70,6 +70,7 @@ add_library(ins_ndt_fdie_core SHARED
   src/core/config.cpp
   src/core/evaluation.cpp
   src/core/evaluation_report.cpp
+  src/core/evaluation_common_epochs.cpp
   src/core/geodesy.cpp
   src/core/input_health.cpp
   src/core/live_pipeline.cpp
@@ -398,6 +399,7 @@ if(CATKIN_ENABLE_TESTING)
     ins_ndt_fdie_bench_ins_urbannav)
 
   catkin_add_gtest(test_ins_gnss_filter test/unit/test_ins_gnss_filter.cpp
+    test/unit/test_ins_gnss_vertical.cpp
     test/unit/test_pose_clones.cpp)
   target_include_directories(test_ins_gnss_filter PRIVATE src/sim)
   target_link_libraries(test_ins_gnss_filter ins_ndt_fdie_ins ins_ndt_fdie_sim gtest_main)

@@ -94,6 +94,7 @@ EvaluationReport runPipeline(const BenchOptions& o, const fs::path& bag_path,
   std::vector<std::string> names = {config.primary_solution};  // primary first
   for (const auto& [name, epochs] : pipeline.recorder().solutions())
     if (name != config.primary_solution) names.push_back(name);
+  std::vector<NamedTrajectory> estimates;
   for (const std::string& name : names) {
     const Trajectory estimate = pipeline.recorder().trajectory(name, datum);
     if (estimate.empty())
@@ -101,7 +102,9 @@ EvaluationReport runPipeline(const BenchOptions& o, const fs::path& bag_path,
     writeTrajectoryCsv((o.out / ("trajectory_" + name + ".csv")).string(), estimate,
                        "solution: " + name);
     report.solutions.push_back(evaluateSolution(name, reference, estimate));
+    estimates.push_back({name, estimate});
   }
+  if (estimates.size() > 1) report.common = evaluateOnCommonEpochs(reference, estimates);
   writeReport(report, o.out.string());
   return report;
 }

@@ -97,13 +97,47 @@ ErrorStatistics computeStatistics(const std::vector<EpochError>& epochs, ErrorCo
 /** (baseline - candidate) / baseline * 100 of the RMSE; NaN if the baseline RMSE is 0. */
 double improvementPercent(double baseline_rmse, double candidate_rmse);
 
+/**
+ * Several solutions compared fairly: each evaluated at the reference's epochs (the estimate
+ * interpolated, gaps never bridged), then every row restricted to the epochs all of them have.
+ * A solution with a gap (an outage, a restart) otherwise sheds its worst epochs from its row
+ * while another solution keeps them.
+ */
+struct CommonEpochEvaluation {
+  size_t reference_epochs = 0;  ///< epochs in the reference
+  size_t common_epochs = 0;     ///< reference epochs every solution covers
+  /** Per solution, at the reference epochs it covers (its availability: epochs.size()). */
+  std::vector<SolutionEvaluation> available;
+  /** Per solution (same order), restricted to the common epochs. */
+  std::vector<SolutionEvaluation> common;
+};
+
+/** A named trajectory, for evaluateOnCommonEpochs. */
+struct NamedTrajectory {
+  std::string name;
+  Trajectory trajectory;
+};
+
+/** Throws std::runtime_error when some solution overlaps no reference epoch, or none is shared. */
+CommonEpochEvaluation evaluateOnCommonEpochs(const Trajectory& reference,
+                                             const std::vector<NamedTrajectory>& estimates,
+                                             const EvaluationOptions& options = {});
+
 /** A set of evaluated solutions and the one the improvement % is computed against. */
 struct EvaluationReport {
   std::string title;
   std::string reference_path;
   std::string baseline;  ///< name of one of `solutions`
   std::vector<SolutionEvaluation> solutions;
+  /** Optional (common_epochs == 0: not computed): the same solutions on shared epochs. */
+  CommonEpochEvaluation common;
 };
+
+/** The common-epoch section of report.md: RMSE and max on the shared epochs, then each
+ *  solution on the reference epochs it covers with its availability. Empty if not computed. */
+std::string commonEpochsMarkdown(const CommonEpochEvaluation& common);
+/** The same as a JSON object, or null if not computed. */
+std::string commonEpochsJson(const CommonEpochEvaluation& common);
 
 /** report.md: one Table-4/5/6-style table per solution and the improvement table. */
 std::string reportMarkdown(const EvaluationReport& report);

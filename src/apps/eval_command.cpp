@@ -125,13 +125,16 @@ EvaluationReport evaluateAll(const EvalArguments& a) {
   report.reference_path = a.reference_path;
   report.baseline = a.baseline;
   std::optional<Datum> datum;
+  std::vector<NamedTrajectory> estimates;
   for (const EstimateFile& file : a.estimates) {
     if (isTumFile(file.path) && !datum) datum = tumDatum(a, reference);
     const Trajectory estimate = isTumFile(file.path) ? readTrajectoryTum(file.path, *datum)
                                                      : readTrajectoryCsv(file.path);
     if (estimate.empty()) throw std::runtime_error(file.path + ": no epochs");
     report.solutions.push_back(evaluateSolution(file.name, reference, estimate, a.options));
+    estimates.push_back({file.name, estimate});
   }
+  if (estimates.size() > 1) report.common = evaluateOnCommonEpochs(reference, estimates, a.options);
   return report;
 }
 

@@ -191,8 +191,12 @@ int runPipeline(const CommandLine& cl) {
     report.title = config.name;
     report.reference_path = reference_path;
     report.baseline = config.baseline_solution.empty() ? written.front().first : config.baseline_solution;
-    for (const auto& [name, trajectory] : written)
+    std::vector<NamedTrajectory> estimates;
+    for (const auto& [name, trajectory] : written) {
       report.solutions.push_back(evaluateSolution(name, reference, trajectory));
+      estimates.push_back({name, trajectory});
+    }
+    if (estimates.size() > 1) report.common = evaluateOnCommonEpochs(reference, estimates);
     writeReport(report, out.string());
     std::cout << reportMarkdown(report);
   }

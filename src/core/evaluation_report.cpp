@@ -225,6 +225,7 @@ std::string reportMarkdown(const EvaluationReport& report) {
   md << "Min, Max, Mean and STD are of |error|, RMSE of the signed error; errors are "
         "estimate - reference in the reference's local ENU; along/cross track on the reference "
         "course (forward and right positive).\n\n";
+  md << commonEpochsMarkdown(report.common);
   for (const SolutionEvaluation& s : report.solutions) appendSolutionTable(md, s);
   if (!report.baseline.empty()) appendImprovementTable(md, report);
   return md.str();
@@ -253,7 +254,8 @@ std::string reportJson(const EvaluationReport& report) {
          << ", \"3D\": " << jsonNumber(improvementOverBaseline(report, s, ErrorComponent::k3D))
          << "}\n    }";
   }
-  json << (report.solutions.empty() ? "}\n}\n" : "\n  }\n}\n");
+  json << (report.solutions.empty() ? "}" : "\n  }")
+       << ",\n  \"common_epochs\": " << commonEpochsJson(report.common) << "\n}\n";
   return json.str();
 }
 

@@ -313,16 +313,16 @@ TEST(EvaluationEpochChoice, DenseReferenceKeepsTheEstimateEpochs) {
   const Trajectory reference = circle(20.0, 10.0, 1.0, 10.0);
   const SolutionEvaluation same_rate = evaluateSolution("1 Hz", reference, reference);
   EXPECT_EQ(same_rate.evaluated_at, EvaluationEpochs::kEstimate);
-  const std::string md = reportMarkdown({"t", "", "", {dense, same_rate}});
+  const std::string md = reportMarkdown({"t", "", "", {dense, same_rate}, {}});
   EXPECT_TRUE(hasText(md, "Epochs evaluated: 101 of 101 (0 outside"));
   EvaluationOptions at_reference;
   at_reference.epochs = EvaluationEpochs::kReference;
   const SolutionEvaluation forced = evaluateSolution("forced", reference, estimate, at_reference);
   EXPECT_EQ(forced.epochs.size(), reference.size());
-  const std::string forced_md = reportMarkdown({"t", "", "", {forced}});
+  const std::string forced_md = reportMarkdown({"t", "", "", {forced}, {}});
   EXPECT_TRUE(hasText(forced_md, "Epochs evaluated: 11 of 11 reference epochs, the estimate "
                                  "(101 epochs) interpolated to them (0 outside"));
-  EXPECT_TRUE(hasText(reportJson({"t", "", "", {forced}}), "\"evaluated_at\": \"reference\""));
+  EXPECT_TRUE(hasText(reportJson({"t", "", "", {forced}, {}}), "\"evaluated_at\": \"reference\""));
 }
 
 TEST(EvaluationErrors, NonOverlapNamesBothSpans) {
@@ -456,6 +456,44 @@ TEST(EvaluationReport, WritesFilesAndNamesBadDirectory) {
     EXPECT_TRUE(hasText(e.what(), blocked));
   }
   std::filesystem::remove_all(dir);
+}
+
+
+TEST(EvaluationCommonEpochs, EveryRowOnTheEpochsAllSolutionsCover) {
+  // Solution a covers the whole drive 1 m north; b has a 5 s gap (its worst part, say) and
+  // is 3 m north elsewhere: on common epochs both rows leave the gap out, and each solution's
+  // own row reports its availability.
+  const Trajectory reference = straightReference(21, 10.0, 90.0);
+  const Trajectory a = offsetEstimate(reference, 0.0, 1.0, 0.0);
+  Trajectory b;
+  for (const TrajectoryRecord& r : offsetEstimate(reference, 0.0, 3.0, 0.0))
+    if (r.time_s < 8.0 || r.time_s > 12.0) b.push_back(r);
+  const CommonEpochEvaluation common =
+      evaluateOnCommonEpochs(reference, {{"a", a}, {"b", b}});
+  EXPECT_EQ(common.reference_epochs, 21u);
+  EXPECT_EQ(common.common_epochs, 16u);  // 8..12 s lie in b's gap (more than 2.5 intervals)
+  ASSERT_EQ(common.common.size(), 2u);
+  EXPECT_EQ(common.available[0].epochs.size(), 21u);
+  EXPECT_EQ(common.available[1].epochs.size(), 16u);
+  for (const SolutionEvaluation& s : common.common) EXPECT_EQ(s.epochs.size(), 16u);
+  EXPECT_NEAR(common.common[0].stat(ErrorComponent::kNorth).rmse, 1.0, 1e-6);
+  EXPECT_NEAR(common.common[1].stat(ErrorComponent::kNorth).rmse, 3.0, 1e-6);
+  const std::string md = commonEpochsMarkdown(common);
+  EXPECT_NE(md.find("16 of 21 reference epochs"), std::string::npos) << md;
+  EXPECT_NE(md.find("| b | 0.000 | 3.000 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 16 | 76.2% |"), std::string::npos) << md;
+  EXPECT_NE(commonEpochsJson(common).find("\"common_epochs\": 16"), std::string::npos);
+}
+
+TEST(EvaluationCommonEpochs, DisjointSolutionsAreAnError) {
+  const Trajectory reference = straightReference(21, 10.0, 90.0);
+  Trajectory early, late;
+  for (const TrajectoryRecord& r : offsetEstimate(reference, 0.0, 0.0, 0.0))
+    (r.time_s < 10.0 ? early : late).push_back(r);
+  EXPECT_THROW(evaluateOnCommonEpochs(reference, {{"early", early}, {"late", late}}),
+               std::runtime_error);
+  EXPECT_EQ(commonEpochsMarkdown(CommonEpochEvaluation{}), "");
+  EXPECT_EQ(commonEpochsJson(CommonEpochEvaluation{}), "null");
 }
 
 }  // namespace
