@@ -87,6 +87,7 @@ filter:
   use_vehicle_speed: true
   use_zihr: true
   use_zupt: true
+  vehicle_speed_latency_s: 0
   vehicle_speed_scale_initial: 0
   vehicle_speed_scale_mode: estimate
   vehicle_speed_scale_random_walk_per_sqrt_s: 0

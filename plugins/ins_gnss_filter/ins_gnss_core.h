@@ -183,6 +183,9 @@ class InsGnssCore {
   void fuseGnssPosition(const Measurement& m, Time t, GnssFixStatus status);
   /** The levelled mean specific force of the stationarity window has a horizontal part. */
   bool accelerating() const;
+  /** [m/s²] along the vehicle's forward axis: the IMU's mean specific force over the
+   *  stationarity window plus gravity, in the attitude of `s`. */
+  double forwardAcceleration_mps2(const InsState& s) const;
   bool gnssPositionCovariance(const GnssFix& fix, Eigen::Matrix3d& covariance_ned) const;
   Eigen::Matrix3d gnssVelocityCovariance(const GnssVelocity& velocity) const;
   void tryAlignment();

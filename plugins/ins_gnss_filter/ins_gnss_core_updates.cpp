@@ -253,7 +253,12 @@ void InsGnssCore::applyMeasurement(const Pending& p) {
       const double variance = p.speed.variance_m2ps2 > 0.0
                                   ? p.speed.variance_m2ps2
                                   : std::pow(params_.vehicle_speed_sigma_mps, 2);
-      fuse(vehicleSpeedMeasurement(at, mounting_, current_raw_, p.speed.speed_mps, variance), p.t,
+      // A speed stamped t that is `latency` late describes t - latency: carried to t with the
+      // IMU's forward acceleration (not with the filter's past state, which predates the
+      // corrections made since and would count them twice).
+      const double speed_at_stamp =
+          p.speed.speed_mps + params_.vehicle_speed_latency_s * forwardAcceleration_mps2(at);
+      fuse(vehicleSpeedMeasurement(at, mounting_, current_raw_, speed_at_stamp, variance), p.t,
            params_.gate_vehicle_speed);
       break;
     }
@@ -368,6 +373,17 @@ void InsGnssCore::zihrUpdate() {
   flushCovariance();
   if (!initialized_) return;
   fuse(zihrMeasurement(state_, mean, std::max(variance, 1e-30)), t, params_.gate_constraints);
+}
+
+double InsGnssCore::forwardAcceleration_mps2(const InsState& s) const {
+  ImuRatesFrd mean;
+  mean.specific_force_frd_mps2 = stationarity_.meanSpecificForceFrd();
+  const Eigen::Vector3d gravity_frd =
+      s.q_ned_from_frd.conjugate() *
+      Eigen::Vector3d(0.0, 0.0, normalGravity_mps2(s.latitude_rad, s.height_m));
+  const Eigen::Vector3d accel_frd =
+      compensateImu(mean, s.imu_errors).specific_force_frd_mps2 + gravity_frd;
+  return vehicleFromImu(s, mounting_).row(0).dot(accel_frd);
 }
 
 bool InsGnssCore::accelerating() const {

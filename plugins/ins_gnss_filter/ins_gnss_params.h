@@ -87,6 +87,11 @@ struct InsGnssParams {
   bool use_vehicle_speed = true;
   double vehicle_speed_sigma_mps = 0.1;  ///< when the message has no variance
   double vehicle_speed_update_interval_s = 0.1;
+  /** [s] latency of the speed signal behind the IMU clock: a speed stamped t is taken as the
+   *  speed at t - latency and carried to t with the forward acceleration (CAN speeds are often
+   *  tens of ms late; at 1 m/s² each 0.1 s is 0.1 m/s of error). Measure it offline, e.g. by
+   *  cross-correlating the speed's derivative with the forward accelerometer. */
+  double vehicle_speed_latency_s = 0.0;
   /** "estimate": scale-factor state 21 (random walk); "fixed": vehicle_speed_scale stays put. */
   std::string vehicle_speed_scale_mode = "estimate";
   double vehicle_speed_scale_initial = 0.0;  ///< measured = (1 + k) * true
@@ -176,6 +181,7 @@ struct InsGnssParams {
     v.boolean("use_vehicle_speed", use_vehicle_speed);
     v.number("vehicle_speed_sigma_mps", vehicle_speed_sigma_mps, 1e-4, 100.0);
     v.number("vehicle_speed_update_interval_s", vehicle_speed_update_interval_s, 0.0, 10.0);
+    v.number("vehicle_speed_latency_s", vehicle_speed_latency_s, 0.0, 1.0);
     v.choice("vehicle_speed_scale_mode", vehicle_speed_scale_mode, {"estimate", "fixed"});
     v.number("vehicle_speed_scale_initial", vehicle_speed_scale_initial, -0.5, 0.5);
     v.number("vehicle_speed_scale_sigma", vehicle_speed_scale_sigma, 0.0, 0.5);

@@ -1,6 +1,8 @@
 /**
- * @brief The vertical channel of the INS/GNSS filter with a consumer IMU on a hilly road:
- * speed-and-course GNSS velocities (up reported as 0) must not pull the height off the fixes.
+ * @brief The INS/GNSS filter with a consumer IMU and the aids of a real car (10 Hz fixes with
+ * a nominal covariance, speed-and-course GNSS velocities, CAN speed): on a hilly road the zero
+ * up velocities must not pull the height off the fixes, and a late speed signal is fused at
+ * the time it describes.
  */
 #include "gnss_generator.h"
 #include "imu_generator.h"
@@ -47,12 +49,36 @@ Trajectory hillyHighway() {
 struct HeightErrors {
   double filter_rmse_m = 0.0;
   double fixes_rmse_m = 0.0;
+  double filter_2d_rmse_m = 0.0;
 };
 
-/** Height RMSE over 10-60 s of the filter and of the fixes it fuses. */
-HeightErrors heightErrors(const std::string& gnss_velocity_vertical) {
+struct DriveOptions {
+  std::string gnss_velocity_vertical = "auto";
+  double speed_delay_s = 0.0;            ///< the CAN speed is stamped this late
+  double configured_latency_s = 0.0;     ///< vehicle_speed_latency_s
+  double speed_accel_amplitude_mps2 = 0.0;  ///< speed 20 + A/w sin(w t): accelerates and brakes
+};
+
+/** 60 s of road; `speed_accel_amplitude_mps2` > 0 modulates the speed (period 20 s). */
+Trajectory road(double accel_amplitude_mps2) {
+  Trajectory epochs = hillyHighway();
+  const double w = 2.0 * kPi / 20.0;
+  double north_m = 0.0;
+  for (size_t k = 0; k < epochs.size(); ++k) {
+    const double t = epochs[k].time_s;
+    const double speed = 20.0 + accel_amplitude_mps2 / w * std::sin(w * t);
+    if (k > 0) north_m += 0.5 * (speed + epochs[k - 1].vel_north_mps) * 0.1;
+    epochs[k].vel_north_mps = speed;
+    epochs[k].position.latitude_deg = kOrigin.latitude_deg + north_m / 111000.0;
+    epochs[k].pitch_deg = std::atan2(epochs[k].vel_up_mps, speed) * 180.0 / kPi;
+  }
+  return epochs;
+}
+
+/** Height RMSE over 10-60 s of the filter and of the fixes it fuses (and the 2D RMSE). */
+HeightErrors heightErrors(const DriveOptions& o) {
   const Datum datum = Datum::fromOrigin(kOrigin);
-  const sim::ReferenceTrajectory road(hillyHighway(), datum);
+  const sim::ReferenceTrajectory road(ins_ndt_fdie::road(o.speed_accel_amplitude_mps2), datum);
   sim::ImuGeneratorParams imu_params;
   imu_params.grade = ins::consumerGradeMems();
   imu_params.seed = 5;
@@ -74,15 +100,17 @@ HeightErrors heightErrors(const std::string& gnss_velocity_vertical) {
   ins::InsGnssParams params;
   params.imu_grade = "consumer";
   params.imu_mounting_sigma_deg = 3.0;
-  params.gnss_velocity_vertical = gnss_velocity_vertical;
+  params.gnss_velocity_vertical = o.gnss_velocity_vertical;
+  params.vehicle_speed_latency_s = o.configured_latency_s;
   ins::InsGnssCore core(params);
   core.setDatum(kOrigin);
   core.initializeFromReference(road.at(0.0).navState());
   std::mt19937_64 rng(7);
   std::normal_distribution<double> speed_noise(0.0, 0.05);
-  double filter_sum = 0.0, fixes_sum = 0.0;
+  double filter_sum = 0.0, fixes_sum = 0.0, horizontal_sum = 0.0;
   int filter_count = 0, fixes_count = 0;
   size_t g = 0;
+  std::vector<double> truth_speeds;
   for (const ImuSample& sample : imu) {
     while (g < gnss.size() && gnss[g].fix.t <= sample.t) {
       core.processGnssFix(gnss[g].fix);
@@ -95,26 +123,34 @@ HeightErrors heightErrors(const std::string& gnss_velocity_vertical) {
     }
     core.processImu(sample);
     const sim::TrajectorySample truth = road.at(sample.t);
+    truth_speeds.push_back(truth.velocity_enu_mps.norm());  // at the 100 Hz IMU epochs
     if (std::lround(sample.t * 100.0) % 2 == 0) {  // 50 Hz CAN speed
       WheelSpeed w;
       w.t = sample.t;
-      w.speed_mps = truth.velocity_enu_mps.norm() + speed_noise(rng);
+      const size_t delay = static_cast<size_t>(std::lround(o.speed_delay_s * 100.0));
+      const double true_speed = truth_speeds[truth_speeds.size() > delay ? truth_speeds.size() - 1 - delay : 0];
+      w.speed_mps = true_speed + speed_noise(rng);
       core.processWheelSpeed(w);
     }
     if (sample.t >= 10.0 && core.navState()) {
-      filter_sum += std::pow(core.navState()->position_enu_m.z() - truth.position_enu_m.z(), 2);
+      const Eigen::Vector3d e = core.navState()->position_enu_m - truth.position_enu_m;
+      filter_sum += e.z() * e.z();
+      horizontal_sum += e.head<2>().squaredNorm();
       ++filter_count;
     }
   }
   EXPECT_GT(filter_count, 4000);
   EXPECT_GT(fixes_count, 400);
   return {std::sqrt(filter_sum / std::max(filter_count, 1)),
-          std::sqrt(fixes_sum / std::max(fixes_count, 1))};
+          std::sqrt(fixes_sum / std::max(fixes_count, 1)),
+          std::sqrt(horizontal_sum / std::max(filter_count, 1))};
 }
 
 TEST(InsGnssVerticalTest, SpeedAndCourseVelocitiesDoNotPullTheHeightToLevel) {
-  const HeightErrors fused = heightErrors("fuse");
-  const HeightErrors automatic = heightErrors("auto");
+  DriveOptions fuse;
+  fuse.gnss_velocity_vertical = "fuse";
+  const HeightErrors fused = heightErrors(fuse);
+  const HeightErrors automatic = heightErrors(DriveOptions{});
   std::printf("[ measured ] height RMSE, hilly road, consumer IMU: up 0 fused %.3f m, "
               "skipped (auto) %.3f m, fixes %.3f m\n",
               fused.filter_rmse_m, automatic.filter_rmse_m, automatic.fixes_rmse_m);
@@ -123,6 +159,26 @@ TEST(InsGnssVerticalTest, SpeedAndCourseVelocitiesDoNotPullTheHeightToLevel) {
   EXPECT_GT(fused.filter_rmse_m, automatic.fixes_rmse_m);
   // Skipped, the height follows the fixes and the IMU smooths their noise.
   EXPECT_LT(automatic.filter_rmse_m, automatic.fixes_rmse_m);
+}
+
+TEST(InsGnssVerticalTest, ALateSpeedIsFusedAtTheTimeItDescribes) {
+  // Speed +-1.5 m/s² every 20 s, CAN speed 0.1 s late (0.15 m/s off at the peaks, against its
+  // 0.1 m/s sigma): fused at its stamp it drags the along-track position; with the latency
+  // configured the filter is within 25 % of a punctual speed.
+  DriveOptions punctual;
+  punctual.speed_accel_amplitude_mps2 = 1.5;
+  DriveOptions late = punctual;
+  late.speed_delay_s = 0.1;
+  DriveOptions compensated = late;
+  compensated.configured_latency_s = 0.1;
+  const double on_time = heightErrors(punctual).filter_2d_rmse_m;
+  const double at_stamp = heightErrors(late).filter_2d_rmse_m;
+  const double shifted = heightErrors(compensated).filter_2d_rmse_m;
+  std::printf("[ measured ] 2D RMSE with the speed punctual %.3f m, 0.1 s late at its stamp "
+              "%.3f m, with vehicle_speed_latency_s 0.1 %.3f m\n",
+              on_time, at_stamp, shifted);
+  EXPECT_GT(at_stamp, 2.0 * on_time);
+  EXPECT_LT(shifted, 1.25 * on_time);
 }
 
 }  // namespace
