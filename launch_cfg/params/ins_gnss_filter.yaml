@@ -37,6 +37,7 @@ filter:
   gnss_velocity_default_sigma_mps: 0.2
   gnss_velocity_default_vertical_sigma_mps: 1
   gnss_velocity_min_sigma_mps: 0.02
+  gnss_velocity_vertical: auto
   imu_grade: tactical
   imu_max_gap_s: 0.05
   imu_max_step_s: 0.02
@@ -87,6 +88,7 @@ filter:
   use_vehicle_speed: true
   use_zihr: true
   use_zupt: true
+  vehicle_speed_latency_s: 0
   vehicle_speed_scale_initial: 0
   vehicle_speed_scale_mode: estimate
   vehicle_speed_scale_random_walk_per_sqrt_s: 0

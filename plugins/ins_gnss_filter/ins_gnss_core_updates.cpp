@@ -19,6 +19,15 @@ bool usableCovariance(bool known, const Eigen::Matrix3d& covariance) {
   return known && covariance.allFinite() && (covariance.diagonal().array() > 0.0).all();
 }
 
+/** The rows [first, first + count) of a measurement, as a measurement of `kind`. */
+Measurement rowsOf(const Measurement& m, int first, int count, UpdateKind kind) {
+  Measurement out(kind, count);
+  out.innovation = m.innovation.segment(first, count);
+  out.jacobian = m.jacobian.middleRows(first, count);
+  out.noise_covariance = m.noise_covariance.block(first, first, count, count);
+  return out;
+}
+
 }  // namespace
 
 void InsGnssCore::processGnssFix(const GnssFix& fix) {
@@ -229,17 +238,27 @@ void InsGnssCore::applyMeasurement(const Pending& p) {
       break;
     }
     case Pending::Type::kGnssVelocity: {
-      fuseWithNoiseScale(gnssVelocityMeasurement(at, nedFromEnu(p.velocity.velocity_enu_mps),
-                                                 gnssVelocityCovariance(p.velocity),
-                                                 lever_arm_imu_to_gnss_frd_m_, current_raw_),
-                         p.t, params_.gate_gnss_velocity, gnss_velocity_noise_scale_);
+      const Measurement m = gnssVelocityMeasurement(at, nedFromEnu(p.velocity.velocity_enu_mps),
+                                                    gnssVelocityCovariance(p.velocity),
+                                                    lever_arm_imu_to_gnss_frd_m_, current_raw_);
+      const bool vertical_measured =
+          params_.gnss_velocity_vertical == "fuse" ||
+          (params_.gnss_velocity_vertical == "auto" && p.velocity.velocity_enu_mps.z() != 0.0);
+      if (!vertical_measured) ++counters_.gnss_velocities_horizontal_only;
+      fuseWithNoiseScale(vertical_measured ? m : rowsOf(m, 0, 2, UpdateKind::kGnssVelocity), p.t,
+                         params_.gate_gnss_velocity, gnss_velocity_noise_scale_);
       break;
     }
     case Pending::Type::kVehicleSpeed: {
       const double variance = p.speed.variance_m2ps2 > 0.0
                                   ? p.speed.variance_m2ps2
                                   : std::pow(params_.vehicle_speed_sigma_mps, 2);
-      fuse(vehicleSpeedMeasurement(at, mounting_, current_raw_, p.speed.speed_mps, variance), p.t,
+      // A speed stamped t that is `latency` late describes t - latency: carried to t with the
+      // IMU's forward acceleration (not with the filter's past state, which predates the
+      // corrections made since and would count them twice).
+      const double speed_at_stamp =
+          p.speed.speed_mps + params_.vehicle_speed_latency_s * forwardAcceleration_mps2(at);
+      fuse(vehicleSpeedMeasurement(at, mounting_, current_raw_, speed_at_stamp, variance), p.t,
            params_.gate_vehicle_speed);
       break;
     }
@@ -253,19 +272,6 @@ void InsGnssCore::applyMeasurement(const Pending& p) {
       break;
   }
 }
-
-namespace {
-
-/** The rows [first, first + count) of a measurement, as a measurement of `kind`. */
-Measurement rowsOf(const Measurement& m, int first, int count, UpdateKind kind) {
-  Measurement out(kind, count);
-  out.innovation = m.innovation.segment(first, count);
-  out.jacobian = m.jacobian.middleRows(first, count);
-  out.noise_covariance = m.noise_covariance.block(first, first, count, count);
-  return out;
-}
-
-}  // namespace
 
 void InsGnssCore::fuseGnssPosition(const Measurement& m, Time t, GnssFixStatus status) {
   const int status_class =
@@ -373,6 +379,17 @@ void InsGnssCore::zihrUpdate() {
   flushCovariance();
   if (!initialized_) return;
   fuse(zihrMeasurement(state_, mean, std::max(variance, 1e-30)), t, params_.gate_constraints);
+}
+
+double InsGnssCore::forwardAcceleration_mps2(const InsState& s) const {
+  ImuRatesFrd mean;
+  mean.specific_force_frd_mps2 = stationarity_.meanSpecificForceFrd();
+  const Eigen::Vector3d gravity_frd =
+      s.q_ned_from_frd.conjugate() *
+      Eigen::Vector3d(0.0, 0.0, normalGravity_mps2(s.latitude_rad, s.height_m));
+  const Eigen::Vector3d accel_frd =
+      compensateImu(mean, s.imu_errors).specific_force_frd_mps2 + gravity_frd;
+  return vehicleFromImu(s, mounting_).row(0).dot(accel_frd);
 }
 
 bool InsGnssCore::accelerating() const {

@@ -49,6 +49,11 @@ struct InsGnssParams {
   /** NMEA-derived velocities (RMC) carry no vertical component (up = 0): weak by default. */
   double gnss_velocity_default_vertical_sigma_mps = 1.0;
   double gnss_velocity_min_sigma_mps = 0.02;
+  /** Whether the up component of a GNSS velocity is fused: "auto" skips an up of exactly 0
+   *  (speed-and-course velocities, NMEA RMC/VTG, carry none and report 0: fused, even weakly at
+   *  10 Hz, it pulls the vertical velocity to level on every grade), "fuse" always, "ignore"
+   *  never. The horizontal part is fused either way. */
+  std::string gnss_velocity_vertical = "auto";
   /** Scale overconfident reported GNSS covariances from the recent innovations (robust
    *  covariance matching, noise_scale_estimator.h), one scale per fix status; off: the
    *  reported covariance as it is. */
@@ -82,6 +87,11 @@ struct InsGnssParams {
   bool use_vehicle_speed = true;
   double vehicle_speed_sigma_mps = 0.1;  ///< when the message has no variance
   double vehicle_speed_update_interval_s = 0.1;
+  /** [s] latency of the speed signal behind the IMU clock: a speed stamped t is taken as the
+   *  speed at t - latency and carried to t with the forward acceleration (CAN speeds are often
+   *  tens of ms late; at 1 m/s² each 0.1 s is 0.1 m/s of error). Measure it offline, e.g. by
+   *  cross-correlating the speed's derivative with the forward accelerometer. */
+  double vehicle_speed_latency_s = 0.0;
   /** "estimate": scale-factor state 21 (random walk); "fixed": vehicle_speed_scale stays put. */
   std::string vehicle_speed_scale_mode = "estimate";
   double vehicle_speed_scale_initial = 0.0;  ///< measured = (1 + k) * true
@@ -148,6 +158,7 @@ struct InsGnssParams {
     v.number("gnss_velocity_default_vertical_sigma_mps", gnss_velocity_default_vertical_sigma_mps,
              1e-4, 100.0);
     v.number("gnss_velocity_min_sigma_mps", gnss_velocity_min_sigma_mps, 0.0, 100.0);
+    v.choice("gnss_velocity_vertical", gnss_velocity_vertical, {"auto", "fuse", "ignore"});
     v.choice("gnss_position_test", gnss_position_test, {"joint", "horizontal_vertical"});
     v.boolean("gnss_noise_scale_adaptive", gnss_noise_scale_adaptive);
     v.integer("gnss_noise_scale_window_epochs", gnss_noise_scale.window_epochs, 1, 100000);
@@ -171,6 +182,7 @@ struct InsGnssParams {
     v.boolean("use_vehicle_speed", use_vehicle_speed);
     v.number("vehicle_speed_sigma_mps", vehicle_speed_sigma_mps, 1e-4, 100.0);
     v.number("vehicle_speed_update_interval_s", vehicle_speed_update_interval_s, 0.0, 10.0);
+    v.number("vehicle_speed_latency_s", vehicle_speed_latency_s, 0.0, 1.0);
     v.choice("vehicle_speed_scale_mode", vehicle_speed_scale_mode, {"estimate", "fixed"});
     v.number("vehicle_speed_scale_initial", vehicle_speed_scale_initial, -0.5, 0.5);
     v.number("vehicle_speed_scale_sigma", vehicle_speed_scale_sigma, 0.0, 0.5);
