@@ -117,6 +117,7 @@ target_link_libraries(ins_ndt_fdie_io PUBLIC ins_ndt_fdie_core
 # ---------------------------------------------------------------------------------------------
 add_library(ins_ndt_fdie_sim SHARED
   src/sim/gnss_error_series.cpp
+  src/sim/gnss_faults.cpp
   src/sim/gnss_generator.cpp
   src/sim/gnss_sky_model.cpp
   src/sim/ground.cpp
@@ -389,6 +390,10 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_simulator test/unit/test_simulator.cpp test/unit/test_reference_trajectory.cpp)
   target_link_libraries(test_simulator ins_ndt_fdie_sim gtest_main)
   target_compile_definitions(test_simulator PRIVATE ${test_definitions})
+
+  catkin_add_gtest(test_gnss_faults test/unit/test_gnss_faults.cpp)
+  target_link_libraries(test_gnss_faults ins_ndt_fdie_sim gtest_main)
+  target_compile_definitions(test_gnss_faults PRIVATE ${test_definitions})
 
   catkin_add_gtest(test_sim_outputs test/unit/test_sim_outputs.cpp test/unit/test_ins_urbannav.cpp)
   target_include_directories(test_sim_outputs PRIVATE ${catkin_INCLUDE_DIRS})

@@ -31,7 +31,8 @@ const char* kRunUsage =
     "  generated) and, without --reference, its truth is the reference (DIR/reference.csv)\n"
     "  writes DIR/trajectory.csv (primary solution), DIR/trajectory.tum,\n"
     "  DIR/trajectory_<solution>.csv for every other solution, DIR/run_summary.txt and, with a\n"
-    "  reference, DIR/report.md, DIR/report.json and DIR/errors_<solution>.csv\n";
+    "  reference, DIR/report.md, DIR/report.json and DIR/errors_<solution>.csv; with a scenario\n"
+    "  also DIR/segments.csv and, with injected GNSS faults, DIR/faults.csv\n";
 
 /** Prints progress to stderr: a bar on a terminal, a line every 10% otherwise (CI logs). */
 class ProgressPrinter {
@@ -163,6 +164,11 @@ Trajectory scenarioTruth(const SensorSource& source, const fs::path& out, std::s
   Trajectory truth = sim::truthReference(simulated->simulation(), kTruthRate_hz);
   path = (out / "reference.csv").string();
   writeTrajectoryCsv(path, truth, "truth of the simulated scenario (body frame)");
+  sim::writeSegmentsCsv((out / "segments.csv").string(), simulated->simulation());
+  const auto& faults = simulated->gnssParams().faults;
+  if (!faults.empty())
+    sim::writeGnssFaultsCsv((out / "faults.csv").string(), faults,
+                            simulated->simulation().scenario().header.start_time_s);
   return truth;
 }
 

@@ -24,7 +24,9 @@ const char* kSimUsage =
     "usage: ins_ndt_fdie sim --scenario S.yaml --out DIR [--quiet]\n"
     "  writes DIR/drive.bag (/imu/data, /gnss/fix, /gnss/vel, /velodyne_points, /tf_static;\n"
     "  lz4), DIR/reference.csv (body truth, 100 Hz), DIR/segments.csv (start_s,end_s,label in\n"
-    "  UTC seconds), DIR/world.pcd and DIR/world.bt (the static world, OctoMap 0.4 m)\n";
+    "  UTC seconds), DIR/world.pcd and DIR/world.bt (the static world, OctoMap 0.4 m), and\n"
+    "  with gnss.faults in the scenario DIR/faults.csv (start_s,end_s,type,east_m,north_m,up_m;\n"
+    "  the bag holds the faulty fixes, reference.csv the truth)\n";
 
 constexpr double kReferenceRate_hz = 100.0;
 constexpr double kWorldPointSpacing_m = 0.25;  // below the OctoMap cell: closed surfaces
@@ -99,6 +101,7 @@ std::string summaryText(const sim::SimSource& source, const fs::path& out,
     << "  gnss: " << gnss.epochs << " epochs, " << gnss.fixes << " fixes, " << gnss.outages
     << " outages, " << gnss.nlos << " NLOS"
     << (gnss.replayed ? ", " + std::to_string(gnss.replayed) + " from the recorded series" : "")
+    << (gnss.faulted ? ", " + std::to_string(gnss.faulted) + " inside injected faults" : "")
     << "\n"
     << "  bag: " << (out / "drive.bag").string() << " (" << summary.messages << " messages, "
     << fs::file_size(out / "drive.bag") / 1e6 << " MB)\n"
@@ -124,6 +127,9 @@ int simulate(const CommandLine& cl) {
                      sim::truthReference(simulation, kReferenceRate_hz),
                      "truth of scenario " + simulation.scenario().header.name + " (body frame)");
   sim::writeSegmentsCsv((out / "segments.csv").string(), simulation);
+  if (!source->gnssParams().faults.empty())
+    sim::writeGnssFaultsCsv((out / "faults.csv").string(), source->gnssParams().faults,
+                            simulation.scenario().header.start_time_s);
   writeWorld(simulation, out, summary);
   std::cout << summaryText(*source, out, summary);
   return 0;

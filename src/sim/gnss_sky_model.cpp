@@ -51,7 +51,14 @@ double reflectionExtraPath_m(const RayCaster& caster, const Eigen::Vector3d& ant
 }  // namespace
 
 GnssSimParams loadGnssSimParams(const mrpt::containers::yaml& section, const std::string& context) {
-  GnssSimParams p = loadParams<GnssSimParams>(section, context);
+  mrpt::containers::yaml node = section;
+  mrpt::containers::yaml faults;
+  if (node.isMap() && node.has("faults")) {
+    faults = mrpt::containers::yaml(node.asMap().at(mrpt::containers::yaml::node_t("faults")));
+    node.asMap().erase(mrpt::containers::yaml::node_t("faults"));
+  }
+  GnssSimParams p = loadParams<GnssSimParams>(node, context);
+  p.faults = parseGnssFaults(faults, context + ": faults");
   if (p.nlos_min_jump_m > p.nlos_max_jump_m)
     throw ConfigError(context + ": nlos_min_jump_m (" + std::to_string(p.nlos_min_jump_m) +
                       ") must not exceed nlos_max_jump_m (" + std::to_string(p.nlos_max_jump_m) +

@@ -1,6 +1,7 @@
 /** @brief GNSS sky model: satellite visibility, NLOS and DOP by ray casting from the antenna. */
 #pragma once
 
+#include "gnss_faults.h"
 #include "ray_caster.h"
 
 #include <ins_ndt_fdie/config.h>
@@ -43,6 +44,8 @@ struct GnssSimParams {
   std::string replay_error_series_csv;
   std::string replay_on_segment = "canyon";  ///< segment label, or "all"
   double replay_time_offset_s = 0.0;         ///< [s] series time at scenario time 0
+  /** Injected faults on the receiver output (the `faults` list; empty: none). */
+  std::vector<GnssFaultParams> faults;
   template <class V>
   void visit(V& v) {
     v.number("rate_hz", rate_hz, 1.0, 20.0);
@@ -71,7 +74,8 @@ struct GnssSimParams {
   }
 };
 
-/** Strict load of the gnss section (ConfigError naming the key); checks min <= max jump. */
+/** Strict load of the gnss section (ConfigError naming the key), its `faults` list included;
+ *  checks min <= max jump. */
 GnssSimParams loadGnssSimParams(const mrpt::containers::yaml& section, const std::string& context);
 
 /** Unit vector from the receiver toward a satellite (ENU), fixed over a drive. */

@@ -74,6 +74,7 @@ SimSource::SimSource(Simulation simulation, SimSourceOptions options)
   const Geodetic origin{h.origin_latitude_deg, h.origin_longitude_deg, h.origin_height_m};
   datum_ = Datum::fromOrigin(origin);
   start_time_s_ = h.start_time_s;
+  faults_ = std::make_unique<GnssFaultInjector>(gnss_params_.faults, datum_);
   imu_ = std::make_unique<ImuGenerator>(origin, imuGeneratorParams(imu_params_, h.seed));
   gnss_ = std::make_unique<GnssGenerator>(origin, gnssGeneratorParams(gnss_params_, h.seed));
   sky_ = makeSky(gnss_params_.satellite_count, gnss_params_.elevation_mask_deg,
@@ -211,6 +212,25 @@ bool SimSource::replaysAt(double scenario_t) const {
 }
 
 SimGnssEpoch SimSource::gnssEpochAt(double scenario_t) {
+  SimGnssEpoch out = modelledGnssEpochAt(scenario_t);
+  GnssReceiverOutput receiver{out.has_fix, out.fix, out.velocity, out.error_enu_m};
+  if (const GnssFaultParams* fault = faults_->apply(scenario_t, out.true_antenna_enu_m, receiver)) {
+    out.fault = fault->type;
+    out.has_fix = receiver.has_fix;
+    out.fix = receiver.fix;
+    out.velocity = receiver.velocity;
+    out.error_enu_m = receiver.error_enu_m;
+    ++gnss_counts_.faulted;
+  }
+  ++gnss_counts_.epochs;
+  if (out.replayed) ++gnss_counts_.replayed;
+  if (!out.has_fix) ++gnss_counts_.outages;
+  if (out.has_fix) ++gnss_counts_.fixes;
+  if (out.has_fix && out.nlos) ++gnss_counts_.nlos;
+  return out;
+}
+
+SimGnssEpoch SimSource::modelledGnssEpochAt(double scenario_t) {
   const VehicleState state = simulation_.route().stateAt(scenario_t);
   const TrajectorySample truth = toTrajectorySample(state, start_time_s_);
   const GnssEpoch open_sky = gnss_->step(truth, 1.0 / gnss_params_.rate_hz);
@@ -218,19 +238,16 @@ SimGnssEpoch SimSource::gnssEpochAt(double scenario_t) {
   out.t = truth.t;
   out.true_antenna_enu_m = open_sky.true_antenna_enu_m;
   out.sky = observeSky(simulation_.rayCaster(), out.true_antenna_enu_m, sky_, gnss_params_);
-  ++gnss_counts_.epochs;
   out.fix.t = out.velocity.t = out.t;
   std::optional<Eigen::Vector3d> replayed_error;
   if (replaysAt(scenario_t)) {
     out.replayed = true;
-    ++gnss_counts_.replayed;
     replayed_error = replay_series_->at(gnss_params_.replay_time_offset_s + scenario_t);
     // The recording decides availability (its gaps are the real receiver's outages), except
     // under a roof, where no satellite at all is tracked.
     out.sky.has_fix = replayed_error && out.sky.visible + out.sky.nlos > 0;
   }
   if (!out.sky.has_fix) {
-    ++gnss_counts_.outages;
     out.fix.status = GnssFixStatus::kNoFix;
     return out;
   }
@@ -251,8 +268,6 @@ SimGnssEpoch SimSource::gnssEpochAt(double scenario_t) {
     out.nlos = replayed_error->head<2>().norm() >= gnss_params_.nlos_min_jump_m;
   }
   out.has_fix = true;
-  ++gnss_counts_.fixes;
-  if (out.nlos) ++gnss_counts_.nlos;
   // The fix: geodetic of the measured antenna; the reported covariance knows DOP, not NLOS.
   out.fix = open_sky.fix;
   const Geodetic measured = datum_.toGeodetic(out.true_antenna_enu_m + out.error_enu_m);

@@ -58,6 +58,7 @@ struct SimGnssEpoch {
   bool has_fix = false;
   bool nlos = false;  ///< a reflection bias (or replayed error) >= nlos_min_jump_m
   bool replayed = false;  ///< the error is the recorded series' (replay_error_series_csv)
+  std::string fault;      ///< type of the injected fault acting at this epoch ("" = none)
   Eigen::Vector3d true_antenna_enu_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d error_enu_m = Eigen::Vector3d::Zero();  ///< measured - true antenna
   GnssFix fix;
@@ -67,6 +68,7 @@ struct SimGnssEpoch {
 struct GnssEpochCounts {
   size_t epochs = 0, fixes = 0, outages = 0, nlos = 0;
   size_t replayed = 0;  ///< epochs (fix or outage) taken from the recorded error series
+  size_t faulted = 0;   ///< epochs inside an injected fault window (gnss.faults)
 };
 
 /**
@@ -106,6 +108,8 @@ class SimSource : public SensorSource {
   SensorMessage imuMessage(double scenario_t);
   std::optional<SensorMessage> gnssMessage(double scenario_t);
   SensorMessage lidarMessage();
+  /** The environment's epoch (sky model or replayed series), before injected faults. */
+  SimGnssEpoch modelledGnssEpochAt(double scenario_t);
   /** Whether the recorded error series replaces the sky model's error at scenario time t. */
   bool replaysAt(double scenario_t) const;
 
@@ -119,6 +123,7 @@ class SimSource : public SensorSource {
   std::unique_ptr<GnssGenerator> gnss_;
   std::vector<SatelliteDirection> sky_;
   std::optional<GnssErrorSeries> replay_series_;
+  std::unique_ptr<GnssFaultInjector> faults_;
   std::vector<Segment> segments_;
   double open_sky_hdop_ = 1.0, open_sky_vdop_ = 1.0;
   size_t imu_count_ = 0, gnss_count_ = 0, sweep_count_ = 0;
