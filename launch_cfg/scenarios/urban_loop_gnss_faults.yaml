@@ -7,7 +7,8 @@
 # 115.3-143.8, intersection_dynamic 143.8-177.2, open_sky 177.2-205.6, feature_poor 205.6-234.0,
 # open_sky 234.0-253.2.
 # Jumps of 5, 10, 20, 40 m for 5 s in open sky, each followed by >= 10 s without a fault (the
-# 20 m jump's last 2.4 s after it are in feature_poor, which has open sky for GNSS). The
+# 10 s after the 5 m and the 20 m jump end in feature_poor, which has open sky for GNSS); the
+# first starts at 24 s, after the filters have initialised (~17 s on this drive). The
 # canyon-tunnel-canyon stretch is 55.8 s long, so the 60 s outage starts at the canyon entry and
 # ends 4.7 s into the following intersection.
 name: urban_loop_gnss_faults
@@ -83,7 +84,7 @@ lidar:
   frame_id: velodyne
 gnss:
   faults:
-    - {type: jump, start_s: 17.0, duration_s: 5.0, east_m: 0.0, north_m: 5.0, up_m: 0.0}
+    - {type: jump, start_s: 24.0, duration_s: 5.0, east_m: 0.0, north_m: 5.0, up_m: 0.0}
     - {type: outage, start_s: 88.5, duration_s: 60.0}
     - {type: jump, start_s: 178.0, duration_s: 5.0, east_m: -10.0, north_m: 0.0, up_m: 0.0}
     - {type: jump, start_s: 193.0, duration_s: 5.0, east_m: 12.0, north_m: 0.0, up_m: 16.0}
