@@ -222,6 +222,21 @@ ins_ndt_fdie_plugin(fdie_arbitrator
   plugins/fdie_arbitrator/register.cpp)
 target_link_libraries(ins_ndt_fdie_fdie_arbitrator PRIVATE ins_ndt_fdie_fdie)
 
+# Integrity (protection levels by solution separation, alert limits) in a library of their own
+# (tests, bench) and the plugin that runs them per epoch of the primary solution.
+add_library(ins_ndt_fdie_integrity SHARED
+  plugins/integrity_monitor/alert_limits.cpp
+  plugins/integrity_monitor/integrity_csv.cpp
+  plugins/integrity_monitor/integrity_evaluator.cpp
+  plugins/integrity_monitor/protection_levels.cpp)
+target_include_directories(ins_ndt_fdie_integrity PUBLIC plugins/integrity_monitor)
+target_link_libraries(ins_ndt_fdie_integrity PUBLIC ins_ndt_fdie_core)
+
+ins_ndt_fdie_plugin(integrity_monitor
+  plugins/integrity_monitor/integrity_monitor.cpp
+  plugins/integrity_monitor/register.cpp)
+target_link_libraries(ins_ndt_fdie_integrity_monitor PRIVATE ins_ndt_fdie_integrity)
+
 # Dynamic map (local sliding-window OctoMap and drive map): the grid, ray casting and export in a
 # library of their own (tests, bench); the plugin reuses the NDT matcher's deskew and cropping.
 add_library(ins_ndt_fdie_map SHARED
@@ -291,7 +306,7 @@ set_target_properties(ins_ndt_fdie PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
 
 install(TARGETS ins_ndt_fdie_core ins_ndt_fdie_io ins_ndt_fdie_ndt ins_ndt_fdie_sim ins_ndt_fdie_ins
-  ins_ndt_fdie_fdie ins_ndt_fdie_map
+  ins_ndt_fdie_fdie ins_ndt_fdie_integrity ins_ndt_fdie_map
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(TARGETS ins_ndt_fdie RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
@@ -307,6 +322,8 @@ function(ins_ndt_fdie_bench name)
 endfunction()
 ins_ndt_fdie_bench(ins_throughput bench/ins_gnss_filter_throughput.cpp)
 target_link_libraries(ins_ndt_fdie_bench_ins_throughput PRIVATE ins_ndt_fdie_ins ins_ndt_fdie_sim)
+ins_ndt_fdie_bench(integrity bench/integrity_bench.cpp)
+target_link_libraries(ins_ndt_fdie_bench_integrity PRIVATE ins_ndt_fdie_integrity)
 ins_ndt_fdie_bench(ins_consistency bench/ins_gnss_filter_consistency.cpp)
 target_link_libraries(ins_ndt_fdie_bench_ins_consistency PRIVATE ins_ndt_fdie_ins ins_ndt_fdie_sim)
 ins_ndt_fdie_bench(ndt bench/ndt_bench.cpp bench/ndt_bench_report.cpp)
@@ -360,7 +377,7 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_core ins_ndt_fdie_core gtest_main)
   target_compile_definitions(test_core PRIVATE ${test_definitions})
   add_dependencies(test_core ins_ndt_fdie_gnss_only ins_ndt_fdie_ndt_matcher ins_ndt_fdie_ins_gnss_filter
-    ins_ndt_fdie_fdie_arbitrator ins_ndt_fdie_dynamic_map)
+    ins_ndt_fdie_fdie_arbitrator ins_ndt_fdie_dynamic_map ins_ndt_fdie_integrity_monitor)
 
   catkin_add_gtest(test_plugin_kernel test/unit/test_plugin_kernel.cpp
     test/unit/test_pipeline_graph.cpp test/unit/echo_plugin.cpp test/unit/relay_plugin.cpp)
@@ -412,6 +429,12 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_fdie ins_ndt_fdie_fdie gtest_main)
   target_compile_definitions(test_fdie PRIVATE ${test_definitions})
   add_dependencies(test_fdie ins_ndt_fdie_fdie_arbitrator)
+
+  catkin_add_gtest(test_integrity test/unit/test_protection_levels.cpp
+    test/unit/test_integrity_monitor.cpp)
+  target_link_libraries(test_integrity ins_ndt_fdie_integrity gtest_main)
+  target_compile_definitions(test_integrity PRIVATE ${test_definitions})
+  add_dependencies(test_integrity ins_ndt_fdie_integrity_monitor)
 
   catkin_add_gtest(test_live_pipeline test/unit/test_live_pipeline.cpp)
   target_include_directories(test_live_pipeline PRIVATE src/sim)

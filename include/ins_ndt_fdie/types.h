@@ -148,7 +148,10 @@ struct ScanMatch {
 struct IntegrityStatus {
   Time t = 0.0;
   std::string solution;    ///< the solution the levels bound
-  bool available = false;  ///< false: no usable covariance, the levels are meaningless
+  /** false: no usable covariance (the levels are meaningless) or, from the integrity
+   *  monitor, a lateral, longitudinal or vertical level above its alert limit or a failed
+   *  solution-separation test. */
+  bool available = false;
   std::string reason;      ///< ok | no_solution | position_covariance_<problem> | ...
   double horizontal_protection_level_m = 0.0;
   double vertical_protection_level_m = 0.0;
@@ -160,6 +163,15 @@ struct IntegrityStatus {
   double longitudinal_alert_limit_m = 0.0;
   bool horizontal_alert = true;  ///< HPL > HAL (or unavailable)
   bool vertical_alert = true;    ///< VPL > VAL (or unavailable)
+  double heading_protection_level_deg = 0.0;  ///< (0: not computed)
+  double heading_alert_limit_deg = 0.0;
+  /** A solution-separation test failed: a sub-filter without one measurement class disagrees
+   *  with the solution beyond its threshold (both alerts are raised). */
+  bool fault_detected = false;
+  std::string detected_by;  ///< the sub-filter whose test failed ("" = none)
+  /** Exclusions and lock-outs since the previous epoch, ';'-separated (e.g. fde_excluded_ndt:
+   *  mahalanobis_test_failed), so one stream carries levels, alerts and the FDE's actions. */
+  std::string events;
   bool alert() const { return horizontal_alert || vertical_alert; }
 };
 

@@ -145,6 +145,8 @@ TEST(ShippedParams, EveryPluginsShippedFileEqualsItsDefaults) {
       {"libins_ndt_fdie_ins_gnss_filter.so", "ins_ndt_fdie::InsGnssFilter", "ins_gnss_filter.yaml"},
       {"libins_ndt_fdie_fdie_arbitrator.so", "ins_ndt_fdie::FdieArbitrator", "fdie_arbitrator.yaml"},
       {"libins_ndt_fdie_dynamic_map.so", "ins_ndt_fdie::DynamicMap", "dynamic_map.yaml"},
+      {"libins_ndt_fdie_integrity_monitor.so", "ins_ndt_fdie::IntegrityMonitor",
+       "integrity_monitor.yaml"},
   };
   for (const auto& [module, class_name, file] : plugins) {
     const auto plugin = ins_ndt_fdie::createPlugin(class_name, module);
