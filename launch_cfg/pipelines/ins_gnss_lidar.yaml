@@ -65,3 +65,9 @@ plugins:
       fde:
         ndt_position_std_floor_m: 0.5
         ndt_attitude_std_floor_deg: 1.0
+  - module: libins_ndt_fdie_integrity_monitor.so
+    class_name: ins_ndt_fdie::IntegrityMonitor
+    name: integrity
+    observes: [ins_gnss_lidar, ins_gnss_fi, fdie]
+    params:
+      file: ../params/integrity_monitor.yaml  # integrity_ins_gnss_lidar.csv: PLs, alerts, events
