@@ -119,6 +119,7 @@ target_link_libraries(ins_ndt_fdie_io PUBLIC ins_ndt_fdie_core
 # ---------------------------------------------------------------------------------------------
 add_library(ins_ndt_fdie_sim SHARED
   src/sim/gnss_error_series.cpp
+  src/sim/gnss_faults.cpp
   src/sim/gnss_generator.cpp
   src/sim/gnss_sky_model.cpp
   src/sim/ground.cpp
@@ -223,6 +224,21 @@ ins_ndt_fdie_plugin(fdie_arbitrator
   plugins/fdie_arbitrator/register.cpp)
 target_link_libraries(ins_ndt_fdie_fdie_arbitrator PRIVATE ins_ndt_fdie_fdie)
 
+# Integrity (protection levels by solution separation, alert limits) in a library of their own
+# (tests, bench) and the plugin that runs them per epoch of the primary solution.
+add_library(ins_ndt_fdie_integrity SHARED
+  plugins/integrity_monitor/alert_limits.cpp
+  plugins/integrity_monitor/integrity_csv.cpp
+  plugins/integrity_monitor/integrity_evaluator.cpp
+  plugins/integrity_monitor/protection_levels.cpp)
+target_include_directories(ins_ndt_fdie_integrity PUBLIC plugins/integrity_monitor)
+target_link_libraries(ins_ndt_fdie_integrity PUBLIC ins_ndt_fdie_core)
+
+ins_ndt_fdie_plugin(integrity_monitor
+  plugins/integrity_monitor/integrity_monitor.cpp
+  plugins/integrity_monitor/register.cpp)
+target_link_libraries(ins_ndt_fdie_integrity_monitor PRIVATE ins_ndt_fdie_integrity)
+
 # Dynamic map (local sliding-window OctoMap and drive map): the grid, ray casting and export in a
 # library of their own (tests, bench); the plugin reuses the NDT matcher's deskew and cropping.
 add_library(ins_ndt_fdie_map SHARED
@@ -297,7 +313,7 @@ set_target_properties(ins_ndt_fdie PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
 
 install(TARGETS ins_ndt_fdie_core ins_ndt_fdie_io ins_ndt_fdie_ndt ins_ndt_fdie_sim ins_ndt_fdie_ins
-  ins_ndt_fdie_fdie ins_ndt_fdie_map
+  ins_ndt_fdie_fdie ins_ndt_fdie_integrity ins_ndt_fdie_map
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(TARGETS ins_ndt_fdie RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
@@ -313,6 +329,8 @@ function(ins_ndt_fdie_bench name)
 endfunction()
 ins_ndt_fdie_bench(ins_throughput bench/ins_gnss_filter_throughput.cpp)
 target_link_libraries(ins_ndt_fdie_bench_ins_throughput PRIVATE ins_ndt_fdie_ins ins_ndt_fdie_sim)
+ins_ndt_fdie_bench(integrity bench/integrity_bench.cpp)
+target_link_libraries(ins_ndt_fdie_bench_integrity PRIVATE ins_ndt_fdie_integrity)
 ins_ndt_fdie_bench(ins_consistency bench/ins_gnss_filter_consistency.cpp)
 target_link_libraries(ins_ndt_fdie_bench_ins_consistency PRIVATE ins_ndt_fdie_ins ins_ndt_fdie_sim)
 ins_ndt_fdie_bench(ndt bench/ndt_bench.cpp bench/ndt_bench_report.cpp)
@@ -367,7 +385,7 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_core ins_ndt_fdie_core gtest_main)
   target_compile_definitions(test_core PRIVATE ${test_definitions})
   add_dependencies(test_core ins_ndt_fdie_gnss_only ins_ndt_fdie_ndt_matcher ins_ndt_fdie_ins_gnss_filter
-    ins_ndt_fdie_fdie_arbitrator ins_ndt_fdie_dynamic_map)
+    ins_ndt_fdie_fdie_arbitrator ins_ndt_fdie_dynamic_map ins_ndt_fdie_integrity_monitor)
 
   catkin_add_gtest(test_plugin_kernel test/unit/test_plugin_kernel.cpp
     test/unit/test_pipeline_graph.cpp test/unit/echo_plugin.cpp test/unit/relay_plugin.cpp)
@@ -398,6 +416,10 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_simulator ins_ndt_fdie_sim gtest_main)
   target_compile_definitions(test_simulator PRIVATE ${test_definitions})
 
+  catkin_add_gtest(test_gnss_faults test/unit/test_gnss_faults.cpp)
+  target_link_libraries(test_gnss_faults ins_ndt_fdie_sim gtest_main)
+  target_compile_definitions(test_gnss_faults PRIVATE ${test_definitions})
+
   catkin_add_gtest(test_sim_outputs test/unit/test_sim_outputs.cpp test/unit/test_ins_urbannav.cpp)
   target_include_directories(test_sim_outputs PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_sim_outputs ins_ndt_fdie_sim ins_ndt_fdie_io gtest_main)
@@ -415,6 +437,12 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_fdie ins_ndt_fdie_fdie gtest_main)
   target_compile_definitions(test_fdie PRIVATE ${test_definitions})
   add_dependencies(test_fdie ins_ndt_fdie_fdie_arbitrator)
+
+  catkin_add_gtest(test_integrity test/unit/test_protection_levels.cpp
+    test/unit/test_integrity_monitor.cpp)
+  target_link_libraries(test_integrity ins_ndt_fdie_integrity gtest_main)
+  target_compile_definitions(test_integrity PRIVATE ${test_definitions})
+  add_dependencies(test_integrity ins_ndt_fdie_integrity_monitor)
 
   catkin_add_gtest(test_live_pipeline test/unit/test_live_pipeline.cpp)
   target_include_directories(test_live_pipeline PRIVATE src/sim)
