@@ -24,17 +24,16 @@ plugins:
       solution_name: ins_gnss_lidar
       write_decisions_csv: true
       lidar_motion_source: fdie
-      filter:                       # ins_gnss_fi_tactical.yaml (urban GNSS, tactical IMU), and:
+      filter:                       # as ins_gnss_fi_tactical.yaml (urban GNSS, tactical IMU)
         imu_grade: tactical
         gnss_noise_scale_adaptive: true
-        # The LiDAR keeps the prediction tight, so a fix the chi² test rejects is the receiver's
-        # fault (NLOS): R is learnt from the fixes that pass, and a run of rejections ends
-        # with a bounded pull (a drifted prediction is not the likely cause, even after a
-        # tunnel: the LiDAR kept it).
-        gnss_noise_scale_learn_from: gate_passed
+        # gnss_noise_scale_learn_from: gate_passed with lockout_readmission: inflate_noise is
+        # more accurate on clean drives but locks onto a wrong position after a long GNSS
+        # outage or a start at an NLOS spot (bench/results/aided_ekf_urban_loop.md): not the
+        # default while the filter's covariance is overconfident.
         gnss_position_test: horizontal_vertical
         imu_mounting_sigma_deg: 3
-        lockout_readmission: inflate_noise
+        lockout_readmission: by_cause
   - module: libins_ndt_fdie_ins_gnss_filter.so
     class_name: ins_ndt_fdie::InsGnssFilter
     name: ins_gnss_fi
