@@ -2,6 +2,8 @@
 #include "map_conversions.h"
 #include "octomap_conversions.h"
 
+#include "wire_round_trip.h"
+
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
 #include <ros/serialization.h>
@@ -13,17 +15,7 @@ namespace rc = ins_ndt_fdie::ros_conversions;
 
 namespace {
 
-template <class M>
-M overTheWire(const M& m) {
-  const uint32_t size = ros::serialization::serializationLength(m);
-  std::vector<uint8_t> buffer(size);
-  ros::serialization::OStream out(buffer.data(), size);
-  ros::serialization::serialize(out, m);
-  M back;
-  ros::serialization::IStream in(buffer.data(), size);
-  ros::serialization::deserialize(in, back);
-  return back;
-}
+using ins_ndt_fdie::test::overTheWire;
 
 octomap::OcTree sampleTree() {
   octomap::OcTree tree(0.2);
