@@ -59,6 +59,11 @@ filter:
     - 0
     - 0
     - 0
+  lidar_motion_noise_scale_adaptive: false
+  lidar_motion_noise_scale_learn_from: all
+  lidar_motion_noise_scale_max: 10000
+  lidar_motion_noise_scale_min_epochs: 5
+  lidar_motion_noise_scale_window_epochs: 30
   lockout_covariance_growth_ratio: 1.5
   lockout_min_duration_s: 3
   lockout_min_r_inflation: 4

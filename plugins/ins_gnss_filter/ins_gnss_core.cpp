@@ -43,7 +43,8 @@ InsGnssCore::InsGnssCore(const InsGnssParams& params)
       stationarity_(params.stationarity),
       gnss_position_noise_scales_(kFixStatusClasses,
                                   PositionNoiseScales(params.gnss_noise_scale)),
-      gnss_velocity_noise_scale_(params.gnss_noise_scale) {
+      gnss_velocity_noise_scale_(params.gnss_noise_scale),
+      lidar_motion_noise_scale_(params.lidar_motion_noise_scale) {
   imu_samples_.quadratic = params.imu_rate_interpolation == "quadratic";
   imu_samples_.max_quadratic_interval_s = params.imu_max_gap_s;
   mounting_.c_vehicle_from_imu = vehicleFromImuFrd(params.imu_mounting_rpy_deg);

@@ -175,6 +175,10 @@ class InsGnssCore {
    *  from this epoch unless the gate re-admitted it after a lock-out or the vehicle stands. */
   void fuseWithNoiseScale(Measurement m, Time t, bool gate_this_kind,
                           NoiseScaleEstimator& estimator);
+  /** The LiDAR motion noise scale learns from one relative motion (`predicted`: its prior
+   *  covariance H P_cc H^T), under the rule of lidar_motion_noise_scale.learn_from. */
+  void learnLidarMotionNoiseScale(const CloneMeasurement& m, const Eigen::MatrixXd& predicted,
+                                  const UpdateDecision& decision);
   void constraintUpdates();
   /** ZIHR once zihr_update_interval_s of stationary samples are collected. */
   void zihrUpdate();
@@ -223,6 +227,7 @@ class InsGnssCore {
   static constexpr int kFixStatusClasses = 5;  ///< GnssFixStatus kSingle .. kRtkFixed
   std::vector<PositionNoiseScales> gnss_position_noise_scales_;
   NoiseScaleEstimator gnss_velocity_noise_scale_;
+  NoiseScaleEstimator lidar_motion_noise_scale_;
   std::deque<Pending> pending_;
   std::optional<GnssFix> alignment_fix_;
   std::optional<GnssFix> alignment_previous_fix_;

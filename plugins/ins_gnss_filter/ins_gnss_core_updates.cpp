@@ -161,14 +161,38 @@ std::optional<UpdateDecision> InsGnssCore::fuseLidarMotion(Time t_from, Time t_t
   flushCovariance();  // P_xx and P_cx at the filter's time
   if (!initialized_) return std::nullopt;
   const CloneMeasurement m = relativePoseMeasurement(clones, from, to, measured);
+  const bool adaptive = params_.lidar_motion_noise_scale_adaptive;
+  const double scale = adaptive ? lidar_motion_noise_scale_.scale() : 1.0;  // epochs before
+  // The relative motion's prior covariance (the clones' before this update), for the scale.
+  const Eigen::MatrixXd predicted =
+      adaptive ? Eigen::MatrixXd(m.jacobian * clones.own() * m.jacobian.transpose())
+               : Eigen::MatrixXd();
   const UpdateDecision decision =
       fuseWith(params_.fault_isolation_enabled && params_.gate_lidar_motion, [&](bool gated) {
-        return ekf_.updateClones(UpdateKind::kLidarMotion, m.innovation, m.jacobian, m.noise,
-                                 t_to, gated, state_);
+        UpdateDecision d = ekf_.updateClones(UpdateKind::kLidarMotion, m.innovation, m.jacobian,
+                                             scale * m.noise, t_to, gated, state_);
+        d.noise_scale = scale;
+        return d;
       });
   ++(decision.accepted ? counters_.lidar_motions_fused : counters_.lidar_motions_rejected);
+  if (adaptive) learnLidarMotionNoiseScale(m, predicted, decision);
   while (!clones.empty() && clones.clones().front().t < t_to - kSameStamp_s) clones.remove(0);
   return decision;
+}
+
+void InsGnssCore::learnLidarMotionNoiseScale(const CloneMeasurement& m,
+                                             const Eigen::MatrixXd& predicted,
+                                             const UpdateDecision& decision) {
+  // As for GNSS: a re-admission's innovation is the prediction's drift, and a standing
+  // vehicle's zero motions say nothing about the matcher's error while moving.
+  if (decision.reason == DecisionReason::kReadmittedAfterLockout || was_stationary_) return;
+  if (params_.lidar_motion_noise_scale.learn_from == "all") {
+    lidar_motion_noise_scale_.add(m.innovation, predicted, m.noise);
+  } else if (decision.reason == DecisionReason::kAccepted) {
+    lidar_motion_noise_scale_.add(m.innovation, predicted, m.noise, params_.gate.probability);
+  } else if (decision.reason == DecisionReason::kAcceptedUngated) {
+    lidar_motion_noise_scale_.add(m.innovation, predicted, m.noise);
+  }
 }
 
 void InsGnssCore::queue(Pending pending) {

@@ -109,6 +109,12 @@ struct InsGnssParams {
   bool gate_constraints = false;  ///< ZUPT / ZIHR / NHC
   bool gate_pose = true;
   bool gate_lidar_motion = true;  ///< chi² test of the relative LiDAR poses between clones
+  /** Scale the LiDAR relative motions' covariance from the recent innovations (covariance
+   *  matching as gnss_noise_scale_adaptive, its own estimator): a registration's Laplace
+   *  covariance counts every point as independent, so it is several times too small, and by a
+   *  factor that changes with the scene. Off: the covariance as the matcher gave it. */
+  bool lidar_motion_noise_scale_adaptive = false;
+  NoiseScaleParams lidar_motion_noise_scale;
   /** Past poses kept as stochastic clones for relative (LiDAR) measurements; beyond, the
    *  oldest is dropped (counted). */
   int max_pose_clones = 8;
@@ -212,6 +218,14 @@ struct InsGnssParams {
     v.boolean("gate_constraints", gate_constraints);
     v.boolean("gate_pose", gate_pose);
     v.boolean("gate_lidar_motion", gate_lidar_motion);
+    v.boolean("lidar_motion_noise_scale_adaptive", lidar_motion_noise_scale_adaptive);
+    v.integer("lidar_motion_noise_scale_window_epochs", lidar_motion_noise_scale.window_epochs, 1,
+              100000);
+    v.integer("lidar_motion_noise_scale_min_epochs", lidar_motion_noise_scale.min_epochs, 1,
+              100000);
+    v.number("lidar_motion_noise_scale_max", lidar_motion_noise_scale.max_scale, 1.0, 1e8);
+    v.choice("lidar_motion_noise_scale_learn_from", lidar_motion_noise_scale.learn_from,
+             {"all", "gate_passed"});
     v.integer("max_pose_clones", max_pose_clones, 2, 64);
     v.number("max_measurement_latency_s", max_measurement_latency_s, 0.0, 10.0);
     v.number("state_history_s", state_history_s, 0.0, 1e6);
