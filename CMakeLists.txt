@@ -429,7 +429,7 @@ if(CATKIN_ENABLE_TESTING)
 
   catkin_add_gtest(test_ins_gnss_filter test/unit/test_ins_gnss_filter.cpp
     test/unit/test_ins_gnss_vertical.cpp test/unit/test_pose_clones.cpp test/unit/test_noise_scale.cpp
-    test/unit/test_lidar_motion_noise_scale.cpp)
+    test/unit/test_lidar_motion_noise_scale.cpp test/unit/test_lockout_consensus.cpp)
   target_include_directories(test_ins_gnss_filter PRIVATE src/sim)
   target_link_libraries(test_ins_gnss_filter ins_ndt_fdie_ins ins_ndt_fdie_sim gtest_main)
   target_compile_definitions(test_ins_gnss_filter PRIVATE ${test_definitions})

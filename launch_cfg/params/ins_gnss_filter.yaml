@@ -64,7 +64,9 @@ filter:
   lidar_motion_noise_scale_max: 10000
   lidar_motion_noise_scale_min_epochs: 5
   lidar_motion_noise_scale_window_epochs: 30
+  lockout_consensus_s: 0
   lockout_covariance_growth_ratio: 1.5
+  lockout_max_gap_s: 2
   lockout_min_duration_s: 3
   lockout_min_r_inflation: 4
   lockout_readmission: inflate_covariance

@@ -140,19 +140,35 @@ CovarianceMatrix ErrorStateEkf::propagateCovariance() {
 
 DecisionReason ErrorStateEkf::gateDecision(UpdateKind kind, Time t, bool gated, double lambda,
                                            double threshold, double predicted_trace,
-                                           double& r_inflation, bool& inflate_covariance) {
+                                           double& r_inflation, bool& inflate_covariance,
+                                           const Measurement* rejected,
+                                           const Measurement::Noise* s) {
   LockoutState& lock = lockout_[static_cast<int>(kind)];
   r_inflation = 1.0;
   inflate_covariance = false;
   if (!gated) return DecisionReason::kAcceptedUngated;
+  // A run of rejections counts while the measurements keep coming: after a gap (an outage)
+  // the prediction has moved, and the rejections before it say nothing about it.
+  if (t - lock.last_gated_t > gate_.lockout_max_gap_s) lock.consecutive_rejections = 0;
+  lock.last_gated_t = t;
   if (lambda <= threshold) {
     lock.consecutive_rejections = 0;
     lock.reference_trace = predicted_trace;
+    lock.run.clear();
     return DecisionReason::kAccepted;
   }
   if (lock.consecutive_rejections++ == 0) {
     lock.first_rejection_t = t;
     lock.first_rejection_trace = predicted_trace;
+    lock.run.clear();
+  }
+  constexpr size_t kMaxRunEpochs = 5000;
+  if (gate_.lockout_consensus_s > 0.0 && rejected && s && lock.run.size() < kMaxRunEpochs)
+    lock.run.emplace_back(rejected->innovation, *s);
+  if (lock.consecutive_rejections >= gate_.lockout_rejection_count &&
+      rejectionsAgree(lock, t, threshold)) {
+    inflate_covariance = true;
+    return DecisionReason::kReadmittedAfterLockout;
   }
   if (std::isnan(lock.reference_trace)) lock.reference_trace = predicted_trace;
   // Growth against the last gate pass, not the first rejection: after an outage the
@@ -173,6 +189,26 @@ DecisionReason ErrorStateEkf::gateDecision(UpdateKind kind, Time t, bool gated, 
   if (!inflate_covariance)
     r_inflation = std::max(gate_.lockout_min_r_inflation, lambda / threshold);
   return DecisionReason::kReadmittedAfterLockout;
+}
+
+bool ErrorStateEkf::rejectionsAgree(const LockoutState& lock, Time t, double threshold) const {
+  if (!(gate_.lockout_consensus_s > 0.0) || t - lock.first_rejection_t < gate_.lockout_consensus_s ||
+      lock.run.size() < 2)
+    return false;
+  Measurement::Vector mean = Measurement::Vector::Zero(lock.run.front().first.size());
+  for (const auto& [innovation, s] : lock.run) {
+    if (innovation.size() != mean.size()) return false;
+    mean += innovation;
+  }
+  mean /= static_cast<double>(lock.run.size());
+  double scatter = 0.0;
+  for (const auto& [innovation, s] : lock.run) {
+    Eigen::LLT<Measurement::Noise> llt(s);
+    if (llt.info() != Eigen::Success) return false;
+    const Measurement::Vector d = innovation - mean;
+    scatter += d.dot(llt.solve(d));
+  }
+  return scatter / static_cast<double>(lock.run.size()) <= threshold;
 }
 
 UpdateDecision ErrorStateEkf::update(const Measurement& m, Time t, bool gated, InsState& state) {
@@ -199,7 +235,7 @@ UpdateDecision ErrorStateEkf::update(const Measurement& m, Time t, bool gated, I
   decision.lambda = m.innovation.dot(llt.solve(m.innovation));
   bool inflate_covariance = false;
   decision.reason = gateDecision(m.kind, t, gated, decision.lambda, decision.threshold, hpht.trace(),
-                                 decision.r_inflation, inflate_covariance);
+                                 decision.r_inflation, inflate_covariance, &m, &s);
   if (decision.reason == DecisionReason::kRejectedChi2) return decision;
   if (decision.reason == DecisionReason::kReadmittedAfterLockout && inflate_covariance) {
     decision.covariance_inflation = gateCovarianceInflation(m, decision.threshold);

@@ -76,6 +76,9 @@ struct InnovationGateParams {
   /** ... that have lasted at least this long (a canyon's NLOS fixes come in bursts of a few
    *  tenths of a second to seconds: re-admitting the first of them would adopt it) ... */
   double lockout_min_duration_s = 3.0;
+  /** [s] ... with no gap between two of them longer than this (after an outage the prediction
+   *  has moved: the run restarts) ... */
+  double lockout_max_gap_s = 2.0;
   /** ... while trace(H P H^T) is this ratio above its value at the last update of that kind
    *  that passed the gate (or at the first rejection if none did): the prediction, not the
    *  measurements, has become the doubtful part (it grew during an outage, or while every
@@ -97,6 +100,16 @@ struct InnovationGateParams {
    *  22.5 m). Hence the default inflate_covariance; the tactical pipelines use by_cause. */
   std::string lockout_readmission = "inflate_covariance";
   double lockout_min_r_inflation = 4.0;
+  /** [s] 0: off. A run of rejections of one kind (gated by update(), at least
+   *  lockout_rejection_count of them) lasting this long whose innovations agree with each
+   *  other (the run's mean of (nu - mean)^T S^-1 (nu - mean) within the gate: the measurements
+   *  keep telling one position, unlike a fault that moves with the vehicle such as a frozen
+   *  output) re-admits as inflate_covariance, whatever the covariance growth. The measurements
+   *  have then disagreed with the prediction by a steady offset for longer than a measurement
+   *  fault lasts (an NLOS street lasts tens of seconds), so the prediction is the wrong part:
+   *  it took a biased fix at the start or after an outage and its covariance, held small by
+   *  the other sensors, would never grow past lockout_covariance_growth_ratio. */
+  double lockout_consensus_s = 0.0;
 };
 
 /** later * earlier for two transition matrices of that structure (cheap, exact). */
@@ -164,14 +177,21 @@ class ErrorStateEkf {
    *  inflate_covariance (lockout_readmission). */
   DecisionReason gateDecision(UpdateKind kind, Time t, bool gated, double lambda, double threshold,
                               double predicted_trace, double& r_inflation,
-                              bool& inflate_covariance);
+                              bool& inflate_covariance, const Measurement* rejected = nullptr,
+                              const Measurement::Noise* s = nullptr);
+  struct LockoutState;
+  /** The lockout_consensus_s test on the run of rejections of `lock`. */
+  bool rejectionsAgree(const LockoutState& lock, Time t, double threshold) const;
 
   struct LockoutState {
     int consecutive_rejections = 0;
     Time first_rejection_t = 0.0;  ///< of the current run of rejections
+    Time last_gated_t = -std::numeric_limits<double>::infinity();  ///< the last gated update
     /** trace(H P H^T) at the last gate pass (NaN: none yet, set at the first rejection). */
     double reference_trace = std::numeric_limits<double>::quiet_NaN();
     double first_rejection_trace = 0.0;  ///< trace(H P H^T) at the first rejection of the run
+    /** Innovations and their covariances of the run (lockout_consensus_s > 0 only). */
+    std::vector<std::pair<Measurement::Vector, Measurement::Noise>> run;
   };
 
   ProcessNoise noise_;

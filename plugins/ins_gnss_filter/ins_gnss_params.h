@@ -208,10 +208,12 @@ struct InsGnssParams {
     v.number("fault_isolation_probability", gate.probability, 0.5, 0.999999);
     v.integer("lockout_rejection_count", gate.lockout_rejection_count, 1, 100000);
     v.number("lockout_min_duration_s", gate.lockout_min_duration_s, 0.0, 3600.0);
+    v.number("lockout_max_gap_s", gate.lockout_max_gap_s, 0.0, 3600.0);
     v.number("lockout_covariance_growth_ratio", gate.lockout_covariance_growth_ratio, 1.0, 1e6);
     v.choice("lockout_readmission", gate.lockout_readmission,
              {"by_cause", "inflate_covariance", "inflate_noise"});
     v.number("lockout_min_r_inflation", gate.lockout_min_r_inflation, 1.0, 1e6);
+    v.number("lockout_consensus_s", gate.lockout_consensus_s, 0.0, 3600.0);
     v.boolean("gate_gnss_position", gate_gnss_position);
     v.boolean("gate_gnss_velocity", gate_gnss_velocity);
     v.boolean("gate_vehicle_speed", gate_vehicle_speed);
