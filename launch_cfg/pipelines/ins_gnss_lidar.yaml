@@ -27,13 +27,21 @@ plugins:
       filter:                       # as ins_gnss_fi_tactical.yaml (urban GNSS, tactical IMU)
         imu_grade: tactical
         gnss_noise_scale_adaptive: true
-        # gnss_noise_scale_learn_from: gate_passed with lockout_readmission: inflate_noise is
-        # more accurate on clean drives but locks onto a wrong position after a long GNSS
-        # outage or a start at an NLOS spot (bench/results/aided_ekf_urban_loop.md): not the
-        # default while the filter's covariance is overconfident.
+        # The GNSS noise scale learns only from fixes that pass the chi² test: a run of NLOS
+        # fixes cannot inflate R until it admits itself, since the LiDAR-held prediction
+        # is the better judge.
+        gnss_noise_scale_learn_from: gate_passed
+        # The LiDAR motions' covariance scaled to their innovations (the registration's
+        # Laplace covariance is several times too small): the filter keeps them instead of
+        # rejecting half of them.
+        lidar_motion_noise_scale_adaptive: true
         gnss_position_test: horizontal_vertical
         imu_mounting_sigma_deg: 3
         lockout_readmission: by_cause
+        # The LiDAR-aided prediction holds for longer than an NLOS street lasts: give way to
+        # GNSS only after 30 s of disagreement (3 s re-admitted the NLOS fixes that follow
+        # an outage in a canyon: bench/results/aided_ekf_rules_urban_loop.md).
+        lockout_min_duration_s: 30
   - module: libins_ndt_fdie_ins_gnss_filter.so
     class_name: ins_ndt_fdie::InsGnssFilter
     name: ins_gnss_fi
