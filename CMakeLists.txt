@@ -73,6 +73,7 @@ add_library(ins_ndt_fdie_core SHARED
   src/core/evaluation_report.cpp
   src/core/evaluation_common_epochs.cpp
   src/core/geodesy.cpp
+  src/core/imu_grades.cpp
   src/core/input_health.cpp
   src/core/live_pipeline.cpp
   src/core/odometry_drift.cpp
@@ -110,7 +111,8 @@ add_library(ins_ndt_fdie_io SHARED
   src/io/ros_message_bounds.cpp
   src/io/sensor_msg_decoding.cpp
   src/io/velodyne_decoding.cpp)
-target_include_directories(ins_ndt_fdie_io PUBLIC include PRIVATE ${catkin_INCLUDE_DIRS})
+# src/io: the decoders and the bag writer, for the command-line programs, benches and tests.
+target_include_directories(ins_ndt_fdie_io PUBLIC include src/io PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(ins_ndt_fdie_io PUBLIC ins_ndt_fdie_core
   PRIVATE mrpt::obs mrpt::io mrpt::serialization mrpt::poses ${catkin_LIBRARIES} bz2)
 
@@ -140,6 +142,7 @@ add_library(ins_ndt_fdie_sim SHARED
   src/sim/vlp16.cpp
   src/sim/world.cpp
   src/sim/world_builder.cpp)
+target_include_directories(ins_ndt_fdie_sim PUBLIC src/sim)
 target_link_libraries(ins_ndt_fdie_sim PUBLIC ins_ndt_fdie_core)
 target_compile_options(ins_ndt_fdie_sim PRIVATE -O3)
 
@@ -339,6 +342,7 @@ target_link_libraries(ins_ndt_fdie_bench_ndt PRIVATE ins_ndt_fdie_ndt ${PCL_LIBR
 ins_ndt_fdie_bench(ins_outage bench/ins_outage_bench.cpp)
 target_link_libraries(ins_ndt_fdie_bench_ins_outage PRIVATE ins_ndt_fdie_io)
 ins_ndt_fdie_bench(ins_urbannav bench/ins_urbannav_bench.cpp src/apps/command_line.cpp)
+target_include_directories(ins_ndt_fdie_bench_ins_urbannav PRIVATE src/apps)
 target_link_libraries(ins_ndt_fdie_bench_ins_urbannav PRIVATE ins_ndt_fdie_io ins_ndt_fdie_sim)
 ins_ndt_fdie_bench(sim bench/sim_bench.cpp)
 target_link_libraries(ins_ndt_fdie_bench_sim PRIVATE ins_ndt_fdie_sim)
@@ -382,6 +386,8 @@ if(CATKIN_ENABLE_TESTING)
     test/unit/test_stamp_jumps.cpp
     test/unit/test_config_malformed.cpp
     test/unit/test_trajectory.cpp)
+  # The gnss_only plugin's Params (header only) for the shipped-params check.
+  target_include_directories(test_core PRIVATE plugins/gnss_only)
   target_link_libraries(test_core ins_ndt_fdie_core gtest_main)
   target_compile_definitions(test_core PRIVATE ${test_definitions})
   add_dependencies(test_core ins_ndt_fdie_gnss_only ins_ndt_fdie_ndt_matcher ins_ndt_fdie_ins_gnss_filter
@@ -429,7 +435,6 @@ if(CATKIN_ENABLE_TESTING)
 
   catkin_add_gtest(test_ins_gnss_filter test/unit/test_ins_gnss_filter.cpp
     test/unit/test_ins_gnss_vertical.cpp test/unit/test_pose_clones.cpp test/unit/test_noise_scale.cpp)
-  target_include_directories(test_ins_gnss_filter PRIVATE src/sim)
   target_link_libraries(test_ins_gnss_filter ins_ndt_fdie_ins ins_ndt_fdie_sim gtest_main)
   target_compile_definitions(test_ins_gnss_filter PRIVATE ${test_definitions})
 
@@ -445,7 +450,6 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(test_integrity ins_ndt_fdie_integrity_monitor)
 
   catkin_add_gtest(test_live_pipeline test/unit/test_live_pipeline.cpp)
-  target_include_directories(test_live_pipeline PRIVATE src/sim)
   target_link_libraries(test_live_pipeline ins_ndt_fdie_sim gtest_main)
   target_compile_definitions(test_live_pipeline PRIVATE ${test_definitions})
   add_dependencies(test_live_pipeline ins_ndt_fdie_ins_gnss_filter)

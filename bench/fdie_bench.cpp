@@ -5,7 +5,7 @@
  */
 #include "fdie_bench_report.h"
 
-#include "../src/sim/sim_source.h"
+#include <sim_source.h>
 
 #include <ins_ndt_fdie/events.h>
 #include <ins_ndt_fdie/pipeline.h>

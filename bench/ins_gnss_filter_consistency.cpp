@@ -1,9 +1,9 @@
 /** @brief Benchmark: NEES consistency of the INS/GNSS filter over seeded simulated drives. */
-#include "../plugins/ins_gnss_filter/chi2.h"
-#include "../plugins/ins_gnss_filter/earth_model.h"
-#include "../plugins/ins_gnss_filter/ins_gnss_core.h"
-#include "../src/sim/gnss_generator.h"
-#include "../src/sim/imu_generator.h"
+#include <chi2.h>
+#include <ins_ndt_fdie/earth_model.h>
+#include <ins_gnss_core.h>
+#include <gnss_generator.h>
+#include <imu_generator.h>
 
 #include <Eigen/Cholesky>
 
@@ -27,8 +27,9 @@ double blockNees(const ins::ErrorVector& e, const ins::CovarianceMatrix& p, int 
   return x.dot(p.block<3, 3>(first, first).ldlt().solve(x));
 }
 
-DriveNees runDrive(uint64_t seed, const std::string& grade, double duration_s,
-                   const std::string& process) {
+/** One drive: the simulator's IMU has `sim_errors`, the filter is tuned for `grade`. */
+DriveNees runDrive(uint64_t seed, const std::string& grade, const ins::ImuGrade& sim_errors,
+                   double duration_s, const std::string& process) {
   const Geodetic datum{37.721, -122.4723, 31.6};
   // 90 s per lap at 10 m/s; enough laps to cover the drive.
   const int laps = static_cast<int>(std::ceil(duration_s / 90.0)) + 1;
@@ -36,7 +37,7 @@ DriveNees runDrive(uint64_t seed, const std::string& grade, double duration_s,
       sim::SplineTrajectory::rectangleLoop(0.0, 300.0, 150.0, 10.0, laps);
   sim::ImuGeneratorParams imu_params;
   imu_params.seed = seed;
-  ins::imuGradeByName(grade, imu_params.grade);
+  imu_params.errors = sim_errors;
   sim::ImuGenerator imu_generator(datum, imu_params);
   sim::GnssGeneratorParams gnss_params;
   gnss_params.rate_hz = 1.0;
@@ -89,15 +90,9 @@ DriveNees runDrive(uint64_t seed, const std::string& grade, double duration_s,
   return out;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  const int runs = argc > 1 ? std::atoi(argv[1]) : 20;
-  const std::string grade = argc > 2 ? argv[2] : "tactical";
-  const double duration_s = argc > 3 ? std::atof(argv[3]) : 300.0;
-  const std::string process = argc > 4 ? argv[4] : "gauss_markov";
-  std::vector<DriveNees> drives;
-  for (int r = 0; r < runs; ++r) drives.push_back(runDrive(100 + r, grade, duration_s, process));
+/** The run-averaged NEES of `runs` drives against its 95 % bounds, as a Markdown table. */
+void reportNees(const std::vector<DriveNees>& drives, const std::string& title) {
+  const int runs = static_cast<int>(drives.size());
   const size_t epochs = drives.front().nees.size();
   // Average NEES over runs at each epoch; two-sided 95% bounds of chi2(3 runs) / runs.
   const double lower = ins::chi2Quantile(0.025, 3 * runs) / runs;
@@ -111,15 +106,59 @@ int main(int argc, char** argv) {
     for (int i = 0; i < 3; ++i)
       inside(i) += (mean(i) >= lower && mean(i) <= upper) ? 1.0 / epochs : 0.0;
   }
-  std::printf(
-      "grade %s (%s), %d drives x %.0f s, %zu epochs; 95%% bounds of the run-averaged "
-      "NEES (3 dof): [%.3f, %.3f]\n",
-      grade.c_str(), process.c_str(), runs, duration_s, epochs, lower, upper);
+  std::printf("%s, %zu epochs; 95%% bounds of the run-averaged NEES (3 dof): [%.3f, %.3f]\n",
+              title.c_str(), epochs, lower, upper);
   std::printf(
       "| block | time-mean of run-averaged NEES | share of epochs inside the bounds "
       "|\n|---|---|---|\n");
   const char* names[3] = {"position", "velocity", "attitude"};
   for (int i = 0; i < 3; ++i)
     std::printf("| %s | %.3f | %.1f %% |\n", names[i], time_mean(i), 100.0 * inside(i));
+}
+
+/** The grade's figures with the in-run errors (white noise, bias instability) scaled. */
+ins::ImuGrade scaledInRunErrors(ins::ImuGrade grade, double factor) {
+  grade.accel_random_walk_mps_per_sqrt_h *= factor;
+  grade.gyro_random_walk_deg_per_sqrt_h *= factor;
+  grade.accel_bias_instability_mg *= factor;
+  grade.gyro_bias_instability_degph *= factor;
+  return grade;
+}
+
+}  // namespace
+
+/**
+ * Usage: ins_consistency [RUNS [GRADE [DURATION_S [PROCESS [MISMATCH]]]]]. The matched case
+ * simulates the IMU the filter is tuned for; the mismatched case simulates one whose white
+ * noise and bias instability are MISMATCH (default 2) times the tuning's (0: matched only).
+ */
+int main(int argc, char** argv) {
+  const int runs = argc > 1 ? std::atoi(argv[1]) : 20;
+  const std::string grade = argc > 2 ? argv[2] : "tactical";
+  const double duration_s = argc > 3 ? std::atof(argv[3]) : 300.0;
+  const std::string process = argc > 4 ? argv[4] : "gauss_markov";
+  const double mismatch = argc > 5 ? std::atof(argv[5]) : 2.0;
+  ins::ImuGrade tuned;
+  if (runs < 1 || !ins::imuGradeByName(grade, tuned)) {
+    std::fprintf(stderr, "ins_consistency: need RUNS >= 1 and GRADE tactical or consumer\n");
+    return 2;
+  }
+  char title[200];
+  std::vector<DriveNees> drives;
+  for (int r = 0; r < runs; ++r)
+    drives.push_back(runDrive(100 + r, grade, tuned, duration_s, process));
+  std::snprintf(title, sizeof(title), "grade %s (%s), %d drives x %.0f s", grade.c_str(),
+                process.c_str(), runs, duration_s);
+  reportNees(drives, title);
+  if (mismatch <= 0.0) return 0;
+  drives.clear();
+  const ins::ImuGrade simulated = scaledInRunErrors(tuned, mismatch);
+  for (int r = 0; r < runs; ++r)
+    drives.push_back(runDrive(100 + r, grade, simulated, duration_s, process));
+  std::snprintf(title, sizeof(title),
+                "\nmismatched: filter tuned for %s, simulated IMU with %.3g x its white noise and "
+                "bias instability (%s), %d drives x %.0f s",
+                grade.c_str(), mismatch, process.c_str(), runs, duration_s);
+  reportNees(drives, title);
   return 0;
 }

@@ -1,7 +1,7 @@
 /** @brief Benchmark: IMU samples per second of the INS/GNSS core incl. covariance. */
-#include "../plugins/ins_gnss_filter/ins_gnss_core.h"
-#include "../src/sim/gnss_generator.h"
-#include "../src/sim/imu_generator.h"
+#include <ins_gnss_core.h>
+#include <gnss_generator.h>
+#include <imu_generator.h>
 
 #include <chrono>
 #include <ctime>

@@ -1,8 +1,8 @@
 /** @brief UrbanNav Table-4 benchmark: IMU generated from the reference + the real u-blox fixes. */
-#include "../src/apps/command_line.h"
-#include "../src/io/bag_writer.h"
-#include "../src/sim/imu_generator.h"
-#include "../src/sim/reference_trajectory.h"
+#include <command_line.h>
+#include <bag_writer.h>
+#include <imu_generator.h>
+#include <reference_trajectory.h>
 
 #include <ins_ndt_fdie/bag_source.h>
 #include <ins_ndt_fdie/evaluation.h>

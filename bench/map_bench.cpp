@@ -6,7 +6,7 @@
  */
 #include "map_bench.h"
 
-#include "../src/sim/sim_source.h"
+#include <sim_source.h>
 
 #include "dynamic_map.h"
 

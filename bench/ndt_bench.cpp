@@ -5,9 +5,9 @@
 #include "ndt_bench.h"
 #include "ndt_bench_report.h"
 
-#include "../plugins/ndt_matcher/scan_analysis.h"
-#include "../plugins/ndt_matcher/sliding_window_ndt.h"
-#include "../plugins/ndt_matcher/voxel_filter.h"
+#include <scan_analysis.h>
+#include <sliding_window_ndt.h>
+#include <voxel_filter.h>
 
 #include <time.h>
 #include <algorithm>

@@ -3,7 +3,7 @@
 
 #include "ndt_bench.h"
 
-#include "../plugins/ndt_matcher/scan_analysis.h"
+#include <scan_analysis.h>
 
 #include <Eigen/Geometry>
 

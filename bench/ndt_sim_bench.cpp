@@ -4,7 +4,7 @@
  */
 #include "ndt_sim_report.h"
 
-#include "../src/sim/sim_source.h"
+#include <sim_source.h>
 
 #include <ins_ndt_fdie/evaluation.h>
 #include <ins_ndt_fdie/events.h>

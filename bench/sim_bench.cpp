@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "../src/sim/simulation.h"
+#include <simulation.h>
 
 using namespace ins_ndt_fdie::sim;
 

@@ -1,7 +1,7 @@
 /** @brief Linearized INS error dynamics (position in NED metres, phi-angle attitude error). */
 #include "error_dynamics.h"
 
-#include "earth_model.h"
+#include <ins_ndt_fdie/earth_model.h>
 
 #include <cmath>
 

@@ -1,7 +1,7 @@
 /** @brief ENU/FLU <-> NED/FRD conversions at the filter boundary, map-frame outputs. */
 #include "frame_boundary.h"
 
-#include "earth_model.h"
+#include <ins_ndt_fdie/earth_model.h>
 
 #include <cmath>
 

@@ -1,7 +1,7 @@
 /** @brief INS/GNSS core: IMU path (checks, mechanization, covariance), divergence, history. */
 #include "ins_gnss_core.h"
 
-#include "earth_model.h"
+#include <ins_ndt_fdie/earth_model.h>
 
 #include <algorithm>
 #include <cmath>

@@ -1,7 +1,7 @@
 /** @brief INS/GNSS core: initial alignment from the first fixes, GNSS course and leveling. */
 #include "ins_gnss_core.h"
 
-#include "earth_model.h"
+#include <ins_ndt_fdie/earth_model.h>
 
 #include <cmath>
 

@@ -3,7 +3,7 @@
 
 #include "error_dynamics.h"
 #include "error_state_ekf.h"
-#include "imu_grades.h"
+#include <ins_ndt_fdie/imu_grades.h>
 #include "noise_scale_estimator.h"
 #include "stationarity_detector.h"
 

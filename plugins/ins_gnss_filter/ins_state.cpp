@@ -1,7 +1,7 @@
 /** @brief Error-state injection and differences for the nominal INS state. */
 #include "ins_state.h"
 
-#include "earth_model.h"
+#include <ins_ndt_fdie/earth_model.h>
 
 #include <cmath>
 

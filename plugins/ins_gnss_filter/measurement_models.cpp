@@ -1,7 +1,7 @@
 /** @brief Measurement models: innovations and Jacobians w.r.t. the 22-element error state. */
 #include "measurement_models.h"
 
-#include "earth_model.h"
+#include <ins_ndt_fdie/earth_model.h>
 
 #include <cmath>
 

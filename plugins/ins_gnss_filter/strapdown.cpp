@@ -1,7 +1,7 @@
 /** @brief Strapdown mechanization: velocity, position and attitude updates at IMU rate. */
 #include "strapdown.h"
 
-#include "earth_model.h"
+#include <ins_ndt_fdie/earth_model.h>
 
 #include <algorithm>
 #include <cmath>

@@ -1,7 +1,7 @@
 /** @brief `ins_ndt_fdie inject`: a copy of a bag with sensor faults (see bag_fault_injection.h). */
 #include "command_line.h"
 
-#include "../io/bag_fault_injection.h"
+#include <bag_fault_injection.h>
 
 #include <iostream>
 #include <sstream>

@@ -1,7 +1,7 @@
 /** @brief `ins_ndt_fdie run`: a pipeline over a bag, rawlog or scenario; trajectories and a report. */
 #include "command_line.h"
 
-#include "../sim/sim_source.h"
+#include <sim_source.h>
 
 #include <ins_ndt_fdie/bag_source.h>
 #include <ins_ndt_fdie/evaluation.h>

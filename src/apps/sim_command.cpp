@@ -1,8 +1,8 @@
 /** @brief `ins_ndt_fdie sim`: a scenario to drive.bag, reference/segments CSV and world PCD/OctoMap. */
 #include "command_line.h"
 
-#include "../io/bag_writer.h"
-#include "../sim/sim_source.h"
+#include <bag_writer.h>
+#include <sim_source.h>
 
 #include <ins_ndt_fdie/pcd_file.h>
 

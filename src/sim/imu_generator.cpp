@@ -1,7 +1,7 @@
 /** @brief IMU generator: exact strapdown inverse on WGS84 plus seeded sensor errors. */
 #include "imu_generator.h"
 
-#include "../../plugins/ins_gnss_filter/earth_model.h"
+#include <ins_ndt_fdie/earth_model.h>
 
 #include <GeographicLib/Geocentric.hpp>
 
@@ -28,7 +28,7 @@ ImuGeneratorParams ImuGeneratorParams::noiseFree(double rate_hz) {
 }
 
 ImuGenerator::ImuGenerator(const Geodetic& datum, const ImuGeneratorParams& params)
-    : params_(params), sigmas_(ins::toSi(params.grade)), rng_(params.seed) {
+    : params_(params), sigmas_(ins::toSi(params.errors)), rng_(params.seed) {
   const GeographicLib::Geocentric& earth = GeographicLib::Geocentric::WGS84();
   earth.Forward(datum.latitude_deg, datum.longitude_deg, datum.height_m, datum_ecef_m_.x(),
                 datum_ecef_m_.y(), datum_ecef_m_.z());

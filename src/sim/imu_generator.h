@@ -3,7 +3,7 @@
 
 #include "kinematic_trajectory.h"
 
-#include "../../plugins/ins_gnss_filter/imu_grades.h"
+#include <ins_ndt_fdie/imu_grades.h>
 
 #include <ins_ndt_fdie/geodesy.h>
 #include <ins_ndt_fdie/types.h>
@@ -16,7 +16,8 @@ namespace ins_ndt_fdie::sim {
 
 struct ImuGeneratorParams {
   double rate_hz = 100.0;
-  ins::ImuGrade grade = ins::tacticalGradePwrPak7();
+  /** The simulated sensor's error figures (its own; the filter's tuning is separate). */
+  ins::ImuGrade errors = ins::tacticalGradePwrPak7();
   bool white_noise = true;       ///< velocity / angle random walk
   bool bias_instability = true;  ///< first-order Gauss-Markov in-run bias
   bool turn_on_bias = true;      ///< constant bias drawn once

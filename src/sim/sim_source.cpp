@@ -20,10 +20,18 @@ uint64_t derivedSeed(int scenario_seed, SeedStream stream) {
   return static_cast<uint64_t>(scenario_seed) * kSeedStride + stream;
 }
 
-ImuGeneratorParams imuGeneratorParams(const ImuSimParams& p, int seed) {
+/** The generator's error figures: the preset of `grade`, or `errors` with grade custom. */
+ImuGeneratorParams imuGeneratorParams(const ImuSimParams& p, bool errors_given, int seed) {
   ImuGeneratorParams g;
   g.rate_hz = p.rate_hz;
-  if (!ins::imuGradeByName(p.grade, g.grade)) throw ConfigError("imu: unknown grade " + p.grade);
+  if (p.grade == "custom") {
+    g.errors = p.errors;
+    g.errors.name = "custom";
+  } else if (errors_given) {
+    throw ConfigError("imu.errors: used only with grade: custom (grade is " + p.grade + ")");
+  } else if (!ins::imuGradeByName(p.grade, g.errors)) {
+    throw ConfigError("imu.grade: unknown grade " + p.grade);
+  }
   g.white_noise = p.white_noise;
   g.bias_instability = p.bias_instability;
   g.turn_on_bias = p.turn_on_bias;
@@ -75,7 +83,7 @@ SimSource::SimSource(Simulation simulation, SimSourceOptions options)
   datum_ = Datum::fromOrigin(origin);
   start_time_s_ = h.start_time_s;
   faults_ = std::make_unique<GnssFaultInjector>(gnss_params_.faults, datum_);
-  imu_ = std::make_unique<ImuGenerator>(origin, imuGeneratorParams(imu_params_, h.seed));
+  imu_ = std::make_unique<ImuGenerator>(origin, imuGeneratorParams(imu_params_, scenario.imu_section.has("errors"), h.seed));
   gnss_ = std::make_unique<GnssGenerator>(origin, gnssGeneratorParams(gnss_params_, h.seed));
   sky_ = makeSky(gnss_params_.satellite_count, gnss_params_.elevation_mask_deg,
                  derivedSeed(h.seed, kSkySeed));

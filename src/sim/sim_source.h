@@ -17,10 +17,16 @@
 
 namespace ins_ndt_fdie::sim {
 
-/** The scenario's `imu` section. */
+/**
+ * The scenario's `imu` section: the simulated sensor's own error model. `grade` takes the
+ * figures of a preset (tactical = paper Table 2, consumer = phone MEMS); `custom` takes them
+ * from `errors` (datasheet units, defaults = tactical), so a drive can have errors other than
+ * the ones the filter is tuned for.
+ */
 struct ImuSimParams {
-  double rate_hz = 100.0;         ///< samples per second
-  std::string grade = "tactical";  ///< tactical (paper Table 2) or consumer
+  double rate_hz = 100.0;          ///< samples per second
+  std::string grade = "tactical";  ///< tactical, consumer or custom (the figures of `errors`)
+  ins::ImuGrade errors = ins::tacticalGradePwrPak7();  ///< used with grade: custom
   bool white_noise = true;
   bool bias_instability = true;
   bool turn_on_bias = true;
@@ -28,7 +34,8 @@ struct ImuSimParams {
   template <class V>
   void visit(V& v) {
     v.number("rate_hz", rate_hz, 50.0, 400.0);
-    v.choice("grade", grade, {"tactical", "consumer"});
+    v.choice("grade", grade, {"tactical", "consumer", "custom"});
+    v.section("errors", errors);
     v.boolean("white_noise", white_noise);
     v.boolean("bias_instability", bias_instability);
     v.boolean("turn_on_bias", turn_on_bias);

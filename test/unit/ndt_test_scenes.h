@@ -2,7 +2,7 @@
  * and a numeric check of analytic score derivatives. */
 #pragma once
 
-#include "../../plugins/ndt_matcher/voxel_hash.h"
+#include <voxel_hash.h>
 
 #include <Eigen/Geometry>
 

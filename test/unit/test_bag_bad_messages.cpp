@@ -2,8 +2,8 @@
 #include <gtest/gtest.h>
 #include <ins_ndt_fdie/bag_source.h>
 
-#include "../../src/io/pointcloud2_decoding.h"
-#include "../../src/io/ros_message_bounds.h"
+#include <pointcloud2_decoding.h>
+#include <ros_message_bounds.h>
 #include "bag_fixtures.h"
 
 #include <ros/message_traits.h>

@@ -2,7 +2,7 @@
 #include <gtest/gtest.h>
 #include <ins_ndt_fdie/bag_source.h>
 
-#include "../../src/io/bag_fault_injection.h"
+#include <bag_fault_injection.h>
 #include "bag_fixtures.h"
 
 #include <cmath>

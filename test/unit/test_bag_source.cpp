@@ -2,7 +2,7 @@
 #include <gtest/gtest.h>
 #include <ins_ndt_fdie/bag_source.h>
 
-#include "../../src/io/pointcloud2_decoding.h"
+#include <pointcloud2_decoding.h>
 #include "bag_fixtures.h"
 #include "test_paths.h"
 

@@ -3,7 +3,7 @@
 #include <ins_ndt_fdie/config.h>
 #include <ins_ndt_fdie/plugin_loader.h>
 
-#include "../../plugins/gnss_only/gnss_only.h"
+#include <gnss_only.h>
 
 using ins_ndt_fdie::ConfigError;
 using ins_ndt_fdie::loadParams;

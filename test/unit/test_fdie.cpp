@@ -1,9 +1,9 @@
 /** @brief Unit tests of the FDIE arbitrator core: mapping FDI (Fig. 6), odometry FDE, integrity. */
 // GCC 12 reports a false -Wmaybe-uninitialized inside Eigen's SelfAdjointEigenSolver.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#include "../../plugins/fdie_arbitrator/fdie_checks.h"
-#include "../../plugins/fdie_arbitrator/mapping_fdi.h"
-#include "../../plugins/fdie_arbitrator/odometry_fde.h"
+#include <fdie_checks.h>
+#include <mapping_fdi.h>
+#include <odometry_fde.h>
 
 #include <ins_ndt_fdie/config.h>
 

@@ -1,6 +1,6 @@
 /** @brief End to end against INS/GNSS+FI: the Table 6 row (smoke drive), the LiDAR-aided EKF (loop). */
-#include "../../src/sim/scenario.h"
-#include "../../src/sim/sim_source.h"
+#include <scenario.h>
+#include <sim_source.h>
 #include "test_paths.h"
 
 #include <ins_ndt_fdie/evaluation.h>

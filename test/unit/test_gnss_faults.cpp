@@ -1,5 +1,5 @@
 /** @brief Tests of the simulator's injected GNSS faults: jumps, freezes, outages, bad input. */
-#include "../../src/sim/sim_source.h"
+#include <sim_source.h>
 #include "test_paths.h"
 
 #include <ins_ndt_fdie/geodesy.h>

@@ -1,21 +1,21 @@
 /** @brief Unit tests of the INS/GNSS filter: mechanization, Jacobians, gate, RTS, bad input. */
-#include "../../plugins/ins_gnss_filter/chi2.h"
-#include "../../plugins/ins_gnss_filter/earth_model.h"
-#include "../../plugins/ins_gnss_filter/error_dynamics.h"
-#include "../../plugins/ins_gnss_filter/error_state_ekf.h"
-#include "../../plugins/ins_gnss_filter/frame_boundary.h"
-#include "../../plugins/ins_gnss_filter/imu_grades.h"
-#include "../../plugins/ins_gnss_filter/initial_alignment.h"
-#include "../../plugins/ins_gnss_filter/ins_gnss_core.h"
-#include "../../plugins/ins_gnss_filter/measurement_models.h"
-#include "../../plugins/ins_gnss_filter/noise_scale_estimator.h"
-#include "../../plugins/ins_gnss_filter/rts_smoother.h"
-#include "../../plugins/ins_gnss_filter/stationarity_detector.h"
-#include "../../plugins/ins_gnss_filter/strapdown.h"
-#include "../../src/sim/gnss_generator.h"
-#include "../../src/sim/imu_generator.h"
-#include "../../src/sim/kinematic_trajectory.h"
-#include "../../src/sim/reference_trajectory.h"
+#include <chi2.h>
+#include <ins_ndt_fdie/earth_model.h>
+#include <error_dynamics.h>
+#include <error_state_ekf.h>
+#include <frame_boundary.h>
+#include <ins_ndt_fdie/imu_grades.h>
+#include <initial_alignment.h>
+#include <ins_gnss_core.h>
+#include <measurement_models.h>
+#include <noise_scale_estimator.h>
+#include <rts_smoother.h>
+#include <stationarity_detector.h>
+#include <strapdown.h>
+#include <gnss_generator.h>
+#include <imu_generator.h>
+#include <kinematic_trajectory.h>
+#include <reference_trajectory.h>
 #include "test_paths.h"
 
 #include <gtest/gtest.h>
@@ -959,7 +959,7 @@ TEST(ErrorStateEkfConstraintsTest, ZuptAndZihrHoldAStaticConsumerImu) {
   // ZUPT holds the velocity and ZIHR the heading (gyro turn-on bias ~1 deg/s).
   const sim::StraightLineTrajectory parked(0.0, 130.0, {0.0, 0.0, 0.0}, 0.5, 0.01, -0.02, 0.0, 0.0);
   sim::ImuGeneratorParams imu_params;
-  imu_params.grade = ins::consumerGradeMems();
+  imu_params.errors = ins::consumerGradeMems();
   imu_params.seed = 5;
   sim::ImuGenerator generator(kDatum, imu_params);
   ins::InsGnssParams params;
@@ -1000,7 +1000,7 @@ ParkedHeading parkedHeading(unsigned seed, bool use_zihr, double duration_s) {
   const sim::StraightLineTrajectory parked(0.0, duration_s + 10.0, {0.0, 0.0, 0.0}, 0.5, 0.01,
                                            -0.02, 0.0, 0.0);
   sim::ImuGeneratorParams imu_params;
-  imu_params.grade = ins::consumerGradeMems();
+  imu_params.errors = ins::consumerGradeMems();
   imu_params.seed = seed;
   sim::ImuGenerator generator(kDatum, imu_params);
   ins::InsGnssParams params;
@@ -1079,7 +1079,7 @@ double outageMax2dError_m(bool nhc, bool speed) {
   sim::GnssGeneratorParams gnss_params = nominalGnss();
   gnss_params.outages.push_back({70.0, 20.0});
   sim::ImuGeneratorParams imu_params;
-  imu_params.grade = ins::consumerGradeMems();
+  imu_params.errors = ins::consumerGradeMems();
   imu_params.seed = 21;
   sim::ImuGenerator imu(kDatum, imu_params);
   sim::GnssGeneratorParams g = gnss_params;
@@ -1367,7 +1367,7 @@ TEST(ImuGeneratorTest, WhiteNoiseMatchesGradeAndSeedReproduces) {
   const sim::StraightLineTrajectory still(0.0, 100.0, {0.0, 0.0, 0.0}, 0.0, 0.0, 0.0, 0.0, 0.0);
   sim::ImuGeneratorParams params = sim::ImuGeneratorParams::noiseFree(100.0);
   params.white_noise = true;
-  params.grade = ins::consumerGradeMems();
+  params.errors = ins::consumerGradeMems();
   params.seed = 42;
   sim::ImuGenerator a(kDatum, params), b(kDatum, params);
   const sim::ImuGenerator ideal(kDatum, sim::ImuGeneratorParams::noiseFree(100.0));
@@ -1381,7 +1381,7 @@ TEST(ImuGeneratorTest, WhiteNoiseMatchesGradeAndSeedReproduces) {
     accel_sq += (sa[k].specific_force_mps2 - truth.specific_force_mps2).squaredNorm() / 3.0;
     gyro_sq += (sa[k].angular_rate_radps - truth.angular_rate_radps).squaredNorm() / 3.0;
   }
-  const ins::ImuErrorSigmasSi si = ins::toSi(params.grade);
+  const ins::ImuErrorSigmasSi si = ins::toSi(params.errors);
   EXPECT_NEAR(std::sqrt(accel_sq / sa.size()), si.accel_noise_density_mps2_per_sqrt_hz * 10.0,
               0.03 * si.accel_noise_density_mps2_per_sqrt_hz * 10.0);
   EXPECT_NEAR(std::sqrt(gyro_sq / sa.size()), si.gyro_noise_density_radps_per_sqrt_hz * 10.0,

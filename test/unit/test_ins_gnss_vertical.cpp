@@ -80,7 +80,7 @@ HeightErrors heightErrors(const DriveOptions& o) {
   const Datum datum = Datum::fromOrigin(kOrigin);
   const sim::ReferenceTrajectory road(ins_ndt_fdie::road(o.speed_accel_amplitude_mps2), datum);
   sim::ImuGeneratorParams imu_params;
-  imu_params.grade = ins::consumerGradeMems();
+  imu_params.errors = ins::consumerGradeMems();
   imu_params.seed = 5;
   const std::vector<ImuSample> imu = sim::ImuGenerator(kOrigin, imu_params)
                                          .generate(road, 0.0, 60.0);

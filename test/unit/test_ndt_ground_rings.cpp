@@ -1,7 +1,7 @@
 /** @brief Height-only ground points in P2D-NDT: derivatives, and the beam-ring "sticking" they cure. */
 // GCC 12 reports a false -Wmaybe-uninitialized inside Eigen's 6x6 SelfAdjointEigenSolver.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#include "../../plugins/ndt_matcher/p2d_ndt.h"
+#include <p2d_ndt.h>
 #include "ndt_test_scenes.h"
 
 #include <gtest/gtest.h>

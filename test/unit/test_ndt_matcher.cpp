@@ -2,12 +2,12 @@
 // GCC 12 reports a false -Wmaybe-uninitialized inside Eigen's 6x6 SelfAdjointEigenSolver;
 // it is raised where Eigen/Core is included, so it is silenced for this file.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#include "../../plugins/ndt_matcher/chunk_pool.h"
-#include "../../plugins/ndt_matcher/ndt_voxel_map.h"
-#include "../../plugins/ndt_matcher/p2d_ndt.h"
-#include "../../plugins/ndt_matcher/scan_analysis.h"
-#include "../../plugins/ndt_matcher/sliding_window_ndt.h"
-#include "../../plugins/ndt_matcher/voxel_filter.h"
+#include <chunk_pool.h>
+#include <ndt_voxel_map.h>
+#include <p2d_ndt.h>
+#include <scan_analysis.h>
+#include <sliding_window_ndt.h>
+#include <voxel_filter.h>
 #include "ndt_test_scenes.h"
 
 #include <gtest/gtest.h>

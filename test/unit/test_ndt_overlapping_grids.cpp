@@ -1,10 +1,10 @@
 /** @brief Overlapping NDT grids: shifts, summed derivatives, the polish, the real outdoor pair. */
 // GCC 12 reports a false -Wmaybe-uninitialized inside Eigen's 6x6 SelfAdjointEigenSolver.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#include "../../plugins/ndt_matcher/overlapping_grids.h"
-#include "../../plugins/ndt_matcher/scan_analysis.h"
-#include "../../plugins/ndt_matcher/sliding_window_ndt.h"
-#include "../../plugins/ndt_matcher/voxel_filter.h"
+#include <overlapping_grids.h>
+#include <scan_analysis.h>
+#include <sliding_window_ndt.h>
+#include <voxel_filter.h>
 #include "ndt_test_scenes.h"
 #include "test_paths.h"
 

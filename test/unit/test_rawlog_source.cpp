@@ -14,7 +14,7 @@
 #include <mrpt/obs/CSensoryFrame.h>
 #include <mrpt/serialization/CArchive.h>
 
-#include "../../src/io/velodyne_decoding.h"
+#include <velodyne_decoding.h>
 
 #include <algorithm>
 #include <cmath>

@@ -5,8 +5,8 @@
 
 #include <cmath>
 
-#include "../../src/sim/imu_generator.h"
-#include "../../src/sim/reference_trajectory.h"
+#include <imu_generator.h>
+#include <reference_trajectory.h>
 
 using namespace ins_ndt_fdie;
 using namespace ins_ndt_fdie::sim;

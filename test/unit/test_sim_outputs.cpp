@@ -1,6 +1,6 @@
 /** @brief Tests of the simulator's outputs: live source, GNSS sky model, bag writer, sim command. */
-#include "../../src/io/bag_writer.h"
-#include "../../src/sim/sim_source.h"
+#include <bag_writer.h>
+#include <sim_source.h>
 #include "test_paths.h"
 
 #include <ins_ndt_fdie/bag_source.h>
@@ -157,6 +157,54 @@ TEST(SimSource, ImuSectionIsStrict) {
 }
 
 // ---------------------------------------------------------------------------------------------
+/** The first `count` IMU samples of the smoke drive with the given `imu` section. */
+std::vector<ImuSample> smokeImu(const std::string& imu_yaml, size_t count) {
+  Scenario scenario = loadScenario(scenarioPath("smoke"));
+  scenario.imu_section = mrpt::containers::yaml::FromText(imu_yaml);
+  SimSourceOptions imu_only;
+  imu_only.gnss_fix_topic = imu_only.gnss_velocity_topic = imu_only.lidar_topic = "";
+  SimSource source{Simulation(scenario), imu_only};
+  std::vector<ImuSample> samples;
+  while (samples.size() < count) {
+    const std::optional<SensorMessage> message = source.next();
+    if (!message) break;
+    if (const auto* imu = std::get_if<ImuSample>(&message->payload)) samples.push_back(*imu);
+  }
+  return samples;
+}
+
+TEST(SimSource, CustomImuErrorsAreTheScenariosOwn) {
+  // Only white noise, 0.6 m/s/sqrt(h) = 0.01 m/s²/sqrt(Hz): 0.1 m/s² per axis at 100 Hz.
+  const std::string switches =
+      "bias_instability: false\nturn_on_bias: false\nscale_factor: false\n";
+  const std::vector<ImuSample> noisy =
+      smokeImu("grade: custom\nerrors: {accel_random_walk_mps_per_sqrt_h: 0.6}\n" + switches, 1000);
+  const std::vector<ImuSample> exact = smokeImu("white_noise: false\n" + switches, 1000);
+  ASSERT_EQ(noisy.size(), 1000u);
+  ASSERT_EQ(exact.size(), 1000u);
+  double sum_sq = 0.0;
+  for (size_t k = 0; k < noisy.size(); ++k) {
+    ASSERT_EQ(noisy[k].t, exact[k].t);
+    sum_sq += (noisy[k].specific_force_mps2 - exact[k].specific_force_mps2).squaredNorm();
+  }
+  EXPECT_NEAR(std::sqrt(sum_sq / (3.0 * noisy.size())), 0.1, 0.006);
+}
+
+TEST(SimSource, ImuErrorsNeedTheCustomGrade) {
+  Scenario scenario = loadScenario(scenarioPath("smoke"));
+  scenario.imu_section =
+      mrpt::containers::yaml::FromText("grade: tactical\nerrors: {gyro_scale_factor_ppm: 10}\n");
+  try {
+    SimSource source{Simulation(scenario)};
+    FAIL() << "errors accepted with a preset grade";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("imu.errors"), std::string::npos) << e.what();
+  }
+  scenario.imu_section =
+      mrpt::containers::yaml::FromText("grade: custom\nerrors: {gyro_scale_factor_ppm: -1}\n");
+  EXPECT_THROW(SimSource{Simulation(scenario)}, ConfigError);
+}
+
 TEST(GnssSkyModel, SkyIsDeterministicAndAboveTheMask) {
   const auto a = makeSky(20, 10.0, 5), b = makeSky(20, 10.0, 5), c = makeSky(20, 10.0, 6);
   ASSERT_EQ(a.size(), 20u);

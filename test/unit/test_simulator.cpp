@@ -4,7 +4,7 @@
 #include <cmath>
 #include <random>
 
-#include "../../src/sim/simulation.h"
+#include <simulation.h>
 #include "test_paths.h"
 
 using namespace ins_ndt_fdie::sim;

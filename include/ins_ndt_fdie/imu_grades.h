@@ -45,6 +45,22 @@ struct ImuGrade {
   double accel_scale_factor_ppm = 0.0;
   double gyro_scale_factor_ppm = 0.0;
   double scale_factor_correlation_time_s = 3600.0;
+
+  /** The figures as parameters (a scenario's `imu.errors`); the name is not one of them. */
+  template <class V>
+  void visit(V& v) {
+    v.number("accel_bias_instability_mg", accel_bias_instability_mg, 0.0, 100.0);
+    v.number("gyro_bias_instability_degph", gyro_bias_instability_degph, 0.0, 1000.0);
+    v.number("accel_random_walk_mps_per_sqrt_h", accel_random_walk_mps_per_sqrt_h, 0.0, 10.0);
+    v.number("gyro_random_walk_deg_per_sqrt_h", gyro_random_walk_deg_per_sqrt_h, 0.0, 100.0);
+    v.number("accel_bias_correlation_time_s", accel_bias_correlation_time_s, 1.0, 1e6);
+    v.number("gyro_bias_correlation_time_s", gyro_bias_correlation_time_s, 1.0, 1e6);
+    v.number("accel_turn_on_bias_mg", accel_turn_on_bias_mg, 0.0, 1000.0);
+    v.number("gyro_turn_on_bias_degph", gyro_turn_on_bias_degph, 0.0, 36000.0);
+    v.number("accel_scale_factor_ppm", accel_scale_factor_ppm, 0.0, 1e5);
+    v.number("gyro_scale_factor_ppm", gyro_scale_factor_ppm, 0.0, 1e5);
+    v.number("scale_factor_correlation_time_s", scale_factor_correlation_time_s, 1.0, 1e6);
+  }
 };
 
 /**
@@ -52,44 +68,14 @@ struct ImuGrade {
  * 0.8 deg/h; random walk 0.025 m/s/sqrt(h), 0.06 deg/sqrt(h)). Not in the table, assumed:
  * correlation times 1 h, residual turn-on biases 0.5 mg / 10 deg/h, scale factors 300 ppm.
  */
-inline ImuGrade tacticalGradePwrPak7() {
-  ImuGrade grade;
-  grade.name = "tactical";
-  grade.accel_bias_instability_mg = 0.012;
-  grade.gyro_bias_instability_degph = 0.8;
-  grade.accel_random_walk_mps_per_sqrt_h = 0.025;
-  grade.gyro_random_walk_deg_per_sqrt_h = 0.06;
-  grade.accel_bias_correlation_time_s = 3600.0;
-  grade.gyro_bias_correlation_time_s = 3600.0;
-  grade.accel_turn_on_bias_mg = 0.5;
-  grade.gyro_turn_on_bias_degph = 10.0;
-  grade.accel_scale_factor_ppm = 300.0;
-  grade.gyro_scale_factor_ppm = 300.0;
-  grade.scale_factor_correlation_time_s = 3600.0;
-  return grade;
-}
+ImuGrade tacticalGradePwrPak7();
 
 /**
  * Consumer grade: a phone / automotive MEMS IMU (typical BMI160 / ICM-20xxx class figures:
  * 180 ug/sqrt(Hz) ~ 0.1 m/s/sqrt(h), 0.005 deg/s/sqrt(Hz) ~ 0.3 deg/sqrt(h), bias instability
  * 0.05 mg and 10 deg/h with 300 s correlation, turn-on 20 mg and 1 deg/s, scale 5000 ppm).
  */
-inline ImuGrade consumerGradeMems() {
-  ImuGrade grade;
-  grade.name = "consumer";
-  grade.accel_bias_instability_mg = 0.05;
-  grade.gyro_bias_instability_degph = 10.0;
-  grade.accel_random_walk_mps_per_sqrt_h = 0.1;
-  grade.gyro_random_walk_deg_per_sqrt_h = 0.3;
-  grade.accel_bias_correlation_time_s = 300.0;
-  grade.gyro_bias_correlation_time_s = 300.0;
-  grade.accel_turn_on_bias_mg = 20.0;
-  grade.gyro_turn_on_bias_degph = 3600.0;
-  grade.accel_scale_factor_ppm = 5000.0;
-  grade.gyro_scale_factor_ppm = 5000.0;
-  grade.scale_factor_correlation_time_s = 3600.0;
-  return grade;
-}
+ImuGrade consumerGradeMems();
 
 /** The same figures in SI units, as the filter and the simulator use them. */
 struct ImuErrorSigmasSi {
@@ -106,35 +92,9 @@ struct ImuErrorSigmasSi {
   double scale_factor_correlation_time_s = 3600.0;
 };
 
-inline ImuErrorSigmasSi toSi(const ImuGrade& grade) {
-  ImuErrorSigmasSi si;
-  si.accel_bias_instability_mps2 = milliGToMps2(grade.accel_bias_instability_mg);
-  si.gyro_bias_instability_radps = degPerHourToRadPerSec(grade.gyro_bias_instability_degph);
-  si.accel_noise_density_mps2_per_sqrt_hz =
-      mpsPerSqrtHourToMps2PerSqrtHz(grade.accel_random_walk_mps_per_sqrt_h);
-  si.gyro_noise_density_radps_per_sqrt_hz =
-      degPerSqrtHourToRadpsPerSqrtHz(grade.gyro_random_walk_deg_per_sqrt_h);
-  si.accel_bias_correlation_time_s = grade.accel_bias_correlation_time_s;
-  si.gyro_bias_correlation_time_s = grade.gyro_bias_correlation_time_s;
-  si.accel_turn_on_bias_mps2 = milliGToMps2(grade.accel_turn_on_bias_mg);
-  si.gyro_turn_on_bias_radps = degPerHourToRadPerSec(grade.gyro_turn_on_bias_degph);
-  si.accel_scale_factor = ppmToFraction(grade.accel_scale_factor_ppm);
-  si.gyro_scale_factor = ppmToFraction(grade.gyro_scale_factor_ppm);
-  si.scale_factor_correlation_time_s = grade.scale_factor_correlation_time_s;
-  return si;
-}
+ImuErrorSigmasSi toSi(const ImuGrade& grade);
 
 /** "tactical" or "consumer"; returns false for any other name. */
-inline bool imuGradeByName(const std::string& name, ImuGrade& grade) {
-  if (name == "tactical") {
-    grade = tacticalGradePwrPak7();
-    return true;
-  }
-  if (name == "consumer") {
-    grade = consumerGradeMems();
-    return true;
-  }
-  return false;
-}
+bool imuGradeByName(const std::string& name, ImuGrade& grade);
 
 }  // namespace ins_ndt_fdie::ins
