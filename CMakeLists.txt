@@ -379,6 +379,7 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_core
     test/unit/test_config.cpp
     test/unit/test_evaluation.cpp
+    test/unit/test_evaluation_report.cpp
     test/unit/test_geodesy.cpp
     test/unit/test_odometry_drift.cpp
     test/unit/test_pose_timeline.cpp
@@ -400,6 +401,7 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(test_plugin_kernel ins_ndt_fdie_gnss_only)
 
   catkin_add_gtest(test_io test/unit/test_bag_source.cpp test/unit/test_rawlog_source.cpp
+    test/unit/test_rawlog_written.cpp test/unit/test_velodyne_decoding.cpp
     test/unit/test_bag_bad_messages.cpp test/unit/test_bag_fault_injection.cpp)
   target_include_directories(test_io PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_io ins_ndt_fdie_io ${catkin_LIBRARIES} mrpt::obs gtest_main)
@@ -411,7 +413,8 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_pipeline PRIVATE ${test_definitions})
   add_dependencies(test_pipeline ins_ndt_fdie_gnss_only ins_ndt_fdie)
 
-  catkin_add_gtest(test_ndt test/unit/test_ndt_matcher.cpp test/unit/test_ndt_matcher_plugin.cpp
+  catkin_add_gtest(test_ndt test/unit/test_ndt_voxel_map.cpp test/unit/test_p2d_ndt.cpp
+    test/unit/test_ndt_idm_scan_analysis.cpp test/unit/test_ndt_matcher_plugin.cpp
     test/unit/test_ndt_ground_rings.cpp test/unit/test_ndt_overlapping_grids.cpp
     test/unit/test_ndt_covariance_model.cpp test/unit/echo_plugin.cpp)
   target_link_libraries(test_ndt ins_ndt_fdie_ndt ins_ndt_fdie_io gtest_main)
@@ -426,19 +429,25 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_gnss_faults ins_ndt_fdie_sim gtest_main)
   target_compile_definitions(test_gnss_faults PRIVATE ${test_definitions})
 
-  catkin_add_gtest(test_sim_outputs test/unit/test_sim_outputs.cpp test/unit/test_ins_urbannav.cpp)
+  catkin_add_gtest(test_sim_outputs test/unit/test_sim_source.cpp test/unit/test_sim_command.cpp
+    test/unit/test_ins_urbannav.cpp)
   target_include_directories(test_sim_outputs PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_sim_outputs ins_ndt_fdie_sim ins_ndt_fdie_io gtest_main)
   target_compile_definitions(test_sim_outputs PRIVATE ${test_definitions})
   add_dependencies(test_sim_outputs ins_ndt_fdie ins_ndt_fdie_gnss_only ins_ndt_fdie_ins_gnss_filter
     ins_ndt_fdie_bench_ins_urbannav)
 
-  catkin_add_gtest(test_ins_gnss_filter test/unit/test_ins_gnss_filter.cpp
+  catkin_add_gtest(test_ins_gnss_filter test/unit/ins_filter_test_support.cpp
+    test/unit/test_strapdown.cpp test/unit/test_error_state_ekf.cpp test/unit/test_chi2_gate.cpp
+    test/unit/test_ins_alignment.cpp test/unit/test_ins_bad_input.cpp
+    test/unit/test_ins_constraints.cpp test/unit/test_ins_pose_rts.cpp
+    test/unit/test_imu_generator.cpp
     test/unit/test_ins_gnss_vertical.cpp test/unit/test_pose_clones.cpp test/unit/test_noise_scale.cpp)
   target_link_libraries(test_ins_gnss_filter ins_ndt_fdie_ins ins_ndt_fdie_sim gtest_main)
   target_compile_definitions(test_ins_gnss_filter PRIVATE ${test_definitions})
 
-  catkin_add_gtest(test_fdie test/unit/test_fdie.cpp test/unit/test_fdie_plugin.cpp)
+  catkin_add_gtest(test_fdie test/unit/test_mapping_fdi.cpp test/unit/test_odometry_fde.cpp
+    test/unit/test_fdie_plugin.cpp)
   target_link_libraries(test_fdie ins_ndt_fdie_fdie gtest_main)
   target_compile_definitions(test_fdie PRIVATE ${test_definitions})
   add_dependencies(test_fdie ins_ndt_fdie_fdie_arbitrator)
