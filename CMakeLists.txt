@@ -208,6 +208,8 @@ target_compile_options(ins_ndt_fdie_ndt PRIVATE -O3)
 
 ins_ndt_fdie_plugin(ndt_matcher
   plugins/ndt_matcher/ndt_matcher.cpp
+  plugins/ndt_matcher/ndt_matcher_scan.cpp
+  plugins/ndt_matcher/ndt_scan_csv.cpp
   plugins/ndt_matcher/register.cpp)
 # The mapping FDI (plugins/fdie_arbitrator/mapping_fdi) runs inside the matcher, before a scan
 # enters the window.

@@ -6,12 +6,12 @@
 
 #include "mapping_fdi.h"
 #include "ndt_covariance_model.h"
+#include "ndt_scan_csv.h"
 #include "scan_analysis.h"
 #include "scan_preprocessing.h"
 #include "sliding_window_ndt.h"
 
 #include <deque>
-#include <fstream>
 #include <map>
 #include <memory>
 #include <optional>
@@ -144,9 +144,16 @@ class NdtMatcher : public PluginBase {
   /** The distance travelled since the window's first scan, after a scan entered it. */
   void trackWindow(const ScanMatch& m);
   void publish(const ScanMatch& match);
-  void writeCsvRow(const ScanMatch& match);
+
+  /** The string-valued modes of NdtMatcherParams, parsed once in initialize(). */
+  enum class PriorMode { kNavState, kConstantVelocity };
+  enum class Selection { kAuto, kPure, kIdm };
+  enum class InitialGuess { kPrior, kPropagated };
 
   NdtMatcherParams params_;
+  PriorMode prior_mode_ = PriorMode::kNavState;
+  Selection selection_ = Selection::kAuto;
+  InitialGuess initial_guess_ = InitialGuess::kPrior;
   Eigen::Isometry3d sensor_in_body_ = Eigen::Isometry3d::Identity();
   std::unique_ptr<SlidingWindowNdt> window_;
   PoseTimeline nav_states_{30.0, 0.25};
@@ -162,7 +169,7 @@ class NdtMatcher : public PluginBase {
   /** Body prior and published body pose of the last scan that entered the window. */
   std::optional<std::pair<Eigen::Isometry3d, Eigen::Isometry3d>> last_prior_and_registered_;
   std::deque<std::shared_ptr<const LidarScan>> pending_;
-  std::unique_ptr<std::ofstream> csv_;
+  std::unique_ptr<NdtScanCsvWriter> csv_;  ///< with write_per_scan_csv and an output folder
   size_t scans_in_ = 0, scans_matched_ = 0, scans_converged_ = 0, scans_idm_ = 0;
   size_t scans_without_prior_ = 0, scans_dropped_ = 0, scans_not_deskewed_ = 0;
   size_t scans_prior_uncertain_ = 0, scans_restarted_ = 0;

@@ -2,6 +2,7 @@
 // GCC 12 reports a false -Wmaybe-uninitialized inside Eigen's 6x6 SelfAdjointEigenSolver.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include "overlapping_grids.h"
+#include "p2d_ndt_detail.h"
 
 #include <Eigen/Eigenvalues>
 
@@ -9,6 +10,8 @@
 #include <cmath>
 
 namespace ins_ndt_fdie {
+
+using detail::ScaledCurvature;
 namespace {
 
 /** Newton step for f = -score as in P2dNdt (|eigenvalues|, rotations scaled by length_m). */

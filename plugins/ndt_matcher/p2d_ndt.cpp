@@ -3,6 +3,7 @@
 // it is raised where Eigen/Core is included, so it is silenced for this file.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include "p2d_ndt.h"
+#include "p2d_ndt_detail.h"
 
 #include "more_thuente.h"
 
@@ -14,6 +15,8 @@
 #include <stdexcept>
 
 namespace ins_ndt_fdie {
+
+using detail::ScaledCurvature;
 
 struct P2dNdt::NewtonOutcome {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
@@ -118,7 +121,7 @@ Vector6d rotationScale(double length_m) {
 }
 }  // namespace
 
-ScaledCurvature::ScaledCurvature(const Matrix6d& hessian_f, double length_m)
+detail::ScaledCurvature::ScaledCurvature(const Matrix6d& hessian_f, double length_m)
     : scale(rotationScale(length_m)),
       solver(Matrix6d(scale.asDiagonal() * hessian_f * scale.asDiagonal())),
       curvature(solver.eigenvalues().cwiseAbs()),

@@ -1,10 +1,13 @@
 /** @brief P2D-NDT score (eq. 18), analytic gradient and Hessian, summed in fixed point chunks. */
 #include "p2d_ndt.h"
+#include "p2d_ndt_detail.h"
 
 #include <algorithm>
 #include <cmath>
 
 namespace ins_ndt_fdie {
+
+using detail::NdtNeighbourCache;
 namespace {
 
 // Fixed chunks make the summation order independent of the thread count (bitwise results).
@@ -158,7 +161,7 @@ Eigen::Isometry3d applyIncrement(const Eigen::Isometry3d& pose, const Vector6d& 
   return result;
 }
 
-void NdtNeighbourCache::reset(const NdtVoxelMap* for_map, NeighbourMode for_mode) {
+void detail::NdtNeighbourCache::reset(const NdtVoxelMap* for_map, NeighbourMode for_mode) {
   map = for_map;
   map_version = for_map ? for_map->version() : 0;
   mode = for_mode;
@@ -167,11 +170,11 @@ void NdtNeighbourCache::reset(const NdtVoxelMap* for_map, NeighbourMode for_mode
   list_begin.assign(1, 0);
 }
 
-bool NdtNeighbourCache::isFor(const NdtVoxelMap& m, NeighbourMode for_mode) const {
+bool detail::NdtNeighbourCache::isFor(const NdtVoxelMap& m, NeighbourMode for_mode) const {
   return map == &m && map_version == m.version() && mode == for_mode;
 }
 
-void NdtNeighbourCache::lookUp(const PointCloudXYZ& points, const Eigen::Isometry3d& pose,
+void detail::NdtNeighbourCache::lookUp(const PointCloudXYZ& points, const Eigen::Isometry3d& pose,
                                std::vector<int32_t>* list_of_point) {
   list_of_point->assign(points.size(), -1);
   const Eigen::Matrix3d rotation = pose.linear();
