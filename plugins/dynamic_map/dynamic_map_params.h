@@ -17,10 +17,9 @@ struct OccupancyMapParams {
   double clamp_max_probability = 0.97;
   /**
    * A ray stops after this many cells in a row that earlier rays of the scan cleared (it joined
-   * their bundle, see OccupancyGrid); 0: every ray runs to the sensor. A synthetic VLP-16 scan
-   * at 0.2 m: stopping after 1 / 4 / 16 cells updates 53 / 96 / 99.96 % of the distinct cells
-   * of full rays at 20 / 57 / 89 % of the ray steps, and with 4 or 8 a box moving past a static
-   * sensor left a third of its cells occupied (the same cells skipped every scan).
+   * their bundle, see OccupancyGrid); 0: every ray runs to the sensor. Stopping early saves
+   * ray steps but skips the same cells every scan, so cells a moving object left behind
+   * can stay occupied; 0 keeps the map exact.
    */
   int stop_after_cleared_cells = 0;
   /** [m] Rays to endpoints this far below the sensor keep the endpoint's height layer next to
@@ -49,9 +48,8 @@ struct LocalMapParams {
   OccupancyMapParams map{0.2, 0.7, 0.4, 0.12, 0.88};
   double radius_m = 40.0;         ///< [m] cells farther (x-y) from the vehicle are dropped
   int max_scans = 0;              ///< cells not observed in the last max_scans scans are dropped (0: off)
-  /** [1/s] log-odds lost per second by a cell not observed again (toward unknown). Moving
-   *  objects' cells still occupied 2 s after they left, simulated smoke drive: 0.5 -> 3.6 %,
-   *  0.75 -> 2.6 %, 1.0 -> 0.1 % (the rest are cells no ray saw through since). */
+  /** [1/s] log-odds lost per second by a cell not observed again (toward unknown): the larger,
+   *  the sooner the cells of a moving object that no later ray saw through are forgotten. */
   double decay_log_odds_per_s = 1.0;
   double forget_interval_s = 1.0;  ///< [s] how often radius, window and decay forgetting run
 

@@ -45,8 +45,8 @@ ImuStep compensateImuStep(const ImuStep& raw, const ImuErrors& errors);
  * input of any step inside the latest sample interval. Default: rates linear between the two
  * latest samples (trapezoidal means). Optional (`quadratic`): the parabola through three
  * evenly spaced samples and its exact integrals, which removes the dt³ w''/12 per-step
- * truncation of the trapezoid (measured on the simulator: halves the drift of a constant-rate
- * turn; no gain on the spline loop; slightly more noise gain). Uneven spacing, gaps or steps
+ * truncation of the trapezoid: smaller drift where the rate changes smoothly, at the cost of a
+ * slightly larger noise gain. Uneven spacing, gaps or steps
  * that start before the previous sample always use the linear model.
  */
 class ImuSampleInterpolator {

@@ -26,9 +26,9 @@ struct NdtMatcherParams {
   std::string prior = "nav_state";
   /**
    * [s] With prior constant_velocity: the velocity is that of the last registered poses over at
-   * least this long (PoseTimeline::extrapolated). With the last two poses (0) the simulated
-   * odometry oscillated from the first scans on (scan k registered next to scan k-2's pose;
-   * the extrapolation doubled each alternation) and lost track: KITTI drift 76 %.
+   * least this long (PoseTimeline::extrapolated). 0 takes the last two poses, whose error
+   * alternates from scan to scan and doubles through the extrapolation; a longer baseline
+   * averages it out.
    */
   double constant_velocity_baseline_s = 0.5;
   std::string prior_source = "";       ///< NavStateEvent source to follow ("" = any)
@@ -36,9 +36,9 @@ struct NdtMatcherParams {
   /**
    * With prior nav_state: prior (the prior itself, as the paper) | propagated (the prior's
    * motion since the last scan applied to that scan's registered pose, see initialGuess).
-   * propagated starts Newton next to the optimum (median 2 iterations instead of 8 on the
-   * simulated urban drive) but lets the window drift as odometry does; prior pulls it back
-   * toward the INS/GNSS solution wherever the scene leaves a direction weakly constrained.
+   * propagated starts Newton next to the optimum (fewer iterations) but lets the window drift
+   * as odometry does; prior pulls it back toward the INS/GNSS solution wherever the scene
+   * leaves a direction weakly constrained.
    */
   std::string initial_guess = "prior";
   /** tf frames: when the data has a static transform base_frame <- lidar_frame (a bag's

@@ -235,9 +235,9 @@ Eigen::Isometry3d NdtMatcher::registerScan(const PointCloudXYZ& points,
   m->selection_reason = "selection: " + params_.selection;
   // The map keeps every voxel_leaf_m point; registration may use a sparser source, its
   // height-only ground points sparser still. A sparser source is classified on its own points:
-  // a filter per class of the dense points gave mixed voxels (a wall's foot) two centroids,
-  // and a p90 scan-to-scan error of 11 cm instead of 2 cm on the simulated loop's first 100 s.
-  // Then the selection rule's analysis of the dense points runs beside it, on another core.
+  // a filter per class of the dense points would give mixed voxels (a wall's foot) two
+  // centroids, one of them a height-only point. The selection rule's analysis of the dense
+  // points runs beside it, on another core.
   const double leaf = params_.preprocessing.voxel_leaf_m;
   const double source_leaf = std::max(params_.preprocessing.source_voxel_leaf_m, leaf);
   const bool sparser_source = source_leaf > leaf;

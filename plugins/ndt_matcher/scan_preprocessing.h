@@ -24,10 +24,8 @@ struct ScanPreprocessingParams {
   double voxel_leaf_m = 0.3;   ///< [m] 0 = no voxel filter
   /**
    * [m] Registration uses the scan filtered again at this leaf (the map keeps voxel_leaf_m
-   * points: more per voxel, better Gaussians); <= voxel_leaf_m: the same points. First 100 s
-   * of the simulated urban loop, VLP-16 at 0.2 deg (7.3k points at 0.3 m): 0.5 m with ground
-   * at 1 m uses 4.0k points, 31 % less CPU per scan, KITTI drift 0.81 vs 0.94 %, absolute 2D
-   * RMSE 0.40 vs 0.38 m, median scan-to-scan error 0.70 vs 0.53 cm.
+   * points: more per voxel, better Gaussians); <= voxel_leaf_m: the same points. A sparser
+   * source costs less CPU per scan for a slightly larger scan-to-scan error.
    */
   double source_voxel_leaf_m = 0.5;
   /**
