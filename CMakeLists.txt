@@ -25,7 +25,7 @@ endif()
 find_package(catkin REQUIRED COMPONENTS
   roscpp rosbag_storage std_msgs sensor_msgs geometry_msgs nav_msgs diagnostic_msgs
   nodelet pluginlib tf2 tf2_ros tf2_eigen pcl_conversions tf2_msgs std_srvs topic_tools
-  message_generation)
+  message_generation roscpp_serialization)
 find_package(Eigen3 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(PCL 1.13 REQUIRED COMPONENTS common io registration filters search kdtree)
@@ -113,8 +113,10 @@ add_library(ins_ndt_fdie_io SHARED
   src/io/velodyne_decoding.cpp)
 # src/io: the decoders and the bag writer, for the command-line programs, benches and tests.
 target_include_directories(ins_ndt_fdie_io PUBLIC include src/io PRIVATE ${catkin_INCLUDE_DIRS})
+# Of ROS only the bag storage API (with its lz4 and serialization); no roscpp, no master.
 target_link_libraries(ins_ndt_fdie_io PUBLIC ins_ndt_fdie_core
-  PRIVATE mrpt::obs mrpt::io mrpt::serialization mrpt::poses ${catkin_LIBRARIES} bz2)
+  PRIVATE mrpt::obs mrpt::io mrpt::serialization mrpt::poses ${rosbag_storage_LIBRARIES}
+  ${roscpp_serialization_LIBRARIES} bz2)
 
 # ---------------------------------------------------------------------------------------------
 # Scenario simulator: procedural world, route, VLP-16 ray casting (ROS-free)

@@ -34,3 +34,43 @@ def test_generated_messages_are_included_only_through_messages_h():
                     and generated.search(path.read_text()):
                 offenders.append(str(path.relative_to(SOURCE_DIR)))
     assert not offenders, f"generated message headers included directly: {offenders}"
+
+
+CXX_SUFFIXES = (".h", ".hpp", ".cpp")
+RELATIVE_INCLUDE = re.compile(r'#include\s*"\.\./')
+
+
+def cxx_files(*dirs):
+    for d in dirs:
+        for path in sorted((SOURCE_DIR / d).rglob("*")):
+            if path.suffix in CXX_SUFFIXES:
+                yield path
+
+
+def test_includes_go_through_the_include_path():
+    """Headers of other folders are found through the targets' include directories, never by
+    a relative path (which ties a file to where it sits and hides the dependency in CMake)."""
+    offenders = [str(p.relative_to(SOURCE_DIR)) for p in
+                 cxx_files("src/core", "src/io", "src/sim", "src/apps", "plugins", "include",
+                           "bench", "test/unit")
+                 if RELATIVE_INCLUDE.search(p.read_text())]
+    assert not offenders, f"relative includes: {offenders}"
+
+
+def test_core_io_and_simulator_include_no_plugin_header():
+    """The core, the data sources and the simulator sit below the plugins: the models they
+    share with a plugin (Earth model, IMU grades) live in include/ins_ndt_fdie."""
+    plugin_headers = {p.name for p in (SOURCE_DIR / "plugins").rglob("*.h")}
+    include = re.compile(r'#include\s*[<"]([^>"]+)[>"]')
+    offenders = []
+    for path in cxx_files("src/core", "src/io", "src/sim", "include"):
+        for name in include.findall(path.read_text()):
+            if name.split("/")[-1] in plugin_headers or name.startswith(("plugins/", "../")):
+                offenders.append(f"{path.relative_to(SOURCE_DIR)}: {name}")
+    assert not offenders, f"plugin headers below the plugins: {offenders}"
+
+
+def test_io_library_links_no_roscpp():
+    cmake = (SOURCE_DIR / "CMakeLists.txt").read_text()
+    io = re.search(r"target_link_libraries\(ins_ndt_fdie_io(.*?)\)", cmake, re.S).group(1)
+    assert "catkin_LIBRARIES" not in io and not re.search(r"\broscpp\b", io), io
