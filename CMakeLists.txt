@@ -25,7 +25,7 @@ endif()
 find_package(catkin REQUIRED COMPONENTS
   roscpp rosbag_storage std_msgs sensor_msgs geometry_msgs nav_msgs diagnostic_msgs
   nodelet pluginlib tf2 tf2_ros tf2_eigen pcl_conversions tf2_msgs std_srvs topic_tools
-  message_generation)
+  message_generation roscpp_serialization)
 find_package(Eigen3 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(PCL 1.13 REQUIRED COMPONENTS common io registration filters search kdtree)
@@ -73,6 +73,7 @@ add_library(ins_ndt_fdie_core SHARED
   src/core/evaluation_report.cpp
   src/core/evaluation_common_epochs.cpp
   src/core/geodesy.cpp
+  src/core/imu_grades.cpp
   src/core/input_health.cpp
   src/core/live_pipeline.cpp
   src/core/odometry_drift.cpp
@@ -110,9 +111,12 @@ add_library(ins_ndt_fdie_io SHARED
   src/io/ros_message_bounds.cpp
   src/io/sensor_msg_decoding.cpp
   src/io/velodyne_decoding.cpp)
-target_include_directories(ins_ndt_fdie_io PUBLIC include PRIVATE ${catkin_INCLUDE_DIRS})
+# src/io: the decoders and the bag writer, for the command-line programs, benches and tests.
+target_include_directories(ins_ndt_fdie_io PUBLIC include src/io PRIVATE ${catkin_INCLUDE_DIRS})
+# Of ROS only the bag storage API (with its lz4 and serialization); no roscpp, no master.
 target_link_libraries(ins_ndt_fdie_io PUBLIC ins_ndt_fdie_core
-  PRIVATE mrpt::obs mrpt::io mrpt::serialization mrpt::poses ${catkin_LIBRARIES} bz2)
+  PRIVATE mrpt::obs mrpt::io mrpt::serialization mrpt::poses ${rosbag_storage_LIBRARIES}
+  ${roscpp_serialization_LIBRARIES} bz2)
 
 # ---------------------------------------------------------------------------------------------
 # Scenario simulator: procedural world, route, VLP-16 ray casting (ROS-free)
@@ -140,6 +144,7 @@ add_library(ins_ndt_fdie_sim SHARED
   src/sim/vlp16.cpp
   src/sim/world.cpp
   src/sim/world_builder.cpp)
+target_include_directories(ins_ndt_fdie_sim PUBLIC src/sim)
 target_link_libraries(ins_ndt_fdie_sim PUBLIC ins_ndt_fdie_core)
 target_compile_options(ins_ndt_fdie_sim PRIVATE -O3)
 
@@ -205,6 +210,8 @@ target_compile_options(ins_ndt_fdie_ndt PRIVATE -O3)
 
 ins_ndt_fdie_plugin(ndt_matcher
   plugins/ndt_matcher/ndt_matcher.cpp
+  plugins/ndt_matcher/ndt_matcher_scan.cpp
+  plugins/ndt_matcher/ndt_scan_csv.cpp
   plugins/ndt_matcher/register.cpp)
 # The mapping FDI (plugins/fdie_arbitrator/mapping_fdi) runs inside the matcher, before a scan
 # enters the window.
@@ -339,6 +346,7 @@ target_link_libraries(ins_ndt_fdie_bench_ndt PRIVATE ins_ndt_fdie_ndt ${PCL_LIBR
 ins_ndt_fdie_bench(ins_outage bench/ins_outage_bench.cpp)
 target_link_libraries(ins_ndt_fdie_bench_ins_outage PRIVATE ins_ndt_fdie_io)
 ins_ndt_fdie_bench(ins_urbannav bench/ins_urbannav_bench.cpp src/apps/command_line.cpp)
+target_include_directories(ins_ndt_fdie_bench_ins_urbannav PRIVATE src/apps)
 target_link_libraries(ins_ndt_fdie_bench_ins_urbannav PRIVATE ins_ndt_fdie_io ins_ndt_fdie_sim)
 ins_ndt_fdie_bench(sim bench/sim_bench.cpp)
 target_link_libraries(ins_ndt_fdie_bench_sim PRIVATE ins_ndt_fdie_sim)
@@ -375,6 +383,7 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_core
     test/unit/test_config.cpp
     test/unit/test_evaluation.cpp
+    test/unit/test_evaluation_report.cpp
     test/unit/test_geodesy.cpp
     test/unit/test_odometry_drift.cpp
     test/unit/test_pose_timeline.cpp
@@ -382,6 +391,8 @@ if(CATKIN_ENABLE_TESTING)
     test/unit/test_stamp_jumps.cpp
     test/unit/test_config_malformed.cpp
     test/unit/test_trajectory.cpp)
+  # The gnss_only plugin's Params (header only) for the shipped-params check.
+  target_include_directories(test_core PRIVATE plugins/gnss_only)
   target_link_libraries(test_core ins_ndt_fdie_core gtest_main)
   target_compile_definitions(test_core PRIVATE ${test_definitions})
   add_dependencies(test_core ins_ndt_fdie_gnss_only ins_ndt_fdie_ndt_matcher ins_ndt_fdie_ins_gnss_filter
@@ -394,6 +405,7 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(test_plugin_kernel ins_ndt_fdie_gnss_only)
 
   catkin_add_gtest(test_io test/unit/test_bag_source.cpp test/unit/test_rawlog_source.cpp
+    test/unit/test_rawlog_written.cpp test/unit/test_velodyne_decoding.cpp
     test/unit/test_bag_bad_messages.cpp test/unit/test_bag_fault_injection.cpp)
   target_include_directories(test_io PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_io ins_ndt_fdie_io ${catkin_LIBRARIES} mrpt::obs gtest_main)
@@ -405,7 +417,8 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_pipeline PRIVATE ${test_definitions})
   add_dependencies(test_pipeline ins_ndt_fdie_gnss_only ins_ndt_fdie)
 
-  catkin_add_gtest(test_ndt test/unit/test_ndt_matcher.cpp test/unit/test_ndt_matcher_plugin.cpp
+  catkin_add_gtest(test_ndt test/unit/test_ndt_voxel_map.cpp test/unit/test_p2d_ndt.cpp
+    test/unit/test_ndt_idm_scan_analysis.cpp test/unit/test_ndt_matcher_plugin.cpp
     test/unit/test_ndt_ground_rings.cpp test/unit/test_ndt_overlapping_grids.cpp
     test/unit/test_ndt_covariance_model.cpp test/unit/echo_plugin.cpp)
   target_link_libraries(test_ndt ins_ndt_fdie_ndt ins_ndt_fdie_io gtest_main)
@@ -420,21 +433,26 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_gnss_faults ins_ndt_fdie_sim gtest_main)
   target_compile_definitions(test_gnss_faults PRIVATE ${test_definitions})
 
-  catkin_add_gtest(test_sim_outputs test/unit/test_sim_outputs.cpp test/unit/test_ins_urbannav.cpp)
+  catkin_add_gtest(test_sim_outputs test/unit/test_sim_source.cpp test/unit/test_sim_command.cpp
+    test/unit/test_ins_urbannav.cpp)
   target_include_directories(test_sim_outputs PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_sim_outputs ins_ndt_fdie_sim ins_ndt_fdie_io gtest_main)
   target_compile_definitions(test_sim_outputs PRIVATE ${test_definitions})
   add_dependencies(test_sim_outputs ins_ndt_fdie ins_ndt_fdie_gnss_only ins_ndt_fdie_ins_gnss_filter
     ins_ndt_fdie_bench_ins_urbannav)
 
-  catkin_add_gtest(test_ins_gnss_filter test/unit/test_ins_gnss_filter.cpp
+  catkin_add_gtest(test_ins_gnss_filter test/unit/ins_filter_test_support.cpp
+    test/unit/test_strapdown.cpp test/unit/test_error_state_ekf.cpp test/unit/test_chi2_gate.cpp
+    test/unit/test_ins_alignment.cpp test/unit/test_ins_bad_input.cpp
+    test/unit/test_ins_constraints.cpp test/unit/test_ins_pose_rts.cpp
+    test/unit/test_imu_generator.cpp
     test/unit/test_ins_gnss_vertical.cpp test/unit/test_pose_clones.cpp test/unit/test_noise_scale.cpp
     test/unit/test_lidar_motion_noise_scale.cpp test/unit/test_lockout_consensus.cpp)
-  target_include_directories(test_ins_gnss_filter PRIVATE src/sim)
   target_link_libraries(test_ins_gnss_filter ins_ndt_fdie_ins ins_ndt_fdie_sim gtest_main)
   target_compile_definitions(test_ins_gnss_filter PRIVATE ${test_definitions})
 
-  catkin_add_gtest(test_fdie test/unit/test_fdie.cpp test/unit/test_fdie_plugin.cpp)
+  catkin_add_gtest(test_fdie test/unit/test_mapping_fdi.cpp test/unit/test_odometry_fde.cpp
+    test/unit/test_fdie_plugin.cpp)
   target_link_libraries(test_fdie ins_ndt_fdie_fdie gtest_main)
   target_compile_definitions(test_fdie PRIVATE ${test_definitions})
   add_dependencies(test_fdie ins_ndt_fdie_fdie_arbitrator)
@@ -446,7 +464,6 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(test_integrity ins_ndt_fdie_integrity_monitor)
 
   catkin_add_gtest(test_live_pipeline test/unit/test_live_pipeline.cpp)
-  target_include_directories(test_live_pipeline PRIVATE src/sim)
   target_link_libraries(test_live_pipeline ins_ndt_fdie_sim gtest_main)
   target_compile_definitions(test_live_pipeline PRIVATE ${test_definitions})
   add_dependencies(test_live_pipeline ins_ndt_fdie_ins_gnss_filter)

@@ -6,12 +6,12 @@
 
 #include "mapping_fdi.h"
 #include "ndt_covariance_model.h"
+#include "ndt_scan_csv.h"
 #include "scan_analysis.h"
 #include "scan_preprocessing.h"
 #include "sliding_window_ndt.h"
 
 #include <deque>
-#include <fstream>
 #include <map>
 #include <memory>
 #include <optional>
@@ -26,9 +26,9 @@ struct NdtMatcherParams {
   std::string prior = "nav_state";
   /**
    * [s] With prior constant_velocity: the velocity is that of the last registered poses over at
-   * least this long (PoseTimeline::extrapolated). With the last two poses (0) the simulated
-   * odometry oscillated from the first scans on (scan k registered next to scan k-2's pose;
-   * the extrapolation doubled each alternation) and lost track: KITTI drift 76 %.
+   * least this long (PoseTimeline::extrapolated). 0 takes the last two poses, whose error
+   * alternates from scan to scan and doubles through the extrapolation; a longer baseline
+   * averages it out.
    */
   double constant_velocity_baseline_s = 0.5;
   std::string prior_source = "";       ///< NavStateEvent source to follow ("" = any)
@@ -36,9 +36,9 @@ struct NdtMatcherParams {
   /**
    * With prior nav_state: prior (the prior itself, as the paper) | propagated (the prior's
    * motion since the last scan applied to that scan's registered pose, see initialGuess).
-   * propagated starts Newton next to the optimum (median 2 iterations instead of 8 on the
-   * simulated urban drive) but lets the window drift as odometry does; prior pulls it back
-   * toward the INS/GNSS solution wherever the scene leaves a direction weakly constrained.
+   * propagated starts Newton next to the optimum (fewer iterations) but lets the window drift
+   * as odometry does; prior pulls it back toward the INS/GNSS solution wherever the scene
+   * leaves a direction weakly constrained.
    */
   std::string initial_guess = "prior";
   /** tf frames: when the data has a static transform base_frame <- lidar_frame (a bag's
@@ -144,9 +144,16 @@ class NdtMatcher : public PluginBase {
   /** The distance travelled since the window's first scan, after a scan entered it. */
   void trackWindow(const ScanMatch& m);
   void publish(const ScanMatch& match);
-  void writeCsvRow(const ScanMatch& match);
+
+  /** The string-valued modes of NdtMatcherParams, parsed once in initialize(). */
+  enum class PriorMode { kNavState, kConstantVelocity };
+  enum class Selection { kAuto, kPure, kIdm };
+  enum class InitialGuess { kPrior, kPropagated };
 
   NdtMatcherParams params_;
+  PriorMode prior_mode_ = PriorMode::kNavState;
+  Selection selection_ = Selection::kAuto;
+  InitialGuess initial_guess_ = InitialGuess::kPrior;
   Eigen::Isometry3d sensor_in_body_ = Eigen::Isometry3d::Identity();
   std::unique_ptr<SlidingWindowNdt> window_;
   PoseTimeline nav_states_{30.0, 0.25};
@@ -162,7 +169,7 @@ class NdtMatcher : public PluginBase {
   /** Body prior and published body pose of the last scan that entered the window. */
   std::optional<std::pair<Eigen::Isometry3d, Eigen::Isometry3d>> last_prior_and_registered_;
   std::deque<std::shared_ptr<const LidarScan>> pending_;
-  std::unique_ptr<std::ofstream> csv_;
+  std::unique_ptr<NdtScanCsvWriter> csv_;  ///< with write_per_scan_csv and an output folder
   size_t scans_in_ = 0, scans_matched_ = 0, scans_converged_ = 0, scans_idm_ = 0;
   size_t scans_without_prior_ = 0, scans_dropped_ = 0, scans_not_deskewed_ = 0;
   size_t scans_prior_uncertain_ = 0, scans_restarted_ = 0;
