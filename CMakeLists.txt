@@ -38,7 +38,7 @@ find_package(octomap REQUIRED)
 
 # Messages (msg/): the plugins' outputs; Octomap.msg has octomap_msgs/Octomap's exact fields.
 add_message_files(FILES NavState.msg ScanMatch.msg IntegrityStatus.msg
-  FdieDecision.msg Octomap.msg)
+  FdieDecision.msg Octomap.msg PipelineEvent.msg)
 add_service_files(FILES SaveMap.srv)
 generate_messages(DEPENDENCIES std_msgs geometry_msgs)
 
@@ -77,6 +77,7 @@ add_library(ins_ndt_fdie_core SHARED
   src/core/live_pipeline.cpp
   src/core/odometry_drift.cpp
   src/core/pipeline.cpp
+  src/core/pipeline_part.cpp
   src/core/pipeline_config.cpp
   src/core/pose_timeline.cpp
   src/core/plugin_base.cpp
@@ -266,7 +267,8 @@ add_library(ins_ndt_fdie_ros_conversions SHARED
   src/ros/conversions_fdie.cpp
   src/ros/conversions_scan_match.cpp
   src/ros/map_conversions.cpp
-  src/ros/octomap_conversions.cpp)
+  src/ros/octomap_conversions.cpp
+  src/ros/part_message_conversions.cpp)
 target_include_directories(ins_ndt_fdie_ros_conversions PUBLIC ${catkin_INCLUDE_DIRS}
   ${CATKIN_DEVEL_PREFIX}/include ${OCTOMAP_INCLUDE_DIRS})
 # ins_ndt_fdie_map: the dynamic map's output types (OctomapBytes, TopView).
@@ -274,7 +276,8 @@ target_link_libraries(ins_ndt_fdie_ros_conversions PUBLIC ins_ndt_fdie_core ins_
   ${catkin_LIBRARIES} ${OCTOMAP_LIBRARIES})
 add_dependencies(ins_ndt_fdie_ros_conversions ${PROJECT_NAME}_generate_messages_cpp)
 
-# The nodelets (nodelet_plugins.xml): the pipeline host and the trajectory recorder. The host
+# The nodelets (nodelet_plugins.xml): the pipeline host, the trajectory recorder and the split
+# deployment's nodelets, one per plugin kind. The host
 # publishes a DynamicMap's maps through its accessors: it links the map library that the
 # dynamic_map module links (one copy of the class when the module is loaded).
 add_library(ins_ndt_fdie_nodelets SHARED
@@ -282,7 +285,13 @@ add_library(ins_ndt_fdie_nodelets SHARED
   src/ros/input_subscribers.cpp
   src/ros/map_publisher.cpp
   src/ros/pipeline_nodelet.cpp
-  src/ros/trajectory_recorder_nodelet.cpp)
+  src/ros/trajectory_recorder_nodelet.cpp
+  src/ros/hosted_plugins.cpp
+  src/ros/part_nodelet.cpp
+  src/ros/ins_gnss_filter_nodelet.cpp
+  src/ros/ndt_matcher_nodelet.cpp
+  src/ros/fdie_arbitrator_nodelet.cpp
+  src/ros/dynamic_map_nodelet.cpp)
 target_link_libraries(ins_ndt_fdie_nodelets PRIVATE ins_ndt_fdie_ros_conversions ins_ndt_fdie_io
   ins_ndt_fdie_map ${catkin_LIBRARIES})
 # The host loads the plugin modules at run time; build them with it.
@@ -455,17 +464,36 @@ if(CATKIN_ENABLE_TESTING)
     test/ros/test_map_conversions.cpp)
   target_include_directories(test_ros_conversions PRIVATE src/ros)
   target_link_libraries(test_ros_conversions ins_ndt_fdie_ros_conversions gtest_main)
+  # The split deployment's messages and plugin lists (hosted_plugins.cpp is ROS-free).
+  catkin_add_gtest(test_split_deployment test/ros/test_split_deployment.cpp
+    src/ros/hosted_plugins.cpp)
+  target_include_directories(test_split_deployment PRIVATE src/ros)
+  target_link_libraries(test_split_deployment ins_ndt_fdie_ros_conversions gtest_main)
+  # The split deployment's ordering (PipelinePart) against the whole pipeline, without ROS
+  # nodes: the parts' messages go through the PipelineEvent conversions.
+  catkin_add_gtest(test_pipeline_parts test/ros/test_pipeline_parts.cpp)
+  target_include_directories(test_pipeline_parts PRIVATE src/ros src/sim test/unit)
+  target_link_libraries(test_pipeline_parts ins_ndt_fdie_ros_conversions ins_ndt_fdie_sim gtest_main)
+  target_compile_definitions(test_pipeline_parts PRIVATE ${test_definitions})
+  add_dependencies(test_pipeline_parts ins_ndt_fdie_ins_gnss_filter ins_ndt_fdie_ndt_matcher
+    ins_ndt_fdie_fdie_arbitrator ins_ndt_fdie_integrity_monitor)
 
   # Every launch file passes roslaunch-check; the rostests start their own master.
   find_package(roslaunch REQUIRED)
   find_package(rostest REQUIRED)
   roslaunch_add_file_check(launch_cfg/launch/localization.launch)
   roslaunch_add_file_check(launch_cfg/launch/play_bag.launch IGNORE_UNSET_ARGS)
+  roslaunch_add_file_check(launch_cfg/launch/localization_split.launch)
+  roslaunch_add_file_check(launch_cfg/launch/split_nodelet.launch IGNORE_UNSET_ARGS)
   add_rostest(test/rostest/trajectory_equality.test
     DEPENDENCIES ins_ndt_fdie ins_ndt_fdie_nodelets)
   add_rostest(test/rostest/trajectory_equality_aided.test
     DEPENDENCIES ins_ndt_fdie ins_ndt_fdie_nodelets)
   add_rostest(test/rostest/bad_input.test DEPENDENCIES ins_ndt_fdie_nodelets)
+  add_rostest(test/rostest/trajectory_equality_split.test
+    DEPENDENCIES ins_ndt_fdie ins_ndt_fdie_nodelets)
+  add_rostest(test/rostest/trajectory_equality_split_aided.test
+    DEPENDENCIES ins_ndt_fdie ins_ndt_fdie_nodelets)
   # The dynamic map's topics and ~save_map; the latched octomap against the simulator's world.
   add_executable(check_octomap_overlap test/rostest/check_octomap_overlap.cpp)
   target_include_directories(check_octomap_overlap PRIVATE src/ros src/sim)

@@ -5,7 +5,6 @@
 #include <ins_ndt_fdie/sensor_source.h>
 #include <ins_ndt_fdie/trajectory.h>
 
-#include <deque>
 #include <functional>
 #include <memory>
 #include <map>
@@ -61,6 +60,19 @@ class SolutionRecorder : public mrpt::system::CObserver {
   std::map<std::string, std::vector<NavSolution>> solutions_;
 };
 
+/**
+ * Where an event sits in the delivery order of one input's cascade: the observers' file
+ * indices and publication counts from the input to the event, (observer, n, observer, n, ...);
+ * the input itself has the empty path. The pipeline's FIFO order is the order of (length,
+ * lexicographic path), so a host that gets part of a cascade from elsewhere can merge it.
+ */
+using CascadePath = std::vector<uint32_t>;
+struct CascadeOrder {
+  bool operator()(const CascadePath& a, const CascadePath& b) const {
+    return a.size() != b.size() ? a.size() < b.size() : a < b;
+  }
+};
+
 /** Progress callback: fraction in [0, 1] of the source's time span. */
 using ProgressCallback = std::function<void(double fraction)>;
 
@@ -78,8 +90,12 @@ class Pipeline {
  public:
   /** Loads modules, creates and initializes every plugin; throws on any error. */
   /** @param output_dir given to plugins for their own files (e.g. per-scan CSV); "" = none. */
+  /** @param hosted instance names of the plugins to build (empty: all). The others are
+   *  remote: their events come through enqueueRemote(), and what the hosted plugins publish
+   *  for them goes to the onRemoteBound() callback (a split deployment's nodelets). */
   explicit Pipeline(const PipelineConfig& config, const std::string& output_dir = "",
-                    const std::vector<StaticTransform>& static_transforms = {});
+                    const std::vector<StaticTransform>& static_transforms = {},
+                    const std::vector<std::string>& hosted = {});
   ~Pipeline();
 
   /** Feeds every message of `source` through the plugins, then an EndOfDataEvent. */
@@ -90,6 +106,23 @@ class Pipeline {
   void feed(const SensorMessage& msg);
   /** Push interface: the end of input (offline solutions such as RTS publish now). */
   void endOfData(Time last_stamp);
+
+  // Parts of a cascade, for a host that runs some of the plugins (see CascadePath): queue the
+  // input and the remote events of one cascade, then deliverQueued() delivers them and what
+  // they cause in the order the whole pipeline would.
+  void enqueueInput(const SensorMessage& msg);
+  /** The end of data for one hosted plugin (the whole pipeline tells each in file order). */
+  void enqueueEndOfData(const std::string& plugin, Time last_stamp);
+  /** An event published by the remote plugin `sender` at `path` of the current cascade. */
+  void enqueueRemote(const std::string& sender, CascadePath path,
+                     std::shared_ptr<const TimedEvent> event);
+  void deliverQueued() { drain(); }
+  /** Called with each event a hosted plugin publishes that a remote plugin observes. */
+  using RemoteBound =
+      std::function<void(const std::string& sender, const CascadePath&, const TimedEvent&)>;
+  void onRemoteBound(RemoteBound callback) { remote_bound_ = std::move(callback); }
+  /** Whether a plugin of the file that this pipeline does not host observes `plugin`. */
+  bool hasRemoteObserver(const std::string& plugin) const;
 
   const PipelineConfig& config() const { return config_; }
   const PipelineContext& context() const { return context_; }
@@ -105,19 +138,31 @@ class Pipeline {
 
  private:
   class OutputTap;
-  /** Queues an event of node `sender` (0 = sensors, i + 1 = plugin i) for its observers. */
+  struct Queued {
+    size_t sender;                            ///< node: 0 = sensors, i + 1 = file plugin i
+    std::shared_ptr<const TimedEvent> event;
+    int only_observer = -1;                   ///< a file index: the end of data of one plugin
+  };
+  /** Queues an event published by node `sender` (0: an input) for its observers. */
   void enqueue(size_t sender, const mrpt::system::mrptEvent& e);
-  /** Delivers queued events until the queue is empty (the cascade of one input). */
+  /** Delivers queued events in cascade order until none is left (one input's cascade). */
   void drain();
+  void deliverTo(size_t file_index, const CascadePath& path, const TimedEvent& e);
 
   PipelineConfig config_;
   PipelineContext context_;
   std::vector<PluginBase::Ptr> plugins_;
   SolutionRecorder recorder_;
   std::map<std::string, size_t> delivered_, published_;
-  std::vector<std::vector<size_t>> observers_of_;  ///< node -> indices of observing plugins
-  std::vector<std::unique_ptr<OutputTap>> taps_;   ///< one per plugin
-  std::deque<std::pair<size_t, std::shared_ptr<const TimedEvent>>> queue_;
+  std::vector<PluginBase::Ptr> plugin_of_file_index_;  ///< nullptr: remote
+  std::vector<std::vector<size_t>> observers_of_;  ///< node -> file indices of hosted observers
+  std::vector<bool> remote_observed_;              ///< node -> a remote plugin observes it
+  std::vector<std::unique_ptr<OutputTap>> taps_;   ///< one per hosted plugin
+  std::map<CascadePath, Queued, CascadeOrder> queue_;
+  CascadePath delivering_path_;    ///< of the event being delivered, with its observer appended
+  uint32_t published_in_handler_ = 0;
+  bool delivering_ = false;
+  RemoteBound remote_bound_;
 };
 
 }  // namespace ins_ndt_fdie

@@ -58,7 +58,8 @@ class Pipeline::OutputTap : public mrpt::system::CObserver {
 };
 
 Pipeline::Pipeline(const PipelineConfig& config, const std::string& output_dir,
-                   const std::vector<StaticTransform>& static_transforms)
+                   const std::vector<StaticTransform>& static_transforms,
+                   const std::vector<std::string>& hosted)
     : config_(config) {
   context_.static_transforms = static_transforms;
   context_.config_dir = std::filesystem::path(config.path).parent_path().string();
@@ -66,29 +67,51 @@ Pipeline::Pipeline(const PipelineConfig& config, const std::string& output_dir,
   context_.primary_solution = config.primary_solution;
   if (config.datum_source == "file") context_.datum = Datum::fromFile(config.datum_file);
   std::map<std::string, size_t> node_by_name{{kSensorsNode, 0}};
-  for (size_t i = 0; i < config.plugins.size(); ++i) node_by_name[config.plugins[i].name] = i + 1;
+  std::string names;
+  for (size_t i = 0; i < config.plugins.size(); ++i) {
+    node_by_name[config.plugins[i].name] = i + 1;
+    names += (i ? ", " : "") + config.plugins[i].name;
+  }
+  for (const std::string& name : hosted)
+    if (name == kSensorsNode || node_by_name.count(name) == 0)
+      throw ConfigError(config.path + ": no plugin is named '" + name + "' (its plugins: " +
+                        names + ")");
+  const auto is_hosted = [&hosted](const std::string& name) {
+    return hosted.empty() || std::find(hosted.begin(), hosted.end(), name) != hosted.end();
+  };
   observers_of_.resize(config.plugins.size() + 1);
-  for (const PluginSpec& spec : config.plugins) {
-    PluginBase::Ptr plugin = createPlugin(spec.class_name, spec.module);
-    plugin->setName(spec.name);
-    try {
-      plugin->initialize(spec.params, context_);
-    } catch (const std::exception& e) {
-      throw std::runtime_error(config.path + ": plugin '" + spec.name + "' (" + spec.class_name +
-                               "): " + e.what());
+  remote_observed_.assign(config.plugins.size() + 1, false);
+  plugin_of_file_index_.resize(config.plugins.size());
+  for (size_t index = 0; index < config.plugins.size(); ++index) {
+    const PluginSpec& spec = config.plugins[index];
+    PluginBase::Ptr plugin;
+    if (is_hosted(spec.name)) {
+      plugin = createPlugin(spec.class_name, spec.module);
+      plugin->setName(spec.name);
+      try {
+        plugin->initialize(spec.params, context_);
+      } catch (const std::exception& e) {
+        throw std::runtime_error(config.path + ": plugin '" + spec.name + "' (" +
+                                 spec.class_name + "): " + e.what());
+      }
     }
-    const size_t index = plugins_.size();
     for (const std::string& observed : spec.observes) {
       const auto node = node_by_name.find(observed);
       if (node == node_by_name.end() || node->second == index + 1)
         throw ConfigError(config.path + ": plugin '" + spec.name + "': observes '" + observed +
                           "', which is not " + kSensorsNode + " or another plugin's name");
-      observers_of_[node->second].push_back(index);
+      if (plugin) {
+        observers_of_[node->second].push_back(index);
+      } else {
+        remote_observed_[node->second] = true;
+      }
     }
+    if (!plugin) continue;
     taps_.push_back(std::make_unique<OutputTap>(*this, index + 1));
     taps_.back()->observeBegin(*plugin);
     recorder_.observeBegin(*plugin);
     plugins_.push_back(plugin);
+    plugin_of_file_index_[index] = plugin;
   }
   // Within one node's observers, the file's plugin order (what a delivery loop visits).
   for (auto& observers : observers_of_) std::sort(observers.begin(), observers.end());
@@ -96,29 +119,62 @@ Pipeline::Pipeline(const PipelineConfig& config, const std::string& output_dir,
 
 Pipeline::~Pipeline() = default;
 
+bool Pipeline::hasRemoteObserver(const std::string& plugin) const {
+  for (size_t i = 0; i < config_.plugins.size(); ++i)
+    if (config_.plugins[i].name == plugin) return remote_observed_[i + 1];
+  return false;
+}
+
 void Pipeline::enqueue(size_t sender, const mrpt::system::mrptEvent& e) {
   const auto* timed = dynamic_cast<const TimedEvent*>(&e);
+  const std::string& name = sender > 0 ? config_.plugins[sender - 1].name : kSensorsNode;
   if (timed == nullptr)
-    throw std::logic_error("plugin '" + plugins_[sender - 1]->name() +
-                           "' published an event that is not a TimedEvent");
-  if (sender > 0) ++published_[plugins_[sender - 1]->name()];
-  if (!observers_of_[sender].empty()) queue_.emplace_back(sender, timed->clone());
+    throw std::logic_error("plugin '" + name + "' published an event that is not a TimedEvent");
+  if (sender > 0) ++published_[name];
+  CascadePath path;  // an input: the root of its cascade
+  if (delivering_) {
+    path = delivering_path_;
+    path.push_back(published_in_handler_++);
+  } else if (sender > 0) {  // published outside any handler: after the current root
+    path = {static_cast<uint32_t>(sender - 1), published_in_handler_++};
+  }
+  if (sender > 0 && remote_observed_[sender] && remote_bound_) remote_bound_(name, path, *timed);
+  if (observers_of_[sender].empty()) return;
+  if (!queue_.try_emplace(std::move(path), Queued{sender, timed->clone()}).second)
+    throw std::logic_error("two events of '" + name + "' at one place of a cascade");
+}
+
+void Pipeline::deliverTo(size_t file_index, const CascadePath& path, const TimedEvent& e) {
+  struct Delivering {  // the context of the handler's publications, also when it throws
+    Pipeline& p;
+    ~Delivering() { p.delivering_ = false; }
+  } context{*this};
+  delivering_ = true;
+  delivering_path_ = path;
+  delivering_path_.push_back(static_cast<uint32_t>(file_index));
+  published_in_handler_ = 0;
+  plugin_of_file_index_[file_index]->deliver(e);
 }
 
 void Pipeline::drain() {
   std::vector<size_t> delivered_by_sender(observers_of_.size(), 0);
   size_t delivered = 0;
   while (!queue_.empty()) {
-    const auto [sender, event] = std::move(queue_.front());
-    queue_.pop_front();
-    for (size_t observer : observers_of_[sender]) plugins_[observer]->deliver(*event);
-    ++delivered_by_sender[sender];
+    auto entry = queue_.extract(queue_.begin());
+    const Queued& queued = entry.mapped();
+    if (queued.only_observer >= 0) {
+      deliverTo(static_cast<size_t>(queued.only_observer), entry.key(), *queued.event);
+    } else {
+      for (size_t observer : observers_of_[queued.sender])
+        deliverTo(observer, entry.key(), *queued.event);
+    }
+    ++delivered_by_sender[queued.sender];
     if (++delivered <= kMaxEventsPerInput) continue;
     queue_.clear();
     std::string senders;  // the plugins that produced most of the cascade
     for (size_t node = 1; node < delivered_by_sender.size(); ++node)
       if (delivered_by_sender[node] * 100 > delivered)
-        senders += " '" + plugins_[node - 1]->name() + "'";
+        senders += " '" + config_.plugins[node - 1].name + "'";
     throw std::runtime_error(config_.path + ": one input caused more than " +
                              std::to_string(kMaxEventsPerInput) + " events: the plugins" +
                              senders +
@@ -128,6 +184,11 @@ void Pipeline::drain() {
 }
 
 void Pipeline::feed(const SensorMessage& msg) {
+  enqueueInput(msg);
+  drain();
+}
+
+void Pipeline::enqueueInput(const SensorMessage& msg) {
   ++delivered_[msg.stream];
   std::visit(
       [this](const auto& payload) {
@@ -145,7 +206,30 @@ void Pipeline::feed(const SensorMessage& msg) {
         }
       },
       msg.payload);
-  drain();
+}
+
+void Pipeline::enqueueEndOfData(const std::string& plugin, Time last_stamp) {
+  for (size_t i = 0; i < plugin_of_file_index_.size(); ++i) {
+    if (!plugin_of_file_index_[i] || plugin_of_file_index_[i]->name() != plugin) continue;
+    queue_.try_emplace(CascadePath{},
+                       Queued{i + 1, std::make_shared<EndOfDataEvent>(last_stamp), int(i)});
+    return;
+  }
+  throw std::logic_error("end of data for '" + plugin + "', which this pipeline does not host");
+}
+
+void Pipeline::enqueueRemote(const std::string& sender, CascadePath path,
+                             std::shared_ptr<const TimedEvent> event) {
+  for (size_t i = 0; i < plugin_of_file_index_.size(); ++i) {
+    if (config_.plugins[i].name != sender) continue;
+    if (plugin_of_file_index_[i])
+      throw std::logic_error("'" + sender + "' is hosted here: its events are not remote");
+    if (observers_of_[i + 1].empty()) return;
+    if (!queue_.try_emplace(std::move(path), Queued{i + 1, std::move(event)}).second)
+      throw std::logic_error("two events of '" + sender + "' at one place of a cascade");
+    return;
+  }
+  throw std::logic_error("an event of '" + sender + "', which is not a plugin of " + config_.path);
 }
 
 void Pipeline::run(SensorSource& source, const ProgressCallback& progress) {
@@ -169,9 +253,8 @@ void Pipeline::run(SensorSource& source, const ProgressCallback& progress) {
 void Pipeline::endOfData(Time last_stamp) {
   // Every plugin learns that the data ended, whatever it observes, in the file's order; what
   // one publishes then (e.g. the RTS solution) reaches its observers before the next is told.
-  const EndOfDataEvent end(last_stamp);
   for (auto& plugin : plugins_) {
-    plugin->deliver(end);
+    enqueueEndOfData(plugin->name(), last_stamp);
     drain();
   }
 }

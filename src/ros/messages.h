@@ -27,6 +27,7 @@
 #include <ins_ndt_fdie/IntegrityStatus.h>
 #include <ins_ndt_fdie/NavState.h>
 #include <ins_ndt_fdie/Octomap.h>
+#include <ins_ndt_fdie/PipelineEvent.h>
 #include <ins_ndt_fdie/SaveMap.h>
 #include <ins_ndt_fdie/ScanMatch.h>
 #undef ins_ndt_fdie

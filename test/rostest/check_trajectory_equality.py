@@ -124,7 +124,9 @@ class TrajectoryEquality(unittest.TestCase):
         cls.tf_buffer = tf2_ros.Buffer(cache_time=rospy.Duration(600))
         cls.tf_listener = tf2_ros.TransformListener(cls.tf_buffer)
         cls.listener = OdometryListener()
-        run([program("play_bag_driver"), "--bag", bag, "--out", cls.ros])
+        hosts = rospy.get_param("~hosts", "")
+        run([program("play_bag_driver"), "--bag", bag, "--out", cls.ros] +
+            (["--hosts", hosts] if hosts else []))
         time.sleep(1.0)
         cls.listener.stop()
         cls.offline_dir = offline
@@ -182,6 +184,13 @@ class TrajectoryEquality(unittest.TestCase):
             p = odometry.pose.pose.position
             d = t.transform.translation
             self.assertLess(math.sqrt((p.x - d.x) ** 2 + (p.y - d.y) ** 2 + (p.z - d.z) ** 2), 1e-6)
+
+    def test_no_event_out_of_the_offline_order(self):
+        """The split deployment counts events it could not deliver in the offline order."""
+        with open(os.path.join(self.ros, "inputs.txt")) as f:
+            late = [l.split()[1] for l in f if l.startswith("late_events ")]
+        print("late events: %s" % (late or "none reported (one host)"))
+        self.assertTrue(all(v == "0" for v in late), late)
 
     def test_outputs_of_the_play_bag_contract(self):
         with open(os.path.join(self.ros, "topics.txt")) as f:

@@ -1,0 +1,241 @@
+/** @brief PartNodelet: one plugin kind's nodelet of the split deployment (part_nodelet.h). */
+#include "part_nodelet.h"
+
+#include "part_message_conversions.h"
+
+#include <diagnostic_msgs/DiagnosticArray.h>
+
+#include <algorithm>
+#include <sstream>
+
+namespace ins_ndt_fdie::ros_host {
+namespace {
+
+PipelineConfig loadConfig(ros::NodeHandle& pnh) {
+  std::string path;
+  if (!pnh.getParam("pipeline", path))
+    throw std::runtime_error(pnh.resolveName("pipeline") + " (the pipeline YAML's path) is not set");
+  PipelineConfig config = PipelineConfig::fromFile(path);
+  for (auto& [role, topic] : config.topics.topic_by_role) {
+    std::string override_topic;
+    if (pnh.getParam("topics/" + role, override_topic) && !override_topic.empty())
+      topic = override_topic;
+  }
+  return config;
+}
+
+/** ~plugins as a YAML list or one string of names. */
+std::vector<std::string> requestedPlugins(ros::NodeHandle& pnh) {
+  std::vector<std::string> names;
+  if (pnh.getParam("plugins", names)) return names;
+  return splitNames(pnh.param<std::string>("plugins", ""));
+}
+
+}  // namespace
+
+void PartNodelet::onInit() {
+  ros::NodeHandle& pnh = getPrivateNodeHandle();
+  try {
+    const PipelineConfig config = loadConfig(pnh);
+    const std::vector<std::string> hosted = hostedPlugins(config, kind(), requestedPlugins(pnh));
+    if (hosted.empty()) {
+      NODELET_INFO("pipeline '%s' has no %s plugin: idle", config.name.c_str(), kind().name.c_str());
+    } else {
+      start(config, hosted);
+    }
+  } catch (const std::exception& e) {
+    NODELET_FATAL("%s nodelet: %s", kind().name.c_str(), e.what());
+    throw;
+  }
+  finish_ = pnh.advertiseService("finish", &PartNodelet::onFinish, this);
+}
+
+void PartNodelet::start(const PipelineConfig& config, const std::vector<std::string>& hosted) {
+  ros::NodeHandle& nh = getNodeHandle();
+  ros::NodeHandle& pnh = getPrivateNodeHandle();
+  EventPublisherOptions options;
+  options.frames.map = frames_.map = pnh.param<std::string>("map_frame", "map");
+  options.frames.body = frames_.body = pnh.param<std::string>("base_frame", "base_link");
+  options.publish_tf = pnh.param("publish_tf", true);
+  options.odom_frame = pnh.param<std::string>("odom_frame", options.odom_frame);
+  options.output_dir = pnh.param<std::string>("output_dir", "");
+  options.primary_solution = config.primary_solution;
+  events_ = std::make_unique<EventPublisher>(nh, options);
+  part_ = std::make_unique<PipelinePart>(
+      config, hosted, options.output_dir, [this](const PartMessage& m) { publishPart(m); },
+      pnh.param("time_jump_reset_s", 1.0));
+  if (std::any_of(hosted.begin(), hosted.end(), [&config](const std::string& name) {
+        return std::any_of(config.plugins.begin(), config.plugins.end(), [&name](const auto& s) {
+          return s.name == name && s.class_name == "ins_ndt_fdie::DynamicMap";
+        });
+      })) {
+    MapPublisherOptions map_options;
+    map_options.publish_period_s = pnh.param("map/publish_period_s", map_options.publish_period_s);
+    map_options.grid_min_height_m = pnh.param("map/grid_min_height_m", map_options.grid_min_height_m);
+    map_options.grid_max_height_m = pnh.param("map/grid_max_height_m", map_options.grid_max_height_m);
+    map_options.output_dir = options.output_dir;
+    maps_ = std::make_unique<MapPublisher>(nh, map_options, [this] { return part_->pipeline(); });
+  }
+  part_->onPipelineCreated([this](Pipeline& p) {
+    events_->attach(p);
+    if (maps_) maps_->attach(p);
+    input_health_.pipelineCreated();
+  });
+  connectParts();
+  if (part_->observesSensors()) subscribeInputs(config);
+  diagnostics_ = nh.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 10);
+  diagnostics_timer_ = nh.createWallTimer(ros::WallDuration(1.0),
+                                          [this](const ros::WallTimerEvent&) { publishDiagnostics(); });
+  std::string names;
+  for (const std::string& name : hosted) names += " " + name;
+  NODELET_INFO("%s nodelet: pipeline '%s' (%s), plugins:%s", kind().name.c_str(),
+               config.name.c_str(), config.path.c_str(), names.c_str());
+}
+
+void PartNodelet::connectParts() {
+  ros::NodeHandle& nh = getNodeHandle();
+  // Unbounded queues: a dropped event or mark would stall the parts waiting for it.
+  for (const std::string& plugin : part_->remoteObservedPlugins())
+    part_publishers_[plugin] = nh.advertise<ins_ndt_fdie_msgs::PipelineEvent>("split/" + plugin, 0);
+  for (const std::string& plugin : part_->observedRemotePlugins())
+    part_subscribers_.push_back(
+        nh.subscribe("split/" + plugin, 0, &PartNodelet::onPartMessage, this));
+}
+
+void PartNodelet::subscribeInputs(const PipelineConfig& config) {
+  ros::NodeHandle& nh = getNodeHandle();
+  ros::NodeHandle& pnh = getPrivateNodeHandle();
+  input_health_.configure(config.topics, pnh.param("missing_input_timeout_s", 5.0));
+  for (const auto& [role, topic] : config.topics.topic_by_role) {
+    const std::string frame = pnh.param<std::string>("frames/" + role, "");
+    if (!frame.empty()) input_health_.expectFrame(topic, frame, frames_.body);
+  }
+  inputs_ = std::make_unique<InputSubscribers>(
+      nh, config.topics.topic_by_role, static_cast<uint32_t>(pnh.param("queue_size", 5000)),
+      input_health_.decodeStats(),
+      [this](const std::string& topic, Time t, const std::string& frame) {
+        input_health_.received(topic, t);
+        return frame.empty() || input_health_.acceptFrame(topic, frame);
+      },
+      [this](SensorMessage m) { onInput(std::move(m)); },
+      [this](const std::vector<StaticTransform>& t) {
+        input_health_.transformsReceived(t);
+        part_->addStaticTransforms(t);
+      });
+}
+
+void PartNodelet::onInput(SensorMessage msg) {
+  if (!failure_.empty()) return;
+  try {
+    part_->push(std::move(msg));
+    afterDelivery();
+  } catch (const std::exception& e) {
+    fail(e);
+  }
+  const std::string skip = input_health_.newSkip(part_->stats());
+  if (!skip.empty()) NODELET_WARN_THROTTLE(5.0, "input skipped: %s (see /diagnostics)", skip.c_str());
+}
+
+void PartNodelet::onPartMessage(const ins_ndt_fdie_msgs::PipelineEvent::ConstPtr& m) {
+  if (!failure_.empty()) return;
+  try {
+    part_->receive(ros_conversions::fromRos(*m));
+    afterDelivery();
+  } catch (const std::exception& e) {
+    fail(e);
+  }
+}
+
+void PartNodelet::publishPart(const PartMessage& m) {
+  const auto publisher = part_publishers_.find(m.plugin);
+  if (publisher == part_publishers_.end()) return;  // no remote observer
+  publisher->second.publish(
+      boost::make_shared<ins_ndt_fdie_msgs::PipelineEvent>(ros_conversions::toRos(m, frames_)));
+}
+
+void PartNodelet::afterDelivery() {
+  if (maps_) maps_->update();
+  if (maps_ && !maps_final_ && part_->finished()) {
+    maps_->update(/*force=*/true);  // the map at the last scan, latched
+    maps_final_ = true;
+  }
+}
+
+void PartNodelet::fail(const std::exception& e) {
+  failure_ = e.what();
+  NODELET_ERROR("%s nodelet stopped: %s", kind().name.c_str(), e.what());
+}
+
+bool PartNodelet::onFinish(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& response) {
+  response.success = false;
+  if (!failure_.empty()) {
+    response.message = "pipeline failed: " + failure_;
+    return true;
+  }
+  if (part_) {
+    try {
+      part_->finish();
+      afterDelivery();
+    } catch (const std::exception& e) {
+      fail(e);
+      response.message = "pipeline failed: " + failure_;
+      return true;
+    }
+    if (!part_->finished()) {
+      response.message = "pending: " + part_->waitingFor();
+      return true;
+    }
+  }
+  response.success = true;
+  response.message = finishReport();
+  publishDiagnostics();
+  return true;
+}
+
+std::string PartNodelet::finishReport() const {
+  std::ostringstream s;
+  if (!part_) return s.str();
+  for (const auto& [topic, count] : events_->counts()) s << "output " << topic << " " << count << "\n";
+  if (maps_)
+    for (const auto& [topic, count] : maps_->counts()) s << "output " << topic << " " << count << "\n";
+  if (part_->observesSensors())
+    for (const auto& [key, value] : input_health_.report(part_->stats()).values)
+      s << key << " " << value << "\n";
+  s << "late_events " << part_->lateEvents() << "\n";
+  std::vector<double> latency = events_->primaryLatencies();
+  if (!latency.empty()) {
+    std::sort(latency.begin(), latency.end());
+    s << "latency_s median " << latency[latency.size() / 2] << " p95 "
+      << latency[latency.size() * 95 / 100] << " max " << latency.back() << "\n";
+  }
+  return s.str();
+}
+
+void PartNodelet::publishDiagnostics() {
+  if (!part_) return;
+  diagnostic_msgs::DiagnosticArray array;
+  array.header.stamp = ros::Time::now();
+  const std::string host = getName();
+  if (part_->observesSensors())
+    array.status.push_back(
+        ros_conversions::toRos(input_health_.report(part_->stats()), host + ": inputs", host));
+  HealthReport split;
+  split.values["late_events"] = std::to_string(part_->lateEvents());
+  for (const ros::Subscriber& s : part_subscribers_)
+    if (s.getNumPublishers() == 0) {
+      split.level = HealthLevel::kError;
+      split.reason = "no nodelet publishes " + s.getTopic() + " (is every plugin hosted?)";
+    }
+  if (split.level == HealthLevel::kOk && part_->lateEvents() > 0) {
+    split.level = HealthLevel::kWarn;
+    split.reason = "events delivered after a later input (not the offline order)";
+  }
+  if (!failure_.empty()) split = {HealthLevel::kError, "stopped: " + failure_, split.values};
+  array.status.push_back(ros_conversions::toRos(split, host + ": split deployment", host));
+  if (const Pipeline* p = part_->pipeline())
+    for (const auto& plugin : p->plugins())
+      array.status.push_back(ros_conversions::toRos(plugin->health(), host + ": " + plugin->name(), host));
+  diagnostics_.publish(array);
+}
+
+}  // namespace ins_ndt_fdie::ros_host
