@@ -21,7 +21,7 @@ namespace ins_ndt_fdie {
 namespace {
 
 struct SplitCase {
-  std::string pipeline;                          ///< launch_cfg/pipelines/<name>.yaml
+  std::string pipeline;                          ///< path in the source tree
   std::vector<std::vector<std::string>> parts;   ///< plugins per part
   unsigned seed;                                 ///< of the interleaving
 };
@@ -88,15 +88,8 @@ class PartsUnderTest {
 class PipelineParts : public ::testing::TestWithParam<SplitCase> {};
 
 TEST_P(PipelineParts, GiveTheWholePipelinesSolutions) {
-  PipelineConfig config = PipelineConfig::fromFile(
-      test::sourceDir() + "/launch_cfg/pipelines/" + GetParam().pipeline + ".yaml");
-  // The smoke drive is too short for the filter's attitude to reach the NDT's start limit:
-  // without it the NDT registers from the first scans and the FDE feeds some back.
-  for (PluginSpec& spec : config.plugins)
-    if (spec.class_name == "ins_ndt_fdie::NdtMatcher") {
-      spec.params["start_max_prior_std_m"] = 0.0;
-      spec.params["start_max_prior_attitude_std_deg"] = 0.0;
-    }
+  const PipelineConfig config =
+      PipelineConfig::fromFile(test::sourceDir() + "/" + GetParam().pipeline);
   auto source = sim::SimSource::fromFile(test::sourceDir() + "/launch_cfg/scenarios/smoke.yaml",
                                          sim::SimSourceOptions::forTopics(config.topics));
   std::vector<SensorMessage> inputs;
@@ -145,11 +138,14 @@ TEST_P(PipelineParts, GiveTheWholePipelinesSolutions) {
 INSTANTIATE_TEST_SUITE_P(
     SplitDeployment, PipelineParts,
     ::testing::Values(
-        SplitCase{"ins_gnss_fi_ndt_fde", {{"ins_gnss_fi"}, {"ndt"}, {"fdie"}}, 1},
-        SplitCase{"ins_gnss_lidar",
+        SplitCase{"launch_cfg/pipelines/ins_gnss_fi_ndt_fde.yaml",
+                  {{"ins_gnss_fi"}, {"ndt"}, {"fdie"}}, 1},
+        // The primary pipeline with the NDT starting at once: on the short smoke drive the
+        // shipped one registers no scan and feeds nothing back (see the file).
+        SplitCase{"test/rostest/ins_gnss_lidar_ndt_from_start.yaml",
                   {{"ins_gnss_lidar", "ins_gnss_fi"}, {"ndt"}, {"fdie", "integrity"}}, 2},
-        SplitCase{"ins_gnss_lidar", {{"ins_gnss_lidar", "ins_gnss_fi"}, {"ndt"}, {"integrity"},
-                                     {"fdie"}}, 3}));
+        SplitCase{"test/rostest/ins_gnss_lidar_ndt_from_start.yaml",
+                  {{"ins_gnss_lidar", "ins_gnss_fi"}, {"ndt"}, {"integrity"}, {"fdie"}}, 3}));
 
 }  // namespace
 }  // namespace ins_ndt_fdie
