@@ -13,7 +13,8 @@
   <arg name="rate" default="1.0"/>
   <arg name="out" default="$(optenv PWD /tmp)/play_bag_output"/>
   <arg name="manager" default="ins_ndt_fdie_manager"/>
-  <arg name="split" default="false"/>
+  <!-- the split deployment; $INS_NDT_FDIE_SPLIT=true sets it for scripts that run this file -->
+  <arg name="split" default="$(optenv INS_NDT_FDIE_SPLIT false)"/>
   <arg name="split_hosts" value="/ins_ndt_fdie/filter,/ins_ndt_fdie/ndt,/ins_ndt_fdie/fdie,/ins_ndt_fdie/map"/>
 
   <param name="/use_sim_time" value="true"/>
