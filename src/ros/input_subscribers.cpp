@@ -1,7 +1,7 @@
 /** @brief ROS input topics -> SensorMessage (the bag reader's decoding). */
 #include "input_subscribers.h"
 
-#include "../io/sensor_msg_decoding.h"
+#include "sensor_msg_decoding.h"
 
 #include <cmath>
 

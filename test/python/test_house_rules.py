@@ -51,8 +51,7 @@ def test_includes_go_through_the_include_path():
     """Headers of other folders are found through the targets' include directories, never by
     a relative path (which ties a file to where it sits and hides the dependency in CMake)."""
     offenders = [str(p.relative_to(SOURCE_DIR)) for p in
-                 cxx_files("src/core", "src/io", "src/sim", "src/apps", "plugins", "include",
-                           "bench", "test/unit")
+                 cxx_files("src", "plugins", "include", "bench", "test", "fuzz")
                  if RELATIVE_INCLUDE.search(p.read_text())]
     assert not offenders, f"relative includes: {offenders}"
 
