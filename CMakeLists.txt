@@ -164,6 +164,7 @@ add_library(ins_ndt_fdie_ins SHARED
   plugins/ins_gnss_filter/error_dynamics.cpp
   plugins/ins_gnss_filter/error_state_ekf.cpp
   plugins/ins_gnss_filter/frame_boundary.cpp
+  plugins/ins_gnss_filter/imu_flat_top_detector.cpp
   plugins/ins_gnss_filter/initial_alignment.cpp
   plugins/ins_gnss_filter/ins_gnss_core.cpp
   plugins/ins_gnss_filter/ins_gnss_core_alignment.cpp
@@ -432,6 +433,10 @@ if(CATKIN_ENABLE_TESTING)
   target_include_directories(test_ins_gnss_filter PRIVATE src/sim)
   target_link_libraries(test_ins_gnss_filter ins_ndt_fdie_ins ins_ndt_fdie_sim gtest_main)
   target_compile_definitions(test_ins_gnss_filter PRIVATE ${test_definitions})
+
+  catkin_add_gtest(test_imu_faults test/unit/test_imu_faults.cpp)
+  target_include_directories(test_imu_faults PRIVATE src/sim)
+  target_link_libraries(test_imu_faults ins_ndt_fdie_ins ins_ndt_fdie_sim gtest_main)
 
   catkin_add_gtest(test_fdie test/unit/test_fdie.cpp test/unit/test_fdie_plugin.cpp)
   target_link_libraries(test_fdie ins_ndt_fdie_fdie gtest_main)

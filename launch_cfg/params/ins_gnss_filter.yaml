@@ -38,6 +38,10 @@ filter:
   gnss_velocity_default_vertical_sigma_mps: 1
   gnss_velocity_min_sigma_mps: 0.02
   gnss_velocity_vertical: auto
+  imu_gap_heading_noise_deg_per_sqrt_s: 10
+  imu_gap_roll_pitch_noise_deg_per_sqrt_s: 1
+  imu_gap_velocity_noise_mps_per_sqrt_s: 1
+  imu_gap_warn_s: 0.5
   imu_grade: tactical
   imu_max_gap_s: 0.05
   imu_max_step_s: 0.02
@@ -47,6 +51,7 @@ filter:
     - 0
   imu_mounting_sigma_deg: 0
   imu_rate_interpolation: linear
+  imu_saturation_min_duration_s: 0
   initial_heading_sigma_deg: 5
   initial_position_sigma_m: 5
   initial_roll_pitch_sigma_deg: 2

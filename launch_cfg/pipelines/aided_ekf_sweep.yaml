@@ -23,6 +23,7 @@ plugins:
       solution_name: ins_gnss_fi
       rts_solution_name: rts
       filter:
+        imu_saturation_min_duration_s: 0.2   # a flat top this long is a saturated axis
         imu_grade: tactical
         gnss_noise_scale_adaptive: true
         gnss_position_test: horizontal_vertical
@@ -36,6 +37,7 @@ plugins:
       file: ../params/ins_gnss_filter.yaml
       solution_name: fi_gp_in
       filter:
+        imu_saturation_min_duration_s: 0.2   # a flat top this long is a saturated axis
         imu_grade: tactical
         gnss_noise_scale_adaptive: true
         gnss_position_test: horizontal_vertical
@@ -52,6 +54,7 @@ plugins:
       write_decisions_csv: true
       lidar_motion_source: fdie_a_gp_in
       filter:
+        imu_saturation_min_duration_s: 0.2   # a flat top this long is a saturated axis
         imu_grade: tactical
         gnss_noise_scale_adaptive: true
         gnss_position_test: horizontal_vertical

@@ -16,4 +16,4 @@ plugins:
     params:
       file: ../params/ins_gnss_filter.yaml
       solution_name: ins_gnss
-      filter: {fault_isolation_enabled: false, imu_grade: consumer, imu_mounting_sigma_deg: 3}
+      filter: {fault_isolation_enabled: false, imu_grade: consumer, imu_mounting_sigma_deg: 3, imu_saturation_min_duration_s: 0.2}

@@ -24,7 +24,7 @@ plugins:
     params:
       file: ../params/ins_gnss_filter.yaml
       solution_name: ins_gnss
-      filter: {fault_isolation_enabled: false, imu_grade: consumer, imu_mounting_sigma_deg: 3}
+      filter: {fault_isolation_enabled: false, imu_grade: consumer, imu_mounting_sigma_deg: 3, imu_saturation_min_duration_s: 0.2}
   - module: libins_ndt_fdie_ins_gnss_filter.so
     class_name: ins_ndt_fdie::InsGnssFilter
     name: ins_gnss_fi
@@ -32,4 +32,4 @@ plugins:
       file: ../params/ins_gnss_filter.yaml
       solution_name: ins_gnss_fi
       rts_solution_name: rts
-      filter: {imu_grade: consumer, imu_mounting_sigma_deg: 3}
+      filter: {imu_grade: consumer, imu_mounting_sigma_deg: 3, imu_saturation_min_duration_s: 0.2}

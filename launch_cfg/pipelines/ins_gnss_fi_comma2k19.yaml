@@ -29,7 +29,7 @@ plugins:
     params:
       file: ../params/ins_gnss_filter.yaml
       solution_name: ins_gnss
-      filter: {fault_isolation_enabled: false, imu_grade: consumer, imu_mounting_sigma_deg: 3, vehicle_speed_latency_s: 0.08}
+      filter: {fault_isolation_enabled: false, imu_grade: consumer, imu_mounting_sigma_deg: 3, vehicle_speed_latency_s: 0.08, imu_saturation_min_duration_s: 0.2}
   - module: libins_ndt_fdie_ins_gnss_filter.so
     class_name: ins_ndt_fdie::InsGnssFilter
     name: ins_gnss_fi
@@ -37,4 +37,4 @@ plugins:
       file: ../params/ins_gnss_filter.yaml
       solution_name: ins_gnss_fi
       rts_solution_name: rts
-      filter: {imu_grade: consumer, imu_mounting_sigma_deg: 3, vehicle_speed_latency_s: 0.08}
+      filter: {imu_grade: consumer, imu_mounting_sigma_deg: 3, vehicle_speed_latency_s: 0.08, imu_saturation_min_duration_s: 0.2}

@@ -19,6 +19,7 @@ plugins:
       file: ../params/ins_gnss_filter.yaml
       solution_name: ins_gnss_fi
       filter:                       # as ins_gnss_fi_tactical.yaml (urban GNSS, tactical IMU)
+        imu_saturation_min_duration_s: 0.2   # a flat top this long is a saturated axis
         imu_grade: tactical
         gnss_noise_scale_adaptive: true
         gnss_position_test: horizontal_vertical

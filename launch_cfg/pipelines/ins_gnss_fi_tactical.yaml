@@ -36,6 +36,7 @@ plugins:
       file: ../params/ins_gnss_filter.yaml
       solution_name: ins_gnss
       filter:
+        imu_saturation_min_duration_s: 0.2   # a flat top this long is a saturated axis
         fault_isolation_enabled: false
         imu_grade: tactical
         gnss_noise_scale_adaptive: true
@@ -50,6 +51,7 @@ plugins:
       solution_name: ins_gnss_fi
       rts_solution_name: rts
       filter:
+        imu_saturation_min_duration_s: 0.2   # a flat top this long is a saturated axis
         imu_grade: tactical
         gnss_noise_scale_adaptive: true
         gnss_position_test: horizontal_vertical

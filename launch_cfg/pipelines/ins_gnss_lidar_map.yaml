@@ -22,6 +22,7 @@ plugins:
       write_decisions_csv: true
       lidar_motion_source: fdie
       filter:                       # as ins_gnss_fi_tactical.yaml (urban GNSS, tactical IMU)
+        imu_saturation_min_duration_s: 0.2   # a flat top this long is a saturated axis
         imu_grade: tactical
         gnss_noise_scale_adaptive: true
         gnss_position_test: horizontal_vertical
@@ -36,6 +37,7 @@ plugins:
       solution_name: ins_gnss_fi
       rts_solution_name: rts
       filter:                       # the same filter, not aided
+        imu_saturation_min_duration_s: 0.2   # a flat top this long is a saturated axis
         imu_grade: tactical
         gnss_noise_scale_adaptive: true
         gnss_position_test: horizontal_vertical

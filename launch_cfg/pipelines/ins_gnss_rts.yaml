@@ -17,4 +17,4 @@ plugins:
       file: ../params/ins_gnss_filter.yaml
       solution_name: ins_gnss_fi
       rts_solution_name: rts
-      filter: {imu_grade: consumer, imu_mounting_sigma_deg: 3}
+      filter: {imu_grade: consumer, imu_mounting_sigma_deg: 3, imu_saturation_min_duration_s: 0.2}

@@ -20,6 +20,7 @@ plugins:
       file: ../params/ins_gnss_filter.yaml
       solution_name: ins_gnss
       filter:                       # as ins_gnss_fi_tactical.yaml (urban GNSS, tactical IMU)
+        imu_saturation_min_duration_s: 0.2   # a flat top this long is a saturated axis
         imu_grade: tactical
         gnss_noise_scale_adaptive: true
         gnss_position_test: horizontal_vertical
@@ -34,6 +35,7 @@ plugins:
       file: ../params/ins_gnss_filter.yaml
       solution_name: ins_gnss_fi
       filter:                       # as ins_gnss_fi_tactical.yaml (urban GNSS, tactical IMU)
+        imu_saturation_min_duration_s: 0.2   # a flat top this long is a saturated axis
         imu_grade: tactical
         gnss_noise_scale_adaptive: true
         gnss_position_test: horizontal_vertical
@@ -74,6 +76,7 @@ plugins:
       solution_name: ins_gnss_lidar
       lidar_motion_source: fdie_aided
       filter:                       # as ins_gnss_fi above
+        imu_saturation_min_duration_s: 0.2   # a flat top this long is a saturated axis
         imu_grade: tactical
         gnss_noise_scale_adaptive: true
         gnss_position_test: horizontal_vertical

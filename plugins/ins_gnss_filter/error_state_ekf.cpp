@@ -138,6 +138,10 @@ CovarianceMatrix ErrorStateEkf::propagateCovariance() {
   return phi;
 }
 
+void ErrorStateEkf::addNavigationNoise(const Eigen::Matrix<double, 9, 1>& variance) {
+  covariance_.diagonal().head<9>() += variance.cwiseMax(0.0);
+}
+
 DecisionReason ErrorStateEkf::gateDecision(UpdateKind kind, Time t, bool gated, double lambda,
                                            double threshold, double predicted_trace,
                                            double& r_inflation, bool& inflate_covariance) {

@@ -126,6 +126,9 @@ class ErrorStateEkf {
 
   /** P <- Phi (P + Qc T/2) Phi^T + Qc T/2 (trapezoidal Q); returns the Phi used. */
   CovarianceMatrix propagateCovariance();
+  /** Adds independent noise to the position, velocity and attitude variances (NED, 9 values)
+   *  at the current time (after propagateCovariance): the clones' cross-covariances stay. */
+  void addNavigationNoise(const Eigen::Matrix<double, 9, 1>& variance);
 
   /**
    * Gate, update and feedback. `gated` false: no chi² test (decision still recorded with lambda).

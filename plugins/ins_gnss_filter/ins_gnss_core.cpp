@@ -41,6 +41,7 @@ InsGnssCore::InsGnssCore(const InsGnssParams& params)
       noise_(processNoiseFromParams(params)),
       ekf_(noise_, params.gate),
       stationarity_(params.stationarity),
+      imu_flat_tops_(params.imu_saturation_min_duration_s),
       gnss_position_noise_scales_(kFixStatusClasses,
                                   PositionNoiseScales(params.gnss_noise_scale)),
       gnss_velocity_noise_scale_(params.gnss_noise_scale) {
@@ -112,6 +113,11 @@ bool InsGnssCore::acceptImuSample(const ImuSample& sample) {
     ++counters_.imu_backwards_skipped;
     return false;
   }
+  if (imu_flat_tops_.saturated(sample.t, sample.specific_force_mps2,
+                               sample.angular_rate_radps, was_stationary_)) {
+    ++counters_.imu_saturated_skipped;
+    return false;
+  }
   ++counters_.imu_samples;
   return true;
 }
@@ -131,7 +137,8 @@ void InsGnssCore::processImu(const ImuSample& sample) {
     current_raw_ = raw;
     return;
   }
-  if (raw.t - std::max(state_.t, previous_t) > params_.imu_max_gap_s) ++counters_.imu_gaps;
+  const Time gap_from_t = std::max(state_.t, previous_t);
+  if (raw.t - gap_from_t > params_.imu_max_gap_s) recordImuGap(gap_from_t, raw.t);
   applyDueMeasurements(raw.t);
   integrateTo(raw.t);
   if (!initialized_) return;
@@ -145,13 +152,39 @@ void InsGnssCore::integrateTo(Time t_target) {
     const Time step_end = std::min(t_target, state_.t + params_.imu_max_step_s);
     const ImuStep step =
         compensateImuStep(imu_samples_.step(state_.t, step_end), state_.imu_errors);
+    const Time step_start = state_.t;
     const StrapdownStepInfo info = strapdownStep(step, state_);
     ekf_.accumulateStep(state_, info);
-    if (ekf_.pendingDurationSeconds() >= params_.covariance_propagation_interval_s - 1e-9) {
+    if (step_start < imu_gaps_.to_t && state_.t > imu_gaps_.from_t) {
+      addImuGapNoise(step_start, state_.t);
+    } else if (ekf_.pendingDurationSeconds() >=
+               params_.covariance_propagation_interval_s - 1e-9) {
       flushCovariance();
     }
   }
   current_raw_ = imu_samples_.ratesAt(state_.t);
+}
+
+void InsGnssCore::recordImuGap(Time from_t, Time to_t) {
+  ++counters_.imu_gaps;
+  imu_gaps_.from_t = from_t;
+  imu_gaps_.to_t = to_t;
+  if (to_t - from_t > imu_gaps_.longest_s) {
+    imu_gaps_.longest_s = to_t - from_t;
+    imu_gaps_.longest_at_t = to_t;
+  }
+}
+
+void InsGnssCore::addImuGapNoise(Time a, Time b) {
+  const double inside_s = std::min(b, imu_gaps_.to_t) - std::max(a, imu_gaps_.from_t);
+  flushCovariance();  // the noise enters at the step's end, after its Phi
+  if (!initialized_ || !(inside_s > 0.0)) return;
+  const double velocity = std::pow(params_.imu_gap_velocity_noise_mps_per_sqrt_s, 2);
+  const double roll_pitch = std::pow(params_.imu_gap_roll_pitch_noise_deg_per_sqrt_s * kDegToRad, 2);
+  const double heading = std::pow(params_.imu_gap_heading_noise_deg_per_sqrt_s * kDegToRad, 2);
+  Eigen::Matrix<double, 9, 1> variance;
+  variance << 0.0, 0.0, 0.0, velocity, velocity, velocity, roll_pitch, roll_pitch, heading;
+  ekf_.addNavigationNoise(variance * inside_s);
 }
 
 void InsGnssCore::flushCovariance() {

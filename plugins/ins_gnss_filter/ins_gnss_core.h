@@ -3,6 +3,7 @@
 
 #include "error_state_ekf.h"
 #include "frame_boundary.h"
+#include "imu_flat_top_detector.h"
 #include "initial_alignment.h"
 #include "relative_pose_model.h"
 #include "ins_gnss_params.h"
@@ -23,6 +24,7 @@ struct FilterCounters {
   long imu_samples = 0;
   long imu_nonfinite_skipped = 0;
   long imu_backwards_skipped = 0;  ///< stamp earlier than or equal to the previous one
+  long imu_saturated_skipped = 0;  ///< a flat top (imu_saturation_min_duration_s)
   long imu_gaps = 0;               ///< step longer than imu_max_gap_s (propagated anyway)
   long fixes_received = 0;
   long fixes_without_status_ignored = 0;
@@ -46,6 +48,13 @@ struct FilterCounters {
   long divergences = 0;
   long reinitializations = 0;
   long decisions_dropped = 0;  ///< beyond max_decision_records
+};
+
+/** The IMU gaps met so far (steps longer than imu_max_gap_s). */
+struct ImuGapSummary {
+  double longest_s = 0.0;
+  Time longest_at_t = 0.0;  ///< the end of the longest gap
+  Time from_t = 0.0, to_t = 0.0;  ///< the latest gap (its noise is added while integrating it)
 };
 
 struct DivergenceReport {
@@ -137,6 +146,7 @@ class InsGnssCore {
   bool isStationary() const;
 
   const FilterCounters& counters() const { return counters_; }
+  const ImuGapSummary& imuGaps() const { return imu_gaps_; }
   const std::vector<UpdateDecision>& decisions() const { return decisions_; }
   std::vector<UpdateDecision> takeDecisions();
   const ForwardPassStore& forwardPass() const { return forward_pass_; }
@@ -154,6 +164,9 @@ class InsGnssCore {
   // IMU path (ins_gnss_core.cpp).
   bool acceptImuSample(const ImuSample& sample);
   void integrateTo(Time t_target);
+  void recordImuGap(Time from_t, Time to_t);
+  /** Adds the gap noise (imu_gap_* densities) for the part of [a, b] inside the latest gap. */
+  void addImuGapNoise(Time a, Time b);
   void flushCovariance();
   void checkDivergence();
   void handleDivergence(const std::string& reason);
@@ -206,6 +219,7 @@ class InsGnssCore {
   bool has_healthy_state_ = false;
   bool have_imu_ = false;
   ImuSampleInterpolator imu_samples_;  ///< the last three accepted IMU samples (raw, FRD)
+  ImuFlatTopDetector imu_flat_tops_;
   Time last_imu_t_ = 0.0;              ///< stamp of the latest accepted sample
   ImuRatesFrd current_raw_;            ///< raw rates at state_.t (interpolated)
 
@@ -237,6 +251,7 @@ class InsGnssCore {
   std::deque<StateHistoryRecord> history_;
   ForwardPassStore forward_pass_;
   FilterCounters counters_;
+  ImuGapSummary imu_gaps_;
   std::vector<UpdateDecision> decisions_;
   std::function<void(const DivergenceReport&)> divergence_hook_;
 };

@@ -5,6 +5,8 @@
 #include <ins_ndt_fdie/config.h>
 #include <ins_ndt_fdie/trajectory.h>
 
+#include <mrpt/core/format.h>
+
 #include <filesystem>
 
 namespace ins_ndt_fdie {
@@ -202,7 +204,10 @@ HealthReport InsGnssFilter::health() const {
   h.values["initialized"] = core_->isInitialized() ? "true" : "false";
   h.values["imu_samples"] = std::to_string(c.imu_samples);
   h.values["imu_gaps"] = std::to_string(c.imu_gaps);
+  const ins::ImuGapSummary& gaps = core_->imuGaps();
+  h.values["imu_gap_longest_s"] = mrpt::format("%.3f", gaps.longest_s);
   h.values["imu_skipped"] = std::to_string(c.imu_nonfinite_skipped + c.imu_backwards_skipped);
+  h.values["imu_saturated_skipped"] = std::to_string(c.imu_saturated_skipped);
   h.values["fixes_received"] = std::to_string(c.fixes_received);
   h.values["gnss_velocities_horizontal_only"] = std::to_string(c.gnss_velocities_horizontal_only);
   h.values["updates_accepted"] = std::to_string(c.updates_accepted);
@@ -224,6 +229,11 @@ HealthReport InsGnssFilter::health() const {
   } else if (c.divergences > 0) {
     h.level = HealthLevel::kWarn;
     h.reason = "the filter diverged and was re-initialized";
+  } else if (gaps.longest_s >= params_.filter.imu_gap_warn_s) {
+    h.level = HealthLevel::kWarn;
+    h.reason = mrpt::format("no usable IMU data for %.2f s up to t=%.2f (gap or saturated "
+                            "samples): bridged by interpolation, covariance inflated",
+                            gaps.longest_s, gaps.longest_at_t);
   }
   return h;
 }

@@ -29,6 +29,20 @@ struct InsGnssParams {
   double imu_max_gap_s = 0.05;                      ///< larger steps: propagated, counted
   double imu_max_step_s = 0.02;                     ///< long gaps split into such steps
   std::string imu_rate_interpolation = "linear";    ///< or quadratic (strapdown.h)
+  /** IMU gaps (no sample for longer than imu_max_gap_s): the strapdown bridges them with the
+   *  rates interpolated across, which knows nothing of the motion in between, so the
+   *  covariance grows there as for a vehicle of unknown acceleration and turn rate (random
+   *  walks of these densities; the IMU's own noise is far smaller). */
+  double imu_gap_velocity_noise_mps_per_sqrt_s = 1.0;
+  double imu_gap_roll_pitch_noise_deg_per_sqrt_s = 1.0;
+  double imu_gap_heading_noise_deg_per_sqrt_s = 10.0;
+  double imu_gap_warn_s = 0.5;  ///< a gap at least this long makes the health a warning
+  /** Samples of an axis repeating one non-zero value bit for bit for at least this long are
+   *  taken as saturated (imu_flat_top_detector.h) and skipped: the gap they leave is bridged
+   *  as any IMU gap. 0: off, the default: only a live sensor's noise makes a flat top a fault
+   *  (a noise-free simulated IMU repeats its values too); the shipped pipelines, all for real
+   *  or simulated noisy IMUs, set 0.2 s. */
+  double imu_saturation_min_duration_s = 0.0;
 
   // Initial alignment and uncertainty.
   double alignment_min_speed_mps = 3.0;  ///< heading from GNSS course above this speed
@@ -142,6 +156,14 @@ struct InsGnssParams {
     v.number("imu_max_gap_s", imu_max_gap_s, 1e-4, 10.0);
     v.number("imu_max_step_s", imu_max_step_s, 1e-4, 1.0);
     v.choice("imu_rate_interpolation", imu_rate_interpolation, {"linear", "quadratic"});
+    v.number("imu_gap_velocity_noise_mps_per_sqrt_s", imu_gap_velocity_noise_mps_per_sqrt_s, 0.0,
+             100.0);
+    v.number("imu_gap_roll_pitch_noise_deg_per_sqrt_s", imu_gap_roll_pitch_noise_deg_per_sqrt_s,
+             0.0, 90.0);
+    v.number("imu_gap_heading_noise_deg_per_sqrt_s", imu_gap_heading_noise_deg_per_sqrt_s, 0.0,
+             180.0);
+    v.number("imu_gap_warn_s", imu_gap_warn_s, 0.0, 3600.0);
+    v.number("imu_saturation_min_duration_s", imu_saturation_min_duration_s, 0.0, 3600.0);
     v.number("alignment_min_speed_mps", alignment_min_speed_mps, 0.1, 100.0);
     v.number("alignment_max_fix_age_s", alignment_max_fix_age_s, 0.0, 60.0);
     v.number("initial_velocity_sigma_mps", initial_velocity_sigma_mps, 1e-4, 100.0);
