@@ -6,8 +6,11 @@ input counts, the plugins' health levels and whether the output is complete (epo
 end of the drive, compared with the clean run of the same pipeline). Prints a Markdown table,
 writes it and the JSON of every cell.
 
-usage: ins_ndt_fdie bench faults [--scenario S.yaml] [--pipelines a.yaml,b.yaml]
-       [--faults KIND[:k=v,...];...] [--work DIR] [--md OUT.md] [--json OUT.json]
+usage: ins_ndt_fdie bench faults [--scenario S.yaml] [--duration S] [--fault-start S]
+       [--pipelines a.yaml,b.yaml] [--faults KIND[:k=v,...];...] [--work DIR] [--md OUT.md]
+       [--json OUT.json]
+  --duration     simulate only the first S seconds of the scenario (a copy with duration_s)
+  --fault-start  the default faults' start, seconds after the bag's start (default 5)
 """
 import argparse
 import csv
@@ -28,19 +31,22 @@ REPO = CONFIGURED_REPO if not CONFIGURED_REPO.startswith("@") else os.path.dirna
 RECOVERED_2D_M = 1.0
 AFTER_WINDOW_S = 10.0
 
-# The issue's faults, timed for a short drive: start 5 s after the first message.
+# The issue's faults; {s}: the start, seconds after the bag's start (--fault-start).
 DEFAULT_FAULTS = [
-    "gnss_jump:start=5,duration=3,magnitude=5", "gnss_jump:start=5,duration=3,magnitude=40",
-    "gnss_frozen:start=5,duration=3", "gnss_outage:start=5,duration=60",
-    "imu_gap:start=5,duration=0.2", "imu_gap:start=5,duration=1", "imu_gap:start=5,duration=5",
-    "imu_saturation:start=5,duration=1", "lidar_dropout:start=5,duration=1",
-    "lidar_dropout:start=5,duration=10", "lidar_half_blocked:start=5,duration=5",
-    "scan_nan:start=5", "clock_jump:start=5,duration=1,magnitude=5",
-    "clock_jump:start=5,duration=1,magnitude=-5", "stamp_outlier:start=5",
-    "duplicate:start=5,duration=1", "reorder:start=5,duration=1", "wrong_type:start=5",
-    "bad_cloud:start=5", "truncate:magnitude=0.6",
+    "gnss_jump:start={s},duration=3,magnitude=5", "gnss_jump:start={s},duration=3,magnitude=40",
+    "gnss_frozen:start={s},duration=3", "gnss_outage:start={s},duration=60",
+    "imu_gap:start={s},duration=0.2", "imu_gap:start={s},duration=1", "imu_gap:start={s},duration=5",
+    "imu_saturation:start={s},duration=1", "lidar_dropout:start={s},duration=1",
+    "lidar_dropout:start={s},duration=10", "lidar_half_blocked:start={s},duration=5",
+    "scan_nan:start={s}", "clock_jump:start={s},duration=1,magnitude=5",
+    "clock_jump:start={s},duration=1,magnitude=-5", "stamp_outlier:start={s}",
+    "duplicate:start={s},duration=1", "reorder:start={s},duration=1", "wrong_type:start={s}",
+    "bad_cloud:start={s}", "truncate:magnitude=0.6",
 ]
-DEFAULT_PIPELINES = ["ins_gnss_fi.yaml", "ins_gnss_fi_ndt.yaml", "ins_gnss_fi_ndt_fde.yaml"]
+DEFAULT_PIPELINES = ["ins_gnss_fi.yaml", "ins_gnss_fi_ndt.yaml", "ins_gnss_fi_ndt_fde.yaml",
+                     "ins_gnss_lidar.yaml"]
+# The issue's number for a 40 m GNSS jump: the error stays under this during it.
+JUMP_LIMIT_2D_M = 2.0
 
 
 def program_path():
@@ -103,11 +109,17 @@ def summary_counts(run_dir):
 def cell_metrics(errors, begin, end, clean_last_t):
     during = [e for t, e in errors if begin <= t <= end]
     after = [e for t, e in errors if end < t <= end + AFTER_WINDOW_S]
+    # Recovered: from this epoch on the error stays under the bound through the after window
+    # (the first epoch after the last one above it).
     recovered_at = None
-    for t, e in errors:
-        if t > end and e < RECOVERED_2D_M:
-            recovered_at = t - end
-            break
+    window = [(t, e) for t, e in errors if t > end and t <= end + AFTER_WINDOW_S]
+    if window:
+        above = [t for t, e in window if e >= RECOVERED_2D_M]
+        if not above:
+            recovered_at = window[0][0] - end
+        else:
+            later = [t for t, _ in window if t > above[-1]]
+            recovered_at = later[0] - end if later else None
     last_t = errors[-1][0] if errors else float("nan")
     return {
         "max_2d_during_m": max(during) if during else None,
@@ -128,8 +140,10 @@ def fmt(v, digits=2):
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--scenario", default=os.path.join(REPO, "launch_cfg/scenarios/smoke.yaml"))
+    p.add_argument("--duration", type=float, default=None)
+    p.add_argument("--fault-start", type=float, default=5.0)
     p.add_argument("--pipelines", default=",".join(DEFAULT_PIPELINES))
-    p.add_argument("--faults", default=";".join(DEFAULT_FAULTS))
+    p.add_argument("--faults", default=None)
     p.add_argument("--work", default="/tmp/ins_ndt_fdie_fault_matrix")
     p.add_argument("--md", default=None)
     p.add_argument("--json", default=None)
@@ -139,15 +153,20 @@ def main():
     drive = os.path.join(a.work, "drive")
     bag = os.path.join(drive, "drive.bag")
     reference = os.path.join(drive, "reference.csv")
+    scenario = a.scenario
+    if a.duration:
+        scenario = truncated_scenario(a.scenario, a.duration, a.work)
     if not os.path.exists(bag):
-        rc, _ = run([prog, "sim", "--scenario", a.scenario, "--out", drive, "--quiet"],
+        rc, _ = run([prog, "sim", "--scenario", scenario, "--out", drive, "--quiet"],
                     os.path.join(a.work, "sim.log"))
         if rc != 0:
             sys.exit("bench faults: the simulation failed (see %s/sim.log)" % a.work)
     bag_start = rosbag.Bag(bag).get_start_time()
     pipelines = [x if os.path.isabs(x) else os.path.join(REPO, "launch_cfg/pipelines", x)
                  for x in a.pipelines.split(",")]
-    faults = [f for f in a.faults.split(";") if f]
+    fault_start = f"{a.fault_start:g}"
+    specs = a.faults if a.faults else ";".join(f.format(s=fault_start) for f in DEFAULT_FAULTS)
+    faults = [f for f in specs.split(";") if f]
 
     def run_pipeline(bag_path, pipeline, out):
         rc, seconds = run([prog, "run", "--pipeline", pipeline, "--bag", bag_path, "--reference",
@@ -187,12 +206,28 @@ def main():
             print(f"{spec} x {name}: exit {rc}, max 2D during {fmt(cell['max_2d_during_m'])} m, "
                   f"after {fmt(cell['max_2d_after_m'])} m, recovery {fmt(cell['recovery_s'])} s",
                   flush=True)
-    md = markdown(cells, a.scenario)
+    md = markdown(cells, a.scenario, a.duration)
     print(md)
     if a.md:
         open(a.md, "w").write(md)
     if a.json:
-        json.dump({"scenario": a.scenario, "cells": cells}, open(a.json, "w"), indent=1)
+        json.dump({"scenario": a.scenario, "duration_s": a.duration, "cells": cells},
+                  open(a.json, "w"), indent=1)
+
+
+def truncated_scenario(path, duration_s, work):
+    """A copy of the scenario whose top-level duration_s is the given one (the rest as is)."""
+    lines = open(path).read().split("\n")
+    out, replaced = [], False
+    for line in lines:
+        if re.match(r"^duration_s:", line):
+            line, replaced = f"duration_s: {duration_s:g}", True
+        out.append(line)
+    if not replaced:
+        out.append(f"duration_s: {duration_s:g}")
+    copy = os.path.join(work, "scenario_first_%gs.yaml" % duration_s)
+    open(copy, "w").write("\n".join(out))
+    return copy
 
 
 def primary_of(run_dir):
@@ -206,10 +241,12 @@ def primary_of(run_dir):
     return ""
 
 
-def markdown(cells, scenario):
-    lines = [f"Fault matrix on `{os.path.basename(scenario)}`: 2D errors of the primary solution "
+def markdown(cells, scenario, duration_s=None):
+    drive = os.path.basename(scenario) + (f", first {duration_s:g} s" if duration_s else "")
+    lines = [f"Fault matrix on `{drive}`: 2D errors of the primary solution "
              f"[m] during the fault and in the {AFTER_WINDOW_S:.0f} s after, recovery = time "
-             f"after the fault's end until the 2D error is under {RECOVERED_2D_M} m, lag = the "
+             f"after the fault's end from which the 2D error stays under {RECOVERED_2D_M} m "
+             f"through the {AFTER_WINDOW_S:.0f} s after (– : not within them), lag = the "
              "clean run's last epoch minus this run's (0: nothing lost at the end); in "
              "parentheses the clean run's value over the same window (the baseline).", "",
              "| fault | pipeline | exit | max 2D during (clean) | max 2D after (clean) | "

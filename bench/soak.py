@@ -1,0 +1,147 @@
+#!/usr/bin/python3
+"""Soak: one long drive through a pipeline, its memory and per-scan time at the start and the
+end (issue 14's resource bounds: RSS growth < 10 %, per-scan time at the end within 1.2x the
+start). Runs `ins_ndt_fdie run` on a bag, samples the process's resident set (VmRSS) every
+--interval seconds, and takes the per-scan time from ndt_scans_<name>.csv (the matcher's
+total_cpu_ms and total_ms of every scan it matched).
+
+  start / end RSS: the median of the samples in the first / last --window fraction of the run's
+  wall time after the first --warmup fraction (the maps, windows and caches fill in the first
+  lap); per-scan time: the median over the first / last --scan-window-s of drive time.
+
+usage: bench/soak.py --pipeline P.yaml --bag B.bag --reference R.csv --out DIR
+       [--interval S] [--warmup F] [--window F] [--scan-window-s S] [--md OUT.md] [--json OUT.json]
+"""
+import argparse
+import csv
+import json
+import os
+import statistics
+import subprocess
+import sys
+import time
+
+HERE = os.path.dirname(os.path.realpath(__file__))
+REPO = os.path.dirname(HERE)
+PROGRAM = os.path.join(REPO, ".ws/devel/lib/ins_ndt_fdie/ins_ndt_fdie")
+RSS_GROWTH_LIMIT = 0.10
+SCAN_TIME_RATIO_LIMIT = 1.2
+
+
+def rss_kb(pid):
+    """VmRSS of the process [kB], None once it is gone."""
+    try:
+        with open(f"/proc/{pid}/status") as f:
+            for line in f:
+                if line.startswith("VmRSS:"):
+                    return int(line.split()[1])
+    except OSError:
+        return None
+    return None
+
+
+def run_sampled(cmd, log, interval_s):
+    samples = []  # (wall s since start, rss kB)
+    started = time.time()
+    with open(log, "w") as out:
+        proc = subprocess.Popen(cmd, stdout=out, stderr=subprocess.STDOUT)
+        while proc.poll() is None:
+            value = rss_kb(proc.pid)
+            if value is not None:
+                samples.append((time.time() - started, value))
+            time.sleep(interval_s)
+    return proc.returncode, time.time() - started, samples
+
+
+def window_median(samples, begin, end):
+    values = [v for t, v in samples if begin <= t <= end]
+    if not values:  # a short run: the sample nearest to the window
+        return min(samples, key=lambda s: min(abs(s[0] - begin), abs(s[0] - end)))[1]
+    return statistics.median(values)
+
+
+def scan_times(path, window_s):
+    rows = [r for r in csv.DictReader(open(path)) if r["matched"] == "1"]
+    if not rows:
+        return None
+    t0, t1 = float(rows[0]["time_s"]), float(rows[-1]["time_s"])
+
+    def medians(select):
+        chosen = [r for r in rows if select(float(r["time_s"]))]
+        return {"scans": len(chosen),
+                "cpu_ms": statistics.median(float(r["total_cpu_ms"]) for r in chosen),
+                "wall_ms": statistics.median(float(r["total_ms"]) for r in chosen)}
+    return {"drive_s": t1 - t0, "start": medians(lambda t: t <= t0 + window_s),
+            "end": medians(lambda t: t >= t1 - window_s)}
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--pipeline", required=True)
+    p.add_argument("--bag", required=True)
+    p.add_argument("--reference", required=True)
+    p.add_argument("--out", required=True)
+    p.add_argument("--interval", type=float, default=2.0)
+    p.add_argument("--warmup", type=float, default=0.1)
+    p.add_argument("--window", type=float, default=0.05)
+    p.add_argument("--scan-window-s", type=float, default=300.0)
+    p.add_argument("--md")
+    p.add_argument("--json")
+    a = p.parse_args()
+    os.makedirs(a.out, exist_ok=True)
+    cmd = [PROGRAM, "run", "--pipeline", a.pipeline, "--bag", a.bag, "--reference", a.reference,
+           "--out", a.out, "--quiet"]
+    rc, wall_s, samples = run_sampled(cmd, os.path.join(a.out, "soak_run.log"), a.interval)
+    if not samples:
+        sys.exit("soak: no RSS sample (the run ended at once, see soak_run.log)")
+    begin = a.warmup * wall_s
+    rss_start = window_median(samples, begin, begin + a.window * wall_s)
+    rss_end = window_median(samples, (1.0 - a.window) * wall_s, wall_s)
+    name = os.path.splitext(os.path.basename(a.pipeline))[0]
+    scans_csv = [f for f in os.listdir(a.out) if f.startswith("ndt_scans_") and f.endswith(".csv")]
+    scans = scan_times(os.path.join(a.out, scans_csv[0]), a.scan_window_s) if scans_csv else None
+    result = {"pipeline": name, "bag": a.bag, "exit_code": rc, "wall_s": round(wall_s, 1),
+              "rss_start_kb": rss_start, "rss_end_kb": rss_end,
+              "rss_max_kb": max(v for _, v in samples),
+              "rss_growth": (rss_end / rss_start - 1.0) if rss_start else None,
+              "scan_time": scans, "rss_samples": samples}
+    if scans:
+        result["scan_cpu_ratio"] = scans["end"]["cpu_ms"] / scans["start"]["cpu_ms"]
+        result["scan_wall_ratio"] = scans["end"]["wall_ms"] / scans["start"]["wall_ms"]
+    md = markdown(result, a)
+    print(md)
+    if a.md:
+        open(a.md, "w").write(md)
+    if a.json:
+        json.dump(result, open(a.json, "w"), indent=1)
+    sys.exit(rc)
+
+
+def markdown(r, a):
+    verdict = lambda ok: "yes" if ok else "**no**"
+    lines = [f"Soak of `{r['pipeline']}` on `{os.path.basename(os.path.dirname(a.bag))}/"
+             f"{os.path.basename(a.bag)}`: exit {r['exit_code']}, {r['wall_s']:.0f} s wall.", "",
+             "| measure | start | end | ratio | bound | within |", "|---|---:|---:|---:|---:|---|"]
+    growth = r["rss_growth"]
+    lines.append(f"| RSS [MB] (median of the samples at {a.warmup:.0%}-{a.warmup + a.window:.0%} "
+                 f"and the last {a.window:.0%} of the wall time) | {r['rss_start_kb'] / 1024:.1f} | "
+                 f"{r['rss_end_kb'] / 1024:.1f} | {1 + growth:.3f} | < {1 + RSS_GROWTH_LIMIT:.2f} | "
+                 f"{verdict(growth < RSS_GROWTH_LIMIT)} |")
+    s = r["scan_time"]
+    if s:
+        for key, label in (("cpu_ms", "CPU"), ("wall_ms", "wall")):
+            ratio = s["end"][key] / s["start"][key]
+            lines.append(f"| per-scan NDT {label} time [ms] (median of the matched scans in the "
+                         f"first / last {a.scan_window_s:.0f} s of the drive: {s['start']['scans']} / "
+                         f"{s['end']['scans']} scans) | {s['start'][key]:.2f} | {s['end'][key]:.2f} | "
+                         f"{ratio:.3f} | <= {SCAN_TIME_RATIO_LIMIT:.1f} | "
+                         f"{verdict(ratio <= SCAN_TIME_RATIO_LIMIT)} |")
+    lines.append("")
+    lines.append(f"Peak RSS {r['rss_max_kb'] / 1024:.1f} MB; {len(r['rss_samples'])} samples every "
+                 f"{a.interval:g} s; drive of {s['drive_s']:.0f} s between the first and last matched "
+                 "scan." if s else "")
+    return "\n".join(lines) + "\n"
+
+
+if __name__ == "__main__":
+    main()
