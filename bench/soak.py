@@ -7,7 +7,8 @@ total_cpu_ms and total_ms of every scan it matched).
 
   start / end RSS: the median of the samples in the first / last --window fraction of the run's
   wall time after the first --warmup fraction (the maps, windows and caches fill in the first
-  lap); per-scan time: the median over the first / last --scan-window-s of drive time.
+  lap); per-scan time: the median over the first / last --scan-window-s of drive time (one
+  lap: each scan of the last lap paired with the first lap's scan at the same place).
 
 usage: bench/soak.py --pipeline P.yaml --bag B.bag --reference R.csv --out DIR
        [--interval S] [--warmup F] [--window F] [--scan-window-s S] [--md OUT.md] [--json OUT.json]
@@ -41,14 +42,17 @@ def rss_kb(pid):
 
 
 def run_sampled(cmd, log, interval_s):
-    samples = []  # (wall s since start, rss kB)
+    samples = []  # (wall s since start, rss kB), also written as they come (rss.csv beside log)
     started = time.time()
-    with open(log, "w") as out:
+    with open(log, "w") as out, open(os.path.join(os.path.dirname(log), "rss.csv"), "w") as series:
+        series.write("wall_s,rss_kb\n")
         proc = subprocess.Popen(cmd, stdout=out, stderr=subprocess.STDOUT)
         while proc.poll() is None:
             value = rss_kb(proc.pid)
             if value is not None:
                 samples.append((time.time() - started, value))
+                series.write(f"{samples[-1][0]:.1f},{value}\n")
+                series.flush()
             time.sleep(interval_s)
     return proc.returncode, time.time() - started, samples
 
@@ -60,19 +64,35 @@ def window_median(samples, begin, end):
     return statistics.median(values)
 
 
-def scan_times(path, window_s):
+def scan_times(path, window_s, pair_radius_m=5.0):
+    """Per-scan times of the first and the last window_s of the drive. The scene sets the cost
+    of a scan, so with window_s = one lap the end's scans are compared with the start's at the
+    same place: each end scan with the start scan nearest to it (within pair_radius_m)."""
     rows = [r for r in csv.DictReader(open(path)) if r["matched"] == "1"]
     if not rows:
         return None
     t0, t1 = float(rows[0]["time_s"]), float(rows[-1]["time_s"])
+    start = [r for r in rows if float(r["time_s"]) <= t0 + window_s]
+    end = [r for r in rows if float(r["time_s"]) >= t1 - window_s]
 
-    def medians(select):
-        chosen = [r for r in rows if select(float(r["time_s"]))]
+    def xy(r):
+        return float(r["x_m"]), float(r["y_m"])
+    pairs = []
+    for e in end:
+        ex, ey = xy(e)
+        best = min(start, key=lambda r: (xy(r)[0] - ex) ** 2 + (xy(r)[1] - ey) ** 2)
+        bx, by = xy(best)
+        if (bx - ex) ** 2 + (by - ey) ** 2 <= pair_radius_m ** 2:
+            pairs.append((best, e))
+
+    def medians(chosen):
         return {"scans": len(chosen),
                 "cpu_ms": statistics.median(float(r["total_cpu_ms"]) for r in chosen),
                 "wall_ms": statistics.median(float(r["total_ms"]) for r in chosen)}
-    return {"drive_s": t1 - t0, "start": medians(lambda t: t <= t0 + window_s),
-            "end": medians(lambda t: t >= t1 - window_s)}
+    if not pairs:
+        return {"drive_s": t1 - t0, "paired": False, "start": medians(start), "end": medians(end)}
+    return {"drive_s": t1 - t0, "paired": True, "start": medians([b for b, _ in pairs]),
+            "end": medians([e for _, e in pairs])}
 
 
 def main():
