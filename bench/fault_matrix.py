@@ -11,6 +11,8 @@ usage: ins_ndt_fdie bench faults [--scenario S.yaml] [--duration S] [--fault-sta
        [--json OUT.json]
   --duration     simulate only the first S seconds of the scenario (a copy with duration_s)
   --fault-start  the default faults' start, seconds after the bag's start (default 5)
+  --reuse        keep the runs already in --work (an interrupted matrix resumes; the table of
+                 runs made by several invocations)
 """
 import argparse
 import csv
@@ -147,6 +149,7 @@ def main():
     p.add_argument("--work", default="/tmp/ins_ndt_fdie_fault_matrix")
     p.add_argument("--md", default=None)
     p.add_argument("--json", default=None)
+    p.add_argument("--reuse", action="store_true")
     a = p.parse_args()
     prog = program_path()
     os.makedirs(a.work, exist_ok=True)
@@ -169,8 +172,12 @@ def main():
     faults = [f for f in specs.split(";") if f]
 
     def run_pipeline(bag_path, pipeline, out):
+        if a.reuse and os.path.exists(os.path.join(out, "run_summary.txt")):
+            return previous_exit_code(out), 0.0
         rc, seconds = run([prog, "run", "--pipeline", pipeline, "--bag", bag_path, "--reference",
                            reference, "--out", out, "--quiet"], out + ".log")
+        with open(out + ".rc", "w") as f:
+            f.write(f"{rc}\n")
         return rc, seconds
 
     cells, clean = [], {}
@@ -187,7 +194,10 @@ def main():
         label = re.sub(r"[^A-Za-z0-9_.=-]+", "_", spec)
         faulted = os.path.join(a.work, "faults", label + ".bag")
         os.makedirs(os.path.dirname(faulted), exist_ok=True)
-        run([prog, "inject", "--in", bag, "--out", faulted, "--fault", spec], faulted + ".log")
+        done = [os.path.join(a.work, "runs", label, os.path.splitext(os.path.basename(x))[0],
+                             "run_summary.txt") for x in pipelines]
+        if not (a.reuse and all(os.path.exists(d) for d in done)):
+            run([prog, "inject", "--in", bag, "--out", faulted, "--fault", spec], faulted + ".log")
         for pipeline in pipelines:
             name = os.path.splitext(os.path.basename(pipeline))[0]
             out = os.path.join(a.work, "runs", label, name)
@@ -228,6 +238,16 @@ def truncated_scenario(path, duration_s, work):
     copy = os.path.join(work, "scenario_first_%gs.yaml" % duration_s)
     open(copy, "w").write("\n".join(out))
     return copy
+
+
+def previous_exit_code(out):
+    """The exit code a reused run recorded (out.rc), else read from its log: the program names
+    itself on the line of every error that ends it with a non-zero code."""
+    if os.path.exists(out + ".rc"):
+        return int(open(out + ".rc").read().strip())
+    log = out + ".log"
+    text = open(log).read() if os.path.exists(log) else ""
+    return 1 if "ins_ndt_fdie run:" in text else 0
 
 
 def primary_of(run_dir):

@@ -10,7 +10,7 @@ total_cpu_ms and total_ms of every scan it matched).
   lap); per-scan time: the median over the first / last --scan-window-s of drive time (one
   lap: each scan of the last lap paired with the first lap's scan at the same place).
 
-usage: bench/soak.py --pipeline P.yaml --bag B.bag --reference R.csv --out DIR
+usage: bench/soak.py --pipeline P.yaml --bag B.bag [--reference R.csv] --out DIR
        [--interval S] [--warmup F] [--window F] [--scan-window-s S] [--md OUT.md] [--json OUT.json]
 """
 import argparse
@@ -99,7 +99,7 @@ def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--pipeline", required=True)
     p.add_argument("--bag", required=True)
-    p.add_argument("--reference", required=True)
+    p.add_argument("--reference", default=None)
     p.add_argument("--out", required=True)
     p.add_argument("--interval", type=float, default=2.0)
     p.add_argument("--warmup", type=float, default=0.1)
@@ -109,8 +109,9 @@ def main():
     p.add_argument("--json")
     a = p.parse_args()
     os.makedirs(a.out, exist_ok=True)
-    cmd = [PROGRAM, "run", "--pipeline", a.pipeline, "--bag", a.bag, "--reference", a.reference,
-           "--out", a.out, "--quiet"]
+    cmd = [PROGRAM, "run", "--pipeline", a.pipeline, "--bag", a.bag, "--out", a.out, "--quiet"]
+    if a.reference:
+        cmd += ["--reference", a.reference]
     rc, wall_s, samples = run_sampled(cmd, os.path.join(a.out, "soak_run.log"), a.interval)
     if not samples:
         sys.exit("soak: no RSS sample (the run ended at once, see soak_run.log)")
