@@ -170,6 +170,7 @@ add_library(ins_ndt_fdie_ins SHARED
   plugins/ins_gnss_filter/error_dynamics.cpp
   plugins/ins_gnss_filter/error_state_ekf.cpp
   plugins/ins_gnss_filter/frame_boundary.cpp
+  plugins/ins_gnss_filter/imu_flat_top_detector.cpp
   plugins/ins_gnss_filter/initial_alignment.cpp
   plugins/ins_gnss_filter/ins_gnss_core.cpp
   plugins/ins_gnss_filter/ins_gnss_core_alignment.cpp
@@ -459,6 +460,9 @@ if(CATKIN_ENABLE_TESTING)
     test/unit/test_lidar_motion_noise_scale.cpp test/unit/test_lockout_consensus.cpp)
   target_link_libraries(test_ins_gnss_filter ins_ndt_fdie_ins ins_ndt_fdie_sim gtest_main)
   target_compile_definitions(test_ins_gnss_filter PRIVATE ${test_definitions})
+
+  catkin_add_gtest(test_imu_faults test/unit/test_imu_faults.cpp)
+  target_link_libraries(test_imu_faults ins_ndt_fdie_ins ins_ndt_fdie_sim gtest_main)
 
   catkin_add_gtest(test_fdie test/unit/test_mapping_fdi.cpp test/unit/test_odometry_fde.cpp
     test/unit/test_fdie_plugin.cpp)
