@@ -33,8 +33,8 @@ elseif(CATKIN_ENABLE_TESTING)
 
   # The seed maker: ins_ndt_fdie_fuzz_seeds SOURCE_DIR fuzz/corpus (run by hand, then commit).
   add_executable(ins_ndt_fdie_fuzz_seeds fuzz/make_seed_corpus.cpp)
-  target_include_directories(ins_ndt_fdie_fuzz_seeds PRIVATE ${catkin_INCLUDE_DIRS})
-  target_link_libraries(ins_ndt_fdie_fuzz_seeds ${catkin_LIBRARIES} mrpt::obs mrpt::io
+  target_include_directories(ins_ndt_fdie_fuzz_seeds PRIVATE ${catkin_INCLUDE_DIRS} test/unit)
+  target_link_libraries(ins_ndt_fdie_fuzz_seeds ins_ndt_fdie_io ${catkin_LIBRARIES} mrpt::obs mrpt::io
     mrpt::serialization)
   set_target_properties(ins_ndt_fdie_fuzz_seeds PROPERTIES
     RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})

@@ -7,8 +7,8 @@
 #include <ins_ndt_fdie/geodesy.h>
 #include <ins_ndt_fdie/sensor_source.h>
 
-#include "../src/io/ros_message_bounds.h"
-#include "../src/io/sensor_msg_decoding.h"
+#include "ros_message_bounds.h"
+#include "sensor_msg_decoding.h"
 #include "fuzz_target.h"
 
 INS_NDT_FDIE_FUZZ_TARGET(navsatfix) {

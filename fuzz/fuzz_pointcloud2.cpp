@@ -1,6 +1,6 @@
 /** @brief Fuzzes PointCloud2 decoding: the bytes are a serialized sensor_msgs/PointCloud2. */
-#include "../src/io/pointcloud2_decoding.h"
-#include "../src/io/ros_message_bounds.h"
+#include "pointcloud2_decoding.h"
+#include "ros_message_bounds.h"
 #include "fuzz_target.h"
 
 INS_NDT_FDIE_FUZZ_TARGET(pointcloud2) {

@@ -1,7 +1,7 @@
 /** @brief Fuzzes the simulator's scenario loader (sim::parseScenario). Errors: ConfigErrors. */
 #include <ins_ndt_fdie/config.h>
 
-#include "../src/sim/scenario.h"
+#include "scenario.h"
 #include "fuzz_target.h"
 #include "fuzz_yaml_text.h"
 

@@ -8,7 +8,7 @@
 
 #include <cstring>
 
-#include "../src/io/velodyne_decoding.h"
+#include "velodyne_decoding.h"
 #include "fuzz_target.h"
 
 INS_NDT_FDIE_FUZZ_TARGET(velodyne) {

@@ -15,7 +15,7 @@
 #include <fstream>
 #include <iostream>
 
-#include "../test/unit/bag_fixtures.h"
+#include "bag_fixtures.h"
 
 namespace fs = std::filesystem;
 using namespace ins_ndt_fdie;
