@@ -290,6 +290,7 @@ add_dependencies(ins_ndt_fdie_ros_conversions ${PROJECT_NAME}_generate_messages_
 # dynamic_map module links (one copy of the class when the module is loaded).
 add_library(ins_ndt_fdie_nodelets SHARED
   src/ros/event_publisher.cpp
+  src/ros/host_params.cpp
   src/ros/input_subscribers.cpp
   src/ros/map_publisher.cpp
   src/ros/pipeline_nodelet.cpp

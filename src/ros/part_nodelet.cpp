@@ -1,6 +1,7 @@
 /** @brief PartNodelet: one plugin kind's nodelet of the split deployment (part_nodelet.h). */
 #include "part_nodelet.h"
 
+#include "host_params.h"
 #include "part_message_conversions.h"
 
 #include <diagnostic_msgs/DiagnosticArray.h>
@@ -10,19 +11,6 @@
 
 namespace ins_ndt_fdie::ros_host {
 namespace {
-
-PipelineConfig loadConfig(ros::NodeHandle& pnh) {
-  std::string path;
-  if (!pnh.getParam("pipeline", path))
-    throw std::runtime_error(pnh.resolveName("pipeline") + " (the pipeline YAML's path) is not set");
-  PipelineConfig config = PipelineConfig::fromFile(path);
-  for (auto& [role, topic] : config.topics.topic_by_role) {
-    std::string override_topic;
-    if (pnh.getParam("topics/" + role, override_topic) && !override_topic.empty())
-      topic = override_topic;
-  }
-  return config;
-}
 
 /** ~plugins as a YAML list or one string of names. */
 std::vector<std::string> requestedPlugins(ros::NodeHandle& pnh) {
@@ -36,7 +24,7 @@ std::vector<std::string> requestedPlugins(ros::NodeHandle& pnh) {
 void PartNodelet::onInit() {
   ros::NodeHandle& pnh = getPrivateNodeHandle();
   try {
-    const PipelineConfig config = loadConfig(pnh);
+    const PipelineConfig config = loadPipelineConfig(pnh);
     const std::vector<std::string> hosted = hostedPlugins(config, kind(), requestedPlugins(pnh));
     if (hosted.empty()) {
       NODELET_INFO("pipeline '%s' has no %s plugin: idle", config.name.c_str(), kind().name.c_str());
@@ -53,29 +41,15 @@ void PartNodelet::onInit() {
 void PartNodelet::start(const PipelineConfig& config, const std::vector<std::string>& hosted) {
   ros::NodeHandle& nh = getNodeHandle();
   ros::NodeHandle& pnh = getPrivateNodeHandle();
-  EventPublisherOptions options;
-  options.frames.map = frames_.map = pnh.param<std::string>("map_frame", "map");
-  options.frames.body = frames_.body = pnh.param<std::string>("base_frame", "base_link");
-  options.publish_tf = pnh.param("publish_tf", true);
-  options.odom_frame = pnh.param<std::string>("odom_frame", options.odom_frame);
-  options.output_dir = pnh.param<std::string>("output_dir", "");
-  options.primary_solution = config.primary_solution;
+  const EventPublisherOptions options = eventPublisherOptions(pnh, config);
+  frames_ = options.frames;
   events_ = std::make_unique<EventPublisher>(nh, options);
   part_ = std::make_unique<PipelinePart>(
       config, hosted, options.output_dir, [this](const PartMessage& m) { publishPart(m); },
       pnh.param("time_jump_reset_s", 1.0));
-  if (std::any_of(hosted.begin(), hosted.end(), [&config](const std::string& name) {
-        return std::any_of(config.plugins.begin(), config.plugins.end(), [&name](const auto& s) {
-          return s.name == name && s.class_name == "ins_ndt_fdie::DynamicMap";
-        });
-      })) {
-    MapPublisherOptions map_options;
-    map_options.publish_period_s = pnh.param("map/publish_period_s", map_options.publish_period_s);
-    map_options.grid_min_height_m = pnh.param("map/grid_min_height_m", map_options.grid_min_height_m);
-    map_options.grid_max_height_m = pnh.param("map/grid_max_height_m", map_options.grid_max_height_m);
-    map_options.output_dir = options.output_dir;
-    maps_ = std::make_unique<MapPublisher>(nh, map_options, [this] { return part_->pipeline(); });
-  }
+  if (hostsClass(config, hosted, "ins_ndt_fdie::DynamicMap"))
+    maps_ = std::make_unique<MapPublisher>(nh, mapPublisherOptions(pnh, options.output_dir),
+                                           [this] { return part_->pipeline(); });
   part_->onPipelineCreated([this](Pipeline& p) {
     events_->attach(p);
     if (maps_) maps_->attach(p);
@@ -103,25 +77,10 @@ void PartNodelet::connectParts() {
 }
 
 void PartNodelet::subscribeInputs(const PipelineConfig& config) {
-  ros::NodeHandle& nh = getNodeHandle();
-  ros::NodeHandle& pnh = getPrivateNodeHandle();
-  input_health_.configure(config.topics, pnh.param("missing_input_timeout_s", 5.0));
-  for (const auto& [role, topic] : config.topics.topic_by_role) {
-    const std::string frame = pnh.param<std::string>("frames/" + role, "");
-    if (!frame.empty()) input_health_.expectFrame(topic, frame, frames_.body);
-  }
-  inputs_ = std::make_unique<InputSubscribers>(
-      nh, config.topics.topic_by_role, static_cast<uint32_t>(pnh.param("queue_size", 5000)),
-      input_health_.decodeStats(),
-      [this](const std::string& topic, Time t, const std::string& frame) {
-        input_health_.received(topic, t);
-        return frame.empty() || input_health_.acceptFrame(topic, frame);
-      },
+  inputs_ = subscribeCheckedInputs(
+      getNodeHandle(), getPrivateNodeHandle(), config, frames_.body, input_health_,
       [this](SensorMessage m) { onInput(std::move(m)); },
-      [this](const std::vector<StaticTransform>& t) {
-        input_health_.transformsReceived(t);
-        part_->addStaticTransforms(t);
-      });
+      [this](const std::vector<StaticTransform>& t) { part_->addStaticTransforms(t); });
 }
 
 void PartNodelet::onInput(SensorMessage msg) {

@@ -13,9 +13,7 @@
  * Service ~finish (std_srvs/Trigger): delivers what is buffered and the end of data (the
  * offline solutions are published then); its message: see finishReport().
  */
-#include "event_publisher.h"
-#include "input_subscribers.h"
-#include "map_publisher.h"
+#include "host_params.h"
 
 #include <ins_ndt_fdie/input_health.h>
 #include <ins_ndt_fdie/live_pipeline.h>
@@ -39,7 +37,6 @@ class PipelineNodelet : public nodelet::Nodelet {
   void publishDiagnostics();
   /** Lines "output TOPIC N", "received STREAM N", "skipped STREAM: REASON N", "latency_s ...". */
   std::string finishReport() const;
-  PipelineConfig loadConfig(ros::NodeHandle& pnh) const;
 
   std::unique_ptr<LivePipeline> live_;
   std::unique_ptr<EventPublisher> events_;
@@ -52,65 +49,29 @@ class PipelineNodelet : public nodelet::Nodelet {
   std::string failure_;  ///< a plugin's exception: the pipeline stopped
 };
 
-PipelineConfig PipelineNodelet::loadConfig(ros::NodeHandle& pnh) const {
-  std::string path;
-  if (!pnh.getParam("pipeline", path))
-    throw std::runtime_error(pnh.resolveName("pipeline") + " (the pipeline YAML's path) is not set");
-  PipelineConfig config = PipelineConfig::fromFile(path);
-  for (auto& [role, topic] : config.topics.topic_by_role) {
-    std::string override_topic;
-    if (pnh.getParam("topics/" + role, override_topic) && !override_topic.empty())
-      topic = override_topic;
-  }
-  return config;
-}
-
 void PipelineNodelet::onInit() {
   ros::NodeHandle& nh = getNodeHandle();
   ros::NodeHandle& pnh = getPrivateNodeHandle();
-  const PipelineConfig config = loadConfig(pnh);
-  EventPublisherOptions options;
-  options.frames.map = pnh.param<std::string>("map_frame", "map");
-  options.frames.body = pnh.param<std::string>("base_frame", "base_link");
-  options.publish_tf = pnh.param("publish_tf", true);
-  options.odom_frame = pnh.param<std::string>("odom_frame", options.odom_frame);
-  options.output_dir = pnh.param<std::string>("output_dir", "");
-  options.primary_solution = config.primary_solution;
+  const PipelineConfig config = loadPipelineConfig(pnh);
+  const EventPublisherOptions options = eventPublisherOptions(pnh, config);
   events_ = std::make_unique<EventPublisher>(pnh, options);
   live_ = std::make_unique<LivePipeline>(config, options.output_dir,
                                          pnh.param("time_jump_reset_s", 1.0));
-  MapPublisherOptions map_options;
-  map_options.publish_period_s = pnh.param("map/publish_period_s", map_options.publish_period_s);
-  map_options.grid_min_height_m = pnh.param("map/grid_min_height_m", map_options.grid_min_height_m);
-  map_options.grid_max_height_m = pnh.param("map/grid_max_height_m", map_options.grid_max_height_m);
-  map_options.output_dir = options.output_dir;
-  maps_ = std::make_unique<MapPublisher>(pnh, map_options, [this] { return live_->pipeline(); });
+  maps_ = std::make_unique<MapPublisher>(pnh, mapPublisherOptions(pnh, options.output_dir),
+                                         [this] { return live_->pipeline(); });
   live_->onPipelineCreated([this](Pipeline& p) {
     events_->attach(p);
     maps_->attach(p);
     input_health_.pipelineCreated();
   });
-  input_health_.configure(config.topics, pnh.param("missing_input_timeout_s", 5.0));
-  for (const auto& [role, topic] : config.topics.topic_by_role) {
-    const std::string frame = pnh.param<std::string>("frames/" + role, "");
-    if (!frame.empty()) input_health_.expectFrame(topic, frame, options.frames.body);
-  }
+  inputs_ = subscribeCheckedInputs(
+      nh, pnh, config, options.frames.body, input_health_,
+      [this](SensorMessage m) { onMessage(std::move(m)); },
+      [this](const std::vector<StaticTransform>& t) { live_->addStaticTransforms(t); });
   diagnostics_ = nh.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 10);
   finish_ = pnh.advertiseService("finish", &PipelineNodelet::onFinish, this);
   diagnostics_timer_ = nh.createWallTimer(ros::WallDuration(1.0),
                                           [this](const ros::WallTimerEvent&) { publishDiagnostics(); });
-  inputs_ = std::make_unique<InputSubscribers>(
-      nh, config.topics.topic_by_role, static_cast<uint32_t>(pnh.param("queue_size", 5000)),
-      input_health_.decodeStats(),
-      [this](const std::string& topic, Time t, const std::string& frame) {
-        input_health_.received(topic, t);
-        return frame.empty() || input_health_.acceptFrame(topic, frame);
-      },
-      [this](SensorMessage m) { onMessage(std::move(m)); },
-      [this](const std::vector<StaticTransform>& t) {
-        input_health_.transformsReceived(t);
-        live_->addStaticTransforms(t);
-      });
   NODELET_INFO("pipeline '%s' (%s): %zu plugins, primary solution '%s'", config.name.c_str(),
                config.path.c_str(), config.plugins.size(), config.primary_solution.c_str());
 }
