@@ -22,7 +22,8 @@ namespace {
 namespace fs = std::filesystem;
 
 const char* kUsage =
-    "usage: ins_ndt_fdie bench fdie [--scenario S.yaml ...] [--seeds LIST] [--pipeline P.yaml ...]\n"
+    "usage: ins_ndt_fdie bench fdie [--scenario S.yaml ...] [--seeds LIST] [--pipeline P.yaml "
+    "...]\n"
     "         [--duration S] [--out DIR] [--json OUT.json] [--md OUT.md]\n"
     "  runs every pipeline (default launch_cfg/pipelines/paper_tables.yaml: every row of the\n"
     "  paper's Tables 4-6 in one run) on every scenario (default urban_loop.yaml) once per seed\n"
@@ -42,13 +43,14 @@ struct Options {
 /** Every ScanMatch of the matchers and every FdieDecision, by publishing plugin/solution. */
 class Collector : public mrpt::system::CObserver {
  public:
-  std::map<std::string, std::vector<ScanMatch>> scans;  ///< by source
+  std::map<std::string, std::vector<ScanMatch>> scans;         ///< by source
   std::map<std::string, std::vector<FdieDecision>> decisions;  ///< by solution
 
  protected:
   void OnEvent(const mrpt::system::mrptEvent& e) override {
     if (auto* s = e.getAs<ScanMatchEvent>()) scans[s->source].push_back(s->match);
-    if (auto* d = e.getAs<FdieDecisionEvent>()) decisions[d->decision.solution].push_back(d->decision);
+    if (auto* d = e.getAs<FdieDecisionEvent>())
+      decisions[d->decision.solution].push_back(d->decision);
   }
 };
 
@@ -65,8 +67,8 @@ std::vector<int> seedsOf(const std::vector<std::string>& items, int own_seed) {
     size_t start = 0;
     while (start <= list.size()) {
       const size_t comma = list.find(',', start);
-      const std::string item = list.substr(start, comma == std::string::npos ? std::string::npos
-                                                                             : comma - start);
+      const std::string item =
+          list.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
       start = comma == std::string::npos ? list.size() + 1 : comma + 1;
       if (item.empty()) continue;
       if (item == "own") {
@@ -104,8 +106,9 @@ RunStats runOne(const std::string& pipeline_path, const std::string& scenario_pa
                                                  sim::SimSourceOptions::forTopics(config.topics));
   std::string out;
   if (!o.out_dir.empty()) {
-    out = (fs::path(o.out_dir) / (config.name + "_" + scenario.header.name + "_" +
-                                  std::to_string(seed))).string();
+    out = (fs::path(o.out_dir) /
+           (config.name + "_" + scenario.header.name + "_" + std::to_string(seed)))
+              .string();
     fs::create_directories(out);
   }
   Pipeline pipeline(config, out, source->staticTransforms());
@@ -121,7 +124,8 @@ RunStats runOne(const std::string& pipeline_path, const std::string& scenario_pa
   run.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const sim::Simulation& simulation = source->simulation();
   run.drive_s = simulation.route().duration();
-  if (scenario.header.duration_s > 0.0) run.drive_s = std::min(run.drive_s, scenario.header.duration_s);
+  if (scenario.header.duration_s > 0.0)
+    run.drive_s = std::min(run.drive_s, scenario.header.duration_s);
   const Datum& datum = pipeline.context().datum;
   if (!datum.isSet()) throw std::runtime_error(config.name + ": no datum (no GNSS fix?)");
   const Trajectory truth = sim::truthReference(simulation, 100.0);
@@ -176,14 +180,22 @@ Parsed parse(int argc, char** argv, Options* o) {
     if (flag == "--help" || flag == "-h") return Parsed::kHelp;
     if (i + 1 >= argc) return Parsed::kError;
     const std::string value = argv[++i];
-    if (flag == "--scenario") o->scenarios.push_back(value);
-    else if (flag == "--pipeline") o->pipelines.push_back(value);
-    else if (flag == "--seeds") o->seed_items.push_back(value);
-    else if (flag == "--duration") o->duration_s = std::atof(value.c_str());
-    else if (flag == "--out") o->out_dir = value;
-    else if (flag == "--json") o->json_path = value;
-    else if (flag == "--md") o->md_path = value;
-    else return Parsed::kError;
+    if (flag == "--scenario")
+      o->scenarios.push_back(value);
+    else if (flag == "--pipeline")
+      o->pipelines.push_back(value);
+    else if (flag == "--seeds")
+      o->seed_items.push_back(value);
+    else if (flag == "--duration")
+      o->duration_s = std::atof(value.c_str());
+    else if (flag == "--out")
+      o->out_dir = value;
+    else if (flag == "--json")
+      o->json_path = value;
+    else if (flag == "--md")
+      o->md_path = value;
+    else
+      return Parsed::kError;
   }
   if (o->scenarios.empty()) o->scenarios = {"launch_cfg/scenarios/urban_loop.yaml"};
   if (o->pipelines.empty()) o->pipelines = {"launch_cfg/pipelines/paper_tables.yaml"};

@@ -64,7 +64,8 @@ double rmse2d(const RunStats& r, const std::string& solution, const std::string&
   return statOf(r, solution, segment, ErrorComponent::k2D, &ErrorStatistics::rmse);
 }
 
-double improvement(const RunStats& r, const std::string& solution, const std::string& segment = "") {
+double improvement(const RunStats& r, const std::string& solution,
+                   const std::string& segment = "") {
   return improvementPercent(rmse2d(r, r.baseline, segment), rmse2d(r, solution, segment));
 }
 
@@ -94,20 +95,25 @@ Spread over(const std::vector<const RunStats*>& runs, F value) {
 void summaryTable(std::ostringstream& md, const std::vector<const RunStats*>& runs) {
   const std::string baseline = runs.front()->baseline;
   md << "| solution | 2D RMSE [m] mean (min .. max) | 3D RMSE [m] mean | max 2D error [m] "
-        "(worst seed) | 2D improvement vs " << baseline << " [%] mean (min .. max) | seeds worse |\n"
+        "(worst seed) | 2D improvement vs "
+     << baseline << " [%] mean (min .. max) | seeds worse |\n"
      << "|---|---|---|---|---|---|\n";
   for (const std::string& name : solutionNames(runs)) {
     int worse = 0;
     for (const RunStats* r : runs) worse += improvement(*r, name) < 0.0;
     md << "| " << name << " | " << spreadText(over(runs, [&](auto& r) { return rmse2d(r, name); }))
        << " | "
-       << num(over(runs, [&](auto& r) {
-                return statOf(r, name, "", ErrorComponent::k3D, &ErrorStatistics::rmse);
-              }).mean)
+       << num(over(runs,
+                   [&](auto& r) {
+                     return statOf(r, name, "", ErrorComponent::k3D, &ErrorStatistics::rmse);
+                   })
+                  .mean)
        << " | "
-       << num(over(runs, [&](auto& r) {
-                return statOf(r, name, "", ErrorComponent::k2D, &ErrorStatistics::max);
-              }).max)
+       << num(over(runs,
+                   [&](auto& r) {
+                     return statOf(r, name, "", ErrorComponent::k2D, &ErrorStatistics::max);
+                   })
+                  .max)
        << " | " << spreadText(over(runs, [&](auto& r) { return improvement(r, name); }), "%.1f")
        << " | " << worse << " of " << runs.size() << " |\n";
   }
@@ -126,8 +132,8 @@ void paperTables(std::ostringstream& md, const std::vector<const RunStats*>& run
       md << "| " << name << " | " << toString(component) << " | "
          << num(mean(&ErrorStatistics::min).mean) << " | " << num(mean(&ErrorStatistics::max).max)
          << " | " << num(mean(&ErrorStatistics::mean).mean) << " | "
-         << num(mean(&ErrorStatistics::std).mean) << " | "
-         << num(mean(&ErrorStatistics::rmse).mean) << " |\n";
+         << num(mean(&ErrorStatistics::std).mean) << " | " << num(mean(&ErrorStatistics::rmse).mean)
+         << " |\n";
     }
   }
   md << "\n";
@@ -212,7 +218,8 @@ void fdeTables(std::ostringstream& md, const std::vector<const RunStats*>& runs)
     md << "| " << segment << " |";
     for (const auto& [name, t] : total) {
       const auto it = t.accepted_by_segment.find(segment);
-      md << " " << (it == t.accepted_by_segment.end() ? "-" : percent(it->second.first, it->second.second))
+      md << " "
+         << (it == t.accepted_by_segment.end() ? "-" : percent(it->second.first, it->second.second))
          << " |";
     }
     md << "\n";
@@ -282,7 +289,8 @@ std::string fdieBenchMarkdown(const FdieBenchReport& report) {
   for (const auto& [pipeline, runs] : byPipeline(report)) {
     std::set<std::string> scenarios;
     std::string seeds;
-    for (const RunStats* r : runs) scenarios.insert(r->scenario), seeds += std::to_string(r->seed) + " ";
+    for (const RunStats* r : runs)
+      scenarios.insert(r->scenario), seeds += std::to_string(r->seed) + " ";
     md << "## bench fdie: " << pipeline << "\n\n";
     md << "Scenarios:";
     for (const auto& s : scenarios) md << " " << s;
@@ -318,10 +326,10 @@ void componentJson(std::ostringstream& j, const ComponentStats& stats) {
   j << "{";
   for (size_t c = 0; c < kErrorComponentCount; ++c) {
     const ErrorStatistics& e = stats[c];
-    j << (c ? "," : "") << jsonString(toString(static_cast<ErrorComponent>(c))) << ":{\"min\":"
-      << jsonNumber(e.min) << ",\"max\":" << jsonNumber(e.max) << ",\"mean\":" << jsonNumber(e.mean)
-      << ",\"std\":" << jsonNumber(e.std) << ",\"rmse\":" << jsonNumber(e.rmse)
-      << ",\"count\":" << e.count << "}";
+    j << (c ? "," : "") << jsonString(toString(static_cast<ErrorComponent>(c)))
+      << ":{\"min\":" << jsonNumber(e.min) << ",\"max\":" << jsonNumber(e.max)
+      << ",\"mean\":" << jsonNumber(e.mean) << ",\"std\":" << jsonNumber(e.std)
+      << ",\"rmse\":" << jsonNumber(e.rmse) << ",\"count\":" << e.count << "}";
   }
   j << "}";
 }
@@ -352,8 +360,8 @@ void runJson(std::ostringstream& j, const RunStats& r) {
     << ",\"solutions\":{";
   for (size_t i = 0; i < r.solutions.size(); ++i) {
     const SolutionStats& s = r.solutions[i];
-    j << (i ? "," : "") << jsonString(s.name) << ":{\"improvement_2d_percent\":"
-      << jsonNumber(improvement(r, s.name)) << ",\"all\":";
+    j << (i ? "," : "") << jsonString(s.name)
+      << ":{\"improvement_2d_percent\":" << jsonNumber(improvement(r, s.name)) << ",\"all\":";
     componentJson(j, s.all);
     j << ",\"by_segment\":";
     mapJson(j, s.by_segment, [&](const ComponentStats& c) { componentJson(j, c); });
@@ -391,8 +399,9 @@ void runJson(std::ostringstream& j, const RunStats& r) {
       << ",\"reasons\":";
     mapJson(j, f.reasons, [&](size_t v) { j << v; });
     j << ",\"accepted_by_segment\":";
-    mapJson(j, f.accepted_by_segment,
-            [&](const std::pair<size_t, size_t>& v) { j << "[" << v.first << "," << v.second << "]"; });
+    mapJson(j, f.accepted_by_segment, [&](const std::pair<size_t, size_t>& v) {
+      j << "[" << v.first << "," << v.second << "]";
+    });
     j << "}";
   });
   j << "}";
@@ -414,12 +423,12 @@ std::string fdieBenchJson(const FdieBenchReport& report) {
       const Spread max2d = over(runs, [&](auto& r) {
         return statOf(r, name, "", ErrorComponent::k2D, &ErrorStatistics::max);
       });
-      j << (first ? "" : ",") << jsonString(name) << ":{\"rmse_2d_m\":{\"mean\":"
-        << jsonNumber(rmse.mean) << ",\"min\":" << jsonNumber(rmse.min)
-        << ",\"max\":" << jsonNumber(rmse.max) << "},\"improvement_2d_percent\":{\"mean\":"
-        << jsonNumber(gain.mean) << ",\"min\":" << jsonNumber(gain.min)
-        << ",\"max\":" << jsonNumber(gain.max) << "},\"max_2d_error_m\":" << jsonNumber(max2d.max)
-        << "}";
+      j << (first ? "" : ",") << jsonString(name)
+        << ":{\"rmse_2d_m\":{\"mean\":" << jsonNumber(rmse.mean)
+        << ",\"min\":" << jsonNumber(rmse.min) << ",\"max\":" << jsonNumber(rmse.max)
+        << "},\"improvement_2d_percent\":{\"mean\":" << jsonNumber(gain.mean)
+        << ",\"min\":" << jsonNumber(gain.min) << ",\"max\":" << jsonNumber(gain.max)
+        << "},\"max_2d_error_m\":" << jsonNumber(max2d.max) << "}";
       first = false;
     }
     j << "},\"runs\":[";

@@ -98,9 +98,8 @@ void addPositionNees(SolutionStats& stats, const std::vector<NavSolution>& state
     spatial.push_back(v);
     by_segment[segment_at(s.state.t)].push_back(v);
     const Eigen::LLT<Eigen::Matrix2d> llt(c.topLeftCorner<2, 2>());
-    horizontal.push_back(llt.info() == Eigen::Success
-                             ? e->head<2>().dot(llt.solve(e->head<2>()))
-                             : std::nan(""));
+    horizontal.push_back(llt.info() == Eigen::Success ? e->head<2>().dot(llt.solve(e->head<2>()))
+                                                      : std::nan(""));
   }
   stats.position_nees = neesOf(spatial, 3);
   stats.horizontal_nees = neesOf(horizontal, 2);
@@ -132,7 +131,8 @@ MatcherStats matcherStats(const std::string& name, const std::vector<TruthScan>&
     // Scan-to-scan: the motion from the previous converged scan of the same window, in the
     // previous body frame, against the truth's; the registration covariance rotated there.
     if (previous && previous->match.window_id == s.match.window_id) {
-      const Eigen::Isometry3d estimated = previous->match.body_in_map.inverse() * s.match.body_in_map;
+      const Eigen::Isometry3d estimated =
+          previous->match.body_in_map.inverse() * s.match.body_in_map;
       const Eigen::Isometry3d truth = previous->truth_body.inverse() * s.truth_body;
       const Eigen::Vector3d e = estimated.translation() - truth.translation();
       const Eigen::Matrix3d r = previous->match.body_in_map.linear();
@@ -144,12 +144,13 @@ MatcherStats matcherStats(const std::string& name, const std::vector<TruthScan>&
     previous = &s;
   }
   out.pose_nees = neesOf(pose_nees, 3);
-  for (const auto& [label, values] : by_segment) out.pose_nees_by_segment[label] = neesOf(values, 3);
+  for (const auto& [label, values] : by_segment)
+    out.pose_nees_by_segment[label] = neesOf(values, 3);
   out.relative_nees = neesOf(relative_nees, 3);
   if (out.relative_nees.count > 0) out.relative_scale = std::sqrt(out.relative_nees.mean / 3.0);
   if (!relative_errors.empty()) {
-    std::nth_element(relative_errors.begin(),
-                     relative_errors.begin() + relative_errors.size() / 2, relative_errors.end());
+    std::nth_element(relative_errors.begin(), relative_errors.begin() + relative_errors.size() / 2,
+                     relative_errors.end());
     out.relative_error_median_m = relative_errors[relative_errors.size() / 2];
   }
   return out;
@@ -164,9 +165,12 @@ FdeStats fdeStats(const std::vector<FdieDecision>& decisions, const std::vector<
   for (const FdieDecision& d : decisions) {
     ++out.scans;
     ++out.reasons[d.reason];
-    if (d.choice == "ins_gnss_lidar") ++out.chose_ndt;
-    else if (d.choice == "ins_gnss") ++out.chose_ins;
-    else ++out.chose_none;
+    if (d.choice == "ins_gnss_lidar")
+      ++out.chose_ndt;
+    else if (d.choice == "ins_gnss")
+      ++out.chose_ins;
+    else
+      ++out.chose_none;
     const auto it = scan_at.find(d.t);
     const std::string segment = it == scan_at.end() ? "unknown" : it->second->segment;
     auto& [accepted_here, scans_here] = out.accepted_by_segment[segment];

@@ -1,4 +1,5 @@
-/** @brief GNSS-outage benchmark on a real bag: largest 2D error inside each outage per aiding set. */
+/** @brief GNSS-outage benchmark on a real bag: largest 2D error inside each outage per aiding set.
+ */
 #include <ins_ndt_fdie/bag_source.h>
 #include <ins_ndt_fdie/config.h>
 #include <ins_ndt_fdie/evaluation.h>
@@ -89,11 +90,13 @@ int main(int argc, char** argv) {
         config.topics.topic_by_role["imu"] = imu_topic;
         for (PluginSpec& p : config.plugins)
           if (p.params.has("filter"))
-            p.params = mergeYamlMaps(p.params, yaml::FromText(std::string("filter: ") +
-                                                              aiding.filter_overrides));
+            p.params = mergeYamlMaps(
+                p.params, yaml::FromText(std::string("filter: ") + aiding.filter_overrides));
         Pipeline pipeline(config);
-        for (const auto& plugin : pipeline.plugins()) plugin->setMinLoggingLevel(mrpt::system::LVL_WARN);
-        GnssOutageSource source(std::make_unique<BagSource>(bag, config.topics), start_s, duration_s);
+        for (const auto& plugin : pipeline.plugins())
+          plugin->setMinLoggingLevel(mrpt::system::LVL_WARN);
+        GnssOutageSource source(std::make_unique<BagSource>(bag, config.topics), start_s,
+                                duration_s);
         pipeline.run(source);
         const Trajectory estimate =
             pipeline.recorder().trajectory(config.primary_solution, pipeline.context().datum);
@@ -103,8 +106,8 @@ int main(int argc, char** argv) {
         std::printf(" %.2f |", worst);
         std::fflush(stdout);
         json << (first ? "" : ", ") << "{\"imu\": \"" << imu_topic << "\", \"aiding\": \""
-             << aiding.name << "\", \"outage_start_s\": " << start_s << ", \"outage_s\": "
-             << duration_s << ", \"max_2d_error_m\": " << worst << "}";
+             << aiding.name << "\", \"outage_start_s\": " << start_s
+             << ", \"outage_s\": " << duration_s << ", \"max_2d_error_m\": " << worst << "}";
         first = false;
       }
       std::cout << "\n";

@@ -54,7 +54,8 @@ Result run(int sub_filters, long epochs) {
   r.sub_filters = sub_filters;
   r.epochs = epochs;
   const std::clock_t start = std::clock();
-  for (long k = 0; k < epochs; ++k) r.available += evaluator.evaluate(primaries[k], subs[k]).available;
+  for (long k = 0; k < epochs; ++k)
+    r.available += evaluator.evaluate(primaries[k], subs[k]).available;
   r.cpu_s = static_cast<double>(std::clock() - start) / CLOCKS_PER_SEC;
   return r;
 }
@@ -66,18 +67,22 @@ int main(int argc, char** argv) {
   std::string md_path, json_path;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string key = argv[i];
-    if (key == "--epochs") epochs = std::atol(argv[i + 1]);
-    else if (key == "--md") md_path = argv[i + 1];
-    else if (key == "--json") json_path = argv[i + 1];
+    if (key == "--epochs")
+      epochs = std::atol(argv[i + 1]);
+    else if (key == "--md")
+      md_path = argv[i + 1];
+    else if (key == "--json")
+      json_path = argv[i + 1];
     else {
       std::fprintf(stderr, "unknown option %s\n", key.c_str());
       return 2;
     }
   }
   if (epochs <= 0) return 2;
-  std::string md = "# Protection-level computation time\n\n"
-                   "IntegrityEvaluator::evaluate per epoch (4 axes, CPU time, random states).\n\n"
-                   "| sub-filters | epochs | CPU us / epoch |\n|---|---|---|\n";
+  std::string md =
+      "# Protection-level computation time\n\n"
+      "IntegrityEvaluator::evaluate per epoch (4 axes, CPU time, random states).\n\n"
+      "| sub-filters | epochs | CPU us / epoch |\n|---|---|---|\n";
   std::string json = "{\"results\": [";
   for (int sub_filters : {1, 2}) {
     const Result r = run(sub_filters, epochs);
@@ -85,7 +90,8 @@ int main(int argc, char** argv) {
     std::snprintf(line, sizeof(line), "| %d | %ld | %.3f |\n", r.sub_filters, r.epochs,
                   r.usPerEpoch());
     md += line;
-    std::snprintf(line, sizeof(line), "%s{\"sub_filters\": %d, \"epochs\": %ld, \"cpu_us_per_epoch\": %.4f}",
+    std::snprintf(line, sizeof(line),
+                  "%s{\"sub_filters\": %d, \"epochs\": %ld, \"cpu_us_per_epoch\": %.4f}",
                   sub_filters > 1 ? ", " : "", r.sub_filters, r.epochs, r.usPerEpoch());
     json += line;
     std::fprintf(stderr, "%d sub-filter(s): %.3f us per epoch\n", sub_filters, r.usPerEpoch());

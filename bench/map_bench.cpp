@@ -28,7 +28,8 @@ namespace ins_ndt_fdie {
 namespace {
 
 const char* kUsage =
-    "usage: ins_ndt_fdie bench map [--scenario S.yaml] [--duration S] [--resolution M] [--range M]\n"
+    "usage: ins_ndt_fdie bench map [--scenario S.yaml] [--duration S] [--resolution M] [--range "
+    "M]\n"
     "         [--baseline-every N] [--pipeline P.yaml] [--solutions a,b,...] [--json F] [--md F]\n"
     "         [--params YAML]  (DynamicMap params over the bench's, e.g. '{local_map: {...}}')\n"
     "  1. truth poses: per-scan local-map update of DynamicMap vs OcTree::insertPointCloud of\n"
@@ -120,7 +121,8 @@ class TruthRun {
   TruthRun(const sim::Simulation& simulation, const Options& o, const CellSet& truth)
       : simulation_(simulation), o_(o), truth_(truth), baseline_(o.resolution_m) {
     PipelineContext context;
-    context.static_transforms.push_back({"base_link", "velodyne", simulation.lidar().bodyToLidar()});
+    context.static_transforms.push_back(
+        {"base_link", "velodyne", simulation.lidar().bodyToLidar()});
     map_ = createMap(mapParams(o, "truth", ""), context);
     map_->observeBegin(feeder_);
   }
@@ -131,7 +133,8 @@ class TruthRun {
     for (; next_epoch_t_ <= t0 + period + 1e-9; next_epoch_t_ += 0.01)
       feeder_.send(truthEpoch(simulation_.route(), next_epoch_t_));
     const size_t inserted_before = map_->timings().size();
-    feeder_.send(LidarScanEvent(std::make_shared<LidarScan>(sweep.scan)));  // deskewed by the plugin
+    feeder_.send(
+        LidarScanEvent(std::make_shared<LidarScan>(sweep.scan)));  // deskewed by the plugin
     if (map_->timings().size() == inserted_before) return;
     const MapUpdateTiming& timing = map_->timings().back();
     local_ms_.push_back(timing.local_cpu_ms);
@@ -242,7 +245,8 @@ void runSolutions(const sim::Scenario& scenario, const Options& o, const CellSet
     spec.class_name = "ins_ndt_fdie::DynamicMap";
     spec.name = "map_" + solution;
     spec.observes = observed;
-    spec.params = solution == "rts" ? mapParams(o, live_solution, "rts") : mapParams(o, solution, "");
+    spec.params =
+        solution == "rts" ? mapParams(o, live_solution, "rts") : mapParams(o, solution, "");
     plugins.push_back(spec);
   }
   config.plugins = plugins;
@@ -254,7 +258,8 @@ void runSolutions(const sim::Scenario& scenario, const Options& o, const CellSet
   datum.setIfUnset({h.origin_latitude_deg, h.origin_longitude_deg, h.origin_height_m});
   int last_decile = -1;
   pipeline.run(*source, [&](double f) {
-    if (int(f * 10) != last_decile) std::fprintf(stderr, "  %s: %d%%\n", config.name.c_str(), 10 * (last_decile = int(f * 10)));
+    if (int(f * 10) != last_decile)
+      std::fprintf(stderr, "  %s: %d%%\n", config.name.c_str(), 10 * (last_decile = int(f * 10)));
   });
   for (const auto& plugin : pipeline.plugins())
     if (const auto map = std::dynamic_pointer_cast<DynamicMap>(plugin))
@@ -264,17 +269,28 @@ void runSolutions(const sim::Scenario& scenario, const Options& o, const CellSet
 bool parse(int argc, char** argv, Options* o) {
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string flag = argv[i], value = argv[i + 1];
-    if (flag == "--scenario") o->scenario = value;
-    else if (flag == "--duration") o->duration_s = std::atof(value.c_str());
-    else if (flag == "--resolution") o->resolution_m = std::atof(value.c_str());
-    else if (flag == "--range") o->range_m = std::atof(value.c_str());
-    else if (flag == "--baseline-every") o->baseline_every = std::atoi(value.c_str());
-    else if (flag == "--pipeline") o->pipeline = value;
-    else if (flag == "--solutions") o->solutions = value;
-    else if (flag == "--json") o->json_path = value;
-    else if (flag == "--md") o->md_path = value;
-    else if (flag == "--params") o->extra_params = value;
-    else return false;
+    if (flag == "--scenario")
+      o->scenario = value;
+    else if (flag == "--duration")
+      o->duration_s = std::atof(value.c_str());
+    else if (flag == "--resolution")
+      o->resolution_m = std::atof(value.c_str());
+    else if (flag == "--range")
+      o->range_m = std::atof(value.c_str());
+    else if (flag == "--baseline-every")
+      o->baseline_every = std::atoi(value.c_str());
+    else if (flag == "--pipeline")
+      o->pipeline = value;
+    else if (flag == "--solutions")
+      o->solutions = value;
+    else if (flag == "--json")
+      o->json_path = value;
+    else if (flag == "--md")
+      o->md_path = value;
+    else if (flag == "--params")
+      o->extra_params = value;
+    else
+      return false;
   }
   return argc % 2 == 1 && o->resolution_m > 0.0 && o->range_m > 0.0;
 }
@@ -308,7 +324,8 @@ int runMapBench(int argc, char** argv) {
   TruthRun truth_run(simulation, o, truth);
   for (size_t k = 0; k < simulation.sweepCount(); ++k) {
     truth_run.scan(k);
-    if (k % 250 == 0) std::fprintf(stderr, "  truth poses: scan %zu / %zu\n", k, simulation.sweepCount());
+    if (k % 250 == 0)
+      std::fprintf(stderr, "  truth poses: scan %zu / %zu\n", k, simulation.sweepCount());
   }
   truth_run.finish(report);
   if (o.solutions != "-") runSolutions(scenario, o, truth, truth_run.dynamicCells(), report);

@@ -16,11 +16,11 @@ Quantiles quantilesOf(std::vector<double> values);
 
 /** Local-map speed on the truth poses, against OcTree::insertPointCloud of the same scans. */
 struct SpeedResult {
-  Quantiles local_ms;            ///< every scan: DynamicMap's local-map update
+  Quantiles local_ms;                 ///< every scan: DynamicMap's local-map update
   Quantiles local_ms_baseline_scans;  ///< the same, on the scans the baseline also inserted
-  Quantiles baseline_ms;         ///< OcTree::insertPointCloud, every baseline_every-th scan
-  Quantiles prepare_ms;          ///< deskew, crop, georeferencing
-  Quantiles forget_ms;           ///< the forgetting passes (once per forget interval)
+  Quantiles baseline_ms;              ///< OcTree::insertPointCloud, every baseline_every-th scan
+  Quantiles prepare_ms;               ///< deskew, crop, georeferencing
+  Quantiles forget_ms;                ///< the forgetting passes (once per forget interval)
   double first_decile_median_ms = 0.0, last_decile_median_ms = 0.0;
   double baseline_first_decile_ms = 0.0, baseline_last_decile_ms = 0.0;
   Quantiles points_per_scan, free_updates_per_scan;
@@ -30,7 +30,7 @@ struct SpeedResult {
 };
 
 struct QualityRow {
-  std::string solution;  ///< truth or a pipeline solution
+  std::string solution;            ///< truth or a pipeline solution
   OccupancyScore score;            ///< the same cell
   OccupancyScore score_within_1;   ///< within one cell
   double drive_ghost_share = 0.0;  ///< moving-object cells occupied in the final drive map

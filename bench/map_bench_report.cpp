@@ -13,7 +13,9 @@ Quantiles quantilesOf(std::vector<double> values) {
   q.count = values.size();
   if (values.empty()) return q;
   std::sort(values.begin(), values.end());
-  const auto at = [&](double f) { return values[std::min(values.size() - 1, size_t(f * values.size()))]; };
+  const auto at = [&](double f) {
+    return values[std::min(values.size() - 1, size_t(f * values.size()))];
+  };
   q.median = at(0.5), q.p90 = at(0.9), q.max = values.back();
   return q;
 }
@@ -41,7 +43,8 @@ std::string mapBenchMarkdown(const MapBenchReport& r) {
   md << "# Dynamic map: " << r.scenario << " (" << r.duration_s << " s, " << s.scans
      << " scans, VLP-16 azimuth step " << r.azimuth_step_deg << " deg)\n\n"
      << "Resolution " << r.resolution_m << " m, ray range " << r.range_m
-     << " m; times are CPU ms of the one thread both run on; load average " << r.load_average_1min << ".\n\n"
+     << " m; times are CPU ms of the one thread both run on; load average " << r.load_average_1min
+     << ".\n\n"
      << "## Local-map update per scan (truth poses)\n\n"
      << "| step | median ms | p90 ms | max ms | scans |\n|---|---:|---:|---:|---:|\n"
      << "| DynamicMap local update (rays + updates) | "
@@ -58,8 +61,8 @@ std::string mapBenchMarkdown(const MapBenchReport& r) {
      << format("%.2f | %.2f | %.2f", s.prepare_ms.median, s.prepare_ms.p90, s.prepare_ms.max)
      << " | " << s.prepare_ms.count << " |\n"
      << "| forgetting pass (1 per s) | "
-     << format("%.2f | %.2f | %.2f", s.forget_ms.median, s.forget_ms.p90, s.forget_ms.max)
-     << " | " << s.forget_ms.count << " |\n\n"
+     << format("%.2f | %.2f | %.2f", s.forget_ms.median, s.forget_ms.p90, s.forget_ms.max) << " | "
+     << s.forget_ms.count << " |\n\n"
      << "Speed-up on the same scans (median): "
      << format("%.1fx", s.baseline_ms.median / std::max(1e-9, s.local_ms_baseline_scans.median))
      << ". Flat with map size: median of the last 10 % of scans / first 10 %: DynamicMap "
@@ -74,8 +77,8 @@ std::string mapBenchMarkdown(const MapBenchReport& r) {
      << format("%.1f MB", s.final_local_map_mb) << " (baseline tree after its scans "
      << format("%.1f MB", s.baseline_tree_mb) << "); local map to OctoMap binary bytes "
      << format("%.1f ms", s.local_export_ms) << " at the end.\n\n"
-     << "## Quality against the simulator's static world (" << r.truth_cells
-     << " truth cells at " << r.resolution_m << " m)\n\n"
+     << "## Quality against the simulator's static world (" << r.truth_cells << " truth cells at "
+     << r.resolution_m << " m)\n\n"
      << "Ghost cells of moving cars and pedestrians in the local map 2 s after they left: "
      << format("%.2f %%", 100.0 * r.local_ghost_share) << " of " << r.local_ghost_checked
      << " cells.\n\n"
@@ -101,8 +104,8 @@ bool writeMapBenchJson(const MapBenchReport& r, const std::string& path) {
   out << "{\n  \"scenario\": \"" << r.scenario << "\", \"pipeline\": \"" << r.pipeline
       << "\", \"duration_s\": " << r.duration_s << ", \"resolution_m\": " << r.resolution_m
       << ", \"range_m\": " << r.range_m << ", \"azimuth_step_deg\": " << r.azimuth_step_deg
-      << ", \"load_average_1min\": " << r.load_average_1min << ",\n  \"speed\": {\"scans\": "
-      << s.scans << ", \"baseline_every\": " << s.baseline_every
+      << ", \"load_average_1min\": " << r.load_average_1min
+      << ",\n  \"speed\": {\"scans\": " << s.scans << ", \"baseline_every\": " << s.baseline_every
       << ", \"local_ms\": " << quantilesJson(s.local_ms)
       << ", \"local_ms_on_baseline_scans\": " << quantilesJson(s.local_ms_baseline_scans)
       << ", \"baseline_insert_point_cloud_ms\": " << quantilesJson(s.baseline_ms)
@@ -117,8 +120,9 @@ bool writeMapBenchJson(const MapBenchReport& r, const std::string& path) {
       << ", \"peak_local_map_mb\": " << s.peak_local_map_mb
       << ", \"final_local_map_mb\": " << s.final_local_map_mb
       << ", \"baseline_tree_mb\": " << s.baseline_tree_mb
-      << ", \"local_export_ms\": " << s.local_export_ms << "},\n  \"local_ghost_share\": "
-      << r.local_ghost_share << ", \"local_ghost_checked\": " << r.local_ghost_checked
+      << ", \"local_export_ms\": " << s.local_export_ms
+      << "},\n  \"local_ghost_share\": " << r.local_ghost_share
+      << ", \"local_ghost_checked\": " << r.local_ghost_checked
       << ", \"truth_cells\": " << r.truth_cells << ",\n  \"quality\": [";
   for (size_t i = 0; i < r.quality.size(); ++i) {
     const QualityRow& q = r.quality[i];

@@ -350,9 +350,8 @@ int runNdtBench(const NdtBenchOptions& options) {
         basin("ins_ndt_fdie_all_full", oursPure(&matchers[0], source), starts, reference));
     report.basins.push_back(
         basin("ins_ndt_fdie_all_full_idm", oursIdm(&matchers[0], source), starts, reference));
-    report.basins.push_back(basin("ins_ndt_fdie_og4_idm",
-                                  oursIdm(&overlap_matchers[0], source, &ground), starts,
-                                  reference));
+    report.basins.push_back(basin(
+        "ins_ndt_fdie_og4_idm", oursIdm(&overlap_matchers[0], source, &ground), starts, reference));
     report.basins.push_back(basin("pcl_ndt", pclNdt(&pcl_ndt), starts, reference));
     report.basins.push_back(basin("pcl_ndt_default_step", pclNdt(&pcl_default), starts, reference));
   }

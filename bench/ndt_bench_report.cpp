@@ -143,10 +143,14 @@ bool writeJsonReport(const BenchReport& r, const std::string& path) {
       << ", \"pcl_step_m\": " << r.options.pcl_step_m << ", \"repeats\": " << r.options.repeats
       << ", \"load_before\": " << number(r.load_before)
       << ", \"load_after\": " << number(r.load_after) << "},\n  \"methods\": {";
-  const char* names[] = {"ins_ndt_fdie",         "ins_ndt_fdie_idm",
-                         "ins_ndt_fdie_all_full", "ins_ndt_fdie_all_full_idm",
-                         "ins_ndt_fdie_og4",      "ins_ndt_fdie_og4_idm",
-                         "pcl_ndt",               "pcl_ndt_default_step"};
+  const char* names[] = {"ins_ndt_fdie",
+                         "ins_ndt_fdie_idm",
+                         "ins_ndt_fdie_all_full",
+                         "ins_ndt_fdie_all_full_idm",
+                         "ins_ndt_fdie_og4",
+                         "ins_ndt_fdie_og4_idm",
+                         "pcl_ndt",
+                         "pcl_ndt_default_step"};
   for (int i = 0; i < 8; ++i) {
     if (const MethodStats* m = find(r, names[i], 1)) {
       out << (i ? ",\n    \"" : "\n    \"") << names[i] << "\": " << methodJson(*m, r);

@@ -97,7 +97,8 @@ void addAbsoluteErrors(const Pipeline& pipeline, const sim::Simulation& simulati
   if (prior.empty()) return;
   const SolutionEvaluation p = evaluateSolution(stats->prior_solution, truth, prior);
   std::vector<double> p2, p3;
-  for (const EpochError& epoch : p.epochs) p2.push_back(epoch.horizontal_m), p3.push_back(epoch.spatial_m);
+  for (const EpochError& epoch : p.epochs)
+    p2.push_back(epoch.horizontal_m), p3.push_back(epoch.spatial_m);
   stats->prior_2d_m = spreadOf(p2);
   stats->prior_3d_m = spreadOf(p3);
   stats->prior_2d_rmse_m = p.stat(ErrorComponent::k2D).rmse;
@@ -107,7 +108,8 @@ SimPipelineStats runOne(const std::string& pipeline_path, const sim::Scenario& s
                         const Options& o, double* mean_points) {
   PipelineConfig config = PipelineConfig::fromFile(pipeline_path);
   for (PluginSpec& spec : config.plugins)
-    if (o.threads > 0 && spec.params.has("matcher")) spec.params["matcher"]["num_threads"] = o.threads;
+    if (o.threads > 0 && spec.params.has("matcher"))
+      spec.params["matcher"]["num_threads"] = o.threads;
   std::unique_ptr<sim::SimSource> source = openSource(scenario, config.topics);
   const std::string out = o.out_dir.empty() ? "" : (fs::path(o.out_dir) / config.name).string();
   if (!out.empty()) fs::create_directories(out);
@@ -120,9 +122,10 @@ SimPipelineStats runOne(const std::string& pipeline_path, const sim::Scenario& s
     const int decile = static_cast<int>(f * 10.0);
     if (decile == last_decile) return;
     last_decile = decile;
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::fprintf(stderr, "  %s: %3d%% after %.0f s (%zu scans)\n", config.name.c_str(),
-                 10 * decile, s, collector.scans.size());
+    const double s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::fprintf(stderr, "  %s: %3d%% after %.0f s (%zu scans)\n", config.name.c_str(), 10 * decile,
+                 s, collector.scans.size());
   });
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -158,15 +161,24 @@ Parsed parse(int argc, char** argv, Options* o) {
     if (flag == "--help" || flag == "-h") return Parsed::kHelp;
     if (i + 1 >= argc) return Parsed::kError;
     const std::string value = argv[++i];
-    if (flag == "--scenario") o->scenario = value;
-    else if (flag == "--pipeline") o->pipelines.push_back(value);
-    else if (flag == "--duration") o->duration_s = std::atof(value.c_str());
-    else if (flag == "--azimuth-step") o->azimuth_step_deg = std::atof(value.c_str());
-    else if (flag == "--threads") o->threads = std::atoi(value.c_str());
-    else if (flag == "--out") o->out_dir = value;
-    else if (flag == "--json") o->json_path = value;
-    else if (flag == "--md") o->md_path = value;
-    else return Parsed::kError;
+    if (flag == "--scenario")
+      o->scenario = value;
+    else if (flag == "--pipeline")
+      o->pipelines.push_back(value);
+    else if (flag == "--duration")
+      o->duration_s = std::atof(value.c_str());
+    else if (flag == "--azimuth-step")
+      o->azimuth_step_deg = std::atof(value.c_str());
+    else if (flag == "--threads")
+      o->threads = std::atoi(value.c_str());
+    else if (flag == "--out")
+      o->out_dir = value;
+    else if (flag == "--json")
+      o->json_path = value;
+    else if (flag == "--md")
+      o->md_path = value;
+    else
+      return Parsed::kError;
   }
   if (o->pipelines.empty())
     o->pipelines = {"launch_cfg/pipelines/ins_gnss_fi_ndt.yaml",

@@ -12,7 +12,7 @@ namespace ins_ndt_fdie {
 namespace {
 
 constexpr double kRadToDeg = 180.0 / M_PI;
-const char* kStages[] = {"deskew", "roi",   "voxel",    "selection",
+const char* kStages[] = {"deskew", "roi",           "voxel", "selection",
                          "match",  "window_update", "total", "total_cpu"};
 
 std::string format(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
@@ -44,8 +44,8 @@ Eigen::Isometry3d relativeError(const SimScanRecord& a, const SimScanRecord& b) 
 }
 
 std::string spreadJson(const Spread& s) {
-  return format("{\"median\": %.6g, \"p90\": %.6g, \"max\": %.6g, \"count\": %zu}", s.median,
-                s.p90, s.max, s.count);
+  return format("{\"median\": %.6g, \"p90\": %.6g, \"max\": %.6g, \"count\": %zu}", s.median, s.p90,
+                s.max, s.count);
 }
 
 }  // namespace
@@ -74,9 +74,9 @@ SimPipelineStats scanStatistics(const std::vector<SimScanRecord>& records) {
     ++segment.scans;
     ++stats.reasons[m.reason];
     if (i > 0) {
-      stats.drive_m += (r.truth_body_in_world.translation() -
-                        records[i - 1].truth_body_in_world.translation())
-                           .norm();
+      stats.drive_m +=
+          (r.truth_body_in_world.translation() - records[i - 1].truth_body_in_world.translation())
+              .norm();
     }
     if (!m.matched) continue;
     ++stats.matched;
@@ -104,8 +104,8 @@ SimPipelineStats scanStatistics(const std::vector<SimScanRecord>& records) {
   stats.iterations = spreadOf(iterations);
   stats.relative_translation_cm = spreadOf(rel_t);
   stats.relative_rotation_deg = spreadOf(rel_r);
-  for (auto& [label, values] : segment_rel) stats.segments[label].relative_translation_cm =
-      spreadOf(values);
+  for (auto& [label, values] : segment_rel)
+    stats.segments[label].relative_translation_cm = spreadOf(values);
   std::vector<Eigen::Isometry3d> truth, estimate;
   for (const SimScanRecord& r : records) {
     truth.push_back(r.truth_body_in_world);
@@ -119,10 +119,11 @@ SimPipelineStats scanStatistics(const std::vector<SimScanRecord>& records) {
 std::string simBenchMarkdown(const SimBenchReport& report) {
   std::ostringstream md;
   md << "## bench ndt_sim: " << report.scenario << "\n\n";
-  md << format("VLP-16 at %.2f deg azimuth, %.1f s simulated, %.0f returns per scan (mean); "
-               "load average %.2f at the end\n\n",
-               report.azimuth_step_deg, report.duration_s, report.mean_points_per_scan,
-               report.load_average_1min);
+  md << format(
+      "VLP-16 at %.2f deg azimuth, %.1f s simulated, %.0f returns per scan (mean); "
+      "load average %.2f at the end\n\n",
+      report.azimuth_step_deg, report.duration_s, report.mean_points_per_scan,
+      report.load_average_1min);
   md << "| per-scan cost [ms] (median / p90) | ";
   for (const auto& run : report.runs) md << run.pipeline << " (" << run.threads << " thr) | ";
   md << "\n|---|";
@@ -164,9 +165,8 @@ std::string simBenchMarkdown(const SimBenchReport& report) {
   row("scans / matched / converged", [](const SimPipelineStats& r) {
     return format("%zu / %zu / %zu", r.scans, r.matched, r.converged);
   });
-  row("drive [s, m]", [](const SimPipelineStats& r) {
-    return format("%.1f s, %.0f m", r.drive_s, r.drive_m);
-  });
+  row("drive [s, m]",
+      [](const SimPipelineStats& r) { return format("%.1f s, %.0f m", r.drive_s, r.drive_m); });
   row("scan-to-scan error [cm] (median / p90)", [](const SimPipelineStats& r) {
     return format("%.2f / %.2f", r.relative_translation_cm.median, r.relative_translation_cm.p90);
   });
@@ -178,26 +178,27 @@ std::string simBenchMarkdown(const SimBenchReport& report) {
                           : std::string("- (own frame)");
   });
   row("absolute 2D RMSE [m]; prior's", [](const SimPipelineStats& r) {
-    return r.has_absolute ? format("%.3f; %s %.3f", r.absolute_2d_rmse_m,
-                                   r.prior_solution.c_str(), r.prior_2d_rmse_m)
+    return r.has_absolute ? format("%.3f; %s %.3f", r.absolute_2d_rmse_m, r.prior_solution.c_str(),
+                                   r.prior_2d_rmse_m)
                           : std::string("-");
   });
   row("KITTI drift [%] (segments)", [](const SimPipelineStats& r) {
     return format("%.3f (%zu)", r.drift.overall.translation_percent, r.drift.overall.segments);
   });
-  row("height drift [%]", [](const SimPipelineStats& r) {
-    return format("%.3f", r.drift.overall.height_percent);
-  });
+  row("height drift [%]",
+      [](const SimPipelineStats& r) { return format("%.3f", r.drift.overall.height_percent); });
   row("rotation drift [deg/100 m]", [](const SimPipelineStats& r) {
     return format("%.4f", r.drift.overall.rotation_deg_per_100m);
   });
   for (const auto& run : report.runs) {
-    md << "\n" << run.pipeline << ": drift by length\n\n| length [m] | segments | translation [%] "
+    md << "\n"
+       << run.pipeline << ": drift by length\n\n| length [m] | segments | translation [%] "
        << "| height [%] | rotation [deg/100 m] |\n|---|---|---|---|---|\n";
     for (const DriftStatistics& d : run.drift.by_length)
       md << format("| %.0f | %zu | %.3f | %.3f | %.4f |\n", d.length_m, d.segments,
                    d.translation_percent, d.height_percent, d.rotation_deg_per_100m);
-    md << "\n" << run.pipeline << ": per segment type\n\n| segment | scans | IDM-NDT chosen | "
+    md << "\n"
+       << run.pipeline << ": per segment type\n\n| segment | scans | IDM-NDT chosen | "
        << "converged | scan-to-scan error [cm] (median) | absolute 2D [m] (median) |\n"
        << "|---|---|---|---|---|---|\n";
     for (const auto& [label, s] : run.segments)
@@ -214,18 +215,19 @@ std::string simBenchMarkdown(const SimBenchReport& report) {
 
 bool writeSimBenchJson(const SimBenchReport& report, const std::string& path) {
   std::ofstream out(path);
-  out << format("{\n  \"scenario\": \"%s\",\n  \"azimuth_step_deg\": %.3f,\n  \"duration_s\": "
-                "%.2f,\n  \"mean_points_per_scan\": %.1f,\n  \"load_average_1min\": %.2f,\n"
-                "  \"runs\": {",
-                report.scenario.c_str(), report.azimuth_step_deg, report.duration_s,
-                report.mean_points_per_scan, report.load_average_1min);
+  out << format(
+      "{\n  \"scenario\": \"%s\",\n  \"azimuth_step_deg\": %.3f,\n  \"duration_s\": "
+      "%.2f,\n  \"mean_points_per_scan\": %.1f,\n  \"load_average_1min\": %.2f,\n"
+      "  \"runs\": {",
+      report.scenario.c_str(), report.azimuth_step_deg, report.duration_s,
+      report.mean_points_per_scan, report.load_average_1min);
   for (size_t i = 0; i < report.runs.size(); ++i) {
     const SimPipelineStats& r = report.runs[i];
     out << (i ? ",\n" : "\n") << "    \"" << r.pipeline << "\": {\n";
-    out << format("      \"solution\": \"%s\", \"threads\": %d, \"scans\": %zu, \"matched\": "
-                  "%zu, \"converged\": %zu, \"idm\": %zu, \"run_wall_s\": %.2f,\n",
-                  r.solution.c_str(), r.threads, r.scans, r.matched, r.converged, r.idm,
-                  r.run_wall_s);
+    out << format(
+        "      \"solution\": \"%s\", \"threads\": %d, \"scans\": %zu, \"matched\": "
+        "%zu, \"converged\": %zu, \"idm\": %zu, \"run_wall_s\": %.2f,\n",
+        r.solution.c_str(), r.threads, r.scans, r.matched, r.converged, r.idm, r.run_wall_s);
     out << "      \"cost_ms\": {";
     bool first = true;
     for (const auto& [stage, s] : r.cost_ms)
@@ -240,17 +242,19 @@ bool writeSimBenchJson(const SimBenchReport& report, const std::string& path) {
           << format(", \"absolute_2d_rmse_m\": %.4f, \"prior_2d_rmse_m\": %.4f,\n",
                     r.absolute_2d_rmse_m, r.prior_2d_rmse_m);
     }
-    out << format("      \"kitti_drift\": {\"translation_percent\": %.4f, \"height_percent\": "
-                  "%.4f, \"rotation_deg_per_100m\": %.5f, \"segments\": %zu},\n",
-                  r.drift.overall.translation_percent, r.drift.overall.height_percent,
-                  r.drift.overall.rotation_deg_per_100m, r.drift.overall.segments);
+    out << format(
+        "      \"kitti_drift\": {\"translation_percent\": %.4f, \"height_percent\": "
+        "%.4f, \"rotation_deg_per_100m\": %.5f, \"segments\": %zu},\n",
+        r.drift.overall.translation_percent, r.drift.overall.height_percent,
+        r.drift.overall.rotation_deg_per_100m, r.drift.overall.segments);
     out << "      \"segments\": {";
     first = true;
     for (const auto& [label, s] : r.segments) {
       out << (first ? "" : ", ")
-          << format("\"%s\": {\"scans\": %zu, \"idm\": %zu, \"converged\": %zu, "
-                    "\"relative_translation_cm_median\": %.4f}",
-                    label.c_str(), s.scans, s.idm, s.converged, s.relative_translation_cm.median);
+          << format(
+                 "\"%s\": {\"scans\": %zu, \"idm\": %zu, \"converged\": %zu, "
+                 "\"relative_translation_cm_median\": %.4f}",
+                 label.c_str(), s.scans, s.idm, s.converged, s.relative_translation_cm.median);
       first = false;
     }
     out << "}\n    }";

@@ -14,7 +14,7 @@ namespace ins_ndt_fdie {
 struct SimScanRecord {
   ScanMatch match;
   Eigen::Isometry3d truth_body_in_world = Eigen::Isometry3d::Identity();  ///< scenario ENU
-  std::string segment;  ///< segments.csv label
+  std::string segment;                                                    ///< segments.csv label
 };
 
 /** Median / 90th percentile of one per-scan quantity. */

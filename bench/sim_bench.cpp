@@ -23,7 +23,7 @@ double threadCpuSeconds() {
 struct Options {
   std::string scenario;
   std::string json_path;
-  size_t stride = 1;  // every stride-th sweep is generated
+  size_t stride = 1;              // every stride-th sweep is generated
   double azimuth_step_deg = 0.2;  // the issue's figure: a VLP-16 at 10 Hz (0: the scenario's)
 };
 
@@ -137,9 +137,9 @@ int main(int argc, char** argv) {
               world_points.size(), world_points_s);
   if (!opt.json_path.empty()) {
     std::ofstream json(opt.json_path);
-    json << "{\"scenario\": \"" << sim.scenario().header.name << "\", \"azimuth_step_deg\": "
-         << sim.scenario().lidar.azimuth_step_deg << ", \"sweeps\": " << sweeps
-         << ", \"grid_rays_per_s\": " << grid_rays_per_s
+    json << "{\"scenario\": \"" << sim.scenario().header.name
+         << "\", \"azimuth_step_deg\": " << sim.scenario().lidar.azimuth_step_deg
+         << ", \"sweeps\": " << sweeps << ", \"grid_rays_per_s\": " << grid_rays_per_s
          << ", \"brute_force_rays_per_s\": " << brute_rays_per_s
          << ", \"sweep_rays_per_s\": " << rays / sweep_cpu_s
          << ", \"x_real_time_cpu\": " << real_time_s / sweep_cpu_s

@@ -11,8 +11,10 @@
 INS_NDT_FDIE_FUZZ_TARGET(bag) {
   const std::string path = ins_ndt_fdie::fuzz::writeInputFile(data, size, ".bag");
   ins_ndt_fdie::TopicMap topics;
-  topics.topic_by_role = {{"imu", "/imu/data"}, {"gnss_fix", "/gnss/fix"},
-                          {"gnss_velocity", "/gnss/vel"}, {"lidar", "/velodyne_points"}};
+  topics.topic_by_role = {{"imu", "/imu/data"},
+                          {"gnss_fix", "/gnss/fix"},
+                          {"gnss_velocity", "/gnss/vel"},
+                          {"lidar", "/velodyne_points"}};
   try {
     ins_ndt_fdie::BagSource source(path, topics);
     while (source.next()) {

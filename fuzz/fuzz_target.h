@@ -31,16 +31,15 @@ struct Registration {
 }  // namespace ins_ndt_fdie::fuzz
 
 #ifdef INS_NDT_FDIE_LIBFUZZER
-#define INS_NDT_FDIE_FUZZ_TARGET(name)                                                \
-  static int fuzzOne_##name(const uint8_t* data, size_t size);                        \
-  extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {           \
-    return fuzzOne_##name(data, size);                                                \
-  }                                                                                   \
+#define INS_NDT_FDIE_FUZZ_TARGET(name)                                      \
+  static int fuzzOne_##name(const uint8_t* data, size_t size);              \
+  extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) { \
+    return fuzzOne_##name(data, size);                                      \
+  }                                                                         \
   static int fuzzOne_##name(const uint8_t* data, size_t size)
 #else
-#define INS_NDT_FDIE_FUZZ_TARGET(name)                                                \
-  static int fuzzOne_##name(const uint8_t* data, size_t size);                        \
-  static const ::ins_ndt_fdie::fuzz::Registration registration_##name(#name,          \
-                                                                      fuzzOne_##name); \
+#define INS_NDT_FDIE_FUZZ_TARGET(name)                                                        \
+  static int fuzzOne_##name(const uint8_t* data, size_t size);                                \
+  static const ::ins_ndt_fdie::fuzz::Registration registration_##name(#name, fuzzOne_##name); \
   static int fuzzOne_##name(const uint8_t* data, size_t size)
 #endif

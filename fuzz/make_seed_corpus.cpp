@@ -69,8 +69,8 @@ void writeMrptSeeds(const fs::path& out) {
   const std::string datasets = "/usr/share/mrpt/datasets/";
   auto velodyne = firstObservations(datasets + "test_velodyne_VLP16.rawlog", 1);
   using mrpt::obs::CObservationVelodyneScan;
-  auto scan = velodyne.empty() ? nullptr
-                               : std::dynamic_pointer_cast<CObservationVelodyneScan>(velodyne[0]);
+  auto scan =
+      velodyne.empty() ? nullptr : std::dynamic_pointer_cast<CObservationVelodyneScan>(velodyne[0]);
   if (!scan) {
     std::cerr << "no Velodyne scan in " << datasets << " (package mrpt-common): skipped\n";
     return;
@@ -118,8 +118,8 @@ void writeBag(const fs::path& path, rosbag::compression::CompressionType compres
 
 void writeYamlSeeds(const fs::path& source, const fs::path& out) {
   const fs::path cfg = source / "launch_cfg";
-  for (const auto& [folder, harness] : {std::pair{"pipelines", "pipeline_yaml"},
-                                        std::pair{"scenarios", "scenario_yaml"}}) {
+  for (const auto& [folder, harness] :
+       {std::pair{"pipelines", "pipeline_yaml"}, std::pair{"scenarios", "scenario_yaml"}}) {
     fs::create_directories(out / harness);
     for (const auto& f : fs::directory_iterator(cfg / folder))
       if (f.is_regular_file() && f.path().extension() == ".yaml")

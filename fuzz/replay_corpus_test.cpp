@@ -16,8 +16,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::vector<std::string> kHarnesses = {"pointcloud2", "velodyne",      "rawlog",
-                                             "bag",         "navsatfix",     "pipeline_yaml",
+const std::vector<std::string> kHarnesses = {"pointcloud2",   "velodyne",   "rawlog",
+                                             "bag",           "navsatfix",  "pipeline_yaml",
                                              "scenario_yaml", "params_yaml"};
 
 std::vector<fs::path> inputsOf(const std::string& harness) {
@@ -34,7 +34,8 @@ std::vector<fs::path> inputsOf(const std::string& harness) {
 
 std::vector<uint8_t> bytesOf(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
-  return std::vector<uint8_t>((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return std::vector<uint8_t>((std::istreambuf_iterator<char>(in)),
+                              std::istreambuf_iterator<char>());
 }
 
 class FuzzCorpus : public ::testing::TestWithParam<std::string> {};

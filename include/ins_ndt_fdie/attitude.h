@@ -1,4 +1,5 @@
-/** @brief Attitude conventions: body FLU -> ENU quaternions inside, roll/pitch/heading (FRD/NED) at the edges. */
+/** @brief Attitude conventions: body FLU -> ENU quaternions inside, roll/pitch/heading (FRD/NED) at
+ * the edges. */
 #pragma once
 
 #include <Eigen/Geometry>

@@ -1,4 +1,5 @@
-/** @brief Strict YAML parameter loading: unknown keys, wrong types and out-of-range values are errors. */
+/** @brief Strict YAML parameter loading: unknown keys, wrong types and out-of-range values are
+ * errors. */
 #pragma once
 
 #include <mrpt/containers/yaml.h>

@@ -1,4 +1,5 @@
-/** @brief Accuracy of an estimated trajectory against a reference, in the layout of the paper's Tables 4-6. */
+/** @brief Accuracy of an estimated trajectory against a reference, in the layout of the paper's
+ * Tables 4-6. */
 #pragma once
 
 #include <ins_ndt_fdie/trajectory.h>
@@ -13,8 +14,8 @@ namespace ins_ndt_fdie {
 struct EpochError {
   double time_s = 0.0;
   double east_m = 0.0, north_m = 0.0, up_m = 0.0;
-  double along_m = 0.0;  ///< along the reference heading (forward positive)
-  double cross_m = 0.0;  ///< across it (right positive)
+  double along_m = 0.0;       ///< along the reference heading (forward positive)
+  double cross_m = 0.0;       ///< across it (right positive)
   double horizontal_m = 0.0;  ///< 2D
   double spatial_m = 0.0;     ///< 3D
 };

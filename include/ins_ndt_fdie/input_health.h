@@ -30,7 +30,8 @@ class InputHealth {
    * base_frame <- frame is expected too: when the plugins are built without it (they then use
    * their params' mounting), the stream's messages they get are counted.
    */
-  void expectFrame(const std::string& stream, const std::string& frame, const std::string& base_frame);
+  void expectFrame(const std::string& stream, const std::string& frame,
+                   const std::string& base_frame);
   /** False (a counted skip) when `stream` expects another frame than frame_id. */
   bool acceptFrame(const std::string& stream, const std::string& frame_id);
   void transformsReceived(const std::vector<StaticTransform>& transforms);
@@ -59,7 +60,7 @@ class InputHealth {
   struct ExpectedFrame {
     std::string frame, base_frame;
     bool pipeline_without_transform = false;  ///< the running plugins were built without it
-    size_t without_transform = 0;  ///< messages of the stream those plugins got
+    size_t without_transform = 0;             ///< messages of the stream those plugins got
   };
   bool transformKnown(const ExpectedFrame& e) const;
   std::map<std::string, ExpectedFrame> expected_frames_;  ///< by stream

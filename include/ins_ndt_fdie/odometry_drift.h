@@ -17,7 +17,7 @@ struct OdometryDriftOptions {
 struct DriftStatistics {
   double length_m = 0.0;
   size_t segments = 0;
-  double translation_percent = 0.0;  ///< mean of |t_err| / length * 100
+  double translation_percent = 0.0;    ///< mean of |t_err| / length * 100
   double rotation_deg_per_100m = 0.0;  ///< mean of angle(R_err) / length, in deg per 100 m
   double height_percent = 0.0;         ///< mean of |e_up| / length * 100
 };

@@ -30,9 +30,9 @@ inline constexpr const char* kSensorsNode = "sensors";
 /** The parsed pipeline file. */
 struct PipelineConfig {
   std::string name;
-  std::string path;            ///< file it came from
+  std::string path;                        ///< file it came from
   std::string datum_source = "first_fix";  ///< first_fix | file
-  std::string datum_file;      ///< for datum_source == file (relative to the package root or absolute)
+  std::string datum_file;  ///< for datum_source == file (relative to the package root or absolute)
   std::string primary_solution;
   std::string baseline_solution;  ///< for improvement %, empty: the primary
   TopicMap topics;
@@ -139,9 +139,9 @@ class Pipeline {
  private:
   class OutputTap;
   struct Queued {
-    size_t sender;                            ///< node: 0 = sensors, i + 1 = file plugin i
+    size_t sender;  ///< node: 0 = sensors, i + 1 = file plugin i
     std::shared_ptr<const TimedEvent> event;
-    int only_observer = -1;                   ///< a file index: the end of data of one plugin
+    int only_observer = -1;  ///< a file index: the end of data of one plugin
   };
   /** Queues an event published by node `sender` (0: an input) for its observers. */
   void enqueue(size_t sender, const mrpt::system::mrptEvent& e);
@@ -155,11 +155,11 @@ class Pipeline {
   SolutionRecorder recorder_;
   std::map<std::string, size_t> delivered_, published_;
   std::vector<PluginBase::Ptr> plugin_of_file_index_;  ///< nullptr: remote
-  std::vector<std::vector<size_t>> observers_of_;  ///< node -> file indices of hosted observers
-  std::vector<bool> remote_observed_;              ///< node -> a remote plugin observes it
-  std::vector<std::unique_ptr<OutputTap>> taps_;   ///< one per hosted plugin
+  std::vector<std::vector<size_t>> observers_of_;      ///< node -> file indices of hosted observers
+  std::vector<bool> remote_observed_;                  ///< node -> a remote plugin observes it
+  std::vector<std::unique_ptr<OutputTap>> taps_;       ///< one per hosted plugin
   std::map<CascadePath, Queued, CascadeOrder> queue_;
-  CascadePath delivering_path_;    ///< of the event being delivered, with its observer appended
+  CascadePath delivering_path_;  ///< of the event being delivered, with its observer appended
   uint32_t published_in_handler_ = 0;
   bool delivering_ = false;
   RemoteBound remote_bound_;

@@ -130,12 +130,12 @@ class PipelinePart {
   InputStats stats_;
   TimeOrderingBuffer buffer_;
   std::deque<OwnCause> own_;
-  CauseKey last_own_;      ///< the newest input released by the buffer
+  CauseKey last_own_;  ///< the newest input released by the buffer
   std::map<CauseKey, std::vector<PartMessage>> remote_;
   std::map<std::string, CauseKey> mark_of_;  ///< per observed remote plugin
-  CauseKey done_;          ///< every cause up to it ran here (and the mark says so)
-  CauseKey running_;       ///< the cause whose events are being delivered
-  CauseKey last_run_;      ///< the newest cause whose events reached the hosted plugins
+  CauseKey done_;      ///< every cause up to it ran here (and the mark says so)
+  CauseKey running_;   ///< the cause whose events are being delivered
+  CauseKey last_run_;  ///< the newest cause whose events reached the hosted plugins
   double time_jump_s_;
   std::optional<Geodetic> pending_datum_;
   Time last_stamp_ = 0.0;  ///< of the last input, for the end of data

@@ -28,9 +28,9 @@ struct HealthReport {
 
 /** What a pipeline shares with its plugins. */
 struct PipelineContext {
-  Datum datum;                 ///< one origin shared by all plugins
-  std::string config_dir;      ///< folder of the pipeline file, for relative paths
-  std::string output_dir;      ///< where plugins may write per-plugin files ("" = nowhere)
+  Datum datum;                   ///< one origin shared by all plugins
+  std::string config_dir;        ///< folder of the pipeline file, for relative paths
+  std::string output_dir;        ///< where plugins may write per-plugin files ("" = nowhere)
   std::string primary_solution;  ///< the pipeline's primary solution ("" = none named)
   std::vector<StaticTransform> static_transforms;  ///< the data's extrinsics (bag /tf_static)
 };

@@ -1,4 +1,5 @@
-/** @brief Loads plugin modules (.so) with mrpt::system::loadPluginModule and creates classes by name. */
+/** @brief Loads plugin modules (.so) with mrpt::system::loadPluginModule and creates classes by
+ * name. */
 #pragma once
 
 #include <ins_ndt_fdie/plugin_base.h>

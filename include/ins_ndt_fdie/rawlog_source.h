@@ -11,7 +11,7 @@ namespace ins_ndt_fdie {
 struct RawlogSourceOptions {
   /** Velodyne calibration: a model name known to MRPT ("VLP16", "HDL32") or an XML file path. */
   std::string velodyne_calibration = "VLP16";
-  double reorder_window_s = 0.5;  ///< [s]
+  double reorder_window_s = 0.5;                                        ///< [s]
   double max_stamp_jump_s = TimeOrderingBuffer::kDefaultMaxStampJumpS;  ///< [s]
 };
 

@@ -27,7 +27,7 @@ Time stampOf(const SensorPayload& payload);
 
 /** The skip reasons that more than one source reports (one spelling for every reader). */
 namespace skip_reason {
-inline constexpr char kNonFinite[] = "non_finite";            ///< a non-finite field or stamp
+inline constexpr char kNonFinite[] = "non_finite";     ///< a non-finite field or stamp
 inline constexpr char kOutOfRange[] = "out_of_range";  ///< finite but impossible (latitude > 90)
 inline constexpr char kDuplicateStamp[] = "duplicate_stamp";  ///< same stamp as the last one
 inline constexpr char kStampBackwards[] = "stamp_backwards";  ///< older than the stream's last
@@ -66,7 +66,8 @@ class InputStats {
 
 /** Which topic feeds which input role; `required` roles must exist in the data. */
 struct TopicMap {
-  std::map<std::string, std::string> topic_by_role;  ///< roles: imu, gnss_fix, gnss_velocity, wheel_speed, lidar
+  std::map<std::string, std::string>
+      topic_by_role;  ///< roles: imu, gnss_fix, gnss_velocity, wheel_speed, lidar
   std::vector<std::string> required_roles;
   double reorder_window_s = 0.5;  ///< [s] messages are re-sorted by stamp within this window
   /// [s] a stamp this far ahead of every stream is a clock jump to confirm (TimeOrderingBuffer)

@@ -19,7 +19,7 @@ struct ImuSample {
   Time t = 0.0;
   Eigen::Vector3d specific_force_mps2 = Eigen::Vector3d::Zero();  ///< incl. gravity (+g on z level)
   Eigen::Vector3d angular_rate_radps = Eigen::Vector3d::Zero();
-  bool has_orientation = false;                                   ///< AHRS quaternion present
+  bool has_orientation = false;                                     ///< AHRS quaternion present
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  ///< body FLU -> ENU
 };
 
@@ -84,7 +84,8 @@ struct NavState {
   Eigen::Vector3d position_enu_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d velocity_enu_mps = Eigen::Vector3d::Zero();
   Eigen::Quaterniond attitude = Eigen::Quaterniond::Identity();  ///< body FLU -> ENU
-  /** Covariance of [position(3) velocity(3) attitude-error(3)] in ENU; < 0 on the diagonal: unknown. */
+  /** Covariance of [position(3) velocity(3) attitude-error(3)] in ENU; < 0 on the diagonal:
+   * unknown. */
   Eigen::Matrix<double, 9, 9> covariance = Eigen::Matrix<double, 9, 9>::Identity() * -1.0;
 };
 
@@ -98,7 +99,7 @@ struct NavSolution {
 
 /** The outcome of registering one LiDAR scan against the map (plain data for events/CSV). */
 struct ScanMatch {
-  Time t = 0.0;                                           ///< scan start (the pose's time)
+  Time t = 0.0;                                                   ///< scan start (the pose's time)
   Eigen::Isometry3d body_in_map = Eigen::Isometry3d::Identity();  ///< registered body pose
   Eigen::Isometry3d prior_body_in_map = Eigen::Isometry3d::Identity();
   /** Of the pose as an estimate of the truth, [v w] (translation, small rotation) in map axes
@@ -110,22 +111,22 @@ struct ScanMatch {
   /** Which window the scan was registered in: it changes when the matcher restarts its window,
    *  so poses of two scans are relative to one map only when their window_id is equal. */
   int window_id = 0;
-  bool matched = false;    ///< registration ran (false for the first scan / empty map)
+  bool matched = false;  ///< registration ran (false for the first scan / empty map)
   bool converged = false;
-  std::string reason;      ///< converged | max_iterations | too_few_points | ... | first_scan
+  std::string reason;  ///< converged | max_iterations | too_few_points | ... | first_scan
   bool used_idm = false;
   std::string selection_reason;
   int cluster_count = 0;
   double along_track_share = 0.0;
-  std::string detail;      ///< the reason explained (the matcher's NdtResult::detail)
+  std::string detail;  ///< the reason explained (the matcher's NdtResult::detail)
   double score = 0.0, nvtl = 0.0, overlap_ratio = 0.0;
   double transformation_probability = 0.0;  ///< score / points used (PCL's definition)
   double min_hessian_eigenvalue = 0.0;
-  int matched_points = 0;          ///< points near a usable map voxel at the result
-  int iterations = 0;              ///< Newton steps, the sparse start's and IDM's levels included
-  int subset_iterations = 0;       ///< of them on the sparse start's point subset
-  int overlap_iterations = 0;      ///< overlapping-grid polish steps (0: off or not taken)
-  int degenerate_directions = 0;   ///< directions the last Newton step left at the guess
+  int matched_points = 0;         ///< points near a usable map voxel at the result
+  int iterations = 0;             ///< Newton steps, the sparse start's and IDM's levels included
+  int subset_iterations = 0;      ///< of them on the sparse start's point subset
+  int overlap_iterations = 0;     ///< overlapping-grid polish steps (0: off or not taken)
+  int degenerate_directions = 0;  ///< directions the last Newton step left at the guess
   int points_in = 0, points_used = 0;
   /**
    * [ms] wall time of each step of the scan (total_ms: all of them and the bookkeeping).
@@ -147,12 +148,12 @@ struct ScanMatch {
 /** Integrity of one output epoch of a solution (plain data; msg/IntegrityStatus's content). */
 struct IntegrityStatus {
   Time t = 0.0;
-  std::string solution;    ///< the solution the levels bound
+  std::string solution;  ///< the solution the levels bound
   /** false: no usable covariance (the levels are meaningless) or, from the integrity
    *  monitor, a lateral, longitudinal or vertical level above its alert limit or a failed
    *  solution-separation test. */
   bool available = false;
-  std::string reason;      ///< ok | no_solution | position_covariance_<problem> | ...
+  std::string reason;  ///< ok | no_solution | position_covariance_<problem> | ...
   double horizontal_protection_level_m = 0.0;
   double vertical_protection_level_m = 0.0;
   double lateral_protection_level_m = 0.0;       ///< across the vehicle's heading (0: not computed)
@@ -161,8 +162,8 @@ struct IntegrityStatus {
   double vertical_alert_limit_m = 0.0;
   double lateral_alert_limit_m = 0.0;
   double longitudinal_alert_limit_m = 0.0;
-  bool horizontal_alert = true;  ///< HPL > HAL (or unavailable)
-  bool vertical_alert = true;    ///< VPL > VAL (or unavailable)
+  bool horizontal_alert = true;               ///< HPL > HAL (or unavailable)
+  bool vertical_alert = true;                 ///< VPL > VAL (or unavailable)
   double heading_protection_level_deg = 0.0;  ///< (0: not computed)
   double heading_alert_limit_deg = 0.0;
   /** A solution-separation test failed: a sub-filter without one measurement class disagrees
@@ -178,10 +179,10 @@ struct IntegrityStatus {
 /** One scan's FDE decision (plain data; msg/FdieDecision's content). */
 struct FdieDecision {
   Time t = 0.0;
-  std::string solution;  ///< the solution the decision was published as (e.g. ndt_fde)
-  std::string choice;    ///< ins_gnss | ins_gnss_lidar | none
-  std::string reason;    ///< why (e.g. ndt_consistent, mahalanobis_test_failed, ndt_unhealthy)
-  std::string detail;    ///< the numbers behind the reason
+  std::string solution;    ///< the solution the decision was published as (e.g. ndt_fde)
+  std::string choice;      ///< ins_gnss | ins_gnss_lidar | none
+  std::string reason;      ///< why (e.g. ndt_consistent, mahalanobis_test_failed, ndt_unhealthy)
+  std::string detail;      ///< the numbers behind the reason
   std::string ndt_health;  ///< ok | not_converged:<reason> | low_nvtl | ...
   bool test_performed = false;
   double test_statistic = 0.0;  ///< D^2 of the consistency test

@@ -1,4 +1,5 @@
-/** @brief DynamicMap plugin: scans georeferenced at the followed solution into the local and drive maps. */
+/** @brief DynamicMap plugin: scans georeferenced at the followed solution into the local and drive
+ * maps. */
 #include "dynamic_map.h"
 
 #include <ins_ndt_fdie/log_throttle.h>
@@ -35,10 +36,10 @@ void DynamicMap::initialize(const mrpt::containers::yaml& params, const Pipeline
     throw ConfigError(name() + ".params: " + problem);
   context_ = context;
   solution_ = params_.solution.empty() ? context.primary_solution : params_.solution;
-  sensor_in_body_ = mountingTransform(params_.lever_arm_body_to_lidar_m,
-                                      params_.boresight_body_to_lidar_rpy_deg);
-  if (const auto from_tf = lookupStaticTransform(context.static_transforms, params_.base_frame,
-                                                 params_.lidar_frame);
+  sensor_in_body_ =
+      mountingTransform(params_.lever_arm_body_to_lidar_m, params_.boresight_body_to_lidar_rpy_deg);
+  if (const auto from_tf =
+          lookupStaticTransform(context.static_transforms, params_.base_frame, params_.lidar_frame);
       from_tf && !params_.lidar_frame.empty()) {
     sensor_in_body_ = *from_tf;
   }
@@ -54,7 +55,8 @@ void DynamicMap::onNavSolution(const NavSolutionEvent& e) {
   const NavSolution& s = e.solution;
   if (solution_.empty()) solution_ = s.solution;  // no primary named: the first solution
   const bool local = s.solution == solution_;
-  const bool drive = !params_.drive_map.solution.empty() && s.solution == params_.drive_map.solution;
+  const bool drive =
+      !params_.drive_map.solution.empty() && s.solution == params_.drive_map.solution;
   if (!local && !drive) return;
   if (!s.has_attitude) {  // a position-only solution cannot orient a scan
     if (isPowerOfTen(++epochs_not_finite_))
@@ -109,8 +111,8 @@ void DynamicMap::onEndOfData(const EndOfDataEvent&) {
 void DynamicMap::processReadyScans(bool flush) {
   while (!pending_.empty()) {
     const LidarScan& scan = *pending_.front();
-    const bool covered = track_.newest() >= sweepEnd(scan) ||
-                         track_.newest() >= scan.t + params_.max_scan_wait_s;
+    const bool covered =
+        track_.newest() >= sweepEnd(scan) || track_.newest() >= scan.t + params_.max_scan_wait_s;
     if (!covered && !flush) return;
     processScan(scan);
     pending_.pop_front();
@@ -218,6 +220,8 @@ void DynamicMap::insertIntoDriveMap(const std::vector<Eigen::Vector3f>& points_s
                      params_.drive_map.map.stop_after_cleared_cells);
 }
 
-mrpt::containers::yaml DynamicMap::defaultParams() const { return paramsToYaml(DynamicMapParams{}); }
+mrpt::containers::yaml DynamicMap::defaultParams() const {
+  return paramsToYaml(DynamicMapParams{});
+}
 
 }  // namespace ins_ndt_fdie

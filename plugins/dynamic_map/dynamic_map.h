@@ -19,10 +19,10 @@ namespace ins_ndt_fdie {
 /** Per-scan cost and size of the local map (bench and health). */
 struct MapUpdateTiming {
   Time t = 0.0;
-  double prepare_ms = 0.0;  ///< deskew, region of interest, georeferencing
-  double local_ms = 0.0;    ///< local-map insertion (rays + updates), wall time
+  double prepare_ms = 0.0;    ///< deskew, region of interest, georeferencing
+  double local_ms = 0.0;      ///< local-map insertion (rays + updates), wall time
   double local_cpu_ms = 0.0;  ///< the same in CPU time of the thread (robust to other jobs)
-  double forget_ms = 0.0;   ///< radius / window / decay forgetting (when it ran)
+  double forget_ms = 0.0;     ///< radius / window / decay forgetting (when it ran)
   size_t points = 0, free_updates = 0, local_cells = 0, local_bytes = 0;
 };
 
@@ -91,7 +91,7 @@ class DynamicMap : public PluginBase {
 
   DynamicMapParams params_;
   PipelineContext context_;
-  std::string solution_;        ///< resolved local-map solution
+  std::string solution_;  ///< resolved local-map solution
   Eigen::Isometry3d sensor_in_body_ = Eigen::Isometry3d::Identity();
   SolutionTrack track_{30.0};
   SolutionTrack drive_track_;

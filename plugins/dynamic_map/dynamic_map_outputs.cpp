@@ -1,4 +1,5 @@
-/** @brief DynamicMap outputs: the drive map at the end, map files, the ROS host's accessors, health. */
+/** @brief DynamicMap outputs: the drive map at the end, map files, the ROS host's accessors,
+ * health. */
 #include "dynamic_map.h"
 
 #include "scan_preprocessing.h"
@@ -76,7 +77,8 @@ HealthReport DynamicMap::health() const {
   h.values["local_map_cells"] = std::to_string(local_->knownCells());
   h.values["local_map_peak_bytes"] = std::to_string(peak_local_bytes_);
   h.values["drive_map_cells"] = std::to_string(drive_->knownCells());
-  if (!timings_.empty()) h.values["last_local_update_ms"] = std::to_string(timings_.back().local_ms);
+  if (!timings_.empty())
+    h.values["last_local_update_ms"] = std::to_string(timings_.back().local_ms);
   if (export_failures_ > 0) {
     h.level = HealthLevel::kError;
     h.reason = "maps not written: " + last_export_error_;

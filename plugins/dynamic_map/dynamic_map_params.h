@@ -1,4 +1,5 @@
-/** @brief Parameters of the DynamicMap plugin (defaults here only; launch_cfg/params/dynamic_map.yaml equals them). */
+/** @brief Parameters of the DynamicMap plugin (defaults here only;
+ * launch_cfg/params/dynamic_map.yaml equals them). */
 #pragma once
 
 #include "occupancy_grid.h"
@@ -11,8 +12,8 @@ namespace ins_ndt_fdie {
 /** Sensor model and resolution of one map. */
 struct OccupancyMapParams {
   double resolution_m = 0.2;
-  double hit_probability = 0.7;        ///< of an endpoint (OctoMap's default)
-  double miss_probability = 0.4;       ///< of a cell a ray passed through
+  double hit_probability = 0.7;   ///< of an endpoint (OctoMap's default)
+  double miss_probability = 0.4;  ///< of a cell a ray passed through
   double clamp_min_probability = 0.12;
   double clamp_max_probability = 0.97;
   /**
@@ -46,8 +47,8 @@ struct LocalMapParams {
   /** Clamped at 0.88 (log-odds 2): with the decay below, an occupied cell not observed again
    *  is unknown after 2 s, and one seen free again is free after 5 rays through it. */
   OccupancyMapParams map{0.2, 0.7, 0.4, 0.12, 0.88};
-  double radius_m = 40.0;         ///< [m] cells farther (x-y) from the vehicle are dropped
-  int max_scans = 0;              ///< cells not observed in the last max_scans scans are dropped (0: off)
+  double radius_m = 40.0;  ///< [m] cells farther (x-y) from the vehicle are dropped
+  int max_scans = 0;       ///< cells not observed in the last max_scans scans are dropped (0: off)
   /** [1/s] log-odds lost per second by a cell not observed again (toward unknown): the larger,
    *  the sooner the cells of a moving object that no later ray saw through are forgotten. */
   double decay_log_odds_per_s = 1.0;
@@ -70,7 +71,7 @@ struct DriveMapParams {
   /** NavSolution for the drive map's poses, e.g. rts; "" = the local map's solution. Scans
    *  wait for it in memory (their points at map.resolution_m) until the end of data. */
   std::string solution = "";
-  std::string file_stem = "";     ///< maps/<file_stem>.bt ...; "" = the output folder's name
+  std::string file_stem = "";  ///< maps/<file_stem>.bt ...; "" = the output folder's name
 
   template <class V>
   void visit(V& v) {
@@ -87,9 +88,9 @@ struct DynamicMapParams {
   /** [s] A scan's pose is interpolated between two epochs at most this far apart: a scan the
    *  solution left out (the FDE accepted no pose for it) is not inserted (counted). */
   double max_pose_gap_s = 0.15;
-  double max_scan_wait_s = 1.0;   ///< [s] a scan waits at most this for poses past its sweep end
-  int max_pending_scans = 50;     ///< more waiting scans: the oldest is dropped (counted)
-  std::string frame_id = "map";   ///< frame of the published maps
+  double max_scan_wait_s = 1.0;  ///< [s] a scan waits at most this for poses past its sweep end
+  int max_pending_scans = 50;    ///< more waiting scans: the oldest is dropped (counted)
+  std::string frame_id = "map";  ///< frame of the published maps
   /** tf frames: a static transform base_frame <- lidar_frame in the data replaces the lever
    *  arm and boresight below (as NdtMatcher). */
   std::string base_frame = "base_link";
@@ -97,8 +98,8 @@ struct DynamicMapParams {
   std::vector<double> lever_arm_body_to_lidar_m = {0.0, 0.0, 1.8};
   std::vector<double> boresight_body_to_lidar_rpy_deg = {0.0, 0.0, 0.0};
   bool deskew = true;
-  double min_range_m = 1.5;       ///< [m] closer returns hit the vehicle or its sensors
-  double max_range_m = 40.0;      ///< [m] farther returns are not inserted (nor their rays)
+  double min_range_m = 1.5;   ///< [m] closer returns hit the vehicle or its sensors
+  double max_range_m = 40.0;  ///< [m] farther returns are not inserted (nor their rays)
   /** The vehicle's own body, a box in the sensor frame [m]; its points are not inserted. */
   std::vector<double> body_box_min_m = {-2.5, -1.1, -2.5};
   std::vector<double> body_box_max_m = {2.5, 1.1, 0.3};

@@ -1,4 +1,5 @@
-/** @brief OccupancyGrid -> octomap::OcTree, OctoMap wire bytes and map files (.bt .ot .pcd .png). */
+/** @brief OccupancyGrid -> octomap::OcTree, OctoMap wire bytes and map files (.bt .ot .pcd .png).
+ */
 #pragma once
 
 #include "occupancy_grid.h"
@@ -33,12 +34,12 @@ std::unique_ptr<octomap::OcTree> treeFromBytes(const OctomapBytes& bytes);
 /** A top view of the occupied cells: a cell per pixel, shade by the highest occupied cell. */
 struct TopView {
   int width = 0, height = 0;
-  double resolution = 0.0;                      ///< [m] per pixel
+  double resolution = 0.0;                           ///< [m] per pixel
   Eigen::Vector2d origin = Eigen::Vector2d::Zero();  ///< [m] x-y of pixel (0, 0)'s corner
   /** Row-major from the minimum y (as nav_msgs/OccupancyGrid): -1 unknown, 0 free, 100
    *  occupied (a column with an occupied cell between min_z and max_z). */
   std::vector<int8_t> occupancy;
-  std::vector<float> max_occupied_z;            ///< [m] NaN where none
+  std::vector<float> max_occupied_z;  ///< [m] NaN where none
 };
 /** The columns of the grid at time t, cells with centre z in [min_z_m, max_z_m]. */
 TopView topView(const OccupancyGrid& grid, double t, double min_z_m, double max_z_m);

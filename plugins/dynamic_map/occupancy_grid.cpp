@@ -110,9 +110,9 @@ ScanInsertStats OccupancyGrid::insertScan(const Eigen::Vector3d& origin,
     const Eigen::Vector3d from(int(k[0]) - kKeyOffset + 0.5, int(k[1]) - kKeyOffset + 0.5,
                                int(k[2]) - kKeyOffset + 0.5);
     int cleared_in_a_row = 0;
-    const bool grazing = model_.protect_grazed_layer_min_drop_m >= 0.f &&
-                         (int((*origin_key)[2]) - int(k[2])) * resolution_ >=
-                             model_.protect_grazed_layer_min_drop_m;
+    const bool grazing =
+        model_.protect_grazed_layer_min_drop_m >= 0.f &&
+        (int((*origin_key)[2]) - int(k[2])) * resolution_ >= model_.protect_grazed_layer_min_drop_m;
     const int grazed_layer = grazing ? k[2] : -1;
     bool in_grazed_layer = grazed_layer >= 0;
     traverseCells(from, origin_cells, [&](int x, int y, int z) {

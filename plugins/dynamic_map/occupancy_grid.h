@@ -1,4 +1,5 @@
-/** @brief A block-hashed 3D log-odds occupancy grid with OctoMap keys: fast per-scan ray casting. */
+/** @brief A block-hashed 3D log-odds occupancy grid with OctoMap keys: fast per-scan ray casting.
+ */
 #pragma once
 
 #include <Eigen/Core>
@@ -17,10 +18,10 @@ namespace ins_ndt_fdie {
 
 /** Log-odds of one observation and the clamping band (OctoMap's sensor model). */
 struct OccupancyModel {
-  float hit_log_odds = 0.85f;         ///< an endpoint (OctoMap's prob_hit 0.7)
-  float miss_log_odds = -0.4f;        ///< a cell a ray passed through (prob_miss 0.4)
-  float clamp_min_log_odds = -2.0f;   ///< (prob 0.12)
-  float clamp_max_log_odds = 3.5f;    ///< (prob 0.97)
+  float hit_log_odds = 0.85f;        ///< an endpoint (OctoMap's prob_hit 0.7)
+  float miss_log_odds = -0.4f;       ///< a cell a ray passed through (prob_miss 0.4)
+  float clamp_min_log_odds = -2.0f;  ///< (prob 0.12)
+  float clamp_max_log_odds = 3.5f;   ///< (prob 0.97)
   /** [1/s] Log-odds a cell loses toward unknown (0) per second without a new observation;
    *  0: no decay. A cell that decays to 0 is unknown again. */
   float decay_log_odds_per_s = 0.0f;
@@ -33,10 +34,10 @@ struct OccupancyModel {
 
 /** What one scan's insertion did. */
 struct ScanInsertStats {
-  size_t endpoints = 0;          ///< distinct endpoint cells (hits)
-  size_t free_updates = 0;       ///< distinct cells a ray passed through (misses)
-  size_t cells_traversed = 0;    ///< ray steps, duplicates included
-  size_t skipped_points = 0;     ///< non-finite or outside the key range
+  size_t endpoints = 0;        ///< distinct endpoint cells (hits)
+  size_t free_updates = 0;     ///< distinct cells a ray passed through (misses)
+  size_t cells_traversed = 0;  ///< ray steps, duplicates included
+  size_t skipped_points = 0;   ///< non-finite or outside the key range
 };
 
 /**
@@ -61,7 +62,7 @@ class OccupancyGrid {
   struct Block {
     std::array<float, kBlockCells> log_odds{};
     std::unique_ptr<std::array<float, kBlockCells>> stamps_s;  ///< of the last update (decay)
-    CellBits known{};          ///< observed at least once
+    CellBits known{};                                          ///< observed at least once
     CellBits touched{}, hit{};  ///< updated by scan number `scan` (a miss or a hit)
     uint32_t scan = 0;
     uint32_t known_count = 0;
@@ -164,7 +165,8 @@ void OccupancyGrid::forEachKnown(double t, F&& f) const {
       if (!bit(block->known, i)) continue;
       const float l = effective(*block, i, now_s);
       if (l == 0.f) continue;
-      f(octomap::OcTreeKey(bx | (i >> (2 * kBlockBits)), by | ((i >> kBlockBits) & m), bz | (i & m)),
+      f(octomap::OcTreeKey(bx | (i >> (2 * kBlockBits)), by | ((i >> kBlockBits) & m),
+                           bz | (i & m)),
         l);
     }
   }

@@ -39,9 +39,11 @@ void traverseCells(const Eigen::Vector3d& from, const Eigen::Vector3d& to, Visit
   for (int a = 0; a < 3; ++a)
     if (cell[a] == target[a]) t_max[a] = std::numeric_limits<double>::infinity();
   while (remaining-- > 0) {
-    const int a = t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
+    const int a =
+        t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
     cell[a] += step[a];
-    t_max[a] = cell[a] == target[a] ? std::numeric_limits<double>::infinity() : t_max[a] + t_delta[a];
+    t_max[a] =
+        cell[a] == target[a] ? std::numeric_limits<double>::infinity() : t_max[a] + t_delta[a];
     if (!visit(cell[0], cell[1], cell[2])) return;
   }
 }

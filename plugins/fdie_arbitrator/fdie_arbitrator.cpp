@@ -91,8 +91,9 @@ void FdieArbitrator::onScanMatch(const ScanMatchEvent& e) {
   const std::optional<NavState> ins = navStateAt(states_, e.match.t, params_.fde.max_time_offset_s);
   if (!ins) {
     ++no_state_;
-    skipScan(e.match, "no_nav_state",
-             fdie::format("no INS/GNSS state within %.3g s of the scan", params_.fde.max_time_offset_s));
+    skipScan(
+        e.match, "no_nav_state",
+        fdie::format("no INS/GNSS state within %.3g s of the scan", params_.fde.max_time_offset_s));
     return;
   }
   last_ = fde_->evaluate(*ins, e.match);
@@ -114,7 +115,8 @@ void FdieArbitrator::onScanMatch(const ScanMatchEvent& e) {
   d.fdi_roll_branch = e.match.fdi_roll_branch;
   d.fed_back = r.ndt_accepted;
   fdie::DecisionContext c;
-  if (r.ndt_health == "ok") c.ndt_horizontal_std_m = horizontalStd(e.match.covariance.topLeftCorner<3, 3>());
+  if (r.ndt_health == "ok")
+    c.ndt_horizontal_std_m = horizontalStd(e.match.covariance.topLeftCorner<3, 3>());
   c.ins_horizontal_std_m = horizontalStd(ins->covariance.topLeftCorner<3, 3>());
   if (r.test_performed) c.position_difference_m = r.difference.head<3>().norm();
   c.hpl_m = r.integrity.horizontal_protection_level_m;

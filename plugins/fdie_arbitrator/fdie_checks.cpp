@@ -75,7 +75,8 @@ std::string format(const char* fmt, double a, double b, double c) {
 std::string priorUnusableWhy(const std::string& pose_problem, const Eigen::MatrixXd& covariance,
                              double prior_std, double max_std, const std::string& std_text) {
   if (!pose_problem.empty()) return "prior pose " + pose_problem;
-  if (max_std > 0.0 && std::isnan(prior_std)) return "prior covariance " + covarianceProblem(covariance);
+  if (max_std > 0.0 && std::isnan(prior_std))
+    return "prior covariance " + covarianceProblem(covariance);
   if (max_std > 0.0 && prior_std > max_std) return std_text;
   return "";
 }

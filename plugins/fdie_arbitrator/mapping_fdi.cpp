@@ -67,8 +67,8 @@ FdiChannel decideChannel(const ChannelCase& c) {
     out.branch = FdiBranch::kReplacedByPrior;
     out.reason = c.has_history ? "ndt_beyond_prior_within" : "no_history_ndt_beyond";
     // The last accepted value moved by the prior's change: in the window's frame.
-    out.output_value = c.angular ? wrapAngle(out.reference + out.prior_change)
-                                 : out.reference + out.prior_change;
+    out.output_value =
+        c.angular ? wrapAngle(out.reference + out.prior_change) : out.reference + out.prior_change;
     out.detail = ndt_text + ", prior change " + valueText(c, out.prior_change) +
                  ": last accepted + prior change";
     return out;
@@ -213,10 +213,10 @@ FdiChannel MappingFdi::decideRoll(const MappingFdiInput& input, bool use_history
   const std::string pose_problem = poseProblem(input.prior_body_in_map);
   const double max_std_rad = params_.max_prior_roll_std_deg / kDegPerRad;
   c.prior = pose_problem.empty() ? rollOf(input.prior_body_in_map.linear()) : kNaN;
-  c.prior_unusable_why = priorUnusableWhy(
-      pose_problem, input.prior_covariance, prior_std, max_std_rad,
-      format("prior roll std %.4g deg > %.4g deg", prior_std * kDegPerRad,
-             params_.max_prior_roll_std_deg));
+  c.prior_unusable_why =
+      priorUnusableWhy(pose_problem, input.prior_covariance, prior_std, max_std_rad,
+                       format("prior roll std %.4g deg > %.4g deg", prior_std * kDegPerRad,
+                              params_.max_prior_roll_std_deg));
   c.prior_usable = c.prior_unusable_why.empty();
   if (use_history) {
     c.has_history = true;

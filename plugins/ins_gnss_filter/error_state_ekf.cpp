@@ -196,8 +196,8 @@ DecisionReason ErrorStateEkf::gateDecision(UpdateKind kind, Time t, bool gated, 
 }
 
 bool ErrorStateEkf::rejectionsAgree(const LockoutState& lock, Time t, double threshold) const {
-  if (!(gate_.lockout_consensus_s > 0.0) || t - lock.first_rejection_t < gate_.lockout_consensus_s ||
-      lock.run.size() < 2)
+  if (!(gate_.lockout_consensus_s > 0.0) ||
+      t - lock.first_rejection_t < gate_.lockout_consensus_s || lock.run.size() < 2)
     return false;
   Measurement::Vector mean = Measurement::Vector::Zero(lock.run.front().first.size());
   for (const auto& [innovation, s] : lock.run) {
@@ -238,8 +238,8 @@ UpdateDecision ErrorStateEkf::update(const Measurement& m, Time t, bool gated, I
   }
   decision.lambda = m.innovation.dot(llt.solve(m.innovation));
   bool inflate_covariance = false;
-  decision.reason = gateDecision(m.kind, t, gated, decision.lambda, decision.threshold, hpht.trace(),
-                                 decision.r_inflation, inflate_covariance, &m, &s);
+  decision.reason = gateDecision(m.kind, t, gated, decision.lambda, decision.threshold,
+                                 hpht.trace(), decision.r_inflation, inflate_covariance, &m, &s);
   if (decision.reason == DecisionReason::kRejectedChi2) return decision;
   if (decision.reason == DecisionReason::kReadmittedAfterLockout && inflate_covariance) {
     decision.covariance_inflation = gateCovarianceInflation(m, decision.threshold);
@@ -309,9 +309,9 @@ UpdateDecision ErrorStateEkf::updateClones(UpdateKind kind, const Eigen::VectorX
   // The lock-out guard of update(), re-admitting with an inflated R only (a bounded pull): an
   // inflated navigation covariance would leave the clones' covariance inconsistent with it.
   bool inflate_covariance = false;
-  decision.reason = gateDecision(kind, t, gated, decision.lambda, decision.threshold,
-                                 (prepared.s - noise).trace(), decision.r_inflation,
-                                 inflate_covariance);
+  decision.reason =
+      gateDecision(kind, t, gated, decision.lambda, decision.threshold,
+                   (prepared.s - noise).trace(), decision.r_inflation, inflate_covariance);
   if (decision.reason == DecisionReason::kRejectedChi2) return decision;
   if (decision.r_inflation != 1.0 || inflate_covariance) {
     decision.r_inflation = std::max(decision.r_inflation, decision.lambda / decision.threshold);

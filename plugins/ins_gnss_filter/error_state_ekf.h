@@ -155,8 +155,8 @@ class ErrorStateEkf {
    * guard of update(), a re-admission always with an inflated R.
    */
   UpdateDecision updateClones(UpdateKind kind, const Eigen::VectorXd& innovation,
-                              const Eigen::MatrixXd& jacobian, const Eigen::MatrixXd& noise,
-                              Time t, bool gated, InsState& state);
+                              const Eigen::MatrixXd& jacobian, const Eigen::MatrixXd& noise, Time t,
+                              bool gated, InsState& state);
 
   /** The cloned past poses, part of the augmented covariance (cleared by setCovariance). */
   PoseClones& clones() { return clones_; }
@@ -179,8 +179,8 @@ class ErrorStateEkf {
   /** The chi² test and the lock-out guard; on a re-admission either sets r_inflation > 1 or
    *  inflate_covariance (lockout_readmission). */
   DecisionReason gateDecision(UpdateKind kind, Time t, bool gated, double lambda, double threshold,
-                              double predicted_trace, double& r_inflation,
-                              bool& inflate_covariance, const Measurement* rejected = nullptr,
+                              double predicted_trace, double& r_inflation, bool& inflate_covariance,
+                              const Measurement* rejected = nullptr,
                               const Measurement::Noise* s = nullptr);
   struct LockoutState;
   /** The lockout_consensus_s test on the run of rejections of `lock`. */

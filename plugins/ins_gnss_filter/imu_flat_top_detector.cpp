@@ -5,9 +5,8 @@ namespace ins_ndt_fdie::ins {
 
 bool ImuFlatTopDetector::saturated(double t, const Eigen::Vector3d& specific_force,
                                    const Eigen::Vector3d& angular_rate, bool vehicle_stationary) {
-  const std::array<double, 6> values = {specific_force.x(), specific_force.y(),
-                                        specific_force.z(), angular_rate.x(),
-                                        angular_rate.y(),   angular_rate.z()};
+  const std::array<double, 6> values = {specific_force.x(), specific_force.y(), specific_force.z(),
+                                        angular_rate.x(),   angular_rate.y(),   angular_rate.z()};
   std::array<bool, 6> repeats{};
   int repeating_axes = 0;
   for (size_t axis = 0; axis < values.size(); ++axis) {

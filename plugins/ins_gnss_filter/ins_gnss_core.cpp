@@ -42,8 +42,7 @@ InsGnssCore::InsGnssCore(const InsGnssParams& params)
       ekf_(noise_, params.gate),
       stationarity_(params.stationarity),
       imu_flat_tops_(params.imu_saturation_min_duration_s),
-      gnss_position_noise_scales_(kFixStatusClasses,
-                                  PositionNoiseScales(params.gnss_noise_scale)),
+      gnss_position_noise_scales_(kFixStatusClasses, PositionNoiseScales(params.gnss_noise_scale)),
       gnss_velocity_noise_scale_(params.gnss_noise_scale),
       lidar_motion_noise_scale_(params.lidar_motion_noise_scale) {
   imu_samples_.quadratic = params.imu_rate_interpolation == "quadratic";
@@ -114,8 +113,8 @@ bool InsGnssCore::acceptImuSample(const ImuSample& sample) {
     ++counters_.imu_backwards_skipped;
     return false;
   }
-  if (imu_flat_tops_.saturated(sample.t, sample.specific_force_mps2,
-                               sample.angular_rate_radps, was_stationary_)) {
+  if (imu_flat_tops_.saturated(sample.t, sample.specific_force_mps2, sample.angular_rate_radps,
+                               was_stationary_)) {
     ++counters_.imu_saturated_skipped;
     return false;
   }
@@ -158,8 +157,7 @@ void InsGnssCore::integrateTo(Time t_target) {
     ekf_.accumulateStep(state_, info);
     if (step_start < imu_gaps_.to_t && state_.t > imu_gaps_.from_t) {
       addImuGapNoise(step_start, state_.t);
-    } else if (ekf_.pendingDurationSeconds() >=
-               params_.covariance_propagation_interval_s - 1e-9) {
+    } else if (ekf_.pendingDurationSeconds() >= params_.covariance_propagation_interval_s - 1e-9) {
       flushCovariance();
     }
   }
@@ -181,7 +179,8 @@ void InsGnssCore::addImuGapNoise(Time a, Time b) {
   flushCovariance();  // the noise enters at the step's end, after its Phi
   if (!initialized_ || !(inside_s > 0.0)) return;
   const double velocity = std::pow(params_.imu_gap_velocity_noise_mps_per_sqrt_s, 2);
-  const double roll_pitch = std::pow(params_.imu_gap_roll_pitch_noise_deg_per_sqrt_s * kDegToRad, 2);
+  const double roll_pitch =
+      std::pow(params_.imu_gap_roll_pitch_noise_deg_per_sqrt_s * kDegToRad, 2);
   const double heading = std::pow(params_.imu_gap_heading_noise_deg_per_sqrt_s * kDegToRad, 2);
   Eigen::Matrix<double, 9, 1> variance;
   variance << 0.0, 0.0, 0.0, velocity, velocity, velocity, roll_pitch, roll_pitch, heading;

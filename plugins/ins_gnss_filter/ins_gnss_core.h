@@ -29,17 +29,17 @@ struct FilterCounters {
   long fixes_received = 0;
   long fixes_without_status_ignored = 0;
   long fixes_nonfinite_skipped = 0;
-  long fixes_default_covariance = 0;  ///< covariance unknown: the parameter was used
+  long fixes_default_covariance = 0;         ///< covariance unknown: the parameter was used
   long gnss_velocities_horizontal_only = 0;  ///< no up component (gnss_velocity_vertical)
   long velocities_nonfinite_skipped = 0;
   long speeds_nonfinite_skipped = 0;
   long poses_invalid_skipped = 0;
-  long pose_clones = 0;                 ///< past poses cloned for relative measurements
-  long pose_clones_late_skipped = 0;    ///< requested for a time the filter had passed
-  long pose_clones_dropped = 0;         ///< beyond max_pose_clones (the oldest)
+  long pose_clones = 0;               ///< past poses cloned for relative measurements
+  long pose_clones_late_skipped = 0;  ///< requested for a time the filter had passed
+  long pose_clones_dropped = 0;       ///< beyond max_pose_clones (the oldest)
   long lidar_motions_fused = 0;
-  long lidar_motions_rejected = 0;      ///< by the chi² gate
-  long lidar_motions_without_clone = 0; ///< a pose of the pair was never cloned (or dropped)
+  long lidar_motions_rejected = 0;       ///< by the chi² gate
+  long lidar_motions_without_clone = 0;  ///< a pose of the pair was never cloned (or dropped)
   long measurements_before_initialization = 0;  ///< pose / speed before alignment: not used
   long measurements_too_old_dropped = 0;
   long updates_accepted = 0;
@@ -53,7 +53,7 @@ struct FilterCounters {
 /** The IMU gaps met so far (steps longer than imu_max_gap_s). */
 struct ImuGapSummary {
   double longest_s = 0.0;
-  Time longest_at_t = 0.0;  ///< the end of the longest gap
+  Time longest_at_t = 0.0;        ///< the end of the longest gap
   Time from_t = 0.0, to_t = 0.0;  ///< the latest gap (its noise is added while integrating it)
 };
 
@@ -224,8 +224,8 @@ class InsGnssCore {
   bool have_imu_ = false;
   ImuSampleInterpolator imu_samples_;  ///< the last three accepted IMU samples (raw, FRD)
   ImuFlatTopDetector imu_flat_tops_;
-  Time last_imu_t_ = 0.0;              ///< stamp of the latest accepted sample
-  ImuRatesFrd current_raw_;            ///< raw rates at state_.t (interpolated)
+  Time last_imu_t_ = 0.0;    ///< stamp of the latest accepted sample
+  ImuRatesFrd current_raw_;  ///< raw rates at state_.t (interpolated)
 
   /** The GNSS position noise scales, one set per fix status: a receiver (or its driver) reports
    *  a nominal error per fix type times the DOP (nmea_navsat_driver: 0.1 m for DGPS, 4 m for

@@ -257,8 +257,8 @@ void InsGnssCore::applyMeasurement(const Pending& p) {
       if (!gnssPositionCovariance(p.fix, cov_ned)) ++counters_.fixes_default_covariance;
       const GeodeticRad fix =
           geodeticRadFromDeg(p.fix.latitude_deg, p.fix.longitude_deg, p.fix.height_m);
-      fuseGnssPosition(gnssPositionMeasurement(at, fix, cov_ned, lever_arm_imu_to_gnss_frd_m_),
-                       p.t, p.fix.status);
+      fuseGnssPosition(gnssPositionMeasurement(at, fix, cov_ned, lever_arm_imu_to_gnss_frd_m_), p.t,
+                       p.fix.status);
       break;
     }
     case Pending::Type::kGnssVelocity: {
@@ -346,12 +346,11 @@ void InsGnssCore::fuseWithNoiseScale(Measurement m, Time t, bool gate_this_kind,
 
 UpdateDecision InsGnssCore::fuse(const Measurement& m, Time t, bool gate_this_kind,
                                  double noise_scale) {
-  return fuseWith(params_.fault_isolation_enabled && gate_this_kind,
-                  [&](bool gated) {
-                    UpdateDecision decision = ekf_.update(m, t, gated, state_);
-                    decision.noise_scale = noise_scale;
-                    return decision;
-                  });
+  return fuseWith(params_.fault_isolation_enabled && gate_this_kind, [&](bool gated) {
+    UpdateDecision decision = ekf_.update(m, t, gated, state_);
+    decision.noise_scale = noise_scale;
+    return decision;
+  });
 }
 
 UpdateDecision InsGnssCore::fuseWith(bool gated,

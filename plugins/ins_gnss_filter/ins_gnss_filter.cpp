@@ -19,8 +19,8 @@ void InsGnssFilter::initialize(const mrpt::containers::yaml& params,
                                const PipelineContext& context) {
   params_ = loadParams<InsGnssFilterParams>(params, name() + ".params");
   if (!params_.rts_solution_name.empty()) params_.filter.store_forward_pass = true;
-  if (const auto from_tf = lookupStaticTransform(context.static_transforms, params_.imu_frame,
-                                                 params_.gnss_frame);
+  if (const auto from_tf =
+          lookupStaticTransform(context.static_transforms, params_.imu_frame, params_.gnss_frame);
       from_tf && !params_.gnss_frame.empty()) {
     const Eigen::Vector3d lever_arm = from_tf->translation();
     params_.filter.lever_arm_imu_to_gnss_m = {lever_arm.x(), lever_arm.y(), lever_arm.z()};
@@ -132,7 +132,8 @@ void InsGnssFilter::onScanMatch(const ScanMatchEvent& e) {
   Eigen::Matrix<double, 6, 6> covariance = e.match.covariance;
   const double min_var_m = std::pow(params_.lidar_pose_min_sigma_m, 2);
   const double min_var_rad = std::pow(params_.lidar_pose_min_sigma_deg * M_PI / 180.0, 2);
-  for (int i = 0; i < 6; ++i) covariance(i, i) = std::max(covariance(i, i), i < 3 ? min_var_m : min_var_rad);
+  for (int i = 0; i < 6; ++i)
+    covariance(i, i) = std::max(covariance(i, i), i < 3 ? min_var_m : min_var_rad);
   core_->fusePose(e.match.t, e.match.body_in_map.translation(),
                   Eigen::Quaterniond(e.match.body_in_map.linear()), covariance);
   ++lidar_poses_fused_;
@@ -168,8 +169,7 @@ void InsGnssFilter::writeDecisions() {
     char line[256];
     std::snprintf(line, sizeof(line), "%.4f,%s,%d,%.4f,%.4f,%d,%s,%.3f,%.3f,%.3f\n", d.t,
                   ins::toString(d.kind), d.dim, d.lambda, d.threshold, d.accepted ? 1 : 0,
-                  ins::toString(d.reason), d.r_inflation, d.noise_scale,
-                  d.covariance_inflation);
+                  ins::toString(d.reason), d.r_inflation, d.noise_scale, d.covariance_inflation);
     *decisions_csv_ << line;
   }
 }
@@ -231,9 +231,10 @@ HealthReport InsGnssFilter::health() const {
     h.reason = "the filter diverged and was re-initialized";
   } else if (gaps.longest_s >= params_.filter.imu_gap_warn_s) {
     h.level = HealthLevel::kWarn;
-    h.reason = mrpt::format("no usable IMU data for %.2f s up to t=%.2f (gap or saturated "
-                            "samples): bridged by interpolation, covariance inflated",
-                            gaps.longest_s, gaps.longest_at_t);
+    h.reason = mrpt::format(
+        "no usable IMU data for %.2f s up to t=%.2f (gap or saturated "
+        "samples): bridged by interpolation, covariance inflated",
+        gaps.longest_s, gaps.longest_at_t);
   }
   return h;
 }

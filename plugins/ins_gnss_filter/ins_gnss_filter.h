@@ -20,9 +20,9 @@ struct InsGnssFilterParams {
   /** Reference CSV whose first epoch is the whole initial state (paper: "reliable reference for
    *  the first epoch"); relative to the pipeline file. "" = align from GNSS. */
   std::string initial_state_from_reference = "";
-  bool fuse_lidar_pose = false;   ///< ScanMatch poses fed back as measurements (beyond the paper)
-  std::string lidar_pose_source = "";  ///< ScanMatchEvent source to fuse ("" = any)
-  double lidar_pose_min_sigma_m = 0.05;  ///< [m] floor of the fused position sigma
+  bool fuse_lidar_pose = false;  ///< ScanMatch poses fed back as measurements (beyond the paper)
+  std::string lidar_pose_source = "";     ///< ScanMatchEvent source to fuse ("" = any)
+  double lidar_pose_min_sigma_m = 0.05;   ///< [m] floor of the fused position sigma
   double lidar_pose_min_sigma_deg = 0.1;  ///< [deg] floor of the fused attitude sigma
   /**
    * LiDAR-aided EKF: the ScanMatchEvents of this source (the FDIE arbitrator's accepted
@@ -36,8 +36,8 @@ struct InsGnssFilterParams {
    *  a new pair): the window no longer holds the earlier scan. */
   double lidar_motion_max_interval_s = 0.5;
   double lidar_motion_covariance_scale = 1.0;  ///< multiplies the registration covariance
-  double lidar_motion_min_sigma_m = 0.005;     ///< [m] added in quadrature to each translation sigma
-  double lidar_motion_min_sigma_deg = 0.02;    ///< [deg] added in quadrature to each rotation sigma
+  double lidar_motion_min_sigma_m = 0.005;   ///< [m] added in quadrature to each translation sigma
+  double lidar_motion_min_sigma_deg = 0.02;  ///< [deg] added in quadrature to each rotation sigma
   bool write_decisions_csv = true;  ///< fault_isolation_<solution>.csv in the output folder
   /** tf frames: a static transform imu_frame <- gnss_frame in the data replaces the filter's
    *  lever_arm_imu_to_gnss_m. */
@@ -108,7 +108,7 @@ class InsGnssFilter : public PluginBase {
   std::unique_ptr<std::ofstream> decisions_csv_;
   Time last_nav_state_t_ = -1e300, last_solution_t_ = -1e300;
   size_t solutions_published_ = 0, lidar_poses_fused_ = 0;
-  std::optional<ScanMatch> lidar_motion_anchor_;  ///< the last accepted registration
+  std::optional<ScanMatch> lidar_motion_anchor_;      ///< the last accepted registration
   std::map<std::string, size_t> lidar_motion_skips_;  ///< by reason
 };
 

@@ -16,7 +16,8 @@ ErrorVector cloneErrorAsState(const Eigen::Ref<const Eigen::VectorXd>& clone_err
 
 /** Rows of the state's pose error [dr, dphi] (6 x N selection). */
 Eigen::Matrix<double, kCloneDim, kStateCount> poseSelection() {
-  Eigen::Matrix<double, kCloneDim, kStateCount> j = Eigen::Matrix<double, kCloneDim, kStateCount>::Zero();
+  Eigen::Matrix<double, kCloneDim, kStateCount> j =
+      Eigen::Matrix<double, kCloneDim, kStateCount>::Zero();
   j.block<3, 3>(0, StateIndex::kPosition).setIdentity();
   j.block<3, 3>(3, StateIndex::kAttitude).setIdentity();
   return j;
@@ -87,7 +88,8 @@ PoseClones::CloneUpdate PoseClones::prepare(const Eigen::MatrixXd& hc,
   return u;
 }
 
-Eigen::MatrixXd PoseClones::applyUpdate(const CloneUpdate& u, const Eigen::LLT<Eigen::MatrixXd>& llt,
+Eigen::MatrixXd PoseClones::applyUpdate(const CloneUpdate& u,
+                                        const Eigen::LLT<Eigen::MatrixXd>& llt,
                                         const Eigen::VectorXd& innovation,
                                         Eigen::VectorXd& state_correction) {
   const Eigen::MatrixXd state_gain = llt.solve(u.h_cross).transpose();  // K_x: N x m

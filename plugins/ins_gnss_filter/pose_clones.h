@@ -70,9 +70,9 @@ class PoseClones {
    * the clones, with S = hc P_cc hc^T + R. Returns false when S is not positive definite.
    */
   struct CloneUpdate {
-    Eigen::MatrixXd s;           ///< innovation covariance
-    Eigen::MatrixXd h_cross;     ///< hc P_cx: m x N
-    Eigen::MatrixXd h_own;       ///< hc P_cc: m x 6n
+    Eigen::MatrixXd s;        ///< innovation covariance
+    Eigen::MatrixXd h_cross;  ///< hc P_cx: m x N
+    Eigen::MatrixXd h_own;    ///< hc P_cc: m x 6n
   };
   CloneUpdate prepare(const Eigen::MatrixXd& hc, const Eigen::MatrixXd& noise) const;
   /** Applies a prepared update with innovation nu: returns x's correction (N); P_xx is the

@@ -1,4 +1,5 @@
-/** @brief IntegrityMonitor plugin: epoch matching, events, CSV (the levels: integrity_evaluator). */
+/** @brief IntegrityMonitor plugin: epoch matching, events, CSV (the levels: integrity_evaluator).
+ */
 #include "integrity_monitor.h"
 
 #include <ins_ndt_fdie/config.h>
@@ -22,9 +23,10 @@ void IntegrityMonitor::initialize(const mrpt::containers::yaml& params,
   sub_history_.assign(evaluator_->specs().size(), {});
   if (params_.write_csv && !context.output_dir.empty()) {
     std::filesystem::create_directories(context.output_dir);
-    csv_ = std::make_unique<integrity::IntegrityCsv>(
-        (std::filesystem::path(context.output_dir) / ("integrity_" + params_.solution_name + ".csv"))
-            .string());
+    csv_ =
+        std::make_unique<integrity::IntegrityCsv>((std::filesystem::path(context.output_dir) /
+                                                   ("integrity_" + params_.solution_name + ".csv"))
+                                                      .string());
   }
 }
 
@@ -62,7 +64,8 @@ void IntegrityMonitor::evaluateReady(bool flush) {
     bool ready = flush || pending_.back().t - t > kSubFilterWait_s;
     if (!ready) {
       ready = true;
-      for (const auto& history : sub_history_) ready = ready && !history.empty() && history.back().t >= t;
+      for (const auto& history : sub_history_)
+        ready = ready && !history.empty() && history.back().t >= t;
     }
     if (!ready) return;
     evaluate(pending_.front());

@@ -23,11 +23,11 @@ AlertLimits alertLimitsByName(const std::string& name);
 const std::vector<std::string>& alertLimitSetNames();
 
 struct IntegrityMonitorParams {
-  std::string solution_name = "ins_gnss_lidar";     ///< the primary solution the levels bound
+  std::string solution_name = "ins_gnss_lidar";         ///< the primary solution the levels bound
   std::string lidar_excluded_solution = "ins_gnss_fi";  ///< sub-filter without LiDAR ("": none)
-  std::string gnss_excluded_solution;               ///< sub-filter without GNSS ("": none)
-  std::string alert_limits = "local_street";        ///< local_street | freeway
-  double integrity_risk_per_epoch = 1e-7;   ///< per axis: error > PL without an alert
+  std::string gnss_excluded_solution;                   ///< sub-filter without GNSS ("": none)
+  std::string alert_limits = "local_street";            ///< local_street | freeway
+  double integrity_risk_per_epoch = 1e-7;               ///< per axis: error > PL without an alert
   double continuity_risk_per_epoch = 1e-5;  ///< per axis: false alerts of the separation tests
   double lidar_fault_prior = 1e-3;  ///< per epoch, a fault the LiDAR aiding hides in the primary
   double gnss_fault_prior = 1e-3;   ///< per epoch, a GNSS fault the filter's gate missed

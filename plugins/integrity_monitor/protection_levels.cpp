@@ -95,9 +95,9 @@ SolutionSeparation::SolutionSeparation(const RiskBudget& budget, std::vector<dou
 ProtectionLevels SolutionSeparation::compute(const PoseEstimate& primary,
                                              const std::vector<PoseEstimate>& sub_filters) const {
   if (sub_filters.size() != k_missed_detection_.size())
-    throw std::invalid_argument("SolutionSeparation::compute: " +
-                                std::to_string(sub_filters.size()) + " sub-filters for " +
-                                std::to_string(k_missed_detection_.size()) + " fault priors");
+    throw std::invalid_argument(
+        "SolutionSeparation::compute: " + std::to_string(sub_filters.size()) + " sub-filters for " +
+        std::to_string(k_missed_detection_.size()) + " fault priors");
   ProtectionLevels out;
   const auto axes = axisDirections(primary.heading_rad);
   for (int q = 0; q < kAxisCount; ++q) {

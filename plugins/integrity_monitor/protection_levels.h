@@ -9,9 +9,9 @@
  * q with unit vector u (lateral, longitudinal = along the primary's heading, vertical, heading):
  *
  *   fault-free:   PL_0 = K_ff sigma_0,            sigma_0^2 = u' P_0 u,  K_ff = Q2(I / (N+1))
- *   fault in j:   PL_j = T_j + K_md,j sigma_j,    sigma_j^2 = u' P_j u,  K_md,j = Q2(I / ((N+1) p_j))
- *   test:         |u'(x_j - x_0)| <= T_j = K_fa sigma_dj,                K_fa = Q2(C / N)
- *   PL = max(PL_0, max_j PL_j)
+ *   fault in j:   PL_j = T_j + K_md,j sigma_j,    sigma_j^2 = u' P_j u,  K_md,j = Q2(I / ((N+1)
+ * p_j)) test:         |u'(x_j - x_0)| <= T_j = K_fa sigma_dj,                K_fa = Q2(C / N) PL =
+ * max(PL_0, max_j PL_j)
  *
  * Q2(p) is the two-sided Gaussian quantile (P(|z| > Q2(p)) = p), I the integrity risk and C the
  * continuity (false alert) risk of one axis and epoch, p_j the prior probability of a fault in
@@ -67,10 +67,10 @@ struct RiskBudget {
 };
 
 struct ProtectionLevels {
-  std::array<double, kAxisCount> level{};           ///< [m, m, m, rad]
+  std::array<double, kAxisCount> level{};             ///< [m, m, m, rad]
   std::array<double, kAxisCount> fault_free_level{};  ///< PL_0
   std::array<bool, kAxisCount> separation_exceeded{};
-  int detecting_sub_filter = -1;  ///< index of the first sub-filter whose test failed
+  int detecting_sub_filter = -1;    ///< index of the first sub-filter whose test failed
   double largest_test_ratio = 0.0;  ///< max_j,q |separation| / T_j (> 1: detected)
   bool faultDetected() const { return detecting_sub_filter >= 0; }
 };

@@ -42,14 +42,12 @@ NdtCovarianceOutcome calibratedNdtCovariance(const Matrix6d& registration_covari
                                              double distance_since_anchor_m,
                                              const NdtCovarianceParams& p) {
   NdtCovarianceOutcome out;
-  const double distance_m = std::isfinite(distance_since_anchor_m)
-                                ? std::max(distance_since_anchor_m, 0.0)
-                                : 0.0;
-  const double position_added = std::pow(p.position_floor_m, 2) +
-                                std::pow(p.position_drift_per_m * distance_m, 2);
-  const double attitude_added =
-      std::pow(p.attitude_floor_deg * kRadPerDeg, 2) +
-      std::pow(p.attitude_drift_deg_per_m * distance_m * kRadPerDeg, 2);
+  const double distance_m =
+      std::isfinite(distance_since_anchor_m) ? std::max(distance_since_anchor_m, 0.0) : 0.0;
+  const double position_added =
+      std::pow(p.position_floor_m, 2) + std::pow(p.position_drift_per_m * distance_m, 2);
+  const double attitude_added = std::pow(p.attitude_floor_deg * kRadPerDeg, 2) +
+                                std::pow(p.attitude_drift_deg_per_m * distance_m * kRadPerDeg, 2);
   out.covariance.setZero();
   out.valid = usable(registration_covariance);
   if (!out.valid) {  // nothing measured: every direction degenerate

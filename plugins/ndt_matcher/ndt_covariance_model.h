@@ -22,14 +22,14 @@ using Matrix6d = Eigen::Matrix<double, 6, 6>;
  * confident wrong value.
  */
 struct NdtCovarianceParams {
-  double registration_scale = 3.0;       ///< std multiplier of the Laplace covariance
-  double position_floor_m = 0.10;        ///< [m] std added in quadrature on every axis
-  double attitude_floor_deg = 0.10;      ///< [deg] as position_floor_m
-  double position_drift_per_m = 0.002;   ///< [m/m] std growth with distance since the anchor
+  double registration_scale = 3.0;           ///< std multiplier of the Laplace covariance
+  double position_floor_m = 0.10;            ///< [m] std added in quadrature on every axis
+  double attitude_floor_deg = 0.10;          ///< [deg] as position_floor_m
+  double position_drift_per_m = 0.002;       ///< [m/m] std growth with distance since the anchor
   double attitude_drift_deg_per_m = 0.0005;  ///< [deg/m] as position_drift_per_m
   double degenerate_position_std_m = 0.05;   ///< [m] scaled registration std above: degenerate
   double degenerate_attitude_std_deg = 0.5;  ///< [deg] as degenerate_position_std_m
-  double degenerate_position_variance_std_m = 5.0;  ///< [m] std of a degenerate direction
+  double degenerate_position_variance_std_m = 5.0;    ///< [m] std of a degenerate direction
   double degenerate_attitude_variance_std_deg = 5.0;  ///< [deg] as the position one
 
   template <class V>

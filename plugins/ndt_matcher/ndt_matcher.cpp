@@ -1,4 +1,5 @@
-/** @brief NdtMatcher plugin adapter: params, events in, scans waiting for priors, outputs, health. */
+/** @brief NdtMatcher plugin adapter: params, events in, scans waiting for priors, outputs, health.
+ */
 #include "ndt_matcher.h"
 
 #include <ins_ndt_fdie/config.h>
@@ -20,24 +21,25 @@ void NdtMatcher::initialize(const mrpt::containers::yaml& params, const Pipeline
       params_.initial_guess == "propagated" ? InitialGuess::kPropagated : InitialGuess::kPrior;
   for (const std::string& problem : {params_.preprocessing.check(), params_.matcher.check()})
     if (!problem.empty()) throw ConfigError(name() + ".params: " + problem);
-  sensor_in_body_ = mountingTransform(params_.lever_arm_body_to_lidar_m,
-                                      params_.boresight_body_to_lidar_rpy_deg);
-  if (const auto from_tf = lookupStaticTransform(context.static_transforms, params_.base_frame,
-                                                 params_.lidar_frame);
+  sensor_in_body_ =
+      mountingTransform(params_.lever_arm_body_to_lidar_m, params_.boresight_body_to_lidar_rpy_deg);
+  if (const auto from_tf =
+          lookupStaticTransform(context.static_transforms, params_.base_frame, params_.lidar_frame);
       from_tf && !params_.lidar_frame.empty()) {
     sensor_in_body_ = *from_tf;
     logFmt(mrpt::system::LVL_INFO, "LiDAR mounting from the data's %s <- %s transform",
            params_.base_frame.c_str(), params_.lidar_frame.c_str());
   }
   if (params_.mapping_fdi && prior_mode_ != PriorMode::kNavState)
-    throw ConfigError(name() + ".params.mapping_fdi: needs prior nav_state (the FDI compares "
+    throw ConfigError(name() +
+                      ".params.mapping_fdi: needs prior nav_state (the FDI compares "
                       "the NDT pose's change with the prior's)");
   fdi_ = fdie::MappingFdi(params_.fdi);
   window_ = std::make_unique<SlidingWindowNdt>(params_.matcher);
   if (params_.write_per_scan_csv && !context.output_dir.empty()) {
     std::filesystem::create_directories(context.output_dir);
-    const auto path = std::filesystem::path(context.output_dir) /
-                      ("ndt_scans_" + params_.solution_name + ".csv");
+    const auto path =
+        std::filesystem::path(context.output_dir) / ("ndt_scans_" + params_.solution_name + ".csv");
     csv_ = std::make_unique<NdtScanCsvWriter>(path.string());
   }
 }
@@ -60,7 +62,6 @@ void NdtMatcher::onNavState(const NavStateEvent& e) {
   prior_pose_covariance_.bottomRightCorner<3, 3>() = e.state.covariance.bottomRightCorner<3, 3>();
   processReadyScans(false);
 }
-
 
 void NdtMatcher::onLidarScan(const LidarScanEvent& e) {
   ++scans_in_;
@@ -148,6 +149,8 @@ HealthReport NdtMatcher::health() const {
   return h;
 }
 
-mrpt::containers::yaml NdtMatcher::defaultParams() const { return paramsToYaml(NdtMatcherParams{}); }
+mrpt::containers::yaml NdtMatcher::defaultParams() const {
+  return paramsToYaml(NdtMatcherParams{});
+}
 
 }  // namespace ins_ndt_fdie

@@ -1,4 +1,5 @@
-/** @brief NdtMatcher plugin: each scan preprocessed and registered to a sliding-window map (paper §2.3). */
+/** @brief NdtMatcher plugin: each scan preprocessed and registered to a sliding-window map (paper
+ * §2.3). */
 #pragma once
 
 #include <ins_ndt_fdie/plugin_base.h>
@@ -31,8 +32,8 @@ struct NdtMatcherParams {
    * averages it out.
    */
   double constant_velocity_baseline_s = 0.5;
-  std::string prior_source = "";       ///< NavStateEvent source to follow ("" = any)
-  std::string selection = "auto";      ///< auto (paper rule) | pure | idm
+  std::string prior_source = "";   ///< NavStateEvent source to follow ("" = any)
+  std::string selection = "auto";  ///< auto (paper rule) | pure | idm
   /**
    * With prior nav_state: prior (the prior itself, as the paper) | propagated (the prior's
    * motion since the last scan applied to that scan's registered pose, see initialGuess).
@@ -47,7 +48,7 @@ struct NdtMatcherParams {
   std::string lidar_frame = "velodyne";
   std::vector<double> lever_arm_body_to_lidar_m = {0.0, 0.0, 1.8};
   std::vector<double> boresight_body_to_lidar_rpy_deg = {0.0, 0.0, 0.0};
-  double max_scan_wait_s = 0.5;        ///< [s] a scan waits at most this for priors past its end
+  double max_scan_wait_s = 0.5;  ///< [s] a scan waits at most this for priors past its end
   /**
    * [m] With prior nav_state the window starts (its first scan enters at the prior) only once
    * the prior's position standard deviation is at most this on every axis, and its attitude's
@@ -60,8 +61,8 @@ struct NdtMatcherParams {
   /** [m] With prior nav_state, a registered pose this far from the prior restarts the window
    *  at the prior (reason far_from_prior): the gross-failure guard of a window that drifted. */
   double restart_deviation_m = 5.0;
-  int max_pending_scans = 20;          ///< more waiting scans: the oldest is dropped (counted)
-  bool write_per_scan_csv = true;      ///< ndt_scans_<solution>.csv in the run's output folder
+  int max_pending_scans = 20;      ///< more waiting scans: the oldest is dropped (counted)
+  bool write_per_scan_csv = true;  ///< ndt_scans_<solution>.csv in the run's output folder
   /**
    * Ground points (selection_rule's ground test) constrain only height, roll and pitch: the
    * beam rings on flat ground, thin lines in the map voxels, otherwise pull each scan back

@@ -132,8 +132,9 @@ Eigen::Isometry3d NdtMatcher::applyMappingFdi(const Eigen::Isometry3d& registere
              r.reason.c_str());
     return registered_body;
   }
-  if (r.corrected()) m->detail += (m->detail.empty() ? "" : "; ") + std::string("fdi: ") +
-                                  r.height.detail + " | " + r.roll.detail;
+  if (r.corrected())
+    m->detail += (m->detail.empty() ? "" : "; ") + std::string("fdi: ") + r.height.detail + " | " +
+                 r.roll.detail;
   return r.corrected_body_in_map;
 }
 
@@ -150,7 +151,8 @@ void NdtMatcher::setPoseCovariance(ScanMatch* m) {
   if (!c.valid && isPowerOfTen(++covariance_invalid_))
     logFmt(mrpt::system::LVL_WARN,
            "scan at %.3f: registration covariance not finite/PD, every direction degenerate "
-           "(%zu so far)", m->t, covariance_invalid_);
+           "(%zu so far)",
+           m->t, covariance_invalid_);
   m->covariance = c.covariance;
 }
 
@@ -163,7 +165,8 @@ Eigen::Isometry3d NdtMatcher::alignOrRestart(const PointCloudXYZ& points,
   }
   m->window_update_ms = window_->waitForUpdate();  // the last scan's update, if still running
   // A propagated guess keeps the prior along the directions the scan leaves unobserved.
-  const bool propagated = prior_mode_ == PriorMode::kNavState && initial_guess_ == InitialGuess::kPropagated;
+  const bool propagated =
+      prior_mode_ == PriorMode::kNavState && initial_guess_ == InitialGuess::kPropagated;
   const Eigen::Isometry3d sensor_pose =
       registerScan(points, sensorInMap(initialGuess(prior_body), sensor_in_body_),
                    propagated ? &sensor_prior : nullptr, m);
@@ -194,7 +197,9 @@ Eigen::Isometry3d NdtMatcher::initialGuess(const Eigen::Isometry3d& prior_body) 
 
 bool NdtMatcher::priorSettled() const {
   if (prior_mode_ != PriorMode::kNavState) return true;
-  const auto within = [](double std, double limit) { return limit <= 0.0 || std < 0.0 || std <= limit; };
+  const auto within = [](double std, double limit) {
+    return limit <= 0.0 || std < 0.0 || std <= limit;
+  };
   return within(prior_position_std_m_, params_.start_max_prior_std_m) &&
          within(prior_attitude_std_deg_, params_.start_max_prior_attitude_std_deg);
 }
@@ -228,8 +233,7 @@ PointCloudXYZ NdtMatcher::vehicleFrame(const PointCloudXYZ& points_sensor) const
 
 Eigen::Isometry3d NdtMatcher::registerScan(const PointCloudXYZ& points,
                                            const Eigen::Isometry3d& sensor_guess,
-                                           const Eigen::Isometry3d* unobserved_from,
-                                           ScanMatch* m) {
+                                           const Eigen::Isometry3d* unobserved_from, ScanMatch* m) {
   const auto start = std::chrono::steady_clock::now();
   bool use_idm = selection_ == Selection::kIdm;
   m->selection_reason = "selection: " + params_.selection;
@@ -243,14 +247,16 @@ Eigen::Isometry3d NdtMatcher::registerScan(const PointCloudXYZ& points,
   const bool sparser_source = source_leaf > leaf;
   std::future<ScanAnalysis> analysis;
   if (selection_ == Selection::kAuto) {
-    analysis = std::async(sparser_source ? std::launch::async : std::launch::deferred,
-                          [&] { return analyzeScan(vehicleFrame(points), params_.selection_rule); });
+    analysis = std::async(sparser_source ? std::launch::async : std::launch::deferred, [&] {
+      return analyzeScan(vehicleFrame(points), params_.selection_rule);
+    });
   }
   std::vector<uint8_t> ground;
   PointCloudXYZ sparser;
   if (sparser_source) {
     sparser = voxelDownsample(points, source_leaf);
-    if (params_.ground_height_only) ground = groundMask(vehicleFrame(sparser), params_.selection_rule);
+    if (params_.ground_height_only)
+      ground = groundMask(vehicleFrame(sparser), params_.selection_rule);
   }
   if (analysis.valid()) {
     ScanAnalysis a = analysis.get();
@@ -263,7 +269,8 @@ Eigen::Isometry3d NdtMatcher::registerScan(const PointCloudXYZ& points,
     ground = groundMask(vehicleFrame(points), params_.selection_rule);
   }
   const PointCloudXYZ* source = sparser_source ? &sparser : &points;
-  const double ground_leaf = std::max(params_.preprocessing.source_ground_voxel_leaf_m, source_leaf);
+  const double ground_leaf =
+      std::max(params_.preprocessing.source_ground_voxel_leaf_m, source_leaf);
   PointCloudXYZ thinned;
   if (!ground.empty() && ground_leaf > source_leaf) {
     thinned = filterByClass(*source, ground_leaf, &ground);

@@ -120,8 +120,8 @@ void NdtVoxelMap::coarsenContribution(const ScanContribution& fine, double fine_
     for (int axis = 0; axis < 3; ++axis) sums.sum[axis] += f.sum[axis] + f.count * o[axis];
     for (int p = 0; p < 6; ++p) {
       const int i = kSumPairs[p][0], j = kSumPairs[p][1];
-      sums.sum_squares[p] += f.sum_squares[p] + o[i] * f.sum[j] + o[j] * f.sum[i] +
-                             f.count * o[i] * o[j];
+      sums.sum_squares[p] +=
+          f.sum_squares[p] + o[i] * f.sum[j] + o[j] * f.sum[i] + f.count * o[i] * o[j];
     }
   }
 }

@@ -293,8 +293,7 @@ bool P2dNdt::newtonIteration(const NdtVoxelMap& map, const Eigen::Isometry3d& gu
   // (only the points that changed voxels are summed again) instead of costing a search
   // evaluation and a fresh evaluation at the same pose.
   const Eigen::Isometry3d full_step_pose = applyIncrement(out->pose, step, out->center);
-  const NdtDerivatives at_full_step =
-      evaluateWithKeptNeighbours(full_step_pose, out->center, true);
+  const NdtDerivatives at_full_step = evaluateWithKeptNeighbours(full_step_pose, out->center, true);
   MoreThuenteParams line_params;
   const LineSample at_zero{0.0, -out->at_pose.score, -out->at_pose.gradient.dot(step)};
   const LineSample at_one{1.0, -at_full_step.score, -at_full_step.gradient.dot(step)};
@@ -370,8 +369,8 @@ void P2dNdt::takeUnobservedFrom(const Eigen::Isometry3d& anchor, const Matrix6d&
   to_anchor.head<3>() = anchor.translation() - center;
   const Eigen::AngleAxisd turn(anchor.linear() * result->pose.linear().transpose());
   to_anchor.tail<3>() = turn.angle() * turn.axis();
-  const Vector6d along_unobserved = scale.asDiagonal() * projector_scaled *
-                                    scale.cwiseInverse().asDiagonal() * to_anchor;
+  const Vector6d along_unobserved =
+      scale.asDiagonal() * projector_scaled * scale.cwiseInverse().asDiagonal() * to_anchor;
   result->pose = applyIncrement(result->pose, along_unobserved, center);
   result->unobserved_directions = unobserved;
 }

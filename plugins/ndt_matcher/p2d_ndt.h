@@ -247,12 +247,11 @@ class P2dNdt {
   NewtonOutcome runNewton(const NdtVoxelMap& map, const Eigen::Isometry3d& guess);
   /** One Newton step with its line search; false (reason set) when the run ends. Converged
    *  below epsilon_scale times the epsilons. */
-  bool newtonIteration(const NdtVoxelMap& map, const Eigen::Isometry3d& guess,
-                       double epsilon_scale, NewtonOutcome* out);
+  bool newtonIteration(const NdtVoxelMap& map, const Eigen::Isometry3d& guess, double epsilon_scale,
+                       NewtonOutcome* out);
   /** The sparse start (P2dNdtParams::subset_stride): Newton on the point subset from the
    *  guess; true if it converged (out->pose is then its result). points_ is restored. */
-  bool approachOnSubset(const NdtVoxelMap& map, const Eigen::Isometry3d& guess,
-                        NewtonOutcome* out);
+  bool approachOnSubset(const NdtVoxelMap& map, const Eigen::Isometry3d& guess, NewtonOutcome* out);
   /** Moré–Thuente along `step` with the kept neighbours, whose full step is already
    *  evaluated (`at_full_step`); <= 0 if nothing decreases. */
   double searchStepLength(const NewtonOutcome& out, const Vector6d& step,
@@ -269,14 +268,14 @@ class P2dNdt {
 
   P2dNdtParams params_;
   NeighbourMode mode_;
-  std::shared_ptr<ChunkPool> pool_;  // num_threads - 1 helpers (null: one thread); copies share
-  PointCloudXYZ points_;               // finite source points
-  double rms_range_m_ = 1.0;           // of points_: the rotation scale of the Newton system
-  std::vector<uint8_t> height_only_;   // per point of points_ (empty: none)
-  PointCloudXYZ grouped_;              // scratch of groupSourceByVoxel and approachOnSubset
+  std::shared_ptr<ChunkPool> pool_;   // num_threads - 1 helpers (null: one thread); copies share
+  PointCloudXYZ points_;              // finite source points
+  double rms_range_m_ = 1.0;          // of points_: the rotation scale of the Newton system
+  std::vector<uint8_t> height_only_;  // per point of points_ (empty: none)
+  PointCloudXYZ grouped_;             // scratch of groupSourceByVoxel and approachOnSubset
   std::vector<uint8_t> grouped_flags_;
   VoxelHashIndex group_index_;
-  detail::NdtNeighbourCache cache_;            // reset by align(): the map may have changed
+  detail::NdtNeighbourCache cache_;     // reset by align(): the map may have changed
   std::vector<int32_t> list_of_point_;  // per point: its neighbour list at the last look-up
   std::vector<int32_t> previous_list_of_point_;  // scratch of reassociateKeptNeighbours
   NdtScoreConstants kept_constants_;

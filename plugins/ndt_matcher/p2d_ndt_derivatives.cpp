@@ -132,7 +132,8 @@ inline void addPoint(const Eigen::Vector3d& y, const Eigen::Vector3d& r,
   }
   sums->gradient.head<3>() += s;
   sums->gradient.tail<3>() += r.cross(s);
-  if (with_hessian) addPointHessian(r, m, gauss_newton ? Eigen::Vector3d::Zero() : s, &sums->hessian);
+  if (with_hessian)
+    addPointHessian(r, m, gauss_newton ? Eigen::Vector3d::Zero() : s, &sums->hessian);
 }
 
 }  // namespace
@@ -175,7 +176,7 @@ bool detail::NdtNeighbourCache::isFor(const NdtVoxelMap& m, NeighbourMode for_mo
 }
 
 void detail::NdtNeighbourCache::lookUp(const PointCloudXYZ& points, const Eigen::Isometry3d& pose,
-                               std::vector<int32_t>* list_of_point) {
+                                       std::vector<int32_t>* list_of_point) {
   list_of_point->assign(points.size(), -1);
   const Eigen::Matrix3d rotation = pose.linear();
   const Eigen::Vector3d translation = pose.translation();
@@ -276,9 +277,13 @@ NdtDerivatives P2dNdt::evaluate(const NdtVoxelMap& map, const Eigen::Isometry3d&
   cache.reset(&map, mode_);
   std::vector<int32_t> list_of_point;
   cache.lookUp(points_, pose, &list_of_point);
-  const SumInputs in{&points_, &height_only_, &cache, &list_of_point,
+  const SumInputs in{&points_,
+                     &height_only_,
+                     &cache,
+                     &list_of_point,
                      NdtScoreConstants::make(params_.outlier_ratio, map.resolution()),
-                     pool_.get(), params_.hessian == "gauss_newton"};
+                     pool_.get(),
+                     params_.hessian == "gauss_newton"};
   return sumDerivatives(in, pose, center, with_hessian);
 }
 
@@ -294,8 +299,13 @@ NdtDerivatives P2dNdt::evaluateAndKeepNeighbours(const NdtVoxelMap& map,
 NdtDerivatives P2dNdt::evaluateWithKeptNeighbours(const Eigen::Isometry3d& pose,
                                                   const Eigen::Vector3d& center,
                                                   bool with_hessian) const {
-  const SumInputs in{&points_, &height_only_, &cache_, &list_of_point_, kept_constants_,
-                     pool_.get(), params_.hessian == "gauss_newton"};
+  const SumInputs in{&points_,
+                     &height_only_,
+                     &cache_,
+                     &list_of_point_,
+                     kept_constants_,
+                     pool_.get(),
+                     params_.hessian == "gauss_newton"};
   return sumDerivatives(in, pose, center, with_hessian);
 }
 
@@ -304,8 +314,13 @@ NdtDerivatives P2dNdt::reassociateKeptNeighbours(const Eigen::Isometry3d& pose,
                                                  const NdtDerivatives& with_kept) {
   previous_list_of_point_.swap(list_of_point_);
   cache_.lookUp(points_, pose, &list_of_point_);
-  const SumInputs in{&points_, &height_only_, &cache_, &list_of_point_, kept_constants_,
-                     pool_.get(), params_.hessian == "gauss_newton"};
+  const SumInputs in{&points_,
+                     &height_only_,
+                     &cache_,
+                     &list_of_point_,
+                     kept_constants_,
+                     pool_.get(),
+                     params_.hessian == "gauss_newton"};
   size_t changed = 0;
   for (size_t i = 0; i < points_.size(); ++i)
     changed += previous_list_of_point_[i] != list_of_point_[i];
@@ -328,7 +343,8 @@ NdtDerivatives P2dNdt::reassociateKeptNeighbours(const Eigen::Isometry3d& pose,
   result.hessian += Matrix6d(change_upper.selfadjointView<Eigen::Upper>());
   result.best_likelihood_sum += added.best_likelihood_sum - removed.best_likelihood_sum;
   result.matched_points += added.matched_points - removed.matched_points;
-  result.full_best_likelihood_sum += added.full_best_likelihood_sum - removed.full_best_likelihood_sum;
+  result.full_best_likelihood_sum +=
+      added.full_best_likelihood_sum - removed.full_best_likelihood_sum;
   result.full_matched_points += added.full_matched_points - removed.full_matched_points;
   return result;
 }

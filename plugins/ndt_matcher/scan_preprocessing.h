@@ -1,4 +1,5 @@
-/** @brief Scan preprocessing steps (paper §2.3.1): deskew, ROI extraction, voxel filter, georeferencing. */
+/** @brief Scan preprocessing steps (paper §2.3.1): deskew, ROI extraction, voxel filter,
+ * georeferencing. */
 #pragma once
 
 #include <ins_ndt_fdie/types.h>
@@ -14,14 +15,14 @@ namespace ins_ndt_fdie {
 
 struct ScanPreprocessingParams {
   bool deskew = true;
-  double min_range_m = 1.5;    ///< closer returns hit the vehicle or its sensors
-  double max_range_m = 80.0;   ///< farther returns are sparse and often refracted
+  double min_range_m = 1.5;   ///< closer returns hit the vehicle or its sensors
+  double max_range_m = 80.0;  ///< farther returns are sparse and often refracted
   /** The vehicle's own body, as a box in the sensor frame [m]; points inside are removed. */
   std::vector<double> body_box_min_m = {-2.5, -1.1, -2.5};
   std::vector<double> body_box_max_m = {2.5, 1.1, 0.3};
-  double min_z_m = -5.0;       ///< [m] height band in the sensor frame
+  double min_z_m = -5.0;  ///< [m] height band in the sensor frame
   double max_z_m = 30.0;
-  double voxel_leaf_m = 0.3;   ///< [m] 0 = no voxel filter
+  double voxel_leaf_m = 0.3;  ///< [m] 0 = no voxel filter
   /**
    * [m] Registration uses the scan filtered again at this leaf (the map keeps voxel_leaf_m
    * points: more per voxel, better Gaussians); <= voxel_leaf_m: the same points. A sparser
@@ -56,9 +57,9 @@ struct ScanPreprocessingParams {
 using SensorPoseAt = std::function<std::optional<Eigen::Isometry3d>(Time t)>;
 
 struct DeskewOutcome {
-  PointCloudXYZ points;          ///< in the sensor frame at `reference_time`
-  bool deskewed = false;         ///< false: no per-point time or no motion: points unchanged
-  std::string reason;            ///< why not deskewed
+  PointCloudXYZ points;   ///< in the sensor frame at `reference_time`
+  bool deskewed = false;  ///< false: no per-point time or no motion: points unchanged
+  std::string reason;     ///< why not deskewed
 };
 
 /**

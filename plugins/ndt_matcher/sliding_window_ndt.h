@@ -79,8 +79,8 @@ class SlidingWindowNdt {
   NdtResult alignIdm(const PointCloudXYZ& source_sensor, const Eigen::Isometry3d& guess,
                      const std::vector<uint8_t>& height_only = {},
                      const Eigen::Isometry3d* unobserved_from = nullptr);
-  NdtResult align(const PointCloudXYZ& source_sensor, const Eigen::Isometry3d& guess,
-                  bool use_idm, const std::vector<uint8_t>& height_only = {},
+  NdtResult align(const PointCloudXYZ& source_sensor, const Eigen::Isometry3d& guess, bool use_idm,
+                  const std::vector<uint8_t>& height_only = {},
                   const Eigen::Isometry3d* unobserved_from = nullptr) {
     return use_idm ? alignIdm(source_sensor, guess, height_only, unobserved_from)
                    : alignPure(source_sensor, guess, height_only, unobserved_from);
@@ -110,10 +110,10 @@ class SlidingWindowNdt {
   SlidingWindowNdtParams params_;
   std::vector<Eigen::Vector3d> shifts_;    // of shifted_maps_, map frame
   std::vector<NdtVoxelMap> shifted_maps_;  // the finest level's map points + shifts_
-  std::vector<NdtVoxelMap> maps_;  // coarse -> fine
-  std::vector<P2dNdt> matchers_;   // one per level (level-scaled epsilons)
-  size_t scan_count_ = 0;          // as maps_.back().scanCount() once updates are done
-  mutable std::future<void> pending_;  // a background addScan
+  std::vector<NdtVoxelMap> maps_;          // coarse -> fine
+  std::vector<P2dNdt> matchers_;           // one per level (level-scaled epsilons)
+  size_t scan_count_ = 0;                  // as maps_.back().scanCount() once updates are done
+  mutable std::future<void> pending_;      // a background addScan
 };
 
 }  // namespace ins_ndt_fdie

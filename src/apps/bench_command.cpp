@@ -14,12 +14,14 @@ const char* kBenchUsage =
     "  runs the benchmark program ins_ndt_fdie_bench_NAME installed beside this program, e.g.\n"
     "    bench ndt --target T.pcd --source S.pcd [--reference R.txt] --json OUT.json\n"
     "    bench ndt_sim [--scenario S.yaml] [--duration S] [--out DIR] --json OUT.json\n"
-    "    bench fdie [--scenario S.yaml ...] [--seeds own,1-10] [--pipeline P.yaml ...] [--duration S]\n"
+    "    bench fdie [--scenario S.yaml ...] [--seeds own,1-10] [--pipeline P.yaml ...] [--duration "
+    "S]\n"
     "               [--md OUT.md] [--json OUT.json]\n"
     "    bench ins_throughput | ins_consistency [RUNS] [GRADE]\n"
     "    bench ins_outage PIPELINE.yaml BAG REFERENCE [OUT.json]\n"
     "    bench ins_urbannav --data DIR --pipeline P.yaml [--initial-state-from-reference] ...\n"
-    "    bench sim [SCENARIO] [--azimuth-step DEG (0.2; 0: the scenario's)] [--stride N] [--json F]\n"
+    "    bench sim [SCENARIO] [--azimuth-step DEG (0.2; 0: the scenario's)] [--stride N] [--json "
+    "F]\n"
     "    bench faults [--scenario S.yaml] [--pipelines A.yaml,B.yaml] [--faults F;G] [--md F]\n"
     "  benchmarks print Markdown tables and write JSON (see bench/results/)\n";
 }  // namespace
@@ -33,7 +35,8 @@ int benchCommand(const std::vector<std::string>& args) {
   const std::filesystem::path program = self.parent_path() / ("ins_ndt_fdie_bench_" + args[0]);
   if (!std::filesystem::exists(program)) {
     std::cerr << "ins_ndt_fdie bench: no benchmark '" << args[0] << "' (" << program.string()
-              << " does not exist)\n" << kBenchUsage;
+              << " does not exist)\n"
+              << kBenchUsage;
     return 2;
   }
   std::vector<std::string> argv_strings = {program.string()};

@@ -1,4 +1,5 @@
-/** @brief Minimal argument parsing for the ins_ndt_fdie subcommands (--key value, repeatable keys). */
+/** @brief Minimal argument parsing for the ins_ndt_fdie subcommands (--key value, repeatable keys).
+ */
 #pragma once
 
 #include <functional>

@@ -128,8 +128,8 @@ EvaluationReport evaluateAll(const EvalArguments& a) {
   std::vector<NamedTrajectory> estimates;
   for (const EstimateFile& file : a.estimates) {
     if (isTumFile(file.path) && !datum) datum = tumDatum(a, reference);
-    const Trajectory estimate = isTumFile(file.path) ? readTrajectoryTum(file.path, *datum)
-                                                     : readTrajectoryCsv(file.path);
+    const Trajectory estimate =
+        isTumFile(file.path) ? readTrajectoryTum(file.path, *datum) : readTrajectoryCsv(file.path);
     if (estimate.empty()) throw std::runtime_error(file.path + ": no epochs");
     report.solutions.push_back(evaluateSolution(file.name, reference, estimate, a.options));
     estimates.push_back({file.name, estimate});

@@ -15,7 +15,8 @@ std::string injectUsage() {
        "  keys: topic (default per kind), start [s after the first message, 5],\n"
        "        duration [s, per kind], magnitude (per kind); several --fault compose\n"
        "  kinds:\n";
-  for (const auto& [kind, description] : faultKinds()) s << "    " << kind << ": " << description << "\n";
+  for (const auto& [kind, description] : faultKinds())
+    s << "    " << kind << ": " << description << "\n";
   return s.str();
 }
 

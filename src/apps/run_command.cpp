@@ -1,4 +1,5 @@
-/** @brief `ins_ndt_fdie run`: a pipeline over a bag, rawlog or scenario; trajectories and a report. */
+/** @brief `ins_ndt_fdie run`: a pipeline over a bag, rawlog or scenario; trajectories and a report.
+ */
 #include "command_line.h"
 
 #include <sim_source.h>
@@ -24,7 +25,8 @@ namespace {
 namespace fs = std::filesystem;
 
 const char* kRunUsage =
-    "usage: ins_ndt_fdie run --pipeline P.yaml (--bag B.bag | --rawlog R.rawlog | --scenario S.yaml)\n"
+    "usage: ins_ndt_fdie run --pipeline P.yaml (--bag B.bag | --rawlog R.rawlog | --scenario "
+    "S.yaml)\n"
     "                        [--reference R.csv] [--topic ROLE=/topic ...] --out DIR [--quiet]\n"
     "  with --rawlog, --topic ROLE=SENSOR_LABEL keeps only the named sensors (all by default)\n"
     "  with --scenario, the simulator is the live source (only the pipeline's topics are\n"
@@ -60,7 +62,8 @@ class ProgressPrinter {
 void applyTopicOverrides(const std::vector<std::string>& overrides, TopicMap& topics) {
   for (const auto& o : overrides) {
     const size_t eq = o.find('=');
-    if (eq == std::string::npos) throw UsageError("run: --topic needs ROLE=/topic, got '" + o + "'");
+    if (eq == std::string::npos)
+      throw UsageError("run: --topic needs ROLE=/topic, got '" + o + "'");
     const std::string role = o.substr(0, eq);
     const auto& roles = TopicMap::knownRoles();
     if (std::find(roles.begin(), roles.end(), role) == roles.end())
@@ -196,7 +199,8 @@ int runPipeline(const CommandLine& cl) {
     EvaluationReport report;
     report.title = config.name;
     report.reference_path = reference_path;
-    report.baseline = config.baseline_solution.empty() ? written.front().first : config.baseline_solution;
+    report.baseline =
+        config.baseline_solution.empty() ? written.front().first : config.baseline_solution;
     std::vector<NamedTrajectory> estimates;
     for (const auto& [name, trajectory] : written) {
       report.solutions.push_back(evaluateSolution(name, reference, trajectory));
@@ -221,7 +225,10 @@ int runPipeline(const CommandLine& cl) {
 
 int runCommand(const std::vector<std::string>& args) {
   CommandLine cl("run", kRunUsage);
-  cl.option("pipeline", true).option("bag", false).option("rawlog", false).option("scenario", false);
+  cl.option("pipeline", true)
+      .option("bag", false)
+      .option("rawlog", false)
+      .option("scenario", false);
   cl.option("reference", false).option("topic", false, true).option("out", true).flag("quiet");
   return runSubcommand("run", kRunUsage, args, [&]() {
     cl.parse(args);

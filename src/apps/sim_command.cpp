@@ -1,4 +1,5 @@
-/** @brief `ins_ndt_fdie sim`: a scenario to drive.bag, reference/segments CSV and world PCD/OctoMap. */
+/** @brief `ins_ndt_fdie sim`: a scenario to drive.bag, reference/segments CSV and world
+ * PCD/OctoMap. */
 #include "command_line.h"
 
 #include <bag_writer.h>
@@ -29,7 +30,7 @@ const char* kSimUsage =
     "  the bag holds the faulty fixes, reference.csv the truth)\n";
 
 constexpr double kReferenceRate_hz = 100.0;
-constexpr double kWorldPointSpacing_m = 0.25;  // below the OctoMap cell: closed surfaces
+constexpr double kWorldPointSpacing_m = 0.25;           // below the OctoMap cell: closed surfaces
 constexpr double kWorldMaxDistanceFromRoute_m = 100.0;  // the VLP-16's max range
 constexpr double kOctomapResolution_m = 0.4;
 
@@ -96,13 +97,11 @@ std::string summaryText(const sim::SimSource& source, const fs::path& out,
     << " s simulated in " << summary.generation_s << " s wall, " << summary.generation_cpu_s
     << " s CPU (" << duration_s / std::max(summary.generation_s, 1e-9) << "x / "
     << duration_s / std::max(summary.generation_cpu_s, 1e-9) << "x real time)\n"
-    << "  lidar: " << source.sweepsEmitted() << " sweeps, " << source.pointsEmitted()
-    << " points\n"
+    << "  lidar: " << source.sweepsEmitted() << " sweeps, " << source.pointsEmitted() << " points\n"
     << "  gnss: " << gnss.epochs << " epochs, " << gnss.fixes << " fixes, " << gnss.outages
     << " outages, " << gnss.nlos << " NLOS"
     << (gnss.replayed ? ", " + std::to_string(gnss.replayed) + " from the recorded series" : "")
-    << (gnss.faulted ? ", " + std::to_string(gnss.faulted) + " inside injected faults" : "")
-    << "\n"
+    << (gnss.faulted ? ", " + std::to_string(gnss.faulted) + " inside injected faults" : "") << "\n"
     << "  bag: " << (out / "drive.bag").string() << " (" << summary.messages << " messages, "
     << fs::file_size(out / "drive.bag") / 1e6 << " MB)\n"
     << "  world: " << summary.world_points << " points (world.pcd, world.bt)\n";

@@ -79,8 +79,7 @@ ParamLoader::ParamLoader(const yaml& node, std::string context)
 
 void ParamLoader::fail(const std::string& key, const std::string& expected,
                        const std::string& got) const {
-  throw ConfigError(context_ + ": key '" + key + "': expected " + expected + ", got '" + got +
-                    "'");
+  throw ConfigError(context_ + ": key '" + key + "': expected " + expected + ", got '" + got + "'");
 }
 
 bool ParamLoader::fetch(const std::string& key, std::string& scalar_text) {

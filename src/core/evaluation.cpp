@@ -125,9 +125,8 @@ std::runtime_error nothingEvaluatedError(const std::string& name, const Trajecto
   const bool overlaps = std::any_of(estimate.begin(), estimate.end(), [&](const auto& r) {
     return r.time_s >= first_ref && r.time_s <= last_ref;
   });
-  const std::string spans =
-      "estimate '" + name + "' " + formatSpan(estimate) + " does not overlap the reference " +
-      formatSpan(reference);
+  const std::string spans = "estimate '" + name + "' " + formatSpan(estimate) +
+                            " does not overlap the reference " + formatSpan(reference);
   if (!overlaps) return std::runtime_error(spans);
   char detail[240];
   if (result.evaluated_at == EvaluationEpochs::kReference) {
@@ -155,13 +154,20 @@ const char* toString(ErrorComponent c) {
 
 double componentOf(const EpochError& e, ErrorComponent c) {
   switch (c) {
-    case ErrorComponent::kEast: return e.east_m;
-    case ErrorComponent::kNorth: return e.north_m;
-    case ErrorComponent::kUp: return e.up_m;
-    case ErrorComponent::kAlong: return e.along_m;
-    case ErrorComponent::kCross: return e.cross_m;
-    case ErrorComponent::k2D: return e.horizontal_m;
-    case ErrorComponent::k3D: return e.spatial_m;
+    case ErrorComponent::kEast:
+      return e.east_m;
+    case ErrorComponent::kNorth:
+      return e.north_m;
+    case ErrorComponent::kUp:
+      return e.up_m;
+    case ErrorComponent::kAlong:
+      return e.along_m;
+    case ErrorComponent::kCross:
+      return e.cross_m;
+    case ErrorComponent::k2D:
+      return e.horizontal_m;
+    case ErrorComponent::k3D:
+      return e.spatial_m;
   }
   return kNaN;
 }
@@ -169,9 +175,9 @@ double componentOf(const EpochError& e, ErrorComponent c) {
 bool interpolateTrajectory(const Trajectory& reference, double time_s, double max_gap_s,
                            TrajectoryRecord& out) {
   if (reference.empty() || !std::isfinite(time_s)) return false;
-  const auto after = std::lower_bound(
-      reference.begin(), reference.end(), time_s,
-      [](const TrajectoryRecord& record, double t) { return record.time_s < t; });
+  const auto after =
+      std::lower_bound(reference.begin(), reference.end(), time_s,
+                       [](const TrajectoryRecord& record, double t) { return record.time_s < t; });
   if (after == reference.end()) return false;  // later than the last epoch
   if (after->time_s == time_s) {               // exact hit, including either end
     out = *after;
@@ -201,9 +207,12 @@ double medianEpochInterval(const Trajectory& trajectory) {
 
 const char* toString(EvaluationEpochs epochs) {
   switch (epochs) {
-    case EvaluationEpochs::kAuto: return "auto";
-    case EvaluationEpochs::kEstimate: return "estimate";
-    case EvaluationEpochs::kReference: return "reference";
+    case EvaluationEpochs::kAuto:
+      return "auto";
+    case EvaluationEpochs::kEstimate:
+      return "estimate";
+    case EvaluationEpochs::kReference:
+      return "reference";
   }
   return "?";
 }
@@ -253,10 +262,9 @@ void evaluateAtReferenceEpochs(const Trajectory& reference, const Trajectory& es
       ++result.invalid_estimate;
     }
   }
-  std::stable_sort(valid_estimate.begin(), valid_estimate.end(),
-                   [](const TrajectoryRecord& a, const TrajectoryRecord& b) {
-                     return a.time_s < b.time_s;
-                   });
+  std::stable_sort(
+      valid_estimate.begin(), valid_estimate.end(),
+      [](const TrajectoryRecord& a, const TrajectoryRecord& b) { return a.time_s < b.time_s; });
   const double max_gap_s = options.max_estimate_gap_s > 0.0
                                ? options.max_estimate_gap_s
                                : 2.5 * medianEpochInterval(valid_estimate);

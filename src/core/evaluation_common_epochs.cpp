@@ -48,8 +48,7 @@ std::string tableRow(const SolutionEvaluation& s, const std::string& tail) {
   return row;
 }
 
-const char* const kTableHeader =
-    "| solution | E | N | U | 2D | 3D | max U | max 2D |";
+const char* const kTableHeader = "| solution | E | N | U | 2D | 3D | max U | max 2D |";
 
 }  // namespace
 
@@ -62,8 +61,8 @@ CommonEpochEvaluation evaluateOnCommonEpochs(const Trajectory& reference,
   at_reference.epochs = EvaluationEpochs::kReference;
   std::set<double> shared;
   for (size_t i = 0; i < estimates.size(); ++i) {
-    result.available.push_back(evaluateSolution(estimates[i].name, reference,
-                                                estimates[i].trajectory, at_reference));
+    result.available.push_back(
+        evaluateSolution(estimates[i].name, reference, estimates[i].trajectory, at_reference));
     std::set<double> times;
     for (const EpochError& e : result.available.back().epochs) times.insert(e.time_s);
     if (i == 0) {
@@ -78,7 +77,8 @@ CommonEpochEvaluation evaluateOnCommonEpochs(const Trajectory& reference,
   if (!estimates.empty() && shared.empty())
     throw std::runtime_error("common-epoch evaluation: the solutions share no reference epoch");
   result.common_epochs = shared.size();
-  for (const SolutionEvaluation& s : result.available) result.common.push_back(restrictedTo(s, shared));
+  for (const SolutionEvaluation& s : result.available)
+    result.common.push_back(restrictedTo(s, shared));
   return result;
 }
 
@@ -113,10 +113,10 @@ std::string commonEpochsJson(const CommonEpochEvaluation& common) {
   for (size_t i = 0; i < common.common.size(); ++i) {
     const SolutionEvaluation& c = common.common[i];
     const SolutionEvaluation& a = common.available[i];
-    json << (i == 0 ? "" : ", ") << "\"" << c.name << "\": {\"available_epochs\": "
-         << a.epochs.size();
-    for (const auto& [label, s] : {std::pair<const char*, const SolutionEvaluation*>{"common", &c},
-                                   {"available", &a}}) {
+    json << (i == 0 ? "" : ", ") << "\"" << c.name
+         << "\": {\"available_epochs\": " << a.epochs.size();
+    for (const auto& [label, s] :
+         {std::pair<const char*, const SolutionEvaluation*>{"common", &c}, {"available", &a}}) {
       json << ", \"" << label << "\": {";
       for (size_t k = 0; k < kErrorComponentCount; ++k) {
         const ErrorStatistics& st = s->stats[k];

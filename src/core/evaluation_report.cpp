@@ -46,13 +46,27 @@ std::string jsonString(const std::string& text) {
   std::string out = "\"";
   for (const unsigned char c : text) {
     switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\b': out += "\\b"; break;
-      case '\f': out += "\\f"; break;
-      case '\n': out += "\\n"; break;
-      case '\r': out += "\\r"; break;
-      case '\t': out += "\\t"; break;
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\b':
+        out += "\\b";
+        break;
+      case '\f':
+        out += "\\f";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
       default:
         if (c < 0x20) {
           char escaped[8];
@@ -88,9 +102,9 @@ void requireConsistent(const EvaluationReport& report) {
       throw std::invalid_argument("evaluation report: solution name '" + s.name +
                                   "' appears twice");
     if (!file_names.insert(errorsCsvFileName(s.name)).second)
-      throw std::invalid_argument("evaluation report: solution '" + s.name +
-                                  "' maps to the same file name as another: " +
-                                  errorsCsvFileName(s.name));
+      throw std::invalid_argument(
+          "evaluation report: solution '" + s.name +
+          "' maps to the same file name as another: " + errorsCsvFileName(s.name));
   }
   if (!report.baseline.empty() && !findSolution(report, report.baseline)) {
     std::string known;
@@ -148,11 +162,11 @@ void appendImprovementTable(std::ostringstream& md, const EvaluationReport& repo
     md << "| " << markdownCell(s.name) << " | "
        << formatFixed(s.stat(ErrorComponent::k2D).rmse, kMarkdownDecimals) << " | "
        << formatFixed(s.stat(ErrorComponent::k3D).rmse, kMarkdownDecimals) << " | "
-       << (is_baseline ? "-" : formatPercent(improvementOverBaseline(report, s,
-                                                                     ErrorComponent::k2D)))
+       << (is_baseline ? "-"
+                       : formatPercent(improvementOverBaseline(report, s, ErrorComponent::k2D)))
        << " | "
-       << (is_baseline ? "-" : formatPercent(improvementOverBaseline(report, s,
-                                                                     ErrorComponent::k3D)))
+       << (is_baseline ? "-"
+                       : formatPercent(improvementOverBaseline(report, s, ErrorComponent::k3D)))
        << " |\n";
   }
   md << "\nImprovement = (baseline RMSE - solution RMSE) / baseline RMSE.\n";
@@ -162,12 +176,11 @@ void appendJsonStatistics(std::ostringstream& json, const SolutionEvaluation& s)
   json << "      \"stats\": {\n";
   for (size_t i = 0; i < kErrorComponentCount; ++i) {
     const ErrorStatistics& st = s.stats[i];
-    json << "        " << jsonString(toString(kAllComponents[i])) << ": {\"min\": "
-         << jsonNumber(st.min) << ", \"max\": " << jsonNumber(st.max)
+    json << "        " << jsonString(toString(kAllComponents[i]))
+         << ": {\"min\": " << jsonNumber(st.min) << ", \"max\": " << jsonNumber(st.max)
          << ", \"mean\": " << jsonNumber(st.mean) << ", \"std\": " << jsonNumber(st.std)
          << ", \"rmse\": " << jsonNumber(st.rmse) << ", \"bias\": " << jsonNumber(st.bias)
-         << ", \"count\": " << st.count << "}" << (i + 1 < kErrorComponentCount ? "," : "")
-         << "\n";
+         << ", \"count\": " << st.count << "}" << (i + 1 < kErrorComponentCount ? "," : "") << "\n";
   }
   json << "      },\n";
 }
@@ -189,8 +202,8 @@ std::string errorsCsv(const SolutionEvaluation& s) {
   std::string csv = "time_s,east_m,north_m,up_m,along_m,cross_m,horizontal_m,spatial_m\n";
   for (const EpochError& e : s.epochs) {
     std::string line;
-    for (const double value : {e.time_s, e.east_m, e.north_m, e.up_m, e.along_m, e.cross_m,
-                               e.horizontal_m, e.spatial_m})
+    for (const double value :
+         {e.time_s, e.east_m, e.north_m, e.up_m, e.along_m, e.cross_m, e.horizontal_m, e.spatial_m})
       appendCsvNumber(line, value);
     csv += line + '\n';
   }
@@ -210,8 +223,8 @@ void writeTextFile(const std::filesystem::path& path, const std::string& text) {
 std::string errorsCsvFileName(const std::string& solution_name) {
   std::string file_name = "errors_";
   for (const char c : solution_name) {
-    const bool portable = std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' ||
-                          c == '-';
+    const bool portable =
+        std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-';
     file_name += portable ? c : '_';
   }
   return file_name + ".csv";
@@ -235,8 +248,8 @@ std::string reportJson(const EvaluationReport& report) {
   requireConsistent(report);
   std::ostringstream json;
   json << "{\n  \"title\": " << jsonString(report.title)
-       << ",\n  \"reference\": " << jsonString(report.reference_path) << ",\n  \"baseline\": "
-       << (report.baseline.empty() ? "null" : jsonString(report.baseline))
+       << ",\n  \"reference\": " << jsonString(report.reference_path)
+       << ",\n  \"baseline\": " << (report.baseline.empty() ? "null" : jsonString(report.baseline))
        << ",\n  \"solutions\": {";
   for (size_t i = 0; i < report.solutions.size(); ++i) {
     const SolutionEvaluation& s = report.solutions[i];

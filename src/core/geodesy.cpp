@@ -29,7 +29,7 @@ Eigen::Matrix3d ecefToEnuRotation(const Geodetic& g) {
   const double lat = g.latitude_deg * M_PI / 180.0, lon = g.longitude_deg * M_PI / 180.0;
   const double sl = std::sin(lat), cl = std::cos(lat), so = std::sin(lon), co = std::cos(lon);
   Eigen::Matrix3d r;
-  r << -so, co, 0,            //
+  r << -so, co, 0,             //
       -sl * co, -sl * so, cl,  //
       cl * co, cl * so, sl;
   return r;

@@ -19,8 +19,8 @@ void InputHealth::expectFrame(const std::string& stream, const std::string& fram
 bool InputHealth::acceptFrame(const std::string& stream, const std::string& frame_id) {
   const auto it = expected_frames_.find(stream);
   if (it == expected_frames_.end() || it->second.frame == frame_id) return true;
-  decode_stats_.countSkip(stream, "wrong_frame_id '" + frame_id + "' (expected '" +
-                                      it->second.frame + "')");
+  decode_stats_.countSkip(
+      stream, "wrong_frame_id '" + frame_id + "' (expected '" + it->second.frame + "')");
   return false;
 }
 
@@ -69,7 +69,8 @@ std::string InputHealth::newSkip(const InputStats& ordering) {
 HealthReport InputHealth::report(const InputStats& ordering) const {
   HealthReport h;
   std::vector<std::string> reasons;
-  for (const auto& [stream, count] : received_) h.values["received " + stream] = std::to_string(count);
+  for (const auto& [stream, count] : received_)
+    h.values["received " + stream] = std::to_string(count);
   for (const InputStats* stats : {static_cast<const InputStats*>(&decode_stats_), &ordering})
     for (const auto& [key, count] : stats->skippedByReason())
       h.values["skipped " + key] = std::to_string(count);
@@ -90,7 +91,8 @@ HealthReport InputHealth::report(const InputStats& ordering) const {
     if (!waited || received_.count(topic)) continue;
     const auto& req = topics_.required_roles;
     const bool required = std::find(req.begin(), req.end(), role) != req.end();
-    reasons.push_back("no messages on " + topic + " (" + role + (required ? ", required" : "") + ")");
+    reasons.push_back("no messages on " + topic + " (" + role + (required ? ", required" : "") +
+                      ")");
     h.level = std::max(h.level, required ? HealthLevel::kError : HealthLevel::kWarn);
   }
   // The most severe first: silent topics, then missing extrinsics, then skips.

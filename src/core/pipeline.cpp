@@ -13,7 +13,8 @@
 namespace ins_ndt_fdie {
 
 void SolutionRecorder::OnEvent(const mrpt::system::mrptEvent& e) {
-  if (auto* s = e.getAs<NavSolutionEvent>()) solutions_[s->solution.solution].push_back(s->solution);
+  if (auto* s = e.getAs<NavSolutionEvent>())
+    solutions_[s->solution.solution].push_back(s->solution);
 }
 
 Trajectory trajectoryOf(const std::vector<NavSolution>& epochs, const Datum& datum) {
@@ -74,8 +75,8 @@ Pipeline::Pipeline(const PipelineConfig& config, const std::string& output_dir,
   }
   for (const std::string& name : hosted)
     if (name == kSensorsNode || node_by_name.count(name) == 0)
-      throw ConfigError(config.path + ": no plugin is named '" + name + "' (its plugins: " +
-                        names + ")");
+      throw ConfigError(config.path + ": no plugin is named '" + name + "' (its plugins: " + names +
+                        ")");
   const auto is_hosted = [&hosted](const std::string& name) {
     return hosted.empty() || std::find(hosted.begin(), hosted.end(), name) != hosted.end();
   };
@@ -91,8 +92,8 @@ Pipeline::Pipeline(const PipelineConfig& config, const std::string& output_dir,
       try {
         plugin->initialize(spec.params, context_);
       } catch (const std::exception& e) {
-        throw std::runtime_error(config.path + ": plugin '" + spec.name + "' (" +
-                                 spec.class_name + "): " + e.what());
+        throw std::runtime_error(config.path + ": plugin '" + spec.name + "' (" + spec.class_name +
+                                 "): " + e.what());
       }
     }
     for (const std::string& observed : spec.observes) {
@@ -176,8 +177,7 @@ void Pipeline::drain() {
       if (delivered_by_sender[node] * 100 > delivered)
         senders += " '" + config_.plugins[node - 1].name + "'";
     throw std::runtime_error(config_.path + ": one input caused more than " +
-                             std::to_string(kMaxEventsPerInput) + " events: the plugins" +
-                             senders +
+                             std::to_string(kMaxEventsPerInput) + " events: the plugins" + senders +
                              " keep answering each other (a cycle in 'observes' that does not "
                              "settle)");
   }
@@ -241,8 +241,8 @@ void Pipeline::run(SensorSource& source, const ProgressCallback& progress) {
     try {
       feed(*msg);
     } catch (const std::exception& e) {
-      throw std::runtime_error("while processing '" + msg->stream + "' at t=" +
-                               std::to_string(last_stamp) + ": " + e.what());
+      throw std::runtime_error("while processing '" + msg->stream +
+                               "' at t=" + std::to_string(last_stamp) + ": " + e.what());
     }
     if (progress && span_known) progress((last_stamp - t_begin) / (t_end - t_begin));
   }

@@ -172,7 +172,8 @@ static PipelineConfig parsePipeline(const yaml& y, const std::string& path) {
                         c.datum_source + "'");
     if (c.datum_source == "file") {
       c.datum_file = (config_dir / requiredText(y["datum"], "file", path + ": datum"))
-                         .lexically_normal().string();
+                         .lexically_normal()
+                         .string();
     }
   }
   if (y.has("solutions")) {
@@ -181,8 +182,9 @@ static PipelineConfig parsePipeline(const yaml& y, const std::string& path) {
     c.baseline_solution = optionalText(y["solutions"], "baseline", "");
   }
   if (c.primary_solution.empty())
-    throw ConfigError(path + ": key 'solutions.primary' is required (the solution written as "
-                             "trajectory.csv)");
+    throw ConfigError(path +
+                      ": key 'solutions.primary' is required (the solution written as "
+                      "trajectory.csv)");
   if (y.has("inputs")) c.topics = parseInputs(y["inputs"], path + ": inputs");
   if (!y.has("plugins") || !y["plugins"].isSequence() || y["plugins"].asSequence().empty())
     throw ConfigError(path + ": key 'plugins' is required (a non-empty list)");

@@ -42,8 +42,8 @@ PipelinePart::PipelinePart(PipelineConfig config, std::vector<std::string> hoste
     if (index_of.count(name) == 0) {
       std::string names;
       for (const auto& spec : config_.plugins) names += (names.empty() ? "" : ", ") + spec.name;
-      throw ConfigError(config_.path + ": no plugin is named '" + name + "' (its plugins: " +
-                        names + ")");
+      throw ConfigError(config_.path + ": no plugin is named '" + name +
+                        "' (its plugins: " + names + ")");
     }
     first_hosted = std::min(first_hosted, index_of[name]);
   }
@@ -194,8 +194,7 @@ void PipelinePart::runCause(const CauseKey& cause) {
 void PipelinePart::deliverRemote(const CauseKey& cause) {
   const auto events = remote_.find(cause);
   if (events != remote_.end()) {
-    for (const PartMessage& m : events->second)
-      pipeline_->enqueueRemote(m.plugin, m.path, m.event);
+    for (const PartMessage& m : events->second) pipeline_->enqueueRemote(m.plugin, m.path, m.event);
     remote_.erase(events);
   }
   pipeline_->deliverQueued();
@@ -205,8 +204,7 @@ void PipelinePart::deliverLate() {
   while (!remote_.empty() && remote_.begin()->first <= done_) {
     const CauseKey cause = remote_.begin()->first;
     for (const PartMessage& m : remote_.begin()->second)
-      if (cause < last_run_ || (cause == last_run_ && forward_.count(m.plugin) > 0))
-        ++late_events_;
+      if (cause < last_run_ || (cause == last_run_ && forward_.count(m.plugin) > 0)) ++late_events_;
     ensurePipeline();
     running_ = cause;
     deliverRemote(cause);
@@ -224,10 +222,8 @@ void PipelinePart::advanceTo(const CauseKey& done) {
 void PipelinePart::ensurePipeline() {
   if (pipeline_) return;
   pipeline_ = std::make_unique<Pipeline>(config_, output_dir_, static_transforms_, hosted_);
-  pipeline_->onRemoteBound(
-      [this](const std::string& sender, const CascadePath& path, const TimedEvent& e) {
-        send(sender, path, e.clone());
-      });
+  pipeline_->onRemoteBound([this](const std::string& sender, const CascadePath& path,
+                                  const TimedEvent& e) { send(sender, path, e.clone()); });
   if (pending_datum_) {
     Datum shared = pipeline_->context().datum;
     shared.setIfUnset(*pending_datum_);

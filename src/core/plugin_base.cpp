@@ -7,9 +7,12 @@ IMPLEMENTS_VIRTUAL_MRPT_OBJECT(PluginBase, mrpt::rtti::CObject, ins_ndt_fdie)
 
 const char* toString(HealthLevel level) {
   switch (level) {
-    case HealthLevel::kOk: return "ok";
-    case HealthLevel::kWarn: return "warn";
-    case HealthLevel::kError: return "error";
+    case HealthLevel::kOk:
+      return "ok";
+    case HealthLevel::kWarn:
+      return "warn";
+    case HealthLevel::kError:
+      return "error";
   }
   return "unknown";
 }

@@ -37,12 +37,13 @@ std::optional<Eigen::Isometry3d> PoseTimeline::at(Time t) const {
     if (std::abs(t - poses_.front().first) > max_extrapolation_s_) return std::nullopt;
     return poses_.front().second;
   }
-  if (t < poses_.front().first - max_extrapolation_s_ || t > poses_.back().first + max_extrapolation_s_)
+  if (t < poses_.front().first - max_extrapolation_s_ ||
+      t > poses_.back().first + max_extrapolation_s_)
     return std::nullopt;
   auto upper = std::upper_bound(poses_.begin(), poses_.end(), t,
                                 [](Time value, const auto& p) { return value < p.first; });
-  if (upper == poses_.begin()) ++upper;        // before the span: first two poses
-  if (upper == poses_.end()) --upper;          // after the span: last two poses
+  if (upper == poses_.begin()) ++upper;  // before the span: first two poses
+  if (upper == poses_.end()) --upper;    // after the span: last two poses
   const auto lower = std::prev(upper);
   const double f = (t - lower->first) / (upper->first - lower->first);
   return interpolatePose(lower->second, upper->second, f);

@@ -24,7 +24,8 @@ struct StampVisitor {
 struct FiniteVisitor {
   bool operator()(const ImuSample& s) const {
     return std::isfinite(s.t) && allFinite(s.specific_force_mps2) &&
-           allFinite(s.angular_rate_radps) && (!s.has_orientation || allFinite(s.orientation.coeffs()));
+           allFinite(s.angular_rate_radps) &&
+           (!s.has_orientation || allFinite(s.orientation.coeffs()));
   }
   bool operator()(const GnssFix& s) const {
     return std::isfinite(s.t) && std::isfinite(s.latitude_deg) && std::isfinite(s.longitude_deg) &&

@@ -33,8 +33,8 @@ void TimeOrderingBuffer::push(SensorMessage msg) {
 bool TimeOrderingBuffer::repeatsOrGoesBack(const std::string& stream, Time t) {
   auto last = last_stamp_by_stream_.find(stream);
   if (last == last_stamp_by_stream_.end() || t > last->second) return false;
-  stats_->countSkip(stream, t == last->second ? skip_reason::kDuplicateStamp
-                                              : skip_reason::kStampBackwards);
+  stats_->countSkip(
+      stream, t == last->second ? skip_reason::kDuplicateStamp : skip_reason::kStampBackwards);
   return true;
 }
 
@@ -54,8 +54,8 @@ bool TimeOrderingBuffer::decideHeldJump(SensorMessage& msg, Time t) {
     return false;
   }
   if (t <= held_.last) {
-    stats_->countSkip(msg.stream, t == held_.last ? skip_reason::kDuplicateStamp
-                                                  : skip_reason::kStampBackwards);
+    stats_->countSkip(
+        msg.stream, t == held_.last ? skip_reason::kDuplicateStamp : skip_reason::kStampBackwards);
     return true;
   }
   held_.messages.push_back(std::move(msg));

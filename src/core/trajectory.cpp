@@ -80,18 +80,18 @@ Trajectory readTrajectoryCsv(const std::string& path) {
   Trajectory out;
   forEachRow(path, "trajectory file", ',', 10,
              [&out](const std::vector<double>& v, const std::string& where) {
-    TrajectoryRecord r;
-    r.time_s = v[0];
-    r.position = {v[1], v[2], v[3]};
-    r.vel_east_mps = v[4], r.vel_north_mps = v[5], r.vel_up_mps = v[6];
-    r.roll_deg = v[7], r.pitch_deg = v[8], r.heading_deg = v[9];
-    if (!std::isfinite(r.time_s) || !std::isfinite(r.position.latitude_deg) ||
-        !std::isfinite(r.position.longitude_deg) || !std::isfinite(r.position.height_m))
-      throw std::runtime_error(where + ": time and position must be finite");
-    if (!out.empty() && r.time_s <= out.back().time_s)
-      throw std::runtime_error(where + ": time does not increase");
-    out.push_back(r);
-  });
+               TrajectoryRecord r;
+               r.time_s = v[0];
+               r.position = {v[1], v[2], v[3]};
+               r.vel_east_mps = v[4], r.vel_north_mps = v[5], r.vel_up_mps = v[6];
+               r.roll_deg = v[7], r.pitch_deg = v[8], r.heading_deg = v[9];
+               if (!std::isfinite(r.time_s) || !std::isfinite(r.position.latitude_deg) ||
+                   !std::isfinite(r.position.longitude_deg) || !std::isfinite(r.position.height_m))
+                 throw std::runtime_error(where + ": time and position must be finite");
+               if (!out.empty() && r.time_s <= out.back().time_s)
+                 throw std::runtime_error(where + ": time does not increase");
+               out.push_back(r);
+             });
   return out;
 }
 
@@ -113,8 +113,7 @@ void writeTrajectoryCsv(const std::string& path, const Trajectory& trajectory,
   if (!f) throw std::runtime_error(path + ": write failed");
 }
 
-void writeTrajectoryTum(const std::string& path, const Trajectory& trajectory,
-                        const Datum& datum) {
+void writeTrajectoryTum(const std::string& path, const Trajectory& trajectory, const Datum& datum) {
   std::ofstream f(path);
   if (!f) throw std::runtime_error(path + ": cannot write the TUM file");
   f << "# t x y z qx qy qz qw  (ENU in the datum " << formatNumber(datum.origin().latitude_deg, 9)
@@ -125,10 +124,10 @@ void writeTrajectoryTum(const std::string& path, const Trajectory& trajectory,
     Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
     if (std::isfinite(r.roll_deg) && std::isfinite(r.pitch_deg) && std::isfinite(r.heading_deg))
       q = enuFluFromEulerNed({r.roll_deg, r.pitch_deg, r.heading_deg});
-    f << formatNumber(r.time_s, 4) << ' ' << formatNumber(p.x(), 4) << ' '
-      << formatNumber(p.y(), 4) << ' ' << formatNumber(p.z(), 4) << ' '
-      << formatNumber(q.x(), 9) << ' ' << formatNumber(q.y(), 9) << ' ' << formatNumber(q.z(), 9)
-      << ' ' << formatNumber(q.w(), 9) << "\n";
+    f << formatNumber(r.time_s, 4) << ' ' << formatNumber(p.x(), 4) << ' ' << formatNumber(p.y(), 4)
+      << ' ' << formatNumber(p.z(), 4) << ' ' << formatNumber(q.x(), 9) << ' '
+      << formatNumber(q.y(), 9) << ' ' << formatNumber(q.z(), 9) << ' ' << formatNumber(q.w(), 9)
+      << "\n";
   }
   if (!f) throw std::runtime_error(path + ": write failed");
 }

@@ -81,7 +81,6 @@ sensor_msgs::PointCloud2 overflowingCloud(ros::Time stamp) {
 
 }  // namespace
 
-
 namespace {
 
 /** Copies messages one by one, applying the first fault whose topic and window match. */
@@ -100,9 +99,9 @@ class FaultWriter {
       const BagFault& f = faults_[i];
       if (f.kind == "truncate" || (!f.topic.empty() && f.topic != m.getTopic())) continue;
       const bool one_message = actsOnOneMessage(f.kind);
-      const bool in_window = one_message ? !fired_[i] && since_start_s >= f.start_s
-                                         : since_start_s >= f.start_s &&
-                                               since_start_s < f.start_s + f.duration_s;
+      const bool in_window =
+          one_message ? !fired_[i] && since_start_s >= f.start_s
+                      : since_start_s >= f.start_s && since_start_s < f.start_s + f.duration_s;
       if (!in_window) continue;
       fired_[i] = true;
       if (apply(f, i, m)) return;

@@ -13,8 +13,8 @@ namespace ins_ndt_fdie {
 
 /** One fault: what, on which topic, when (from the bag's first message) and how strong. */
 struct BagFault {
-  std::string kind;   ///< see faultKinds()
-  std::string topic;  ///< "" = the kind's default topic (the simulator's topic names)
+  std::string kind;         ///< see faultKinds()
+  std::string topic;        ///< "" = the kind's default topic (the simulator's topic names)
   double start_s = 5.0;     ///< [s] after the bag's first message
   double duration_s = 1.0;  ///< [s]; one-message faults act on the first message at start_s
   double magnitude = 0.0;   ///< meaning per kind (m, s, m/s^2, fraction); 0 = the kind's default

@@ -79,11 +79,15 @@ BagFault parseBagFault(const std::string& spec) {
       throw std::invalid_argument("fault '" + spec + "': " + key + " needs a number, got '" +
                                   value + "'");
     }
-    if (key == "start") f.start_s = number;
-    else if (key == "duration") f.duration_s = number;
-    else if (key == "magnitude") f.magnitude = number;
-    else throw std::invalid_argument("fault '" + spec + "': unknown key '" + key +
-                                     "' (topic, start, duration, magnitude)");
+    if (key == "start")
+      f.start_s = number;
+    else if (key == "duration")
+      f.duration_s = number;
+    else if (key == "magnitude")
+      f.magnitude = number;
+    else
+      throw std::invalid_argument("fault '" + spec + "': unknown key '" + key +
+                                  "' (topic, start, duration, magnitude)");
   }
   return f;
 }

@@ -22,8 +22,7 @@ const std::map<std::string, std::vector<std::string>>& acceptedTypesByRole() {
   static const std::map<std::string, std::vector<std::string>> types = {
       {"imu", {"sensor_msgs/Imu"}},
       {"gnss_fix", {"sensor_msgs/NavSatFix"}},
-      {"gnss_velocity",
-       {"geometry_msgs/TwistWithCovarianceStamped", "geometry_msgs/TwistStamped"}},
+      {"gnss_velocity", {"geometry_msgs/TwistWithCovarianceStamped", "geometry_msgs/TwistStamped"}},
       {"wheel_speed", {"geometry_msgs/TwistStamped", "geometry_msgs/TwistWithCovarianceStamped"}},
       {"lidar", {"sensor_msgs/PointCloud2"}},
   };
@@ -89,8 +88,8 @@ std::vector<BagTopicInfo> BagSource::listTopics(const std::string& path) {
   if (!std::filesystem::exists(path)) throw std::runtime_error(path + ": bag file does not exist");
   const std::string length_error = bagRecordLengthError(path);
   if (!length_error.empty())
-    throw std::runtime_error(path + ": cannot read the bag (truncated or corrupt): " +
-                             length_error);
+    throw std::runtime_error(path +
+                             ": cannot read the bag (truncated or corrupt): " + length_error);
   rosbag::Bag bag;
   try {
     bag.open(path, rosbag::bagmode::Read);
@@ -108,7 +107,8 @@ std::vector<BagTopicInfo> BagSource::listTopics(const std::string& path) {
       info.datatype += " + " + c->datatype;  // a topic written with messages of two types
     }
   }
-  for (auto& [topic, info] : by_topic) info.message_count = rosbag::View(bag, rosbag::TopicQuery(topic)).size();
+  for (auto& [topic, info] : by_topic)
+    info.message_count = rosbag::View(bag, rosbag::TopicQuery(topic)).size();
   std::vector<BagTopicInfo> out;
   for (auto& [topic, info] : by_topic) out.push_back(info);
   return out;
@@ -116,14 +116,17 @@ std::vector<BagTopicInfo> BagSource::listTopics(const std::string& path) {
 
 std::string BagSource::describeTopics(const std::vector<BagTopicInfo>& topics) {
   std::ostringstream s;
-  for (const auto& t : topics) s << "\n  " << t.topic << " (" << t.datatype << ", " << t.message_count << " msgs)";
+  for (const auto& t : topics)
+    s << "\n  " << t.topic << " (" << t.datatype << ", " << t.message_count << " msgs)";
   if (topics.empty()) s << "\n  (none)";
   return s.str();
 }
 
-BagSource::BagSource(const std::string& path, const TopicMap& topics) : impl_(std::make_unique<Impl>()) {
+BagSource::BagSource(const std::string& path, const TopicMap& topics)
+    : impl_(std::make_unique<Impl>()) {
   impl_->path = path;
-  impl_->buffer = TimeOrderingBuffer(topics.reorder_window_s, &impl_->stats, topics.max_stamp_jump_s);
+  impl_->buffer =
+      TimeOrderingBuffer(topics.reorder_window_s, &impl_->stats, topics.max_stamp_jump_s);
   if (std::filesystem::exists(path) && !bagRecordLengthError(path).empty()) {
     // Cut mid-way (or corrupt): the messages before the damage, read chunk by chunk. The types
     // are checked per message; required topics and /tf_static cannot be known in advance.
@@ -137,15 +140,15 @@ BagSource::BagSource(const std::string& path, const TopicMap& topics) : impl_(st
   for (const rosbag::ConnectionInfo* c : rosbag::View(impl_->bag).getConnections()) {
     const auto role = std::find_if(topics.topic_by_role.begin(), topics.topic_by_role.end(),
                                    [c](const auto& r) { return r.second == c->topic; });
-    const bool accepted = role != topics.topic_by_role.end() &&
-                          acceptsType(role->first, c->datatype);
+    const bool accepted =
+        role != topics.topic_by_role.end() && acceptsType(role->first, c->datatype);
     if (accepted || !type_by_topic.count(c->topic)) type_by_topic[c->topic] = c->datatype;
   }
   std::vector<std::string> wanted;
   for (const auto& [role, topic] : topics.topic_by_role) {
     auto found = type_by_topic.find(topic);
-    const bool required =
-        std::find(topics.required_roles.begin(), topics.required_roles.end(), role) != topics.required_roles.end();
+    const bool required = std::find(topics.required_roles.begin(), topics.required_roles.end(),
+                                    role) != topics.required_roles.end();
     if (found == type_by_topic.end()) {
       if (required)
         throw std::runtime_error(path + ": required topic '" + topic + "' (" + role +
@@ -183,10 +186,10 @@ std::optional<SensorMessage> BagSource::next() {
     if (!raw) {
       if (auto rest = impl_->buffer.popAny()) return rest;
       if (impl_->scanner && !impl_->scanner->stopReason().empty())
-        throw std::runtime_error(impl_->path + ": the bag could not be read to the end: " +
-                                 impl_->scanner->stopReason() + " (no index; " +
-                                 std::to_string(impl_->messages_read) +
-                                 " messages read before it)");
+        throw std::runtime_error(
+            impl_->path +
+            ": the bag could not be read to the end: " + impl_->scanner->stopReason() +
+            " (no index; " + std::to_string(impl_->messages_read) + " messages read before it)");
       return std::nullopt;
     }
     ++impl_->messages_read;
@@ -200,6 +203,8 @@ std::pair<Time, Time> BagSource::timeSpan() const { return {impl_->begin, impl_-
 
 const InputStats& BagSource::stats() const { return impl_->stats; }
 
-std::vector<StaticTransform> BagSource::staticTransforms() const { return impl_->static_transforms; }
+std::vector<StaticTransform> BagSource::staticTransforms() const {
+  return impl_->static_transforms;
+}
 
 }  // namespace ins_ndt_fdie

@@ -26,10 +26,14 @@ ros::Time rosTime(Time t) {
 
 int8_t rosStatus(GnssFixStatus status) {
   switch (status) {
-    case GnssFixStatus::kNoFix: return sensor_msgs::NavSatStatus::STATUS_NO_FIX;
-    case GnssFixStatus::kSingle: return sensor_msgs::NavSatStatus::STATUS_FIX;
-    case GnssFixStatus::kSbas: return sensor_msgs::NavSatStatus::STATUS_SBAS_FIX;
-    default: return sensor_msgs::NavSatStatus::STATUS_GBAS_FIX;  // DGNSS and RTK
+    case GnssFixStatus::kNoFix:
+      return sensor_msgs::NavSatStatus::STATUS_NO_FIX;
+    case GnssFixStatus::kSingle:
+      return sensor_msgs::NavSatStatus::STATUS_FIX;
+    case GnssFixStatus::kSbas:
+      return sensor_msgs::NavSatStatus::STATUS_SBAS_FIX;
+    default:
+      return sensor_msgs::NavSatStatus::STATUS_GBAS_FIX;  // DGNSS and RTK
   }
 }
 
@@ -63,10 +67,9 @@ sensor_msgs::NavSatFix toRos(const GnssFix& f, const std::string& frame) {
   m.altitude = f.height_m;  // ellipsoidal, as NavSatFix specifies
   for (int i = 0; i < 9; ++i) m.position_covariance[i] = f.covariance_enu_m2(i / 3, i % 3);
   const bool diagonal = f.covariance_enu_m2.isDiagonal();
-  m.position_covariance_type =
-      !f.covariance_known ? sensor_msgs::NavSatFix::COVARIANCE_TYPE_UNKNOWN
-      : diagonal          ? sensor_msgs::NavSatFix::COVARIANCE_TYPE_DIAGONAL_KNOWN
-                          : sensor_msgs::NavSatFix::COVARIANCE_TYPE_KNOWN;
+  m.position_covariance_type = !f.covariance_known ? sensor_msgs::NavSatFix::COVARIANCE_TYPE_UNKNOWN
+                               : diagonal ? sensor_msgs::NavSatFix::COVARIANCE_TYPE_DIAGONAL_KNOWN
+                                          : sensor_msgs::NavSatFix::COVARIANCE_TYPE_KNOWN;
   return m;
 }
 
@@ -175,7 +178,8 @@ void BagWriter::writeStaticTransforms(const BagExtrinsics& extrinsics, Time stam
       transform(extrinsics.base_frame, extrinsics.lidar_frame, extrinsics.body_to_lidar, stamp));
   message.transforms.push_back(
       transform(extrinsics.base_frame, extrinsics.imu_frame, Eigen::Isometry3d::Identity(), stamp));
-  message.transforms.push_back(transform(extrinsics.base_frame, extrinsics.gnss_frame, gnss, stamp));
+  message.transforms.push_back(
+      transform(extrinsics.base_frame, extrinsics.gnss_frame, gnss, stamp));
   impl_->put("/tf_static", stamp, message);
 }
 

@@ -1,4 +1,5 @@
-/** @brief Writes sensor messages to a ROS 1 bag as vehicle drivers publish them (no ROS in here). */
+/** @brief Writes sensor messages to a ROS 1 bag as vehicle drivers publish them (no ROS in here).
+ */
 #pragma once
 
 #include <ins_ndt_fdie/sensor_source.h>
@@ -12,7 +13,7 @@ namespace ins_ndt_fdie {
 
 /** Sensor mountings written to /tf_static (parent base_link). */
 struct BagExtrinsics {
-  Eigen::Isometry3d body_to_lidar = Eigen::Isometry3d::Identity();  ///< base_link -> velodyne
+  Eigen::Isometry3d body_to_lidar = Eigen::Isometry3d::Identity();     ///< base_link -> velodyne
   Eigen::Vector3d lever_arm_body_to_gnss_m = Eigen::Vector3d::Zero();  ///< base_link -> gnss_link
   std::string base_frame = "base_link";
   std::string lidar_frame = "velodyne";

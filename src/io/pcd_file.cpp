@@ -26,14 +26,38 @@ struct PcdHeader {
 };
 
 double readValue(const char* p, const PcdField& f) {
-  if (f.type == 'F' && f.size == 4) { float v; std::memcpy(&v, p, 4); return v; }
-  if (f.type == 'F' && f.size == 8) { double v; std::memcpy(&v, p, 8); return v; }
+  if (f.type == 'F' && f.size == 4) {
+    float v;
+    std::memcpy(&v, p, 4);
+    return v;
+  }
+  if (f.type == 'F' && f.size == 8) {
+    double v;
+    std::memcpy(&v, p, 8);
+    return v;
+  }
   if (f.type == 'U' && f.size == 1) return static_cast<uint8_t>(*p);
-  if (f.type == 'U' && f.size == 2) { uint16_t v; std::memcpy(&v, p, 2); return v; }
-  if (f.type == 'U' && f.size == 4) { uint32_t v; std::memcpy(&v, p, 4); return v; }
+  if (f.type == 'U' && f.size == 2) {
+    uint16_t v;
+    std::memcpy(&v, p, 2);
+    return v;
+  }
+  if (f.type == 'U' && f.size == 4) {
+    uint32_t v;
+    std::memcpy(&v, p, 4);
+    return v;
+  }
   if (f.type == 'I' && f.size == 1) return static_cast<int8_t>(*p);
-  if (f.type == 'I' && f.size == 2) { int16_t v; std::memcpy(&v, p, 2); return v; }
-  if (f.type == 'I' && f.size == 4) { int32_t v; std::memcpy(&v, p, 4); return v; }
+  if (f.type == 'I' && f.size == 2) {
+    int16_t v;
+    std::memcpy(&v, p, 2);
+    return v;
+  }
+  if (f.type == 'I' && f.size == 4) {
+    int32_t v;
+    std::memcpy(&v, p, 4);
+    return v;
+  }
   return std::nan("");
 }
 
@@ -90,14 +114,17 @@ LidarScan readPcdFile(const std::string& path) {
   std::vector<double> values(h.fields.size());
   for (size_t i = 0; i < h.points; ++i) {
     if (h.data == "binary") {
-      if (!in.read(record.data(), h.point_step)) throw std::runtime_error(path + ": PCD data truncated");
-      for (size_t k = 0; k < h.fields.size(); ++k) values[k] = readValue(record.data() + h.fields[k].offset, h.fields[k]);
+      if (!in.read(record.data(), h.point_step))
+        throw std::runtime_error(path + ": PCD data truncated");
+      for (size_t k = 0; k < h.fields.size(); ++k)
+        values[k] = readValue(record.data() + h.fields[k].offset, h.fields[k]);
     } else {
       for (size_t k = 0; k < h.fields.size(); ++k)
         if (!(in >> values[k])) throw std::runtime_error(path + ": PCD data truncated");
     }
     auto value = [&](const char* name) {
-      for (size_t k = 0; k < h.fields.size(); ++k) if (h.fields[k].name == name) return values[k];
+      for (size_t k = 0; k < h.fields.size(); ++k)
+        if (h.fields[k].name == name) return values[k];
       return 0.0;
     };
     LidarPoint p;

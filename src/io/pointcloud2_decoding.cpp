@@ -13,24 +13,64 @@ using sensor_msgs::PointField;
 /** Reads one scalar of a PointField datatype as double (little-endian host assumed). */
 double readScalar(const uint8_t* p, uint8_t datatype) {
   switch (datatype) {
-    case PointField::INT8: { int8_t v; std::memcpy(&v, p, 1); return v; }
-    case PointField::UINT8: { uint8_t v; std::memcpy(&v, p, 1); return v; }
-    case PointField::INT16: { int16_t v; std::memcpy(&v, p, 2); return v; }
-    case PointField::UINT16: { uint16_t v; std::memcpy(&v, p, 2); return v; }
-    case PointField::INT32: { int32_t v; std::memcpy(&v, p, 4); return v; }
-    case PointField::UINT32: { uint32_t v; std::memcpy(&v, p, 4); return v; }
-    case PointField::FLOAT32: { float v; std::memcpy(&v, p, 4); return v; }
-    case PointField::FLOAT64: { double v; std::memcpy(&v, p, 8); return v; }
+    case PointField::INT8: {
+      int8_t v;
+      std::memcpy(&v, p, 1);
+      return v;
+    }
+    case PointField::UINT8: {
+      uint8_t v;
+      std::memcpy(&v, p, 1);
+      return v;
+    }
+    case PointField::INT16: {
+      int16_t v;
+      std::memcpy(&v, p, 2);
+      return v;
+    }
+    case PointField::UINT16: {
+      uint16_t v;
+      std::memcpy(&v, p, 2);
+      return v;
+    }
+    case PointField::INT32: {
+      int32_t v;
+      std::memcpy(&v, p, 4);
+      return v;
+    }
+    case PointField::UINT32: {
+      uint32_t v;
+      std::memcpy(&v, p, 4);
+      return v;
+    }
+    case PointField::FLOAT32: {
+      float v;
+      std::memcpy(&v, p, 4);
+      return v;
+    }
+    case PointField::FLOAT64: {
+      double v;
+      std::memcpy(&v, p, 8);
+      return v;
+    }
   }
   return std::nan("");
 }
 
 size_t scalarSize(uint8_t datatype) {
   switch (datatype) {
-    case PointField::INT8: case PointField::UINT8: return 1;
-    case PointField::INT16: case PointField::UINT16: return 2;
-    case PointField::INT32: case PointField::UINT32: case PointField::FLOAT32: return 4;
-    case PointField::FLOAT64: return 8;
+    case PointField::INT8:
+    case PointField::UINT8:
+      return 1;
+    case PointField::INT16:
+    case PointField::UINT16:
+      return 2;
+    case PointField::INT32:
+    case PointField::UINT32:
+    case PointField::FLOAT32:
+      return 4;
+    case PointField::FLOAT64:
+      return 8;
   }
   return 0;
 }
@@ -43,7 +83,9 @@ uint16_t ringNumber(double value) {
 struct FieldRef {
   const PointField* field = nullptr;
   explicit operator bool() const { return field != nullptr; }
-  double read(const uint8_t* point) const { return readScalar(point + field->offset, field->datatype); }
+  double read(const uint8_t* point) const {
+    return readScalar(point + field->offset, field->datatype);
+  }
 };
 
 FieldRef findField(const sensor_msgs::PointCloud2& cloud, const std::string& name,

@@ -47,13 +47,20 @@ std::string streamOf(const mrpt::obs::CObservation& observation) {
  */
 GnssFixStatus statusOfGgaQuality(uint8_t quality) {
   switch (quality) {
-    case 1: return GnssFixStatus::kSingle;
-    case 2: return GnssFixStatus::kDgnss;
-    case 3: return GnssFixStatus::kSingle;
-    case 4: return GnssFixStatus::kRtkFixed;
-    case 5: return GnssFixStatus::kRtkFloat;
-    case 9: return GnssFixStatus::kSbas;
-    default: return GnssFixStatus::kNoFix;
+    case 1:
+      return GnssFixStatus::kSingle;
+    case 2:
+      return GnssFixStatus::kDgnss;
+    case 3:
+      return GnssFixStatus::kSingle;
+    case 4:
+      return GnssFixStatus::kRtkFixed;
+    case 5:
+      return GnssFixStatus::kRtkFloat;
+    case 9:
+      return GnssFixStatus::kSbas;
+    default:
+      return GnssFixStatus::kNoFix;
   }
 }
 
@@ -64,13 +71,20 @@ GnssFixStatus statusOfGgaQuality(uint8_t quality) {
  */
 double errorPerHdopM(uint8_t quality) {
   switch (quality) {
-    case 1: return 4.0;
-    case 2: return 0.1;
-    case 3: return 4.0;
-    case 4: return 0.02;
-    case 5: return 4.0;
-    case 9: return 3.0;
-    default: return 0.0;
+    case 1:
+      return 4.0;
+    case 2:
+      return 0.1;
+    case 3:
+      return 4.0;
+    case 4:
+      return 0.02;
+    case 5:
+      return 4.0;
+    case 9:
+      return 3.0;
+    default:
+      return 0.0;
   }
 }
 
@@ -214,7 +228,7 @@ bool RawlogSource::Impl::readEntry() {
   mrpt::obs::CSensoryFrame::Ptr frame;
   mrpt::obs::CObservation::Ptr observation;
   if (!mrpt::obs::CRawlog::getActionObservationPairOrObservation(*archive, actions, frame,
-                                                                  observation, entry_counter)) {
+                                                                 observation, entry_counter)) {
     noteEndOfData(position_before);
     return false;
   }

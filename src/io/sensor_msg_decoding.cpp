@@ -10,10 +10,14 @@ namespace {
 
 GnssFixStatus statusFromRos(int8_t status) {
   switch (status) {
-    case sensor_msgs::NavSatStatus::STATUS_FIX: return GnssFixStatus::kSingle;
-    case sensor_msgs::NavSatStatus::STATUS_SBAS_FIX: return GnssFixStatus::kSbas;
-    case sensor_msgs::NavSatStatus::STATUS_GBAS_FIX: return GnssFixStatus::kDgnss;
-    default: return GnssFixStatus::kNoFix;
+    case sensor_msgs::NavSatStatus::STATUS_FIX:
+      return GnssFixStatus::kSingle;
+    case sensor_msgs::NavSatStatus::STATUS_SBAS_FIX:
+      return GnssFixStatus::kSbas;
+    case sensor_msgs::NavSatStatus::STATUS_GBAS_FIX:
+      return GnssFixStatus::kDgnss;
+    default:
+      return GnssFixStatus::kNoFix;
   }
 }
 
@@ -33,7 +37,8 @@ GnssVelocity velocityFromTwist(const geometry_msgs::Twist& twist, const double* 
 ImuSample decodeImu(const sensor_msgs::Imu& m) {
   ImuSample s;
   s.t = m.header.stamp.toSec();
-  s.specific_force_mps2 = {m.linear_acceleration.x, m.linear_acceleration.y, m.linear_acceleration.z};
+  s.specific_force_mps2 = {m.linear_acceleration.x, m.linear_acceleration.y,
+                           m.linear_acceleration.z};
   s.angular_rate_radps = {m.angular_velocity.x, m.angular_velocity.y, m.angular_velocity.z};
   const Eigen::Quaterniond q(m.orientation.w, m.orientation.x, m.orientation.y, m.orientation.z);
   s.has_orientation = m.orientation_covariance[0] != -1.0 && std::abs(q.norm() - 1.0) < 1e-3;
@@ -49,7 +54,8 @@ std::optional<GnssFix> decodeFix(const sensor_msgs::NavSatFix& m, const std::str
   f.longitude_deg = m.longitude;
   f.height_m = m.altitude;
   f.status = statusFromRos(m.status.status);
-  f.covariance_known = m.position_covariance_type != sensor_msgs::NavSatFix::COVARIANCE_TYPE_UNKNOWN;
+  f.covariance_known =
+      m.position_covariance_type != sensor_msgs::NavSatFix::COVARIANCE_TYPE_UNKNOWN;
   for (int i = 0; i < 9; ++i) f.covariance_enu_m2(i / 3, i % 3) = m.position_covariance[i];
   if (!f.isValid()) {
     stats.countSkip(stream, skip_reason::kNoFixStatus);

@@ -46,11 +46,16 @@ uint16_t blockRotation(const Velodyne::raw_block_t& block) {
 /** Laser count implied by the packets' model id byte, or 0 when the id is unknown / absent. */
 size_t laserCountOfModel(uint8_t model_id) {
   switch (model_id) {
-    case 0x21: return 32;  // HDL-32E
-    case 0x22: return 16;  // VLP-16, Puck LITE
-    case 0x24: return 16;  // Puck Hi-Res
-    case 0x28: return 32;  // VLP-32C
-    default: return 0;
+    case 0x21:
+      return 32;  // HDL-32E
+    case 0x22:
+      return 16;  // VLP-16, Puck LITE
+    case 0x24:
+      return 16;  // Puck Hi-Res
+    case 0x28:
+      return 32;  // VLP-32C
+    default:
+      return 0;
   }
 }
 
@@ -70,8 +75,8 @@ void checkCalibrationFitsPackets(const mrpt::obs::VelodyneCalibration& calibrati
     if (expected != 0 && expected != lasers) {
       throw VelodyneCalibrationError(
           "Velodyne scan '" + scan.sensorLabel + "': calibration has " + std::to_string(lasers) +
-          " lasers but the packets come from a " + std::to_string(expected) +
-          "-laser model (id " + std::to_string(packet.velodyne_model_ID) + ")");
+          " lasers but the packets come from a " + std::to_string(expected) + "-laser model (id " +
+          std::to_string(packet.velodyne_model_ID) + ")");
     }
   }
 }
@@ -177,9 +182,9 @@ class PointCollector : public Velodyne::PointCloudStorageWrapper {
           .count();
     }
     if (packet->rotation_per_us <= 0.0) return packet->offset_us;
-    const double travelled = std::fmod(azimuth - packet->first_rotation +
-                                           2.0 * Velodyne::ROTATION_MAX_UNITS,
-                                       Velodyne::ROTATION_MAX_UNITS);
+    const double travelled =
+        std::fmod(azimuth - packet->first_rotation + 2.0 * Velodyne::ROTATION_MAX_UNITS,
+                  Velodyne::ROTATION_MAX_UNITS);
     const double estimate_us = travelled / packet->rotation_per_us;
     const double laser_delay_us = laser_id * packet->laser_us;
     const double firing = std::round((estimate_us - laser_delay_us) / packet->firing_us);
@@ -260,8 +265,7 @@ std::vector<uint16_t> ringsByElevation(const mrpt::obs::VelodyneCalibration& cal
 LidarScan decodeVelodyneScan(const mrpt::obs::CObservationVelodyneScan& scan,
                              const mrpt::obs::VelodyneCalibration& calibration,
                              const VelodyneDecodeOptions& options, VelodyneDecodeStats* stats) {
-  const mrpt::obs::VelodyneCalibration& used =
-      calibration.empty() ? scan.calibration : calibration;
+  const mrpt::obs::VelodyneCalibration& used = calibration.empty() ? scan.calibration : calibration;
   checkCalibrationFitsPackets(used, scan);
 
   LidarScan out;

@@ -51,7 +51,8 @@ geometry_msgs::Pose toPose(const Eigen::Isometry3d& t) {
   p.position.x = t.translation().x(), p.position.y = t.translation().y();
   p.position.z = t.translation().z();
   const Eigen::Quaterniond q(t.linear());
-  p.orientation.w = q.w(), p.orientation.x = q.x(), p.orientation.y = q.y(), p.orientation.z = q.z();
+  p.orientation.w = q.w(), p.orientation.x = q.x(), p.orientation.y = q.y(),
+  p.orientation.z = q.z();
   return p;
 }
 
@@ -62,11 +63,10 @@ Eigen::Isometry3d fromPose(const geometry_msgs::Pose& p) {
   return t;
 }
 
-
 ros::Time toRosTime(Time t) { return ros::Time(std::max(t, 0.0)); }
 
-ins_ndt_fdie_msgs::NavState toRos(const NavState& s, const std::string& source, const Frames& frames,
-                             uint8_t status) {
+ins_ndt_fdie_msgs::NavState toRos(const NavState& s, const std::string& source,
+                                  const Frames& frames, uint8_t status) {
   ins_ndt_fdie_msgs::NavState m;
   m.header.stamp = toRosTime(s.t);
   m.header.frame_id = frames.map;
@@ -101,7 +101,8 @@ nav_msgs::Odometry toOdometry(const NavSolution& s, const Frames& frames) {
   pose.translation() = s.state.position_enu_m;
   if (s.has_attitude) pose.linear() = s.state.attitude.toRotationMatrix();
   m.pose.pose = toPose(pose);
-  if (s.has_attitude) m.pose.pose.orientation = toRos(s.state.attitude);  // exact, no re-normalizing
+  if (s.has_attitude)
+    m.pose.pose.orientation = toRos(s.state.attitude);  // exact, no re-normalizing
   Matrix6d pose_cov = poseBlock(s.state.covariance);
   if (!s.has_attitude) pose_cov.bottomRightCorner<3, 3>() << kUnknown, 0, 0, 0, 0, 0, 0, 0, 0;
   writeMatrix<6>(pose_cov, m.pose.covariance);
@@ -130,7 +131,8 @@ NavSolution fromOdometry(const nav_msgs::Odometry& m, const std::string& solutio
   // No attitude: the unknown mark alone (an unknown but estimated block has -1 on every diagonal).
   s.has_attitude = !(pose_cov(3, 3) == kUnknown && pose_cov(4, 4) == 0.0);
   s.has_velocity = !(twist_cov(0, 0) == kUnknown && twist_cov(1, 1) == 0.0);
-  s.state.attitude = s.has_attitude ? toEigen(m.pose.pose.orientation) : Eigen::Quaterniond::Identity();
+  s.state.attitude =
+      s.has_attitude ? toEigen(m.pose.pose.orientation) : Eigen::Quaterniond::Identity();
   for (int r = 0; r < 6; ++r)
     for (int c = 0; c < 6; ++c) s.state.covariance(kPoseIndex[r], kPoseIndex[c]) = pose_cov(r, c);
   if (s.has_velocity) {
@@ -139,7 +141,8 @@ NavSolution fromOdometry(const nav_msgs::Odometry& m, const std::string& solutio
     s.state.covariance.block<3, 3>(3, 3) =
         map_from_body * twist_cov.topLeftCorner<3, 3>() * map_from_body.transpose();
   }
-  if (!s.has_attitude) s.state.covariance.block<3, 3>(6, 6) = Eigen::Matrix3d::Identity() * kUnknown;
+  if (!s.has_attitude)
+    s.state.covariance.block<3, 3>(6, 6) = Eigen::Matrix3d::Identity() * kUnknown;
   return s;
 }
 
@@ -161,7 +164,8 @@ sensor_msgs::NavSatFix toNavSatFix(const NavSolution& s, const Datum& datum, con
 sensor_msgs::NavSatFix datumToNavSatFix(const Geodetic& origin, const std::string& map_frame) {
   sensor_msgs::NavSatFix m;
   m.header.frame_id = map_frame;
-  m.latitude = origin.latitude_deg, m.longitude = origin.longitude_deg, m.altitude = origin.height_m;
+  m.latitude = origin.latitude_deg, m.longitude = origin.longitude_deg,
+  m.altitude = origin.height_m;
   m.status.status = sensor_msgs::NavSatStatus::STATUS_FIX;
   m.position_covariance_type = sensor_msgs::NavSatFix::COVARIANCE_TYPE_UNKNOWN;
   return m;

@@ -29,8 +29,9 @@ struct Frames {
 ros::Time toRosTime(Time t);
 
 // Navigation states -------------------------------------------------------------------------
-ins_ndt_fdie_msgs::NavState toRos(const NavState& s, const std::string& source, const Frames& frames,
-                             uint8_t status = ins_ndt_fdie_msgs::NavState::STATUS_VELOCITY_AND_ATTITUDE);
+ins_ndt_fdie_msgs::NavState toRos(
+    const NavState& s, const std::string& source, const Frames& frames,
+    uint8_t status = ins_ndt_fdie_msgs::NavState::STATUS_VELOCITY_AND_ATTITUDE);
 NavState fromRos(const ins_ndt_fdie_msgs::NavState& m);
 
 /**
@@ -50,7 +51,8 @@ sensor_msgs::NavSatFix datumToNavSatFix(const Geodetic& origin, const std::strin
 geometry_msgs::TransformStamped toTransform(const NavState& s, const Frames& frames);
 
 // Scan registration -------------------------------------------------------------------------
-ins_ndt_fdie_msgs::ScanMatch toRos(const ScanMatch& m, const std::string& source, const Frames& frames);
+ins_ndt_fdie_msgs::ScanMatch toRos(const ScanMatch& m, const std::string& source,
+                                   const Frames& frames);
 ScanMatch fromRos(const ins_ndt_fdie_msgs::ScanMatch& m);
 
 // FDIE ---------------------------------------------------------------------------------------

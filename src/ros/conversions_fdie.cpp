@@ -1,15 +1,17 @@
 /** @brief FDIE results and plugin health <-> ROS messages (see conversions.h). */
 #include "conversions.h"
 
-
 namespace ins_ndt_fdie::ros_conversions {
 namespace {
 
 uint8_t toRos(HealthLevel level) {
   switch (level) {
-    case HealthLevel::kOk: return diagnostic_msgs::DiagnosticStatus::OK;
-    case HealthLevel::kWarn: return diagnostic_msgs::DiagnosticStatus::WARN;
-    case HealthLevel::kError: break;
+    case HealthLevel::kOk:
+      return diagnostic_msgs::DiagnosticStatus::OK;
+    case HealthLevel::kWarn:
+      return diagnostic_msgs::DiagnosticStatus::WARN;
+    case HealthLevel::kError:
+      break;
   }
   return diagnostic_msgs::DiagnosticStatus::ERROR;
 }

@@ -4,7 +4,8 @@
 
 namespace ins_ndt_fdie::ros_conversions {
 
-ins_ndt_fdie_msgs::ScanMatch toRos(const ScanMatch& s, const std::string& source, const Frames& frames) {
+ins_ndt_fdie_msgs::ScanMatch toRos(const ScanMatch& s, const std::string& source,
+                                   const Frames& frames) {
   ins_ndt_fdie_msgs::ScanMatch m;
   m.header.stamp = toRosTime(s.t);
   m.header.frame_id = frames.map;

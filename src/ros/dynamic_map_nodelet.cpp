@@ -1,4 +1,5 @@
-/** @brief The split deployment's dynamic map nodelet: hosts the pipeline's dynamic maps (DynamicMap) (part_nodelet.h). */
+/** @brief The split deployment's dynamic map nodelet: hosts the pipeline's dynamic maps
+ * (DynamicMap) (part_nodelet.h). */
 #include "part_nodelet.h"
 
 #include <pluginlib/class_list_macros.hpp>

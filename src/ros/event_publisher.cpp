@@ -52,7 +52,8 @@ void EventPublisher::OnEvent(const mrpt::system::mrptEvent& e) {
   if (auto* m = e.getAs<ScanMatchEvent>())
     return publish("scan_match/" + m->source, rc::toRos(m->match, m->source, options_.frames));
   if (auto* d = e.getAs<FdieDecisionEvent>())
-    return publish("fdie_decision/" + d->decision.solution, rc::toRos(d->decision, options_.frames));
+    return publish("fdie_decision/" + d->decision.solution,
+                   rc::toRos(d->decision, options_.frames));
   if (auto* i = e.getAs<IntegrityEvent>())
     return publish("integrity/" + i->status.solution, rc::toRos(i->status, options_.frames));
 }
@@ -75,7 +76,8 @@ void EventPublisher::broadcastTf(const NavSolution& s) {
   // the end of data) are not broadcast.
   if (!s.has_attitude || stamp <= last_tf_stamp_) return;
   last_tf_stamp_ = stamp;
-  if (options_.odom_frame.empty()) return tf_.sendTransform(rc::toTransform(s.state, options_.frames));
+  if (options_.odom_frame.empty())
+    return tf_.sendTransform(rc::toTransform(s.state, options_.frames));
   if (!map_to_odom_sent_) {
     geometry_msgs::TransformStamped identity;
     identity.header.stamp = stamp;
@@ -85,7 +87,8 @@ void EventPublisher::broadcastTf(const NavSolution& s) {
     static_tf_.sendTransform(identity);
     map_to_odom_sent_ = true;
   }
-  tf_.sendTransform(rc::toTransform(s.state, rc::Frames{options_.odom_frame, options_.frames.body}));
+  tf_.sendTransform(
+      rc::toTransform(s.state, rc::Frames{options_.odom_frame, options_.frames.body}));
 }
 
 void EventPublisher::publishDatumOnce() {

@@ -3,10 +3,10 @@
  * `~odometry/<solution>` (nav_msgs/Odometry), for the primary solution also `~odometry`, the tf
  * (REP-105: map -> odom latched on /tf_static as the identity and odom -> body the primary
  * pose, since no pipeline has a separate continuous odometry; or map -> body when odom_frame is
- * "", never both), `~fix` (NavSatFix), the datum latched on `~datum` (and maps/map_origin.yaml when an output
- * folder is given), `~nav_state/<source>`, `~scan_match/<source>`, `~fdie_decision/<solution>`
- * and `~integrity/<solution>`. Counts every message per
- * topic (for diagnostics and topics.txt).
+ * "", never both), `~fix` (NavSatFix), the datum latched on `~datum` (and maps/map_origin.yaml when
+ * an output folder is given), `~nav_state/<source>`, `~scan_match/<source>`,
+ * `~fdie_decision/<solution>` and `~integrity/<solution>`. Counts every message per topic (for
+ * diagnostics and topics.txt).
  *
  * Extension point: an event type a plugin adds (the dynamic map's octree) gets one branch in
  * OnEvent() and one conversion in conversions.h, e.g. latched `octomap_binary`/`octomap_full`
@@ -33,7 +33,7 @@ struct EventPublisherOptions {
   std::string primary_solution;
   bool publish_tf = true;
   std::string odom_frame = "odom";  ///< "" = tf map -> body instead of map -> odom -> body
-  std::string output_dir;  ///< "" = no files
+  std::string output_dir;           ///< "" = no files
   uint32_t queue_size = 1000;
 };
 

@@ -9,7 +9,8 @@ namespace ins_ndt_fdie::ros_host {
 PipelineConfig loadPipelineConfig(ros::NodeHandle& pnh) {
   std::string path;
   if (!pnh.getParam("pipeline", path))
-    throw std::runtime_error(pnh.resolveName("pipeline") + " (the pipeline YAML's path) is not set");
+    throw std::runtime_error(pnh.resolveName("pipeline") +
+                             " (the pipeline YAML's path) is not set");
   PipelineConfig config = PipelineConfig::fromFile(path);
   for (auto& [role, topic] : config.topics.topic_by_role) {
     std::string override_topic;
@@ -65,8 +66,8 @@ std::unique_ptr<InputSubscribers> subscribeCheckedInputs(
         return frame.empty() || health.acceptFrame(topic, frame);
       },
       std::move(sink),
-      [&health, static_transforms = std::move(static_transforms)](
-          const std::vector<StaticTransform>& t) {
+      [&health,
+       static_transforms = std::move(static_transforms)](const std::vector<StaticTransform>& t) {
         health.transformsReceived(t);
         static_transforms(t);
       });

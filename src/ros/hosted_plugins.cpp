@@ -32,8 +32,7 @@ std::vector<std::string> hostedPlugins(const PipelineConfig& config, const Plugi
   }
   std::vector<std::string> hosted;
   for (const PluginSpec& spec : config.plugins) {
-    const bool named =
-        std::find(requested.begin(), requested.end(), spec.name) != requested.end();
+    const bool named = std::find(requested.begin(), requested.end(), spec.name) != requested.end();
     if (requested.empty() ? of_kind(spec) : named) hosted.push_back(spec.name);
   }
   return hosted;

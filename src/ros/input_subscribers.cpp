@@ -38,8 +38,7 @@ void InputSubscribers::subscribe(ros::NodeHandle& nh, const std::string& role,
                                  const std::string& topic, uint32_t queue_size) {
   if (role == "imu") {
     subscribers_.push_back(subscribeTo<sensor_msgs::Imu>(
-        nh, topic, queue_size,
-        [this, topic](const sensor_msgs::Imu::ConstPtr& m) {
+        nh, topic, queue_size, [this, topic](const sensor_msgs::Imu::ConstPtr& m) {
           if (arrival_(topic, m->header.stamp.toSec(), m->header.frame_id))
             sink_({topic, decodeImu(*m)});
         }));

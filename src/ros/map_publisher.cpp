@@ -11,7 +11,9 @@ namespace rc = ros_conversions;
 
 MapPublisher::MapPublisher(ros::NodeHandle& private_nh, MapPublisherOptions options,
                            std::function<const Pipeline*()> running_pipeline)
-    : nh_(private_nh), options_(std::move(options)), running_pipeline_(std::move(running_pipeline)) {
+    : nh_(private_nh),
+      options_(std::move(options)),
+      running_pipeline_(std::move(running_pipeline)) {
   save_ = nh_.advertiseService("save_map", &MapPublisher::onSaveMap, this);
 }
 
@@ -26,8 +28,8 @@ void MapPublisher::attach(Pipeline& pipeline) {
   for (const auto& plugin : pipeline.plugins())
     if (auto* map = dynamic_cast<DynamicMap*>(plugin.get())) map_ = map;
   if (!map_) return;
-  followed_solution_ =
-      map_->params().solution.empty() ? pipeline.config().primary_solution : map_->params().solution;
+  followed_solution_ = map_->params().solution.empty() ? pipeline.config().primary_solution
+                                                       : map_->params().solution;
   for (const auto& plugin : pipeline.plugins()) observeBegin(*plugin);
   if (!binary_) {  // advertised once: subscribers stay connected across a pipeline restart
     binary_ = nh_.advertise<ins_ndt_fdie_msgs::Octomap>("octomap_binary", 1, /*latch=*/true);
@@ -66,9 +68,9 @@ void MapPublisher::update(bool force) {
   publish(full_, rc::toRos(map->localMapBytes(/*binary=*/false)));
   publish(cells_, rc::toPointCloud2(map->localOccupiedCells(), frame, t));
   const double min_z = body_z_m_ + options_.grid_min_height_m;
-  publish(grid_, rc::toOccupancyGrid(
-                     map->localTopView(min_z, body_z_m_ + options_.grid_max_height_m), frame, t,
-                     min_z));
+  publish(grid_,
+          rc::toOccupancyGrid(map->localTopView(min_z, body_z_m_ + options_.grid_max_height_m),
+                              frame, t, min_z));
 }
 
 bool MapPublisher::onSaveMap(ins_ndt_fdie_msgs::SaveMap::Request& request,

@@ -4,8 +4,8 @@
  * octomap_msgs' wire format), `occupied_cells` (PointCloud2 of the occupied cell centres) and
  * `occupancy_grid` (nav_msgs/OccupancyGrid: the cells between min and max height relative to
  * the map's body at its newest epoch), and per inserted scan `registered_scan` (PointCloud2: the
- * scan deskewed, cropped and placed in the map at the followed solution's pose). Serves `save_map` (ins_ndt_fdie/SaveMap): writes the maps
- * into the requested folder, or <output_dir>/maps.
+ * scan deskewed, cropped and placed in the map at the followed solution's pose). Serves `save_map`
+ * (ins_ndt_fdie/SaveMap): writes the maps into the requested folder, or <output_dir>/maps.
  */
 #pragma once
 
@@ -24,10 +24,10 @@
 namespace ins_ndt_fdie::ros_host {
 
 struct MapPublisherOptions {
-  double publish_period_s = 1.0;          ///< [s] of data time between two publications
-  double grid_min_height_m = -0.3;        ///< [m] above the body origin (base_link)
-  double grid_max_height_m = 2.0;         ///< [m]
-  std::string output_dir;                 ///< "" = save_map needs a directory
+  double publish_period_s = 1.0;    ///< [s] of data time between two publications
+  double grid_min_height_m = -0.3;  ///< [m] above the body origin (base_link)
+  double grid_max_height_m = 2.0;   ///< [m]
+  std::string output_dir;           ///< "" = save_map needs a directory
 };
 
 class MapPublisher : public mrpt::system::CObserver {

@@ -3,10 +3,11 @@
  *
  * gencpp puts a package's messages in the namespace named after the package, ins_ndt_fdie,
  * where the plugins' plain-data types NavState and ScanMatch already live. Here the generated
- * headers (messages and the SaveMap service) are compiled with that namespace spelled ins_ndt_fdie_msgs (the wire names and
- * md5sums, "ins_ndt_fdie/NavState" etc., are string literals and stay as they are), so C++ sees
- * ins_ndt_fdie_msgs::NavState (the message) beside ins_ndt_fdie::NavState (the plugin type).
- * A test checks that no other file includes the generated headers directly.
+ * headers (messages and the SaveMap service) are compiled with that namespace spelled
+ * ins_ndt_fdie_msgs (the wire names and md5sums, "ins_ndt_fdie/NavState" etc., are string literals
+ * and stay as they are), so C++ sees ins_ndt_fdie_msgs::NavState (the message) beside
+ * ins_ndt_fdie::NavState (the plugin type). A test checks that no other file includes the generated
+ * headers directly.
  */
 #pragma once
 

@@ -1,4 +1,5 @@
-/** @brief The split deployment's NDT matcher nodelet: hosts the pipeline's scan matchers (NdtMatcher) (part_nodelet.h). */
+/** @brief The split deployment's NDT matcher nodelet: hosts the pipeline's scan matchers
+ * (NdtMatcher) (part_nodelet.h). */
 #include "part_nodelet.h"
 
 #include <pluginlib/class_list_macros.hpp>

@@ -52,12 +52,15 @@ std::unique_ptr<octomap::AbstractOcTree> fromOctomap(const ins_ndt_fdie_msgs::Oc
     if (m.id != "OcTree" && m.id != "ColorOcTree")
       throw std::runtime_error("octomap message: binary data of unsupported tree '" + m.id + "'");
     auto tree = std::make_unique<octomap::OcTree>(m.resolution);
-    if (!tree->readBinaryData(data) || !consumedExactly(data)) throw std::runtime_error("octomap message: unreadable binary data");
+    if (!tree->readBinaryData(data) || !consumedExactly(data))
+      throw std::runtime_error("octomap message: unreadable binary data");
     return tree;
   }
-  std::unique_ptr<octomap::AbstractOcTree> tree(octomap::AbstractOcTree::createTree(m.id, m.resolution));
+  std::unique_ptr<octomap::AbstractOcTree> tree(
+      octomap::AbstractOcTree::createTree(m.id, m.resolution));
   if (!tree) throw std::runtime_error("octomap message: unknown tree type '" + m.id + "'");
-  if (!tree->readData(data) || !consumedExactly(data)) throw std::runtime_error("octomap message: unreadable data");
+  if (!tree->readData(data) || !consumedExactly(data))
+    throw std::runtime_error("octomap message: unreadable data");
   return tree;
 }
 

@@ -117,7 +117,8 @@ Msg toRos(const PartMessage& p, const Frames& frames) {
   m.kind = Msg::KIND_MARK;
   if (p.event) {
     if (!writeEvent(*p.event, frames, m))
-      throw std::invalid_argument("plugin '" + p.plugin + "' published an event type that the "
+      throw std::invalid_argument("plugin '" + p.plugin +
+                                  "' published an event type that the "
                                   "split deployment does not carry between nodelets");
     m.stamp_s = p.event->stamp_s;
   } else if (std::isfinite(p.cause.stamp)) {
@@ -133,7 +134,8 @@ PartMessage fromRos(const Msg& m) {
   p.cause = {m.cause_stamp, m.cause_stream};
   p.path.assign(m.path.begin(), m.path.end());
   p.finishing = m.finishing;
-  if (m.datum_known) p.datum = Geodetic{m.datum_latitude_deg, m.datum_longitude_deg, m.datum_height_m};
+  if (m.datum_known)
+    p.datum = Geodetic{m.datum_latitude_deg, m.datum_longitude_deg, m.datum_height_m};
   if (m.kind != Msg::KIND_MARK) p.event = readEvent(m);
   return p;
 }

@@ -27,7 +27,8 @@ void PartNodelet::onInit() {
     const PipelineConfig config = loadPipelineConfig(pnh);
     const std::vector<std::string> hosted = hostedPlugins(config, kind(), requestedPlugins(pnh));
     if (hosted.empty()) {
-      NODELET_INFO("pipeline '%s' has no %s plugin: idle", config.name.c_str(), kind().name.c_str());
+      NODELET_INFO("pipeline '%s' has no %s plugin: idle", config.name.c_str(),
+                   kind().name.c_str());
     } else {
       start(config, hosted);
     }
@@ -58,8 +59,8 @@ void PartNodelet::start(const PipelineConfig& config, const std::vector<std::str
   connectParts();
   if (part_->observesSensors()) subscribeInputs(config);
   diagnostics_ = nh.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 10);
-  diagnostics_timer_ = nh.createWallTimer(ros::WallDuration(1.0),
-                                          [this](const ros::WallTimerEvent&) { publishDiagnostics(); });
+  diagnostics_timer_ = nh.createWallTimer(
+      ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { publishDiagnostics(); });
   std::string names;
   for (const std::string& name : hosted) names += " " + name;
   NODELET_INFO("%s nodelet: pipeline '%s' (%s), plugins:%s", kind().name.c_str(),
@@ -92,7 +93,8 @@ void PartNodelet::onInput(SensorMessage msg) {
     fail(e);
   }
   const std::string skip = input_health_.newSkip(part_->stats());
-  if (!skip.empty()) NODELET_WARN_THROTTLE(5.0, "input skipped: %s (see /diagnostics)", skip.c_str());
+  if (!skip.empty())
+    NODELET_WARN_THROTTLE(5.0, "input skipped: %s (see /diagnostics)", skip.c_str());
 }
 
 void PartNodelet::onPartMessage(const ins_ndt_fdie_msgs::PipelineEvent::ConstPtr& m) {
@@ -154,9 +156,11 @@ bool PartNodelet::onFinish(std_srvs::Trigger::Request&, std_srvs::Trigger::Respo
 std::string PartNodelet::finishReport() const {
   std::ostringstream s;
   if (!part_) return s.str();
-  for (const auto& [topic, count] : events_->counts()) s << "output " << topic << " " << count << "\n";
+  for (const auto& [topic, count] : events_->counts())
+    s << "output " << topic << " " << count << "\n";
   if (maps_)
-    for (const auto& [topic, count] : maps_->counts()) s << "output " << topic << " " << count << "\n";
+    for (const auto& [topic, count] : maps_->counts())
+      s << "output " << topic << " " << count << "\n";
   if (part_->observesSensors())
     for (const auto& [key, value] : input_health_.report(part_->stats()).values)
       s << key << " " << value << "\n";
@@ -193,7 +197,8 @@ void PartNodelet::publishDiagnostics() {
   array.status.push_back(ros_conversions::toRos(split, host + ": split deployment", host));
   if (const Pipeline* p = part_->pipeline())
     for (const auto& plugin : p->plugins())
-      array.status.push_back(ros_conversions::toRos(plugin->health(), host + ": " + plugin->name(), host));
+      array.status.push_back(
+          ros_conversions::toRos(plugin->health(), host + ": " + plugin->name(), host));
   diagnostics_.publish(array);
 }
 

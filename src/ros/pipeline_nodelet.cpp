@@ -70,8 +70,8 @@ void PipelineNodelet::onInit() {
       [this](const std::vector<StaticTransform>& t) { live_->addStaticTransforms(t); });
   diagnostics_ = nh.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 10);
   finish_ = pnh.advertiseService("finish", &PipelineNodelet::onFinish, this);
-  diagnostics_timer_ = nh.createWallTimer(ros::WallDuration(1.0),
-                                          [this](const ros::WallTimerEvent&) { publishDiagnostics(); });
+  diagnostics_timer_ = nh.createWallTimer(
+      ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { publishDiagnostics(); });
   NODELET_INFO("pipeline '%s' (%s): %zu plugins, primary solution '%s'", config.name.c_str(),
                config.path.c_str(), config.plugins.size(), config.primary_solution.c_str());
 }
@@ -89,7 +89,8 @@ void PipelineNodelet::onMessage(SensorMessage msg) {
     NODELET_ERROR("pipeline stopped: %s", e.what());
   }
   const std::string skip = input_health_.newSkip(live_->stats());
-  if (!skip.empty()) NODELET_WARN_THROTTLE(5.0, "input skipped: %s (see /diagnostics)", skip.c_str());
+  if (!skip.empty())
+    NODELET_WARN_THROTTLE(5.0, "input skipped: %s (see /diagnostics)", skip.c_str());
   const std::string no_tf = input_health_.missingTransform(stream);
   if (!no_tf.empty())
     NODELET_WARN_THROTTLE(10.0, "%s: the plugins use their params' mounting (see /diagnostics)",
@@ -130,14 +131,16 @@ void PipelineNodelet::publishDiagnostics() {
   diagnostic_msgs::DiagnosticArray array;
   array.header.stamp = ros::Time::now();
   const std::string host = getName();
-  array.status.push_back(ros_conversions::toRos(input_health_.report(live_->stats()), host + ": inputs", host));
+  array.status.push_back(
+      ros_conversions::toRos(input_health_.report(live_->stats()), host + ": inputs", host));
   if (!failure_.empty()) {
     HealthReport failed{HealthLevel::kError, "pipeline stopped: " + failure_, {}};
     array.status.push_back(ros_conversions::toRos(failed, host + ": pipeline", host));
   }
   if (const Pipeline* p = live_->pipeline())
     for (const auto& plugin : p->plugins())
-      array.status.push_back(ros_conversions::toRos(plugin->health(), host + ": " + plugin->name(), host));
+      array.status.push_back(
+          ros_conversions::toRos(plugin->health(), host + ": " + plugin->name(), host));
   diagnostics_.publish(array);
 }
 

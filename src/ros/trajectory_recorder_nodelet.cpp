@@ -57,8 +57,8 @@ class TrajectoryRecorderNodelet : public nodelet::Nodelet {
     const Trajectory t = trajectoryOf(epochs_, Datum::fromOrigin(*origin_));
     const std::filesystem::path dir = std::filesystem::path(output_).parent_path();
     if (!dir.empty()) std::filesystem::create_directories(dir);
-    writeTrajectoryCsv(output_, t, "solution: " + solution_ + " (as received on " +
-                                       odometry_.getTopic() + ")");
+    writeTrajectoryCsv(output_, t,
+                       "solution: " + solution_ + " (as received on " + odometry_.getTopic() + ")");
     response.success = true;
     response.message = std::to_string(t.size()) + " epochs written to " + output_;
     return true;

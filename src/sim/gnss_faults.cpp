@@ -35,8 +35,9 @@ std::vector<GnssFaultParams> parseGnssFaults(const mrpt::containers::yaml& list,
                         std::to_string(order[k - 1]) + "], which lasts until " +
                         std::to_string(earlier.start_s + earlier.duration_s) + " s");
   }
-  std::sort(faults.begin(), faults.end(),
-            [](const GnssFaultParams& a, const GnssFaultParams& b) { return a.start_s < b.start_s; });
+  std::sort(faults.begin(), faults.end(), [](const GnssFaultParams& a, const GnssFaultParams& b) {
+    return a.start_s < b.start_s;
+  });
   return faults;
 }
 

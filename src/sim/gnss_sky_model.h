@@ -19,19 +19,19 @@ namespace ins_ndt_fdie::sim {
  * noise (the gnss_generator's white noise + Gauss-Markov multipath) and the environment terms.
  */
 struct GnssSimParams {
-  double rate_hz = 10.0;                                     ///< fixes per second
+  double rate_hz = 10.0;                                            ///< fixes per second
   std::vector<double> lever_arm_body_to_gnss_m = {-0.2, 0.0, 1.5};  ///< [m] antenna in body FLU
-  std::string status = "dgnss";                              ///< reported fix type
-  int satellite_count = 20;                                  ///< directions of the fixed sky
-  double elevation_mask_deg = 10.0;                          ///< [deg] lowest satellite
-  double sky_ray_max_range_m = 400.0;                        ///< [m] rays toward satellites
-  double open_sky_sigma_horizontal_m = 0.3;                  ///< [m] DGNSS white noise
-  double open_sky_sigma_vertical_m = 0.6;                    ///< [m]
-  double multipath_sigma_horizontal_m = 0.2;                 ///< [m] Gauss-Markov steady state
-  double multipath_sigma_vertical_m = 0.4;                   ///< [m]
-  double multipath_time_constant_s = 20.0;                   ///< [s]
-  double max_dop_ratio = 30.0;           ///< cap of DOP / open-sky DOP (near-singular skies)
-  double reflector_max_distance_m = 30.0;  ///< [m] farthest facade that can reflect a signal
+  std::string status = "dgnss";                                     ///< reported fix type
+  int satellite_count = 20;                                         ///< directions of the fixed sky
+  double elevation_mask_deg = 10.0;                                 ///< [deg] lowest satellite
+  double sky_ray_max_range_m = 400.0;                               ///< [m] rays toward satellites
+  double open_sky_sigma_horizontal_m = 0.3;                         ///< [m] DGNSS white noise
+  double open_sky_sigma_vertical_m = 0.6;                           ///< [m]
+  double multipath_sigma_horizontal_m = 0.2;  ///< [m] Gauss-Markov steady state
+  double multipath_sigma_vertical_m = 0.4;    ///< [m]
+  double multipath_time_constant_s = 20.0;    ///< [s]
+  double max_dop_ratio = 30.0;                ///< cap of DOP / open-sky DOP (near-singular skies)
+  double reflector_max_distance_m = 30.0;     ///< [m] farthest facade that can reflect a signal
   double nlos_min_jump_m = 5.0;   ///< [m] a reflection bias this large makes an NLOS epoch
   double nlos_max_jump_m = 40.0;  ///< [m] reflection biases are limited to this magnitude
   double reported_sigma_horizontal_m = 0.4;  ///< [m] open sky; scaled by DOP, NLOS ignored
@@ -93,9 +93,9 @@ std::vector<SatelliteDirection> makeSky(int count, double elevation_mask_deg, ui
 
 /** What a receiver at one place sees of the sky. */
 struct SkyObservation {
-  int visible = 0;  ///< line of sight
-  int nlos = 0;     ///< blocked, but received by a facade reflection (tracked, biased)
-  int blocked = 0;  ///< neither: not tracked
+  int visible = 0;       ///< line of sight
+  int nlos = 0;          ///< blocked, but received by a facade reflection (tracked, biased)
+  int blocked = 0;       ///< neither: not tracked
   bool has_fix = false;  ///< >= 4 tracked satellites (visible + nlos) with a solvable geometry
   double hdop = 0.0, vdop = 0.0;  ///< of the tracked satellites (0 without a fix)
   /** Least-squares position bias of the NLOS extra path lengths (before clamping) [m]. */

@@ -11,9 +11,12 @@ namespace {
 double smoothstep5(double u, int derivative) {
   if (u <= 0.0 || u >= 1.0) return (derivative == 0 && u >= 1.0) ? 1.0 : 0.0;
   switch (derivative) {
-    case 0: return u * u * u * (u * (6.0 * u - 15.0) + 10.0);
-    case 1: return 30.0 * u * u * (1.0 - u) * (1.0 - u);
-    default: return 60.0 * u * (1.0 - u) * (1.0 - 2.0 * u);
+    case 0:
+      return u * u * u * (u * (6.0 * u - 15.0) + 10.0);
+    case 1:
+      return 30.0 * u * u * (1.0 - u) * (1.0 - u);
+    default:
+      return 60.0 * u * (1.0 - u) * (1.0 - 2.0 * u);
   }
 }
 

@@ -111,8 +111,8 @@ bool intersectBox(const Primitive& box, const Ray& ray, double t_min, double t_b
   return true;
 }
 
-bool intersectCylinder(const Primitive& cyl, const Ray& ray, double t_min, double t_best,
-                       double& t, Eigen::Vector3d& normal) {
+bool intersectCylinder(const Primitive& cyl, const Ray& ray, double t_min, double t_best, double& t,
+                       Eigen::Vector3d& normal) {
   const Eigen::Vector3d d = ray.origin - cyl.center_m;
   const Eigen::Vector3d& w = ray.direction;
   const double h = cyl.half_extent_m.z(), r = cyl.radius_m;
@@ -163,9 +163,15 @@ bool intersectPrimitive(const Primitive& p, int32_t id, const Ray& ray, double t
   Eigen::Vector3d n;
   bool found = false;
   switch (p.kind) {
-    case PrimitiveKind::kBox: found = intersectBox(p, ray, t_min, hit.t, t, n); break;
-    case PrimitiveKind::kCylinder: found = intersectCylinder(p, ray, t_min, hit.t, t, n); break;
-    case PrimitiveKind::kSphere: found = intersectSphere(p, ray, t_min, hit.t, t, n); break;
+    case PrimitiveKind::kBox:
+      found = intersectBox(p, ray, t_min, hit.t, t, n);
+      break;
+    case PrimitiveKind::kCylinder:
+      found = intersectCylinder(p, ray, t_min, hit.t, t, n);
+      break;
+    case PrimitiveKind::kSphere:
+      found = intersectSphere(p, ray, t_min, hit.t, t, n);
+      break;
   }
   if (!found) return false;
   hit.t = t;

@@ -35,8 +35,8 @@ struct Primitive {
   PrimitiveKind kind = PrimitiveKind::kBox;
   Eigen::Vector3d center_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d half_extent_m = Eigen::Vector3d::Ones();  ///< box: local half sizes; cylinder: z
-  double cos_yaw = 1.0, sin_yaw = 0.0;                       ///< box local x axis in ENU
-  double radius_m = 1.0;                                     ///< cylinder and sphere
+  double cos_yaw = 1.0, sin_yaw = 0.0;                      ///< box local x axis in ENU
+  double radius_m = 1.0;                                    ///< cylinder and sphere
   float reflectivity = 0.5f;
   uint8_t category = 0;  ///< a Category, for truth labels and intensity
 
@@ -48,8 +48,18 @@ struct Primitive {
 
 /** What a primitive represents (truth labels of points, intensity styles). */
 enum class Category : uint8_t {
-  kBuilding, kFacadeRelief, kWall, kPole, kTrunk, kCrown, kParkedCar, kBridge, kTunnel,
-  kMovingVehicle, kPedestrian, kOther
+  kBuilding,
+  kFacadeRelief,
+  kWall,
+  kPole,
+  kTrunk,
+  kCrown,
+  kParkedCar,
+  kBridge,
+  kTunnel,
+  kMovingVehicle,
+  kPedestrian,
+  kOther
 };
 
 Primitive makeBox(const Eigen::Vector3d& center_m, const Eigen::Vector3d& size_m, double yaw_rad,
@@ -62,8 +72,8 @@ Primitive makeSphere(const Eigen::Vector3d& center_m, double radius_m, float ref
 /** Exact intersections; return true and fill t (> t_min, < t_best) and the outward normal. */
 bool intersectBox(const Primitive& box, const Ray& ray, double t_min, double t_best, double& t,
                   Eigen::Vector3d& normal);
-bool intersectCylinder(const Primitive& cyl, const Ray& ray, double t_min, double t_best,
-                       double& t, Eigen::Vector3d& normal);
+bool intersectCylinder(const Primitive& cyl, const Ray& ray, double t_min, double t_best, double& t,
+                       Eigen::Vector3d& normal);
 bool intersectSphere(const Primitive& sphere, const Ray& ray, double t_min, double t_best,
                      double& t, Eigen::Vector3d& normal);
 /** Dispatches on the kind; updates `hit` when a nearer intersection exists. */

@@ -28,8 +28,7 @@ std::vector<SpeedConstraint> planConstraints(const RoutePath& path, const RouteP
       if (route.legs[i].type != "intersection_dynamic" || (last && !route.closed)) continue;
       double s_stop = path.vertexS(i + 1) - route.stop_before_intersection_m;
       for (const auto& turn : path.turns())  // stop before a turn begins, not inside it
-        if (s_stop > turn.s_start_m - 1.0 && s_stop < turn.s_end_m)
-          s_stop = turn.s_start_m - 1.0;
+        if (s_stop > turn.s_start_m - 1.0 && s_stop < turn.s_end_m) s_stop = turn.s_start_m - 1.0;
       if (s_stop <= path.vertexS(i) + 1.0) continue;
       stops.push_back(offset + s_stop);
       constraints.push_back({offset + s_stop, offset + s_stop, 0.0, route.stop_duration_s});
@@ -47,7 +46,9 @@ double derivative5(const F& f, double t, double h) {
 }  // namespace
 
 Route::Route(const Scenario& scenario, const GroundModel& ground)
-    : path_(scenario.route, scenario.source), ground_(ground), vehicle_(scenario.vehicle),
+    : path_(scenario.route, scenario.source),
+      ground_(ground),
+      vehicle_(scenario.vehicle),
       laps_(scenario.route.closed ? scenario.route.laps : 1) {
   for (const auto& leg : scenario.route.legs) leg_types_.push_back(leg.type);
   const auto constraints = planConstraints(path_, scenario.route, stops_s_m_);
@@ -70,8 +71,8 @@ void Route::attitudeAngles(double t, double& roll, double& pitch, double& yaw) c
   const double vib = vehicle_.vibration_amplitude_deg * kDeg * m.speed_mps / 15.0;
   const double w = 2.0 * M_PI * vehicle_.vibration_frequency_hz;
   // Roll: bank (ground rising to the left lifts the left side) plus outward lean in turns.
-  roll = std::atan(grad.dot(left)) +
-         vehicle_.roll_per_lateral_accel_deg * kDeg * lateral_accel + vib * std::sin(w * t);
+  roll = std::atan(grad.dot(left)) + vehicle_.roll_per_lateral_accel_deg * kDeg * lateral_accel +
+         vib * std::sin(w * t);
   // Pitch (FLU, positive = nose down): uphill lifts the nose; braking dips it.
   pitch = -std::atan(grad.dot(tangent)) -
           vehicle_.pitch_per_longitudinal_accel_deg * kDeg * m.accel_mps2 +
@@ -88,9 +89,9 @@ Eigen::Isometry3d Route::poseAt(double t) const {
                    Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
                    Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
                       .toRotationMatrix();
-  pose.translation() = Eigen::Vector3d(p.xy_m.x(), p.xy_m.y(),
-                                       ground_.roadHeight(p.xy_m.x(), p.xy_m.y()) +
-                                           vehicle_.body_height_above_road_m);
+  pose.translation() = Eigen::Vector3d(
+      p.xy_m.x(), p.xy_m.y(),
+      ground_.roadHeight(p.xy_m.x(), p.xy_m.y()) + vehicle_.body_height_above_road_m);
   return pose;
 }
 
@@ -102,17 +103,17 @@ VehicleState Route::stateAt(double t) const {
   const Eigen::Vector2d tangent(std::cos(p.heading_rad), std::sin(p.heading_rad));
   const Eigen::Vector2d left(-tangent.y(), tangent.x());
   const Eigen::Vector2d v_xy = m.speed_mps * tangent;
-  const Eigen::Vector2d a_xy = m.accel_mps2 * tangent +
-                               m.speed_mps * m.speed_mps * p.curvature_1pm * left;
+  const Eigen::Vector2d a_xy =
+      m.accel_mps2 * tangent + m.speed_mps * m.speed_mps * p.curvature_1pm * left;
   const Eigen::Vector2d grad = ground_.roadGradient(p.xy_m.x(), p.xy_m.y());
   const Eigen::Vector2d curv = ground_.roadCurvature(p.xy_m.x(), p.xy_m.y());
   st.s_m = m.s_m;
   st.speed_mps = m.speed_mps;
-  st.position_enu_m << p.xy_m, ground_.roadHeight(p.xy_m.x(), p.xy_m.y()) +
-                                   vehicle_.body_height_above_road_m;
+  st.position_enu_m << p.xy_m,
+      ground_.roadHeight(p.xy_m.x(), p.xy_m.y()) + vehicle_.body_height_above_road_m;
   st.velocity_enu_mps << v_xy, grad.dot(v_xy);
-  st.acceleration_enu_mps2 << a_xy, grad.dot(a_xy) + curv.x() * v_xy.x() * v_xy.x() +
-                                        curv.y() * v_xy.y() * v_xy.y();
+  st.acceleration_enu_mps2 << a_xy,
+      grad.dot(a_xy) + curv.x() * v_xy.x() * v_xy.x() + curv.y() * v_xy.y() * v_xy.y();
   attitudeAngles(t, st.roll_rad, st.pitch_rad, st.yaw_rad);
   const auto roll_of = [this](double tt) {
     double r, p, y;
@@ -130,8 +131,8 @@ VehicleState Route::stateAt(double t) const {
   const double sr = std::sin(st.roll_rad), cr = std::cos(st.roll_rad);
   const double sp = std::sin(st.pitch_rad), cp = std::cos(st.pitch_rad);
   // Body rates of R = Rz(yaw) Ry(pitch) Rx(roll) from the Euler angle rates.
-  st.angular_rate_body_radps << roll_rate - yaw_rate * sp,
-      pitch_rate * cr + yaw_rate * cp * sr, -pitch_rate * sr + yaw_rate * cp * cr;
+  st.angular_rate_body_radps << roll_rate - yaw_rate * sp, pitch_rate * cr + yaw_rate * cp * sr,
+      -pitch_rate * sr + yaw_rate * cp * cr;
   st.attitude = Eigen::AngleAxisd(st.yaw_rad, Eigen::Vector3d::UnitZ()) *
                 Eigen::AngleAxisd(st.pitch_rad, Eigen::Vector3d::UnitY()) *
                 Eigen::AngleAxisd(st.roll_rad, Eigen::Vector3d::UnitX());

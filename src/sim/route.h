@@ -16,13 +16,13 @@ namespace ins_ndt_fdie::sim {
 
 /** Truth of the body (IMU) frame FLU in the ENU `map` frame at time t. */
 struct VehicleState {
-  double t = 0.0;                                           ///< [s] from the scenario start
+  double t = 0.0;  ///< [s] from the scenario start
   Eigen::Vector3d position_enu_m = Eigen::Vector3d::Zero();
   Eigen::Quaterniond attitude = Eigen::Quaterniond::Identity();  ///< body FLU -> ENU
   Eigen::Vector3d velocity_enu_mps = Eigen::Vector3d::Zero();
-  Eigen::Vector3d acceleration_enu_mps2 = Eigen::Vector3d::Zero();  ///< kinematic, no gravity
+  Eigen::Vector3d acceleration_enu_mps2 = Eigen::Vector3d::Zero();    ///< kinematic, no gravity
   Eigen::Vector3d angular_rate_body_radps = Eigen::Vector3d::Zero();  ///< body FLU wrt ENU
-  double s_m = 0.0;       ///< arc length driven (all laps)
+  double s_m = 0.0;  ///< arc length driven (all laps)
   double speed_mps = 0.0;
   double roll_rad = 0.0, pitch_rad = 0.0, yaw_rad = 0.0;  ///< R = Rz(yaw) Ry(pitch) Rx(roll)
 };

@@ -38,8 +38,8 @@ void RoutePath::turnCurvature(const Piece& p, double sigma, double& heading, dou
 }
 
 Eigen::Vector2d RoutePath::integrateTangent(const Piece& p, double sigma0, double sigma1) {
-  static const double nodes[5] = {0.0, -0.5384693101056831, 0.5384693101056831,
-                                  -0.9061798459386640, 0.9061798459386640};
+  static const double nodes[5] = {0.0, -0.5384693101056831, 0.5384693101056831, -0.9061798459386640,
+                                  0.9061798459386640};
   static const double weights[5] = {0.5688888888888889, 0.4786286704993665, 0.4786286704993665,
                                     0.2369268850561891, 0.2369268850561891};
   const double half = 0.5 * (sigma1 - sigma0), mid = 0.5 * (sigma0 + sigma1);
@@ -99,8 +99,7 @@ std::vector<Eigen::Vector2d> RoutePath::legDirections(const std::vector<Eigen::V
   return dir;
 }
 
-RoutePath::RoutePath(const RouteParams& route, const std::string& context)
-    : closed_(route.closed) {
+RoutePath::RoutePath(const RouteParams& route, const std::string& context) : closed_(route.closed) {
   std::vector<Eigen::Vector2d> v = {{route.start_m[0], route.start_m[1]}};
   for (const auto& leg : route.legs) v.emplace_back(leg.to_m[0], leg.to_m[1]);
   const size_t n = route.legs.size();
@@ -163,8 +162,8 @@ PathPoint RoutePath::at(double s_m) const {
   PathPoint out;
   if (!p.is_turn) {
     out.heading_rad = p.heading0_rad;
-    out.xy_m = p.start_m +
-               sigma * Eigen::Vector2d(std::cos(p.heading0_rad), std::sin(p.heading0_rad));
+    out.xy_m =
+        p.start_m + sigma * Eigen::Vector2d(std::cos(p.heading0_rad), std::sin(p.heading0_rad));
     return out;
   }
   turnCurvature(p, sigma, out.heading_rad, out.curvature_1pm, out.curvature_rate_1pm2);

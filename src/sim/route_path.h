@@ -12,8 +12,8 @@ namespace ins_ndt_fdie::sim {
 /** The path at one arc length: position, heading (unwrapped), curvature and its slope. */
 struct PathPoint {
   Eigen::Vector2d xy_m = Eigen::Vector2d::Zero();
-  double heading_rad = 0.0;      ///< from east, counter-clockwise
-  double curvature_1pm = 0.0;    ///< [1/m] positive turning left
+  double heading_rad = 0.0;          ///< from east, counter-clockwise
+  double curvature_1pm = 0.0;        ///< [1/m] positive turning left
   double curvature_rate_1pm2 = 0.0;  ///< [1/m^2] d curvature / ds
 };
 

@@ -28,18 +28,18 @@ struct LegParams {
 
 struct RouteParams {
   std::vector<double> start_m = {0.0, 0.0};  ///< [m] ENU start vertex (mid-street for loops)
-  bool closed = true;                ///< last leg returns to start_m, collinear with the first
-  int laps = 1;                      ///< times the closed loop is driven
-  double turn_radius_m = 12.0;       ///< [m] radius of the circular part of each turn
-  double turn_transition_m = 14.0;   ///< [m] curvature ramp (clothoid-like) length per side
+  bool closed = true;                   ///< last leg returns to start_m, collinear with the first
+  int laps = 1;                         ///< times the closed loop is driven
+  double turn_radius_m = 12.0;          ///< [m] radius of the circular part of each turn
+  double turn_transition_m = 14.0;      ///< [m] curvature ramp (clothoid-like) length per side
   double max_lateral_accel_mps2 = 2.0;  ///< [m/s^2] sets the speed through turns
   double max_longitudinal_accel_mps2 = 1.2;  ///< [m/s^2] peak of the smooth speed transitions
-  double max_jerk_mps3 = 1.0;        ///< [m/s^3] peak rate of change of the acceleration
-  double initial_static_s = 10.0;    ///< [s] standing still before moving (INS alignment)
-  double final_static_s = 5.0;       ///< [s] standing still at the end
-  double stop_duration_s = 6.0;      ///< [s] wait at each intersection_dynamic intersection
+  double max_jerk_mps3 = 1.0;                ///< [m/s^3] peak rate of change of the acceleration
+  double initial_static_s = 10.0;            ///< [s] standing still before moving (INS alignment)
+  double final_static_s = 5.0;               ///< [s] standing still at the end
+  double stop_duration_s = 6.0;              ///< [s] wait at each intersection_dynamic intersection
   double stop_before_intersection_m = 12.0;  ///< [m] stop line before the intersection centre
-  std::vector<LegParams> legs;       ///< parsed from the `legs` list
+  std::vector<LegParams> legs;               ///< parsed from the `legs` list
   template <class V>
   void visit(V& v) {
     v.vector("start_m", start_m, 2);
@@ -88,24 +88,24 @@ struct ExtraBoxParams {
 };
 
 struct WorldParams {
-  bool procedural_blocks = true;   ///< false: only the ground, the trench and extra_boxes
+  bool procedural_blocks = true;  ///< false: only the ground, the trench and extra_boxes
   std::vector<double> grid_origin_m = {0.0, 0.0};  ///< [m] ENU of street intersection (0, 0)
-  int streets_x = 6;               ///< north-south streets at x = origin + i * block_pitch_m
-  int streets_y = 4;               ///< east-west streets at y = origin + j * block_pitch_m
-  double block_pitch_m = 110.0;    ///< [m] distance between street centre lines
-  double street_width_m = 16.0;    ///< [m] kerb to kerb
-  double sidewalk_m = 3.0;         ///< [m] kerb to building line
+  int streets_x = 6;             ///< north-south streets at x = origin + i * block_pitch_m
+  int streets_y = 4;             ///< east-west streets at y = origin + j * block_pitch_m
+  double block_pitch_m = 110.0;  ///< [m] distance between street centre lines
+  double street_width_m = 16.0;  ///< [m] kerb to kerb
+  double sidewalk_m = 3.0;       ///< [m] kerb to building line
   double canyon_height_min_m = 35.0, canyon_height_max_m = 80.0;  ///< [m]
   double city_height_min_m = 10.0, city_height_max_m = 30.0;      ///< [m]
   double low_height_min_m = 4.0, low_height_max_m = 9.0;          ///< [m] open_sky buildings
-  double tunnel_clearance_m = 5.0;  ///< [m] ceiling height above the road
-  double trench_x_m = 0.0;          ///< [m] centre of a north-south ravine (0 with width 0: none)
-  double trench_width_m = 0.0;      ///< [m] ravine width; east-west streets cross on bridges
-  double trench_depth_m = 6.0;      ///< [m]
-  int vehicles_per_intersection = 2;     ///< cross traffic at intersection_dynamic nodes
-  int pedestrians_per_intersection = 3;  ///< walking on the crosswalks
-  double cross_traffic_speed_mps = 9.0;  ///< [m/s]
-  double pedestrian_speed_mps = 1.3;     ///< [m/s]
+  double tunnel_clearance_m = 5.0;    ///< [m] ceiling height above the road
+  double trench_x_m = 0.0;            ///< [m] centre of a north-south ravine (0 with width 0: none)
+  double trench_width_m = 0.0;        ///< [m] ravine width; east-west streets cross on bridges
+  double trench_depth_m = 6.0;        ///< [m]
+  int vehicles_per_intersection = 2;  ///< cross traffic at intersection_dynamic nodes
+  int pedestrians_per_intersection = 3;        ///< walking on the crosswalks
+  double cross_traffic_speed_mps = 9.0;        ///< [m/s]
+  double pedestrian_speed_mps = 1.3;           ///< [m/s]
   std::vector<GroundRampParams> ground_ramps;  ///< parsed from the `ground_ramps` list
   std::vector<ExtraBoxParams> extra_boxes;     ///< parsed from the `extra_boxes` list
   template <class V>
@@ -136,11 +136,11 @@ struct WorldParams {
 
 /** Body motion beyond the road: ride height, suspension roll/pitch and vibration. */
 struct VehicleParams {
-  double body_height_above_road_m = 0.6;  ///< [m] body (IMU) origin above the road surface
-  double roll_per_lateral_accel_deg = 0.5;  ///< [deg per m/s^2] body roll outward in turns
+  double body_height_above_road_m = 0.6;          ///< [m] body (IMU) origin above the road surface
+  double roll_per_lateral_accel_deg = 0.5;        ///< [deg per m/s^2] body roll outward in turns
   double pitch_per_longitudinal_accel_deg = 0.4;  ///< [deg per m/s^2] nose dips when braking
-  double vibration_amplitude_deg = 0.08;  ///< [deg] at 15 m/s, scales with speed
-  double vibration_frequency_hz = 1.6;    ///< [Hz] body bounce mode
+  double vibration_amplitude_deg = 0.08;          ///< [deg] at 15 m/s, scales with speed
+  double vibration_frequency_hz = 1.6;            ///< [Hz] body bounce mode
   template <class V>
   void visit(V& v) {
     v.number("body_height_above_road_m", body_height_above_road_m, 0.0, 5.0);
@@ -152,22 +152,22 @@ struct VehicleParams {
 };
 
 struct LidarParams {
-  double rate_hz = 10.0;             ///< sweeps per second
-  double azimuth_step_deg = 0.2;     ///< [deg] between firings
-  double max_range_m = 100.0;        ///< [m] no return beyond
-  double min_range_m = 1.0;          ///< [m] returns closer are dropped (own vehicle)
-  double range_noise_std_m = 0.02;   ///< [m] Gaussian range noise
+  double rate_hz = 10.0;              ///< sweeps per second
+  double azimuth_step_deg = 0.2;      ///< [deg] between firings
+  double max_range_m = 100.0;         ///< [m] no return beyond
+  double min_range_m = 1.0;           ///< [m] returns closer are dropped (own vehicle)
+  double range_noise_std_m = 0.02;    ///< [m] Gaussian range noise
   double dropout_probability = 0.01;  ///< random no-return rate per ray
   /** [m] Detection limit of a 10 %-reflectivity Lambertian target hit head-on. The echo power
    *  falls as reflectivity x cos(incidence) / range^2, so a target of reflectivity rho seen at
    *  incidence theta returns up to this x sqrt(rho cos(theta) / 0.1): dark far walls and
    *  grazing far road give no echo, as on a real VLP-16. 0 disables the model. */
   double range_at_10pct_reflectivity_m = 80.0;
-  double intensity_noise_std = 2.0;  ///< on the 0..255 scale
+  double intensity_noise_std = 2.0;        ///< on the 0..255 scale
   double sweep_start_azimuth_deg = 180.0;  ///< [deg] clockwise from forward (180 = behind)
-  std::vector<double> lever_arm_body_to_lidar_m = {0.3, 0.0, 1.3};  ///< [m] in body FLU
+  std::vector<double> lever_arm_body_to_lidar_m = {0.3, 0.0, 1.3};     ///< [m] in body FLU
   std::vector<double> boresight_body_to_lidar_deg = {0.3, -0.2, 0.5};  ///< roll, pitch, yaw
-  bool produce_undistorted = true;   ///< also the deskewed truth scan
+  bool produce_undistorted = true;  ///< also the deskewed truth scan
   std::string frame_id = "velodyne";
   template <class V>
   void visit(V& v) {
@@ -190,12 +190,12 @@ struct LidarParams {
 /** The top-level scalar keys of a scenario file. */
 struct ScenarioHeader {
   std::string name = "unnamed";
-  int seed = 1;            ///< every random draw of the world and sensors derives from it
+  int seed = 1;             ///< every random draw of the world and sensors derives from it
   double duration_s = 0.0;  ///< [s] 0: the whole route; otherwise truncated
   /** Geodetic datum of the scenario's ENU frame (default: NCKU campus, Tainan, as the paper). */
   double origin_latitude_deg = 22.99665;
   double origin_longitude_deg = 120.21990;
-  double origin_height_m = 40.0;  ///< [m] above the WGS84 ellipsoid
+  double origin_height_m = 40.0;       ///< [m] above the WGS84 ellipsoid
   double start_time_s = 1600000000.0;  ///< [s] UTC stamp of t = 0 in the bag
   template <class V>
   void visit(V& v) {

@@ -83,7 +83,8 @@ SimSource::SimSource(Simulation simulation, SimSourceOptions options)
   datum_ = Datum::fromOrigin(origin);
   start_time_s_ = h.start_time_s;
   faults_ = std::make_unique<GnssFaultInjector>(gnss_params_.faults, datum_);
-  imu_ = std::make_unique<ImuGenerator>(origin, imuGeneratorParams(imu_params_, scenario.imu_section.has("errors"), h.seed));
+  imu_ = std::make_unique<ImuGenerator>(
+      origin, imuGeneratorParams(imu_params_, scenario.imu_section.has("errors"), h.seed));
   gnss_ = std::make_unique<GnssGenerator>(origin, gnssGeneratorParams(gnss_params_, h.seed));
   sky_ = makeSky(gnss_params_.satellite_count, gnss_params_.elevation_mask_deg,
                  derivedSeed(h.seed, kSkySeed));
@@ -143,12 +144,15 @@ std::optional<SensorMessage> SimSource::next() {
   while (true) {
     double scenario_t = 0.0;
     switch (nextStream(scenario_t)) {
-      case Stream::kImu: return imuMessage(scenario_t);
-      case Stream::kLidar: return lidarMessage();
+      case Stream::kImu:
+        return imuMessage(scenario_t);
+      case Stream::kLidar:
+        return lidarMessage();
       case Stream::kGnss:
         if (auto fix = gnssMessage(scenario_t)) return fix;
         continue;  // an outage that is not emitted: counted, go on
-      case Stream::kNone: return std::nullopt;
+      case Stream::kNone:
+        return std::nullopt;
     }
   }
 }
@@ -268,8 +272,8 @@ SimGnssEpoch SimSource::modelledGnssEpochAt(double scenario_t) {
       out.sky.vdop > 0 ? std::min(out.sky.vdop / open_sky_vdop_, max_ratio) : max_ratio;
   const Eigen::Vector3d noise = open_sky.position_error_enu_m;
   const Eigen::Vector3d nlos_bias = limitNlosBias(out.sky.nlos_bias_enu_m, gnss_params_);
-  out.error_enu_m = Eigen::Vector3d(ratio_h * noise.x(), ratio_h * noise.y(), ratio_v * noise.z()) +
-                    nlos_bias;
+  out.error_enu_m =
+      Eigen::Vector3d(ratio_h * noise.x(), ratio_h * noise.y(), ratio_v * noise.z()) + nlos_bias;
   out.nlos = out.sky.nlos_bias_enu_m.norm() >= gnss_params_.nlos_min_jump_m;
   if (replayed_error) {  // the recorded error holds noise, multipath and NLOS together
     out.error_enu_m = *replayed_error;
@@ -283,8 +287,8 @@ SimGnssEpoch SimSource::modelledGnssEpochAt(double scenario_t) {
   out.fix.longitude_deg = measured.longitude_deg;
   out.fix.height_m = measured.height_m;
   const Eigen::Vector3d dop_scale(ratio_h, ratio_h, ratio_v);
-  out.fix.covariance_enu_m2 = dop_scale.asDiagonal() * open_sky.fix.covariance_enu_m2 *
-                              dop_scale.asDiagonal();
+  out.fix.covariance_enu_m2 =
+      dop_scale.asDiagonal() * open_sky.fix.covariance_enu_m2 * dop_scale.asDiagonal();
   // Velocity: the generator's Doppler noise, scaled the same way.
   const Eigen::Vector3d lever(gnss_params_.lever_arm_body_to_gnss_m.data());
   const Eigen::Vector3d true_velocity =
@@ -334,7 +338,8 @@ std::vector<StaticTransform> SimSource::staticTransforms() const {
   StaticTransform lidar{"base_link", simulation_.lidar().params().frame_id,
                         simulation_.lidar().bodyToLidar()};
   StaticTransform gnss{"base_link", "gnss_link", Eigen::Isometry3d::Identity()};
-  gnss.parent_from_child.translation() = Eigen::Vector3d(gnss_params_.lever_arm_body_to_gnss_m.data());
+  gnss.parent_from_child.translation() =
+      Eigen::Vector3d(gnss_params_.lever_arm_body_to_gnss_m.data());
   StaticTransform imu{"base_link", "imu_link", Eigen::Isometry3d::Identity()};
   return {lidar, imu, gnss};
 }

@@ -63,7 +63,7 @@ struct SimGnssEpoch {
   Time t = 0.0;  ///< UTC
   SkyObservation sky;
   bool has_fix = false;
-  bool nlos = false;  ///< a reflection bias (or replayed error) >= nlos_min_jump_m
+  bool nlos = false;      ///< a reflection bias (or replayed error) >= nlos_min_jump_m
   bool replayed = false;  ///< the error is the recorded series' (replay_error_series_csv)
   std::string fault;      ///< type of the injected fault acting at this epoch ("" = none)
   Eigen::Vector3d true_antenna_enu_m = Eigen::Vector3d::Zero();

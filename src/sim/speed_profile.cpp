@@ -101,8 +101,7 @@ SpeedProfile::SpeedProfile(double total_length_m, const std::vector<SpeedConstra
     const bool stop = dwell_at.count(cuts[k]) > 0;
     v[k] = stop ? 0.0 : std::min(limit[k - 1], limit[k]);
   }
-  for (size_t k = 0; k < n; ++k)
-    v[k + 1] = reachableSpeed(v[k], cuts[k + 1] - cuts[k], v[k + 1]);
+  for (size_t k = 0; k < n; ++k) v[k + 1] = reachableSpeed(v[k], cuts[k + 1] - cuts[k], v[k + 1]);
   for (size_t k = n; k-- > 0;) v[k] = reachableSpeed(v[k + 1], cuts[k + 1] - cuts[k], v[k]);
 
   addPhase(initial_static_s, 0.0, 0.0);

@@ -27,12 +27,11 @@ void addPole(BuildContext& ctx, const Eigen::Vector2d& xy, const Eigen::Vector2d
 void addTree(BuildContext& ctx, const Eigen::Vector2d& xy, const std::string& name) {
   const double trunk_h = ctx.uniform(2.0, 3.5), trunk_r = ctx.uniform(0.15, 0.3);
   const double crown_r = ctx.uniform(1.5, 3.0);
-  ctx.world.add(makeCylinder(ctx.onRoad(xy, -0.5), trunk_r, trunk_h + 0.5, 0.35f,
-                             Category::kTrunk),
+  ctx.world.add(makeCylinder(ctx.onRoad(xy, -0.5), trunk_r, trunk_h + 0.5, 0.35f, Category::kTrunk),
                 name + " tree trunk");
-  ctx.world.add(makeSphere(ctx.onRoad(xy, trunk_h + 0.7 * crown_r), crown_r, 0.3f,
-                           Category::kCrown),
-                name + " tree crown");
+  ctx.world.add(
+      makeSphere(ctx.onRoad(xy, trunk_h + 0.7 * crown_r), crown_r, 0.3f, Category::kCrown),
+      name + " tree crown");
 }
 
 void addParkedCar(BuildContext& ctx, const Eigen::Vector2d& xy, const Eigen::Vector2d& dir,
@@ -46,10 +45,10 @@ void addParkedCar(BuildContext& ctx, const Eigen::Vector2d& xy, const Eigen::Vec
 void addLowWall(BuildContext& ctx, const Eigen::Vector2d& xy, const Eigen::Vector2d& dir,
                 const std::string& name) {
   const double length = ctx.uniform(8.0, 20.0), height = ctx.uniform(1.2, 2.0);
-  ctx.world.add(makeBox(ctx.onRoad(xy, 0.5 * height - 0.5), Eigen::Vector3d(length, 0.3,
-                                                                            height + 1.0),
-                        yawOf(dir), 0.5f, Category::kWall),
-                name + " wall");
+  ctx.world.add(
+      makeBox(ctx.onRoad(xy, 0.5 * height - 0.5), Eigen::Vector3d(length, 0.3, height + 1.0),
+              yawOf(dir), 0.5f, Category::kWall),
+      name + " wall");
 }
 
 /** Furniture on one side (+1 left, -1 right) of one leg, styled by the leg type. */
@@ -83,7 +82,10 @@ void furnishLegSide(BuildContext& ctx, const RouteLegGeometry& leg, int leg_inde
 }  // namespace
 
 BuildContext::BuildContext(const Scenario& s, World& w)
-    : scenario(s), params(s.world), world(w), rng(static_cast<uint64_t>(s.header.seed)),
+    : scenario(s),
+      params(s.world),
+      world(w),
+      rng(static_cast<uint64_t>(s.header.seed)),
       legs(routeLegs(s.route)) {}
 
 const RouteLegGeometry* BuildContext::legNear(const Eigen::Vector2d& p, double tolerance_m) const {
@@ -127,9 +129,10 @@ void addBridges(BuildContext& ctx) {
   const double xc = g.ravineCenterX(), span = g.ravineHalfSpan() + 2.0;
   for (int i = 0; i < w.streets_x; ++i) {
     if (std::abs(ctx.streetX(i) - xc) < span + 0.5 * w.street_width_m)
-      throw ConfigError(ctx.scenario.source + ": world: key 'trench_x_m': the ravine at x = " +
-                        std::to_string(xc) + " m cuts the north-south street at x = " +
-                        std::to_string(ctx.streetX(i)) + " m");
+      throw ConfigError(ctx.scenario.source +
+                        ": world: key 'trench_x_m': the ravine at x = " + std::to_string(xc) +
+                        " m cuts the north-south street at x = " + std::to_string(ctx.streetX(i)) +
+                        " m");
   }
   for (int j = 0; j < w.streets_y; ++j) {
     const double y = ctx.streetY(j), top = g.roadHeight(xc, y);

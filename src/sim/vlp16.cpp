@@ -30,8 +30,8 @@ uint64_t splitmix64(uint64_t x) {
 }  // namespace
 
 const std::array<double, 16>& vlp16ElevationsDeg() {
-  static const std::array<double, 16> elevations = {-15, 1, -13, 3, -11, 5, -9, 7,
-                                                    -7,  9, -5,  11, -3, 13, -1, 15};
+  static const std::array<double, 16> elevations = {-15, 1, -13, 3,  -11, 5,  -9, 7,
+                                                    -7,  9, -5,  11, -3,  13, -1, 15};
   return elevations;
 }
 
@@ -62,7 +62,8 @@ std::vector<double> readMrptCalibrationElevationsDeg(const std::string& path) {
 }
 
 Vlp16Simulator::Vlp16Simulator(const LidarParams& params, uint64_t seed)
-    : params_(params), seed_(seed),
+    : params_(params),
+      seed_(seed),
       columns_(static_cast<size_t>(std::lround(360.0 / params.azimuth_step_deg))) {
   const auto& la = params.lever_arm_body_to_lidar_m;
   const auto& bs = params.boresight_body_to_lidar_deg;
@@ -140,8 +141,7 @@ void moversInColumn(const std::vector<MoverWindow>& windows, double azimuth_rad,
 
 void Vlp16Simulator::emitReturn(const Ray& ray, const Eigen::Vector3d& dir_sensor, const Hit& hit,
                                 const ReturnNoise& noise, size_t laser, double time_offset_s,
-                                const Eigen::Isometry3d& start_inverse,
-                                SimulatedSweep& out) const {
+                                const Eigen::Isometry3d& start_inverse, SimulatedSweep& out) const {
   const double range = std::max(0.0, hit.t + params_.range_noise_std_m * noise.range_normal);
   // Lambertian return: reflectivity times the cosine of the incidence angle.
   const double cos_incidence = std::abs(hit.normal.dot(ray.direction));

@@ -35,8 +35,8 @@ struct ReturnNoise {
 
 /** A sweep: the driver's view (each point in the sensor frame at its firing time) and truth. */
 struct SimulatedSweep {
-  LidarScan scan;                 ///< motion-distorted, per-point time from the sweep start
-  LidarScan undistorted;          ///< same returns in the sensor frame at the sweep start
+  LidarScan scan;         ///< motion-distorted, per-point time from the sweep start
+  LidarScan undistorted;  ///< same returns in the sensor frame at the sweep start
   /** Per point: static primitive id, Hit::kGround, or RayCaster::kDynamicIdOffset + index of
    *  World::moving_objects (truth labels for dynamic-object tests). */
   std::vector<int32_t> hit_ids;

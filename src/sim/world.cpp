@@ -36,8 +36,8 @@ Primitive MovingObject::at(double t, const GroundModel& ground) const {
   }
   const Eigen::Vector2d xy = lane_start_m + along * lane_direction;
   Primitive p = shape;
-  p.center_m = Eigen::Vector3d(xy.x(), xy.y(), ground.roadHeight(xy.x(), xy.y()) +
-                                                   shape.half_extent_m.z());
+  p.center_m =
+      Eigen::Vector3d(xy.x(), xy.y(), ground.roadHeight(xy.x(), xy.y()) + shape.half_extent_m.z());
   p.cos_yaw = heading.x();
   p.sin_yaw = heading.y();
   return p;

@@ -18,7 +18,7 @@ namespace ins_ndt_fdie::sim {
  * (a car leaves at one end of its lane and a new one enters at the other).
  */
 struct MovingObject {
-  Primitive shape;                              ///< size, reflectivity, category; centre ignored
+  Primitive shape;  ///< size, reflectivity, category; centre ignored
   Eigen::Vector2d lane_start_m = Eigen::Vector2d::Zero();
   Eigen::Vector2d lane_direction = Eigen::Vector2d::UnitX();  ///< unit
   double lane_length_m = 100.0;

@@ -17,7 +17,7 @@ struct BlockSide {
   Eigen::Vector2d along;    // unit, along the street
   Eigen::Vector2d outward;  // unit, towards the street
   double length_m;
-  double max_depth_m;       // half the block, so opposite lots meet in the middle
+  double max_depth_m;  // half the block, so opposite lots meet in the middle
   std::string block_name;
 };
 
@@ -44,17 +44,16 @@ void addFacadeRelief(BuildContext& ctx, const Eigen::Vector2d& front_mid, const 
   for (double u = -0.5 * frontage_m + 0.5; u < 0.5 * frontage_m; u += spacing_m) {
     const Eigen::Vector2d xy = front_mid + u * side.along + 0.2 * side.outward;
     ctx.world.add(makeBox(Eigen::Vector3d(xy.x(), xy.y(), base_z + 0.5 * height_m),
-                          Eigen::Vector3d(0.5, 0.4, height_m), yaw, 0.5f,
-                          Category::kFacadeRelief),
+                          Eigen::Vector3d(0.5, 0.4, height_m), yaw, 0.5f, Category::kFacadeRelief),
                   name + " pilaster");
   }
   if (ctx.chance(0.6)) {
     const Eigen::Vector2d xy = front_mid + 0.6 * side.outward;
     const double ground_z = ctx.world.ground.roadHeight(xy.x(), xy.y());
-    ctx.world.add(makeBox(Eigen::Vector3d(xy.x(), xy.y(), ground_z + 3.8),
-                          Eigen::Vector3d(frontage_m - 1.0, 1.2, 0.4), yaw, 0.6f,
-                          Category::kFacadeRelief),
-                  name + " canopy");
+    ctx.world.add(
+        makeBox(Eigen::Vector3d(xy.x(), xy.y(), ground_z + 3.8),
+                Eigen::Vector3d(frontage_m - 1.0, 1.2, 0.4), yaw, 0.6f, Category::kFacadeRelief),
+        name + " canopy");
   }
 }
 
@@ -67,16 +66,16 @@ bool overlapsRavine(const BuildContext& ctx, double x0, double x1) {
 void addLot(BuildContext& ctx, const BlockSide& side, double u0, double frontage_m, int lot) {
   const WorldParams& w = ctx.params;
   const Eigen::Vector2d front_mid = side.corner + (u0 + 0.5 * frontage_m) * side.along;
-  const Eigen::Vector2d street_point = front_mid + (w.sidewalk_m + 0.5 * w.street_width_m) *
-                                                       side.outward;
+  const Eigen::Vector2d street_point =
+      front_mid + (w.sidewalk_m + 0.5 * w.street_width_m) * side.outward;
   const RouteLegGeometry* leg = ctx.legNear(street_point, 0.5 * w.street_width_m);
   const std::string type = leg ? leg->type : "city";
   const LotStyle style = styleFor(type, w);
   // Draw every random number before deciding to skip, so one lot's style never shifts the
   // random stream of the lots after it.
   const double setback = ctx.uniform(0.0, style.setback_max_m);
-  const double depth = std::min(ctx.uniform(style.depth_min_m, style.depth_max_m),
-                                side.max_depth_m - setback);
+  const double depth =
+      std::min(ctx.uniform(style.depth_min_m, style.depth_max_m), side.max_depth_m - setback);
   const double height = ctx.uniform(style.height_min_m, style.height_max_m);
   const double yaw_jitter = ctx.uniform(-style.yaw_jitter_rad, style.yaw_jitter_rad);
   const bool gap = ctx.chance(style.gap_probability);
@@ -86,9 +85,9 @@ void addLot(BuildContext& ctx, const BlockSide& side, double u0, double frontage
   for (const auto& other : ctx.legs)  // fields extend across corners, whatever the lot faces
     if (other.type == "feature_poor" && other.distanceTo(c) < kOpenFieldHalfWidth_m) return;
   const double yaw = std::atan2(side.along.y(), side.along.x()) + yaw_jitter;
-  const Primitive footprint = makeBox(Eigen::Vector3d(c.x(), c.y(), 0.0),
-                                      Eigen::Vector3d(frontage_m - 0.6, depth, 1.0), yaw, 0.f,
-                                      Category::kBuilding);
+  const Primitive footprint =
+      makeBox(Eigen::Vector3d(c.x(), c.y(), 0.0), Eigen::Vector3d(frontage_m - 0.6, depth, 1.0),
+              yaw, 0.f, Category::kBuilding);
   const Eigen::Vector3d lo = footprint.boundsMin(), hi = footprint.boundsMax();
   if (overlapsRavine(ctx, lo.x(), hi.x())) return;
   const Eigen::Vector2d bounds = ctx.world.ground.terrainBounds(lo.x(), hi.x(), lo.y(), hi.y());
@@ -96,8 +95,8 @@ void addLot(BuildContext& ctx, const BlockSide& side, double u0, double frontage
   const double top_z = ctx.world.ground.roadHeight(c.x(), c.y()) + height;
   const std::string name = side.block_name + " lot " + std::to_string(lot) + " (" + type + ")";
   ctx.world.add(makeBox(Eigen::Vector3d(c.x(), c.y(), 0.5 * (base_z + top_z)),
-                        Eigen::Vector3d(frontage_m - 0.6, depth, top_z - base_z), yaw,
-                        reflectivity, Category::kBuilding),
+                        Eigen::Vector3d(frontage_m - 0.6, depth, top_z - base_z), yaw, reflectivity,
+                        Category::kBuilding),
                 "building " + name);
   if (height >= 12.0 && setback < 1.0)
     addFacadeRelief(ctx, front_mid - setback * side.outward, side, frontage_m - 0.6, base_z,
@@ -108,10 +107,10 @@ void addSide(BuildContext& ctx, const BlockSide& side) {
   double u = 0.0;
   int lot = 0;
   while (u < side.length_m - 6.0) {
-    const auto* leg = ctx.legNear(side.corner + (u + 5.0) * side.along +
-                                      (ctx.params.sidewalk_m + 0.5 * ctx.params.street_width_m) *
-                                          side.outward,
-                                  0.5 * ctx.params.street_width_m);
+    const auto* leg =
+        ctx.legNear(side.corner + (u + 5.0) * side.along +
+                        (ctx.params.sidewalk_m + 0.5 * ctx.params.street_width_m) * side.outward,
+                    0.5 * ctx.params.street_width_m);
     const LotStyle style = styleFor(leg ? leg->type : "city", ctx.params);
     double frontage = ctx.uniform(style.frontage_min_m, style.frontage_max_m);
     if (side.length_m - (u + frontage) < 6.0) frontage = side.length_m - u;  // no slivers
@@ -131,11 +130,10 @@ void addBuildingBlocks(BuildContext& ctx) {
       const double y0 = ctx.streetY(j) + inset, y1 = ctx.streetY(j + 1) - inset;
       const std::string name = "block (" + std::to_string(i) + "," + std::to_string(j) + ")";
       const double half_x = 0.5 * (x1 - x0), half_y = 0.5 * (y1 - y0);
-      const BlockSide sides[4] = {
-          {{x0, y0}, {1, 0}, {0, -1}, x1 - x0, half_y, name + " south"},
-          {{x1, y1}, {-1, 0}, {0, 1}, x1 - x0, half_y, name + " north"},
-          {{x0, y1}, {0, -1}, {-1, 0}, y1 - y0, half_x, name + " west"},
-          {{x1, y0}, {0, 1}, {1, 0}, y1 - y0, half_x, name + " east"}};
+      const BlockSide sides[4] = {{{x0, y0}, {1, 0}, {0, -1}, x1 - x0, half_y, name + " south"},
+                                  {{x1, y1}, {-1, 0}, {0, 1}, x1 - x0, half_y, name + " north"},
+                                  {{x0, y1}, {0, -1}, {-1, 0}, y1 - y0, half_x, name + " west"},
+                                  {{x1, y0}, {0, 1}, {1, 0}, y1 - y0, half_x, name + " east"}};
       for (const auto& side : sides) addSide(ctx, side);
     }
   }
@@ -161,11 +159,11 @@ World buildWorld(const Scenario& scenario) {
   const auto& boxes = scenario.world.extra_boxes;
   for (size_t i = 0; i < boxes.size(); ++i) {
     const auto& b = boxes[i];
-    world.add(makeBox(Eigen::Vector3d(b.center_m[0], b.center_m[1], b.center_m[2]),
-                      Eigen::Vector3d(b.size_m[0], b.size_m[1], b.size_m[2]),
-                      b.yaw_deg * M_PI / 180.0, static_cast<float>(b.reflectivity),
-                      Category::kWall),
-              "world.extra_boxes[" + std::to_string(i) + "]");
+    world.add(
+        makeBox(Eigen::Vector3d(b.center_m[0], b.center_m[1], b.center_m[2]),
+                Eigen::Vector3d(b.size_m[0], b.size_m[1], b.size_m[2]), b.yaw_deg * M_PI / 180.0,
+                static_cast<float>(b.reflectivity), Category::kWall),
+        "world.extra_boxes[" + std::to_string(i) + "]");
   }
   return world;
 }

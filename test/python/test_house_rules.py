@@ -1,5 +1,6 @@
 """House rules of DESIGN.md section 2 that a reader relies on."""
 import re
+import subprocess
 
 from conftest import SOURCE_DIR
 
@@ -73,3 +74,11 @@ def test_io_library_links_no_roscpp():
     cmake = (SOURCE_DIR / "CMakeLists.txt").read_text()
     io = re.search(r"target_link_libraries\(ins_ndt_fdie_io(.*?)\)", cmake, re.S).group(1)
     assert "catkin_LIBRARIES" not in io and not re.search(r"\broscpp\b", io), io
+
+
+def test_cxx_files_are_clang_formatted():
+    """Every tracked C++ file is as clang-format leaves it with the committed .clang-format
+    (scripts/format applies it; includes are not re-sorted, their order can matter)."""
+    result = subprocess.run([str(SOURCE_DIR / "scripts" / "format"), "--check"],
+                            capture_output=True, text=True)
+    assert result.returncode == 0, result.stdout + result.stderr

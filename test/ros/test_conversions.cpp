@@ -29,7 +29,8 @@ NavState sampleState() {
   s.t = 1234.56789;
   s.position_enu_m = {12.5, -3.25, 1.125};
   s.velocity_enu_mps = {4.0, 1.5, -0.25};
-  s.attitude = Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d(0.1, 0.2, 1.0).normalized()));
+  s.attitude =
+      Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d(0.1, 0.2, 1.0).normalized()));
   s.covariance = spdCovariance();
   return s;
 }
@@ -39,7 +40,8 @@ NavState sampleState() {
 TEST(RosMessages, OctomapHasTheMd5sumOfOctomapMsgs) {
   EXPECT_STREQ(ros::message_traits::MD5Sum<ins_ndt_fdie_msgs::Octomap>::value(),
                "9a45536b45c5e409cd49f04bb2d9999f");
-  EXPECT_STREQ(ros::message_traits::DataType<ins_ndt_fdie_msgs::Octomap>::value(), "ins_ndt_fdie/Octomap");
+  EXPECT_STREQ(ros::message_traits::DataType<ins_ndt_fdie_msgs::Octomap>::value(),
+               "ins_ndt_fdie/Octomap");
 }
 
 TEST(RosConversions, NavStateRoundTrips) {
@@ -89,8 +91,10 @@ TEST_P(OdometryRoundTrip, SolutionRoundTripsThroughOdometry) {
   // The pose and velocity blocks (cross terms position/attitude - velocity are not in Odometry).
   for (int b : {0, 6})
     for (int c : {0, 6})
-      EXPECT_LT((back.state.covariance.block<3, 3>(b, c) - s.state.covariance.block<3, 3>(b, c))
-                    .norm(), 1e-12) << b << "," << c;
+      EXPECT_LT(
+          (back.state.covariance.block<3, 3>(b, c) - s.state.covariance.block<3, 3>(b, c)).norm(),
+          1e-12)
+          << b << "," << c;
   EXPECT_LT((back.state.covariance.block<3, 3>(3, 3) - s.state.covariance.block<3, 3>(3, 3)).norm(),
             1e-12);
 }
@@ -112,7 +116,8 @@ TEST(RosConversions, OdometryTwistIsInTheBodyFrame) {
 TEST(RosConversions, ScanMatchRoundTrips) {
   ScanMatch s;
   s.t = 100.25;
-  s.body_in_map.translate(Eigen::Vector3d(1, 2, 3)).rotate(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()));
+  s.body_in_map.translate(Eigen::Vector3d(1, 2, 3))
+      .rotate(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()));
   s.prior_body_in_map.translate(Eigen::Vector3d(1.1, 2, 3));
   for (int i = 0; i < 36; ++i) s.covariance(i / 6, i % 6) = 0.001 * (i + 1);
   for (int i = 0; i < 36; ++i) s.registration_covariance(i / 6, i % 6) = 0.002 * (i + 1);
@@ -182,7 +187,8 @@ TEST(RosConversions, IntegrityStatusRoundTrips) {
   s.horizontal_alert = false, s.vertical_alert = true;
   const IntegrityStatus b = rc::fromRos(overTheWire(rc::toRos(s, rc::Frames{})));
   EXPECT_NEAR(b.t, s.t, 1e-9);
-  EXPECT_EQ(std::tie(b.solution, b.available, b.reason), std::tie(s.solution, s.available, s.reason));
+  EXPECT_EQ(std::tie(b.solution, b.available, b.reason),
+            std::tie(s.solution, s.available, s.reason));
   EXPECT_EQ(std::tie(b.horizontal_protection_level_m, b.vertical_protection_level_m,
                      b.lateral_protection_level_m, b.longitudinal_protection_level_m),
             std::tie(s.horizontal_protection_level_m, s.vertical_protection_level_m,
@@ -211,8 +217,9 @@ TEST(RosConversions, FixThroughTheDatumAndTransform) {
   NavSolution s;
   s.state = sampleState();
   const auto fix = rc::toNavSatFix(s, datum, rc::Frames{});
-  EXPECT_LT((datum.toEnu({fix.latitude, fix.longitude, fix.altitude}) - s.state.position_enu_m).norm(),
-            1e-6);
+  EXPECT_LT(
+      (datum.toEnu({fix.latitude, fix.longitude, fix.altitude}) - s.state.position_enu_m).norm(),
+      1e-6);
   EXPECT_EQ(fix.position_covariance_type, sensor_msgs::NavSatFix::COVARIANCE_TYPE_KNOWN);
   const auto t = rc::toTransform(s.state, rc::Frames{"map", "base"});
   EXPECT_EQ(t.child_frame_id, "base");

@@ -89,7 +89,8 @@ TEST(MapConversions, MalformedOccupancyGridsAreErrors) {
 }
 
 TEST(MapConversions, PointsRoundTripThroughPointCloud2) {
-  const std::vector<Eigen::Vector3f> points = {{1.f, 2.f, 3.f}, {-4.5f, 0.25f, 1e3f}, {0.f, 0.f, 0.f}};
+  const std::vector<Eigen::Vector3f> points = {
+      {1.f, 2.f, 3.f}, {-4.5f, 0.25f, 1e3f}, {0.f, 0.f, 0.f}};
   const auto m = overTheWire(rc::toPointCloud2(points, "map", 3.5));
   EXPECT_EQ(m.header.frame_id, "map");
   EXPECT_EQ(m.width, 3u);

@@ -21,9 +21,9 @@ namespace ins_ndt_fdie {
 namespace {
 
 struct SplitCase {
-  std::string pipeline;                          ///< path in the source tree
-  std::vector<std::vector<std::string>> parts;   ///< plugins per part
-  unsigned seed;                                 ///< of the interleaving
+  std::string pipeline;                         ///< path in the source tree
+  std::vector<std::vector<std::string>> parts;  ///< plugins per part
+  unsigned seed;                                ///< of the interleaving
 };
 
 /** Parts connected by FIFO topics (one per publishing plugin), run in a random interleaving. */
@@ -116,8 +116,8 @@ TEST_P(PipelineParts, GiveTheWholePipelinesSolutions) {
     const auto& unaided = expected.at("ins_gnss_fi");
     double largest_m = 0.0;
     for (size_t i = 0; i < std::min(aided.size(), unaided.size()); ++i)
-      largest_m = std::max(largest_m, (aided[i].state.position_enu_m -
-                                       unaided[i].state.position_enu_m).norm());
+      largest_m = std::max(
+          largest_m, (aided[i].state.position_enu_m - unaided[i].state.position_enu_m).norm());
     std::printf("aided vs unaided filter: largest difference %.3g m\n", largest_m);
     EXPECT_GT(largest_m, 0.01) << "no registration was fed back: the cycle is not tested";
   }
@@ -126,8 +126,8 @@ TEST_P(PipelineParts, GiveTheWholePipelinesSolutions) {
     double worst_m = 0.0;
     for (size_t i = 0; i < epochs.size(); ++i) {
       EXPECT_EQ(got[name][i].state.t, epochs[i].state.t) << name << " epoch " << i;
-      worst_m = std::max(worst_m, (got[name][i].state.position_enu_m -
-                                   epochs[i].state.position_enu_m).norm());
+      worst_m = std::max(
+          worst_m, (got[name][i].state.position_enu_m - epochs[i].state.position_enu_m).norm());
     }
     std::printf("%s: %zu epochs, largest difference %.3g m\n", name.c_str(), epochs.size(),
                 worst_m);
@@ -139,13 +139,16 @@ INSTANTIATE_TEST_SUITE_P(
     SplitDeployment, PipelineParts,
     ::testing::Values(
         SplitCase{"launch_cfg/pipelines/ins_gnss_fi_ndt_fde.yaml",
-                  {{"ins_gnss_fi"}, {"ndt"}, {"fdie"}}, 1},
+                  {{"ins_gnss_fi"}, {"ndt"}, {"fdie"}},
+                  1},
         // The primary pipeline with the NDT starting at once: on the short smoke drive the
         // shipped one registers no scan and feeds nothing back (see the file).
         SplitCase{"test/rostest/ins_gnss_lidar_ndt_from_start.yaml",
-                  {{"ins_gnss_lidar", "ins_gnss_fi"}, {"ndt"}, {"fdie", "integrity"}}, 2},
+                  {{"ins_gnss_lidar", "ins_gnss_fi"}, {"ndt"}, {"fdie", "integrity"}},
+                  2},
         SplitCase{"test/rostest/ins_gnss_lidar_ndt_from_start.yaml",
-                  {{"ins_gnss_lidar", "ins_gnss_fi"}, {"ndt"}, {"integrity"}, {"fdie"}}, 3}));
+                  {{"ins_gnss_lidar", "ins_gnss_fi"}, {"ndt"}, {"integrity"}, {"fdie"}},
+                  3}));
 
 }  // namespace
 }  // namespace ins_ndt_fdie

@@ -70,7 +70,8 @@ TEST(SplitDeploymentMessages, MarkAtTheEndOfDataRoundTrips) {
 
 TEST(SplitDeploymentMessages, NavStateAndSolutionKeepTheExactStamp) {
   const Time t = 1600000000.123456789;  // not a whole number of nanoseconds in binary
-  const PartMessage state = roundTrip(withEvent(std::make_shared<NavStateEvent>("f", someState(t))));
+  const PartMessage state =
+      roundTrip(withEvent(std::make_shared<NavStateEvent>("f", someState(t))));
   const auto* s = state.event->getAs<NavStateEvent>();
   ASSERT_NE(s, nullptr);
   EXPECT_EQ(s->source, "f");
@@ -98,9 +99,9 @@ TEST(SplitDeploymentMessages, ScanMatchDecisionAndIntegrityKeepTheExactStamp) {
   match.window_id = 4;
   match.converged = true;
   match.body_in_map.translation() = Eigen::Vector3d(10.0, -3.0, 0.5);
-  match.body_in_map.linear() =
-      (Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(0.01, Eigen::Vector3d::UnitX()))
-          .toRotationMatrix();
+  match.body_in_map.linear() = (Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()) *
+                                Eigen::AngleAxisd(0.01, Eigen::Vector3d::UnitX()))
+                                   .toRotationMatrix();
   match.prior_body_in_map = match.body_in_map * Eigen::Translation3d(0.1, 0.2, 0.0);
   match.registration_covariance(2, 2) = 0.04;
   const PartMessage m = roundTrip(withEvent(std::make_shared<ScanMatchEvent>("fdie", match)));
@@ -162,16 +163,18 @@ PipelineConfig aidedPipeline() {
 }
 
 const ros_host::PluginKind kFilter{"INS/GNSS filter", {"ins_ndt_fdie::InsGnssFilter"}};
-const ros_host::PluginKind kFdie{"FDIE arbitrator",
-                                 {"ins_ndt_fdie::FdieArbitrator", "ins_ndt_fdie::IntegrityMonitor"}};
+const ros_host::PluginKind kFdie{
+    "FDIE arbitrator", {"ins_ndt_fdie::FdieArbitrator", "ins_ndt_fdie::IntegrityMonitor"}};
 
 TEST(SplitDeploymentPlugins, WithoutAListEveryPluginOfTheKindInFileOrder) {
   using V = std::vector<std::string>;
-  EXPECT_EQ(ros_host::hostedPlugins(aidedPipeline(), kFilter, {}), (V{"ins_gnss_lidar", "ins_gnss_fi"}));
+  EXPECT_EQ(ros_host::hostedPlugins(aidedPipeline(), kFilter, {}),
+            (V{"ins_gnss_lidar", "ins_gnss_fi"}));
   EXPECT_EQ(ros_host::hostedPlugins(aidedPipeline(), kFdie, {}), (V{"fdie", "integrity"}));
   EXPECT_EQ(ros_host::hostedPlugins(aidedPipeline(), kFdie, {"integrity"}), (V{"integrity"}));
-  EXPECT_EQ(ros_host::hostedPlugins(aidedPipeline(), {"dynamic map", {"ins_ndt_fdie::DynamicMap"}}, {}),
-            V{});
+  EXPECT_EQ(
+      ros_host::hostedPlugins(aidedPipeline(), {"dynamic map", {"ins_ndt_fdie::DynamicMap"}}, {}),
+      V{});
   EXPECT_EQ(ros_host::splitNames("a b,c ,d"), (V{"a", "b", "c", "d"}));
 }
 
@@ -194,13 +197,14 @@ TEST_P(SplitDeploymentBadPlugins, AreErrorsNamingThePlugin) {
 
 INSTANTIATE_TEST_SUITE_P(
     SplitDeployment, SplitDeploymentBadPlugins,
-    ::testing::Values(
-        BadPluginList{{"ins_gnss"}, "plugin 'ins_gnss' is not in the pipeline (its plugins: "
+    ::testing::Values(BadPluginList{{"ins_gnss"},
+                                    "plugin 'ins_gnss' is not in the pipeline (its plugins: "
                                     "ins_gnss_lidar, ins_gnss_fi, ndt, fdie, integrity)"},
-        BadPluginList{{"ins_gnss_fi", "ndt"},
-                      "plugin 'ndt' is a ins_ndt_fdie::NdtMatcher, not of the INS/GNSS filter "
-                      "nodelet's kind (ins_ndt_fdie::InsGnssFilter)"},
-        BadPluginList{{"sensors"}, "plugin 'sensors' is not in the pipeline"}));
+                      BadPluginList{
+                          {"ins_gnss_fi", "ndt"},
+                          "plugin 'ndt' is a ins_ndt_fdie::NdtMatcher, not of the INS/GNSS filter "
+                          "nodelet's kind (ins_ndt_fdie::InsGnssFilter)"},
+                      BadPluginList{{"sensors"}, "plugin 'sensors' is not in the pipeline"}));
 
 }  // namespace
 }  // namespace ins_ndt_fdie

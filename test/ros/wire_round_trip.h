@@ -1,4 +1,5 @@
-/** @brief Test helper: a ROS message serialized and deserialized, as a subscriber in another process gets it. */
+/** @brief Test helper: a ROS message serialized and deserialized, as a subscriber in another
+ * process gets it. */
 #pragma once
 
 #include <ros/serialization.h>

@@ -58,7 +58,8 @@ Overlap overlap(const octomap::OcTree& map, const Datum& map_datum, const octoma
 
 /** Subscribes to `topic`, keeping its newest message in `latest`. */
 template <class M>
-ros::Subscriber keepLatest(ros::NodeHandle& nh, const std::string& topic, std::optional<M>& latest) {
+ros::Subscriber keepLatest(ros::NodeHandle& nh, const std::string& topic,
+                           std::optional<M>& latest) {
   const boost::function<void(const boost::shared_ptr<const M>&)> f =
       [&latest](const boost::shared_ptr<const M>& m) { latest = *m; };
   return nh.subscribe<M>(topic, 1, f);

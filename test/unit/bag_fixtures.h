@@ -35,7 +35,8 @@ inline sensor_msgs::Imu makeImu(double t) {
   return m;
 }
 
-/** A cloud with fields x y z intensity ring time (float32, uint16 ring) like the Velodyne driver. */
+/** A cloud with fields x y z intensity ring time (float32, uint16 ring) like the Velodyne driver.
+ */
 inline sensor_msgs::PointCloud2 makeCloud(double t, int points, bool with_time = true,
                                           bool with_nan = false) {
   sensor_msgs::PointCloud2 c;

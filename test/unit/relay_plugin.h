@@ -9,7 +9,7 @@
 namespace ins_ndt_fdie_test {
 
 struct RelayParams {
-  std::string on = "imu";         ///< imu | nav_state | scan_match | nav_solution
+  std::string on = "imu";          ///< imu | nav_state | scan_match | nav_solution
   std::string emit = "nav_state";  ///< nav_state | scan_match | nav_solution
   template <class V>
   void visit(V& v) {

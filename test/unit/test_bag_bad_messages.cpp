@@ -118,7 +118,8 @@ TEST(BagBadMessages, ATopicWithOnlyTheWrongTypeIsStillAnError) {
     BagSource source(path, driveTopics());
     FAIL() << "expected an error";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("has type std_msgs/String"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("has type std_msgs/String"), std::string::npos)
+        << e.what();
   }
 }
 
@@ -227,8 +228,8 @@ TEST(PointCloud2Decoding, ACloudOfNoColumnsAndABillionRowsIsEmptyAtOnce) {
 }
 
 TEST(BagBadMessages, ABagCutMidWayIsReadUpToTheCutThenAnError) {
-  for (const auto compression : {rosbag::compression::Uncompressed, rosbag::compression::LZ4,
-                                 rosbag::compression::BZ2}) {
+  for (const auto compression :
+       {rosbag::compression::Uncompressed, rosbag::compression::LZ4, rosbag::compression::BZ2}) {
     SCOPED_TRACE(static_cast<int>(compression));
     const std::string path = tempPath("cut.bag");
     {

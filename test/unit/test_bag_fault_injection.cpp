@@ -1,4 +1,5 @@
-/** @brief `inject` faults written into a small bag, read back with BagSource: each has its effect. */
+/** @brief `inject` faults written into a small bag, read back with BagSource: each has its effect.
+ */
 #include <gtest/gtest.h>
 #include <ins_ndt_fdie/bag_source.h>
 
@@ -42,7 +43,8 @@ struct ReadBack {
 
 ReadBack readBack(const std::string& path) {
   TopicMap topics;
-  topics.topic_by_role = {{"imu", "/imu/data"}, {"gnss_fix", "/gnss/fix"}, {"lidar", "/velodyne_points"}};
+  topics.topic_by_role = {
+      {"imu", "/imu/data"}, {"gnss_fix", "/gnss/fix"}, {"lidar", "/velodyne_points"}};
   BagSource source(path, topics);
   ReadBack r;
   while (auto m = source.next()) {
@@ -78,7 +80,8 @@ const std::vector<FaultCase> kCases = {
        EXPECT_NE(r.fixes[6].latitude_deg, r.fixes[3].latitude_deg);
        EXPECT_DOUBLE_EQ(r.fixes[5].t, kT0 + 5.0);
      }},
-    {"imu_gap", "imu_gap:start=2,duration=1", [](const ReadBack& r) { EXPECT_EQ(r.imus.size(), 90u); }},
+    {"imu_gap", "imu_gap:start=2,duration=1",
+     [](const ReadBack& r) { EXPECT_EQ(r.imus.size(), 90u); }},
     {"imu_saturation", "imu_saturation:start=2,duration=1,magnitude=5",
      [](const ReadBack& r) {
        ASSERT_EQ(r.imus.size(), 100u);
@@ -138,7 +141,8 @@ const std::vector<FaultCase> kCases = {
 
 TEST_P(BagFaultInjection, TheFaultHasItsEffectAndCostsNothingElse) {
   const std::string out = tempPath("fault_" + GetParam().name + ".bag");
-  const InjectionReport report = injectBagFaults(cleanDrive(), out, {parseBagFault(GetParam().spec)});
+  const InjectionReport report =
+      injectBagFaults(cleanDrive(), out, {parseBagFault(GetParam().spec)});
   EXPECT_EQ(report.messages_read, 130u);
   GetParam().check(readBack(out));
 }

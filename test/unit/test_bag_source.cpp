@@ -20,7 +20,8 @@ std::string tempPath(const std::string& name) { return ::testing::TempDir() + "/
 
 TopicMap gnssTopics() {
   TopicMap t;
-  t.topic_by_role = {{"gnss_fix", "/gnss/fix"}, {"gnss_velocity", "/gnss/vel"}, {"imu", "/imu/data"}};
+  t.topic_by_role = {
+      {"gnss_fix", "/gnss/fix"}, {"gnss_velocity", "/gnss/vel"}, {"imu", "/imu/data"}};
   t.required_roles = {"gnss_fix"};
   return t;
 }
@@ -44,12 +45,13 @@ std::string writeBagWithBadInput() {
     const double t = 1000.0 + i;
     bag.write("/gnss/fix", ros::Time(t), test::makeFix(t, 22.3 + 1e-5 * i, 114.1, 5.0));
   }
-  bag.write("/gnss/fix", ros::Time(1011), test::makeFix(1010.5, NAN, 114.1, 5.0));  // NaN latitude
+  bag.write("/gnss/fix", ros::Time(1011), test::makeFix(1010.5, NAN, 114.1, 5.0));   // NaN latitude
   bag.write("/gnss/fix", ros::Time(1012), test::makeFix(1009.0, 22.3, 114.1, 5.0));  // duplicate
   bag.write("/gnss/fix", ros::Time(1013), test::makeFix(1005.0, 22.3, 114.1, 5.0));  // backwards
   bag.write("/gnss/fix", ros::Time(1014),
             test::makeFix(1011.0, 22.3, 114.1, 5.0, sensor_msgs::NavSatStatus::STATUS_NO_FIX));
-  for (int i = 0; i < 100; ++i) bag.write("/imu/data", ros::Time(1000.0 + 0.1 * i), test::makeImu(1000.0 + 0.1 * i));
+  for (int i = 0; i < 100; ++i)
+    bag.write("/imu/data", ros::Time(1000.0 + 0.1 * i), test::makeImu(1000.0 + 0.1 * i));
   bag.close();
   return path;
 }

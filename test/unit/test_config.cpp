@@ -64,7 +64,8 @@ TEST(ConfigLoading, UnknownKeyNamesFileAndKey) {
 }
 
 TEST(ConfigLoading, WrongTypesAndRangesAreRejectedWithTheExpectedForm) {
-  EXPECT_NE(errorOf("max_range_m: abc\n").find("expected a number in [0.5, 300]"), std::string::npos);
+  EXPECT_NE(errorOf("max_range_m: abc\n").find("expected a number in [0.5, 300]"),
+            std::string::npos);
   EXPECT_NE(errorOf("max_range_m: 1000\n").find("max_range_m"), std::string::npos);
   EXPECT_NE(errorOf("max_iterations: 2.5\n").find("an integer"), std::string::npos);
   EXPECT_NE(errorOf("enabled: maybe\n").find("true or false"), std::string::npos);
@@ -104,7 +105,8 @@ void expectShippedParamsEqualDefaults(const std::string& relative_path) {
   ins_ndt_fdie::ParamLoader loader(file, path);
   loaded.visit(loader);
   loader.finish();
-  EXPECT_TRUE(loader.missingKeys().empty()) << path << " lacks key " << loader.missingKeys().front();
+  EXPECT_TRUE(loader.missingKeys().empty())
+      << path << " lacks key " << loader.missingKeys().front();
   std::ostringstream from_file, defaults;
   ins_ndt_fdie::paramsToYaml(loaded).printAsYAML(from_file);
   ins_ndt_fdie::paramsToYaml(Params{}).printAsYAML(defaults);
@@ -143,7 +145,8 @@ TEST(ShippedParams, EveryPluginsShippedFileEqualsItsDefaults) {
       {"libins_ndt_fdie_gnss_only.so", "ins_ndt_fdie::GnssOnly", "gnss_only.yaml"},
       {"libins_ndt_fdie_ndt_matcher.so", "ins_ndt_fdie::NdtMatcher", "ndt_matcher.yaml"},
       {"libins_ndt_fdie_ins_gnss_filter.so", "ins_ndt_fdie::InsGnssFilter", "ins_gnss_filter.yaml"},
-      {"libins_ndt_fdie_fdie_arbitrator.so", "ins_ndt_fdie::FdieArbitrator", "fdie_arbitrator.yaml"},
+      {"libins_ndt_fdie_fdie_arbitrator.so", "ins_ndt_fdie::FdieArbitrator",
+       "fdie_arbitrator.yaml"},
       {"libins_ndt_fdie_dynamic_map.so", "ins_ndt_fdie::DynamicMap", "dynamic_map.yaml"},
       {"libins_ndt_fdie_integrity_monitor.so", "ins_ndt_fdie::IntegrityMonitor",
        "integrity_monitor.yaml"},
@@ -162,7 +165,8 @@ TEST(ShippedParams, EveryPluginsShippedFileEqualsItsDefaults) {
 }
 
 TEST(ShippedParams, GnssOnlyEqualsDefaults) {
-  expectShippedParamsEqualDefaults<ins_ndt_fdie::GnssOnlyParams>("launch_cfg/params/gnss_only.yaml");
+  expectShippedParamsEqualDefaults<ins_ndt_fdie::GnssOnlyParams>(
+      "launch_cfg/params/gnss_only.yaml");
 }
 
 TEST(ConfigLoading, MergeOverridesKeysAndMergesNestedSections) {

@@ -85,7 +85,8 @@ TEST(DynamicMapPlugin, InsertsScansAtTheSolutionsPoseFromTheSensorOrigin) {
 }
 
 TEST(DynamicMapPlugin, TheLocalMapForgetsWhatIsBeyondItsRadius) {
-  Harness h("local_map: {radius_m: 30.0, decay_log_odds_per_s: 0.0}\ndrive_map: {enabled: false}\n");
+  Harness h(
+      "local_map: {radius_m: 30.0, decay_log_odds_per_s: 0.0}\ndrive_map: {enabled: false}\n");
   h.drive(0.0, 6.0);  // to x = 60 m
   const size_t bytes_at_60m = h.map->localMap().memoryBytes();
   h.drive(6.0, 12.0);  // to x = 120 m

@@ -1,4 +1,5 @@
-/** @brief End to end against INS/GNSS+FI: the Table 6 row (smoke drive), the LiDAR-aided EKF (loop). */
+/** @brief End to end against INS/GNSS+FI: the Table 6 row (smoke drive), the LiDAR-aided EKF
+ * (loop). */
 #include <scenario.h>
 #include <sim_source.h>
 #include "test_paths.h"

@@ -31,7 +31,8 @@ class Sink : public mrpt::system::CObserver {
  protected:
   void OnEvent(const mrpt::system::mrptEvent& e) override {
     if (const auto* s = dynamic_cast<const NavSolutionEvent*>(&e)) solutions.push_back(s->solution);
-    if (const auto* d = dynamic_cast<const FdieDecisionEvent*>(&e)) decisions.push_back(d->decision);
+    if (const auto* d = dynamic_cast<const FdieDecisionEvent*>(&e))
+      decisions.push_back(d->decision);
     if (const auto* i = dynamic_cast<const IntegrityEvent*>(&e)) integrity.push_back(i->status);
     if (const auto* m = dynamic_cast<const ScanMatchEvent*>(&e)) fed_back.push_back(*m);
   }
@@ -176,7 +177,8 @@ TEST(FdieArbitratorPlugin, PublishesADecisionPerScanAndLogsEveryOneIncludingTheS
   EXPECT_EQ(sink.integrity[1].solution, "ins_gnss");
   ASSERT_EQ(sink.fed_back.size(), 1u);  // the accepted registration, unchanged
   EXPECT_DOUBLE_EQ(sink.fed_back[0].match.t, 1.0);
-  EXPECT_TRUE(sink.fed_back[0].match.registration_covariance.isApprox(good.registration_covariance));
+  EXPECT_TRUE(
+      sink.fed_back[0].match.registration_covariance.isApprox(good.registration_covariance));
   EXPECT_EQ(sink.solutions.size(), 3u);
 
   const HealthReport h = plugin->health();

@@ -21,7 +21,7 @@ TEST(Geodesy, EcefOfKnownPoints) {
 
 TEST(Geodesy, GeodeticEcefRoundTripBelowOneMillimetre) {
   for (const Geodetic& g : {Geodetic{22.3012, 114.1790, 3.5}, Geodetic{37.721, -122.4723, 31.6},
-                           Geodetic{-33.9, 151.2, 1200.0}, Geodetic{89.9, 10.0, -20.0}}) {
+                            Geodetic{-33.9, 151.2, 1200.0}, Geodetic{89.9, 10.0, -20.0}}) {
     const Geodetic back = ecefToGeodetic(geodeticToEcef(g));
     const Eigen::Vector3d d = enuDifference(g, back);
     EXPECT_LT(d.norm(), 1e-3);
@@ -33,10 +33,12 @@ TEST(Geodesy, DatumEnuRoundTripAndAxes) {
   const Datum datum = Datum::fromOrigin(origin);
   EXPECT_LT(datum.toEnu(origin).norm(), 1e-9);
   // 0.001 deg of latitude is about 110.7 m north.
-  const Eigen::Vector3d north = datum.toEnu({origin.latitude_deg + 0.001, origin.longitude_deg, 3.5});
+  const Eigen::Vector3d north =
+      datum.toEnu({origin.latitude_deg + 0.001, origin.longitude_deg, 3.5});
   EXPECT_NEAR(north.y(), 110.76, 0.05);
   EXPECT_NEAR(north.x(), 0.0, 1e-6);
-  for (const Eigen::Vector3d enu : {Eigen::Vector3d(1500, -800, 12), Eigen::Vector3d(-3e3, 2e3, -5)}) {
+  for (const Eigen::Vector3d enu :
+       {Eigen::Vector3d(1500, -800, 12), Eigen::Vector3d(-3e3, 2e3, -5)}) {
     const Eigen::Vector3d back = datum.toEnu(datum.toGeodetic(enu));
     EXPECT_LT((back - enu).norm(), 1e-3);
   }
@@ -69,7 +71,8 @@ TEST(Geodesy, DatumFromFileAndItsErrors) {
   EXPECT_THROW(Datum::fromFile(path), ConfigError);
   std::ofstream(path) << "latitude_deg: 22.5\nheight_m: 4.0\n";
   EXPECT_THROW(Datum::fromFile(path), ConfigError);
-  const Datum shipped = Datum::fromFile(std::string(INS_NDT_FDIE_SOURCE_DIR) + "/maps/map_origin.yaml");
+  const Datum shipped =
+      Datum::fromFile(std::string(INS_NDT_FDIE_SOURCE_DIR) + "/maps/map_origin.yaml");
   EXPECT_TRUE(shipped.isSet());
 }
 
@@ -91,7 +94,7 @@ TEST(Attitude, HeadingConventions) {
 
 TEST(Attitude, EulerRoundTrip) {
   for (const EulerNedDeg& e : {EulerNedDeg{1.7, -4.3, 1.4}, EulerNedDeg{-12.0, 8.0, 227.5},
-                              EulerNedDeg{0.0, 0.0, 359.9}}) {
+                               EulerNedDeg{0.0, 0.0, 359.9}}) {
     const EulerNedDeg back = eulerNedFromEnuFlu(enuFluFromEulerNed(e));
     EXPECT_NEAR(back.roll_deg, e.roll_deg, 1e-9);
     EXPECT_NEAR(back.pitch_deg, e.pitch_deg, 1e-9);

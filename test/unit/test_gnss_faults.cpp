@@ -62,8 +62,8 @@ constexpr double kStart_s = 8.0, kDuration_s = 2.0;  // on the smoke's intersect
 class GnssJump : public ::testing::TestWithParam<double> {};
 
 TEST_P(GnssJump, MovesTheFixesByExactlyTheVectorForExactlyTheWindow) {
-  const Eigen::Vector3d jump = GetParam() * Eigen::Vector3d(0.6, -0.8, 0.0) +
-                               Eigen::Vector3d(0.0, 0.0, 0.25 * GetParam());
+  const Eigen::Vector3d jump =
+      GetParam() * Eigen::Vector3d(0.6, -0.8, 0.0) + Eigen::Vector3d(0.0, 0.0, 0.25 * GetParam());
   std::ostringstream faults;
   faults << "  - {type: jump, start_s: " << kStart_s << ", duration_s: " << kDuration_s
          << ", east_m: " << jump.x() << ", north_m: " << jump.y() << ", up_m: " << jump.z()
@@ -76,14 +76,14 @@ TEST_P(GnssJump, MovesTheFixesByExactlyTheVectorForExactlyTheWindow) {
   for (size_t k = 0; k < a.size(); ++k) {
     ASSERT_EQ(a[k].has_fix, b[k].has_fix) << "epoch " << k;
     if (!a[k].has_fix) continue;
-    const Eigen::Vector3d moved = datum.toEnu({b[k].fix.latitude_deg, b[k].fix.longitude_deg,
-                                               b[k].fix.height_m}) -
-                                  datum.toEnu({a[k].fix.latitude_deg, a[k].fix.longitude_deg,
-                                               a[k].fix.height_m});
+    const Eigen::Vector3d moved =
+        datum.toEnu({b[k].fix.latitude_deg, b[k].fix.longitude_deg, b[k].fix.height_m}) -
+        datum.toEnu({a[k].fix.latitude_deg, a[k].fix.longitude_deg, a[k].fix.height_m});
     const bool inside = inWindow(a[k], *base, kStart_s, kDuration_s);
     EXPECT_LT((moved - (inside ? jump : Eigen::Vector3d::Zero())).norm(), 1e-6) << "epoch " << k;
-    EXPECT_LT((b[k].error_enu_m - a[k].error_enu_m - (inside ? jump : Eigen::Vector3d::Zero()))
-                  .norm(), 1e-9);
+    EXPECT_LT(
+        (b[k].error_enu_m - a[k].error_enu_m - (inside ? jump : Eigen::Vector3d::Zero())).norm(),
+        1e-9);
     EXPECT_EQ(b[k].fault, inside ? "jump" : "");
     EXPECT_EQ(b[k].velocity.velocity_enu_mps, a[k].velocity.velocity_enu_mps);
     jumped += inside;
@@ -194,11 +194,10 @@ INSTANTIATE_TEST_SUITE_P(
                  "start_s"}));
 
 TEST(GnssFaults, FaultsCsvListsTheWindowsInUtc) {
-  const std::vector<GnssFaultParams> faults =
-      parseGnssFaults(mrpt::containers::yaml::FromText(
-                          "- {type: jump, start_s: 5, duration_s: 5, east_m: 10}\n"
-                          "- {type: outage, start_s: 1, duration_s: 2}\n"),
-                      "test");
+  const std::vector<GnssFaultParams> faults = parseGnssFaults(
+      mrpt::containers::yaml::FromText("- {type: jump, start_s: 5, duration_s: 5, east_m: 10}\n"
+                                       "- {type: outage, start_s: 1, duration_s: 2}\n"),
+      "test");
   ASSERT_EQ(faults.size(), 2u);
   EXPECT_EQ(faults[0].type, "outage");  // sorted by start
   const std::string path = ::testing::TempDir() + "/faults.csv";

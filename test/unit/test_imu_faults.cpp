@@ -154,8 +154,7 @@ FaultRun drive(ImuFault fault, const ins::InsGnssParams& params) {
       sample.specific_force_mps2.z() = std::min(sample.specific_force_mps2.z(), 8.0);
     core.processImu(sample);
     if (sample.t >= fault_end_s + 10.0 && sample.t <= fault_end_s + 25.0 && core.navState()) {
-      const Eigen::Vector3d e =
-          core.navState()->position_enu_m - road.at(sample.t).position_enu_m;
+      const Eigen::Vector3d e = core.navState()->position_enu_m - road.at(sample.t).position_enu_m;
       run.max_2d_after_m = std::max(run.max_2d_after_m, e.head<2>().norm());
     }
   }
@@ -181,9 +180,10 @@ TEST(ImuFaultTest, AFiveSecondGapInflatesTheCovarianceAndTheFixesPullTheSolution
   no_gap_noise.imu_gap_roll_pitch_noise_deg_per_sqrt_s = 0.0;
   no_gap_noise.imu_gap_heading_noise_deg_per_sqrt_s = 0.0;
   const FaultRun without = drive(ImuFault::kGap, no_gap_noise);
-  std::printf("[ measured ] max 2D 10-25 s after a 5 s IMU gap in a slalom: clean %.2f m, "
-              "gap noise %.2f m, no gap noise %.2f m\n",
-              clean.max_2d_after_m, gap.max_2d_after_m, without.max_2d_after_m);
+  std::printf(
+      "[ measured ] max 2D 10-25 s after a 5 s IMU gap in a slalom: clean %.2f m, "
+      "gap noise %.2f m, no gap noise %.2f m\n",
+      clean.max_2d_after_m, gap.max_2d_after_m, without.max_2d_after_m);
   EXPECT_EQ(gap.counters.imu_gaps, 1);
   EXPECT_NEAR(gap.gaps.longest_s, 5.0, 0.02);
   EXPECT_LT(gap.max_2d_after_m, 1.0);
@@ -195,10 +195,10 @@ TEST(ImuFaultTest, ClippedSamplesAreSkippedAndBridgedAsAGap) {
   ins::InsGnssParams detector_off = shippedLikeParams();
   detector_off.imu_saturation_min_duration_s = 0.0;
   const FaultRun integrated = drive(ImuFault::kClipped, detector_off);
-  std::printf("[ measured ] max 2D 10-25 s after 1 s of z specific force clipped at 8 m/s²: "
-              "skipped %.2f m (%ld samples), integrated %.2f m\n",
-              clipped.max_2d_after_m, clipped.counters.imu_saturated_skipped,
-              integrated.max_2d_after_m);
+  std::printf(
+      "[ measured ] max 2D 10-25 s after 1 s of z specific force clipped at 8 m/s²: "
+      "skipped %.2f m (%ld samples), integrated %.2f m\n",
+      clipped.max_2d_after_m, clipped.counters.imu_saturated_skipped, integrated.max_2d_after_m);
   EXPECT_GE(clipped.counters.imu_saturated_skipped, 75);  // 0.2..1 s of 100 Hz
   EXPECT_LE(clipped.counters.imu_saturated_skipped, 81);
   EXPECT_EQ(integrated.counters.imu_saturated_skipped, 0);

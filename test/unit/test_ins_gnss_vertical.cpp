@@ -54,8 +54,8 @@ struct HeightErrors {
 
 struct DriveOptions {
   std::string gnss_velocity_vertical = "auto";
-  double speed_delay_s = 0.0;            ///< the CAN speed is stamped this late
-  double configured_latency_s = 0.0;     ///< vehicle_speed_latency_s
+  double speed_delay_s = 0.0;               ///< the CAN speed is stamped this late
+  double configured_latency_s = 0.0;        ///< vehicle_speed_latency_s
   double speed_accel_amplitude_mps2 = 0.0;  ///< speed 20 + A/w sin(w t): accelerates and brakes
 };
 
@@ -82,8 +82,8 @@ HeightErrors heightErrors(const DriveOptions& o) {
   sim::ImuGeneratorParams imu_params;
   imu_params.errors = ins::consumerGradeMems();
   imu_params.seed = 5;
-  const std::vector<ImuSample> imu = sim::ImuGenerator(kOrigin, imu_params)
-                                         .generate(road, 0.0, 60.0);
+  const std::vector<ImuSample> imu =
+      sim::ImuGenerator(kOrigin, imu_params).generate(road, 0.0, 60.0);
   sim::GnssGeneratorParams gnss_params;  // a u-blox at 10 Hz with the nominal 2 m / 4 m
   gnss_params.white_sigma_horizontal_m = 0.3;
   gnss_params.white_sigma_vertical_m = 0.5;
@@ -124,11 +124,12 @@ HeightErrors heightErrors(const DriveOptions& o) {
     core.processImu(sample);
     const sim::TrajectorySample truth = road.at(sample.t);
     truth_speeds.push_back(truth.velocity_enu_mps.norm());  // at the 100 Hz IMU epochs
-    if (std::lround(sample.t * 100.0) % 2 == 0) {  // 50 Hz CAN speed
+    if (std::lround(sample.t * 100.0) % 2 == 0) {           // 50 Hz CAN speed
       WheelSpeed w;
       w.t = sample.t;
       const size_t delay = static_cast<size_t>(std::lround(o.speed_delay_s * 100.0));
-      const double true_speed = truth_speeds[truth_speeds.size() > delay ? truth_speeds.size() - 1 - delay : 0];
+      const double true_speed =
+          truth_speeds[truth_speeds.size() > delay ? truth_speeds.size() - 1 - delay : 0];
       w.speed_mps = true_speed + speed_noise(rng);
       core.processWheelSpeed(w);
     }
@@ -151,9 +152,10 @@ TEST(InsGnssVerticalTest, SpeedAndCourseVelocitiesDoNotPullTheHeightToLevel) {
   fuse.gnss_velocity_vertical = "fuse";
   const HeightErrors fused = heightErrors(fuse);
   const HeightErrors automatic = heightErrors(DriveOptions{});
-  std::printf("[ measured ] height RMSE, hilly road, consumer IMU: up 0 fused %.3f m, "
-              "skipped (auto) %.3f m, fixes %.3f m\n",
-              fused.filter_rmse_m, automatic.filter_rmse_m, automatic.fixes_rmse_m);
+  std::printf(
+      "[ measured ] height RMSE, hilly road, consumer IMU: up 0 fused %.3f m, "
+      "skipped (auto) %.3f m, fixes %.3f m\n",
+      fused.filter_rmse_m, automatic.filter_rmse_m, automatic.fixes_rmse_m);
   // The fault: a zero up velocity fused at 10 Hz holds the vertical velocity near level on
   // every grade, and the height leaves the fixes that are four times better than reported.
   EXPECT_GT(fused.filter_rmse_m, automatic.fixes_rmse_m);
@@ -174,9 +176,10 @@ TEST(InsGnssVerticalTest, ALateSpeedIsFusedAtTheTimeItDescribes) {
   const double on_time = heightErrors(punctual).filter_2d_rmse_m;
   const double at_stamp = heightErrors(late).filter_2d_rmse_m;
   const double shifted = heightErrors(compensated).filter_2d_rmse_m;
-  std::printf("[ measured ] 2D RMSE with the speed punctual %.3f m, 0.1 s late at its stamp "
-              "%.3f m, with vehicle_speed_latency_s 0.1 %.3f m\n",
-              on_time, at_stamp, shifted);
+  std::printf(
+      "[ measured ] 2D RMSE with the speed punctual %.3f m, 0.1 s late at its stamp "
+      "%.3f m, with vehicle_speed_latency_s 0.1 %.3f m\n",
+      on_time, at_stamp, shifted);
   EXPECT_GT(at_stamp, 2.0 * on_time);
   EXPECT_LT(shifted, 1.25 * on_time);
 }

@@ -108,17 +108,20 @@ TEST_P(LidarMotionNoiseScaleTest, LearnsTheVarianceFactorOfTheMotionErrors) {
   const MotionRun run = driveWithOverconfidentMotions(factor, true);
   ASSERT_GT(run.noise_scales.size(), 300u) << run.without_clone << " without a clone";
   const double learnt = meanOfLast(run.noise_scales, 200);
-  std::printf("[ measured ] motion errors %.0f x the reported sigma: variance scale %.2f "
-              "(known answer %.1f), %ld fused, %ld rejected\n",
-              factor, learnt, factor * factor, run.fused, run.rejected);
+  std::printf(
+      "[ measured ] motion errors %.0f x the reported sigma: variance scale %.2f "
+      "(known answer %.1f), %ld fused, %ld rejected\n",
+      factor, learnt, factor * factor, run.fused, run.rejected);
   // The motions' errors dominate their prior (the INS over 0.1 s): the scale is ~factor².
   EXPECT_GT(learnt, 0.6 * factor * factor);
   EXPECT_LT(learnt, 1.5 * std::max(1.0, factor * factor));
   // With the learnt scale the chi² test passes the motions at about its probability.
-  EXPECT_LT(static_cast<double>(run.rejected), 0.05 * static_cast<double>(run.fused + run.rejected));
+  EXPECT_LT(static_cast<double>(run.rejected),
+            0.05 * static_cast<double>(run.fused + run.rejected));
 }
 
-INSTANTIATE_TEST_SUITE_P(ErrorFactors, LidarMotionNoiseScaleTest, ::testing::Values(1.0, 3.0, 10.0));
+INSTANTIATE_TEST_SUITE_P(ErrorFactors, LidarMotionNoiseScaleTest,
+                         ::testing::Values(1.0, 3.0, 10.0));
 
 TEST(LidarMotionNoiseScaleTest, WithoutAdaptationOverconfidentMotionsAreRejected) {
   const MotionRun fixed = driveWithOverconfidentMotions(3.0, false);

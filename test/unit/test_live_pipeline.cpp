@@ -148,9 +148,9 @@ TEST_F(SmokeMessages, SmallStepsBackAreCountedSkipsNotRestarts) {
   // 0.9 s older than the newest: behind the last delivered message by less than the 1 s
   // threshold (the window is 0.5 s).
   const double old_t = stampOf((*messages_)[499].payload) - 0.9;
-  const auto old = std::find_if(messages_->begin(), messages_->end(), [old_t](const SensorMessage& m) {
-    return stampOf(m.payload) >= old_t;
-  });
+  const auto old =
+      std::find_if(messages_->begin(), messages_->end(),
+                   [old_t](const SensorMessage& m) { return stampOf(m.payload) >= old_t; });
   live.push(*old);
   EXPECT_EQ(live.restarts(), 0u);
   EXPECT_EQ(live.stats().totalSkipped(), 1u) << live.stats().summary();
@@ -206,7 +206,8 @@ TEST(InputHealth, WrongFrameIsASkipAndMissingExtrinsicsAreCounted) {
   EXPECT_EQ(h.values.at("without tf /points"), "2") << "the buffered one and the later one";
   EXPECT_EQ(h.values.count("without tf /imu"), 0u);
   EXPECT_NE(h.reason.find("no tf base_link <- velodyne for /points (2 messages)"),
-            std::string::npos) << h.reason;
+            std::string::npos)
+      << h.reason;
   StaticTransform lidar;
   lidar.parent = "base_link", lidar.child = "velodyne";
   health.transformsReceived({lidar});

@@ -76,8 +76,8 @@ class LockoutConsensusTest : public ::testing::TestWithParam<std::tuple<double, 
 
 TEST_P(LockoutConsensusTest, ASteadyOffsetIsReadmittedAfterTheConsensusTime) {
   const auto [consensus_s, readmitted] = GetParam();
-  const std::optional<double> t =
-      firstReadmission(gateWithConsensus(consensus_s), [](double) { return Eigen::Vector2d(6.0, 0.0); });
+  const std::optional<double> t = firstReadmission(
+      gateWithConsensus(consensus_s), [](double) { return Eigen::Vector2d(6.0, 0.0); });
   ASSERT_EQ(t.has_value(), readmitted);
   if (t) EXPECT_NEAR(*t, consensus_s, 0.11);
 }

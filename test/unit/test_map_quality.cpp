@@ -1,4 +1,5 @@
-/** @brief Map quality measures: precision/recall against truth cells, ghost cells of moving objects. */
+/** @brief Map quality measures: precision/recall against truth cells, ghost cells of moving
+ * objects. */
 #include <gtest/gtest.h>
 
 #include "map_quality.h"
@@ -24,12 +25,12 @@ TEST(MapQuality, PrecisionAndRecallCountTheObservedTruthCells) {
   const OccupancyGrid keys(1.0, OccupancyModel{});
   // truth: 4 cells in a row at z = 0.5; the map has 3 of them occupied, one seen free (by a ray
   // to a false cell 2 below it), and one false cell at y = 5
-  const std::vector<Eigen::Vector3f> truth_points = {{0.5f, 0.5f, 0.5f}, {1.5f, 0.5f, 0.5f},
-                                                     {2.5f, 0.5f, 0.5f}, {3.5f, 0.5f, 0.5f}};
+  const std::vector<Eigen::Vector3f> truth_points = {
+      {0.5f, 0.5f, 0.5f}, {1.5f, 0.5f, 0.5f}, {2.5f, 0.5f, 0.5f}, {3.5f, 0.5f, 0.5f}};
   const CellSet truth(keys, truth_points);
-  const OccupancyGrid map = gridWith({{0.5f, 0.5f, 0.5f}, {1.5f, 0.5f, 0.5f}, {2.5f, 0.5f, 0.5f},
-                                      {0.5f, 5.5f, 0.5f}},
-                                     {{3.5f, 0.5f, 0.5f}});
+  const OccupancyGrid map =
+      gridWith({{0.5f, 0.5f, 0.5f}, {1.5f, 0.5f, 0.5f}, {2.5f, 0.5f, 0.5f}, {0.5f, 5.5f, 0.5f}},
+               {{3.5f, 0.5f, 0.5f}});
   const OccupancyScore exact = scoreAgainstTruth(map, 0.0, truth);
   EXPECT_EQ(exact.map_occupied, 5u);
   EXPECT_EQ(exact.true_positives, 3u);

@@ -54,7 +54,8 @@ TEST(NdtCovarianceModel, ScaledRegistrationPlusFloorPlusDriftSinceTheAnchor) {
 
 TEST(NdtCovarianceModel, AWeaklyConstrainedDirectionGetsTheDegenerateVarianceAlongItOnly) {
   // Along-track (here 30 deg from East) registration std 0.1 m: scaled 0.3 m > 0.05 m.
-  const Eigen::Matrix3d r = Eigen::AngleAxisd(30 * kDeg, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Matrix3d r =
+      Eigen::AngleAxisd(30 * kDeg, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   Matrix6d registration = diagonal(0.001, 0.001 * kDeg);
   registration.topLeftCorner<3, 3>() =
       r * Eigen::Vector3d(0.01, 1e-6, 1e-6).asDiagonal() * r.transpose();

@@ -1,4 +1,5 @@
-/** @brief Height-only ground points in P2D-NDT: derivatives, and the beam-ring "sticking" they cure. */
+/** @brief Height-only ground points in P2D-NDT: derivatives, and the beam-ring "sticking" they
+ * cure. */
 // GCC 12 reports a false -Wmaybe-uninitialized inside Eigen's 6x6 SelfAdjointEigenSolver.
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <p2d_ndt.h>
@@ -13,7 +14,6 @@ using namespace test_scenes;
 
 constexpr double kSensorHeight_m = 1.9;
 constexpr double kPoleDensity = 20.0;  // points per m^2: ~300 pole points vs ~8000 ring points
-
 
 /**
  * What a VLP-16 sees in a street canyon, in the sensor frame: the rings of its eight lower
@@ -31,7 +31,8 @@ PointCloudXYZ canyonScan(uint32_t seed, double sensor_x_m, std::vector<uint8_t>*
                          Eigen::Vector2d(-3, 6.5)}) {
     s.pole(xy.x(), xy.y(), -kSensorHeight_m, 0.15, 4.0, kPoleDensity, &structure);
   }
-  for (const Eigen::Vector3f& p : structure) points.push_back(p - Eigen::Vector3f(sensor_x_m, 0, 0));
+  for (const Eigen::Vector3f& p : structure)
+    points.push_back(p - Eigen::Vector3f(sensor_x_m, 0, 0));
   ground->assign(points.size(), 0);
   for (double elevation_deg : {-15.0, -13.0, -11.0, -9.0, -7.0, -5.0}) {
     const double radius = kSensorHeight_m / std::tan(-elevation_deg * M_PI / 180.0);

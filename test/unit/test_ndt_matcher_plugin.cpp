@@ -35,8 +35,8 @@ Pipeline odometryPipeline(const std::string& extra_params = "",
       "  - module: libins_ndt_fdie_ndt_matcher.so\n"
       "    class_name: ins_ndt_fdie::NdtMatcher\n"
       "    params: {prior: constant_velocity, lever_arm_body_to_lidar_m: [0, 0, 0],"
-      " write_per_scan_csv: " + std::string(output_dir.empty() ? "false" : "true") +
-      extra_params + "}\n";
+      " write_per_scan_csv: " +
+      std::string(output_dir.empty() ? "false" : "true") + extra_params + "}\n";
   return Pipeline(PipelineConfig::fromYaml(yaml::FromText(text), "inline.yaml"), output_dir);
 }
 
@@ -46,9 +46,12 @@ LidarScan roomScan() {
   for (int i = 0; i < 4000; ++i) {
     const float a = static_cast<float>(i % 100) * 0.2f, b = static_cast<float>(i / 100) * 0.1f;
     LidarPoint p;
-    if (i % 3 == 0) p.x = 8.f, p.y = a - 10.f, p.z = b;
-    else if (i % 3 == 1) p.x = a - 10.f, p.y = 6.f, p.z = b;
-    else p.x = a - 10.f, p.y = b * 3.f - 6.f, p.z = -1.5f;
+    if (i % 3 == 0)
+      p.x = 8.f, p.y = a - 10.f, p.z = b;
+    else if (i % 3 == 1)
+      p.x = a - 10.f, p.y = 6.f, p.z = b;
+    else
+      p.x = a - 10.f, p.y = b * 3.f - 6.f, p.z = -1.5f;
     room.points.push_back(p);
   }
   return room;
@@ -83,7 +86,8 @@ TEST(NdtMatcherPlugin, RegistersTheRealOutdoorPairToTheReference) {
   const LidarScan source = readPcdFile(dir + "/251371071.pcd");
   ASSERT_EQ(target.points.size(), 69088u);
   Pipeline pipeline = odometryPipeline();
-  ins_ndt_fdie_test::VectorSource input({{"/lidar", scanAt(target, 10.0)}, {"/lidar", scanAt(source, 10.1)}});
+  ins_ndt_fdie_test::VectorSource input(
+      {{"/lidar", scanAt(target, 10.0)}, {"/lidar", scanAt(source, 10.1)}});
   pipeline.run(input);
   const auto& poses = pipeline.recorder().solutions().at("ndt");
   ASSERT_EQ(poses.size(), 2u);
@@ -177,7 +181,8 @@ TEST(ScanPreprocessing, DeskewRecoversASweepTakenWhileMoving) {
     const double dt = 0.001 * i;
     const Eigen::Vector3d world(20.0, -5.0 + 0.1 * i, 1.0);
     const Eigen::Vector3d local = pose_at(dt)->inverse() * world;  // what the sensor measured
-    scan.points.push_back({float(local.x()), float(local.y()), float(local.z()), 0.f, 0, float(dt)});
+    scan.points.push_back(
+        {float(local.x()), float(local.y()), float(local.z()), 0.f, 0, float(dt)});
     truth.push_back(world);  // the sensor frame at t = 0 is the world frame
   }
   const DeskewOutcome d = deskewScan(scan, pose_at);
@@ -197,7 +202,8 @@ TEST(ScanPreprocessing, RegionOfInterestAndMounting) {
   EXPECT_FLOAT_EQ(kept[0].x(), 10.f);
   const Eigen::Isometry3d mount = mountingTransform({1.0, 0.0, 1.8}, {0.0, 0.0, 90.0});
   const Eigen::Isometry3d body = Eigen::Isometry3d(Eigen::Translation3d(100, 0, 0));
-  const Eigen::Vector3d sensor_x_in_map = sensorInMap(body, mount).linear() * Eigen::Vector3d::UnitX();
+  const Eigen::Vector3d sensor_x_in_map =
+      sensorInMap(body, mount).linear() * Eigen::Vector3d::UnitX();
   EXPECT_LT((sensorInMap(body, mount).translation() - Eigen::Vector3d(101, 0, 1.8)).norm(), 1e-12);
   EXPECT_LT((sensor_x_in_map - Eigen::Vector3d::UnitY()).norm(), 1e-12);
 }

@@ -1,4 +1,5 @@
-/** @brief NoiseScaleEstimator: the median-NIS target, learnt from every epoch or from gated ones. */
+/** @brief NoiseScaleEstimator: the median-NIS target, learnt from every epoch or from gated ones.
+ */
 #include <gtest/gtest.h>
 
 #include "chi2.h"

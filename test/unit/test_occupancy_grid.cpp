@@ -1,4 +1,5 @@
-/** @brief OccupancyGrid and ray traversal: known answers of ray casting, clearing, forgetting, export. */
+/** @brief OccupancyGrid and ray traversal: known answers of ray casting, clearing, forgetting,
+ * export. */
 #include <gtest/gtest.h>
 
 #include "map_export.h"
@@ -80,7 +81,8 @@ TEST_P(GridKeys, EqualOctomapKeysAndCentres) {
   const Eigen::Vector3d p = GetParam().cast<float>().cast<double>();  // points are floats
   const auto k = grid.key(p);
   ASSERT_TRUE(k.has_value());
-  const octomap::OcTreeKey expected = tree.coordToKey(octomap::point3d(float(p.x()), float(p.y()), float(p.z())));
+  const octomap::OcTreeKey expected =
+      tree.coordToKey(octomap::point3d(float(p.x()), float(p.y()), float(p.z())));
   EXPECT_EQ(*k, expected);
   const octomap::point3d c = tree.keyToCoord(expected);
   EXPECT_NEAR((grid.center(*k) - Eigen::Vector3d(c.x(), c.y(), c.z())).norm(), 0.0, 1e-5);
@@ -151,7 +153,8 @@ TEST_P(MovingBox, LeavesNoOccupiedCellsBehind) {
     const float box_y = -10.f + 5.f * float(t);
     std::vector<Eigen::Vector3f> points = wall(10.05f, box_y - 1.f, box_y + 1.f);
     for (const Eigen::Vector3f& p : wall(20.05f, -12.f, 12.f))
-      if (std::abs(p.y() * 10.05f / 20.05f - box_y) > 1.1f) points.push_back(p);  // not behind the box
+      if (std::abs(p.y() * 10.05f / 20.05f - box_y) > 1.1f)
+        points.push_back(p);  // not behind the box
     for (const Eigen::Vector3f& p : points)
       if (p.x() < 15.f) {
         const auto k = *grid.key(p.cast<double>());
@@ -164,7 +167,8 @@ TEST_P(MovingBox, LeavesNoOccupiedCellsBehind) {
   for (const auto& c : box_cells) {
     const Eigen::Vector3d centre = grid.center(octomap::OcTreeKey(c[0], c[1], c[2]));
     // where rays to the static wall pass x = 10 (y within +-6 m, z 0.5..1.5 m), >= 3 s ago
-    if (std::abs(centre.y()) < 5.5 && centre.y() < box_y - 3.0 && std::abs(centre.z() - 1.0) < 0.4) {
+    if (std::abs(centre.y()) < 5.5 && centre.y() < box_y - 3.0 &&
+        std::abs(centre.z() - 1.0) < 0.4) {
       ++checked;
       ghosts += grid.occupied(octomap::OcTreeKey(c[0], c[1], c[2]), t);
     }
@@ -214,7 +218,7 @@ TEST(OccupancyGrid, CellsDecayToUnknownWithoutNewObservations) {
   const auto cell = *grid.key({2.1, 0.1, 0.1});
   EXPECT_NEAR(*grid.logOdds(cell, 101.0), 0.35, 1e-5);
   EXPECT_FALSE(grid.logOdds(cell, 101.8).has_value());  // 0.85 / 0.5 = 1.7 s
-  EXPECT_EQ(grid.forgetDecayed(102.0), 11u);  // the endpoint and 10 free cells
+  EXPECT_EQ(grid.forgetDecayed(102.0), 11u);            // the endpoint and 10 free cells
   EXPECT_EQ(grid.knownCells(), 0u);
   EXPECT_EQ(grid.blockCount(), 0u);
 }
@@ -235,8 +239,7 @@ TEST(OccupancyGrid, ForgetsBlocksBeyondTheRadiusAndCellsNotObservedSinceATime) {
 
 TEST(MapExport, BinaryOctomapRoundTripsTheGridsOccupancy) {
   OccupancyGrid grid(0.2, OccupancyModel{});
-  for (int k = 0; k < 3; ++k)
-    grid.insertScan({0.0, 0.0, 1.5}, wall(8.05f + k, -3.f, 3.f), k);
+  for (int k = 0; k < 3; ++k) grid.insertScan({0.0, 0.0, 1.5}, wall(8.05f + k, -3.f, 3.f), k);
   const auto dir = std::filesystem::temp_directory_path() / "ins_ndt_fdie_map_export";
   std::filesystem::remove_all(dir);
   const auto paths = writeMapFiles(grid, 2.0, dir.string(), "drive");

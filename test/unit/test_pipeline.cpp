@@ -1,4 +1,5 @@
-/** @brief `ins_ndt_fdie run` end to end: GNSS-only on written bags with known errors and bad input. */
+/** @brief `ins_ndt_fdie run` end to end: GNSS-only on written bags with known errors and bad input.
+ */
 #include <gtest/gtest.h>
 #include <ins_ndt_fdie/geodesy.h>
 #include <ins_ndt_fdie/trajectory.h>
@@ -110,8 +111,9 @@ TEST(RunGnssOnly, ReproducesAKnownFixError) {
 
 TEST(RunGnssOnly, ReferenceThatDoesNotOverlapIsAClearError) {
   StraightDrive drive("no_overlap", 5000.0);
-  const RunResult r = runProgram("run --pipeline " + pipelinePath() + " --bag " + drive.bag +
-                                 " --reference " + drive.reference + " --out " + drive.dir + "/out");
+  const RunResult r =
+      runProgram("run --pipeline " + pipelinePath() + " --bag " + drive.bag + " --reference " +
+                 drive.reference + " --out " + drive.dir + "/out");
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find("does not overlap"), std::string::npos) << r.output;
   EXPECT_TRUE(fs::exists(drive.dir + "/out/trajectory.csv")) << "output is never lost";
@@ -146,13 +148,14 @@ TEST(RunGnssOnly, BadMessagesAreSkippedCountedAndReported) {
   {
     rosbag::Bag b(bag, rosbag::bagmode::Write);
     for (int i = 0; i < 5; ++i)
-      b.write("/gnss/fix", ros::Time(100.0 + i), test::makeFix(100.0 + i, 22.3, 114.1 + 1e-5 * i, 5));
-    b.write("/gnss/fix", ros::Time(106), test::makeFix(104.0, 22.3, 114.1, 5));   // duplicate
-    b.write("/gnss/fix", ros::Time(107), test::makeFix(102.5, 22.3, 114.1, 5));   // backwards
+      b.write("/gnss/fix", ros::Time(100.0 + i),
+              test::makeFix(100.0 + i, 22.3, 114.1 + 1e-5 * i, 5));
+    b.write("/gnss/fix", ros::Time(106), test::makeFix(104.0, 22.3, 114.1, 5));     // duplicate
+    b.write("/gnss/fix", ros::Time(107), test::makeFix(102.5, 22.3, 114.1, 5));     // backwards
     b.write("/gnss/fix", ros::Time(108), test::makeFix(105.0, 22.3, INFINITY, 5));  // non-finite
   }
-  const RunResult r = runProgram("run --pipeline " + pipelinePath() + " --bag " + bag +
-                                 " --out " + dir + "/out");
+  const RunResult r =
+      runProgram("run --pipeline " + pipelinePath() + " --bag " + bag + " --out " + dir + "/out");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   std::ifstream f(dir + "/out/run_summary.txt");
   std::stringstream s;

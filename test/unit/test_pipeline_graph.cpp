@@ -135,7 +135,6 @@ INSTANTIATE_TEST_SUITE_P(
         BadGraph{"  - {class_name: A, name: a}\n  - {class_name: A, name: a}\n",
                  "plugins[1].name: 'a' is the name of an earlier plugin"},
         BadGraph{"  - {class_name: A, name: sensors}\n", "names the data source"},
-        BadGraph{"  - {class_name: A, name: a, observes: [sensors, sensors]}\n",
-                 "listed twice"},
+        BadGraph{"  - {class_name: A, name: a, observes: [sensors, sensors]}\n", "listed twice"},
         BadGraph{"  - {class_name: A, name: a, observes: sensors}\n",
                  "plugins[0].observes: expected a list"}));

@@ -31,12 +31,12 @@ const Geodetic kDatum{37.7210, -122.4723, 31.6};
 CovarianceMatrix randomCovariance(int seed) {
   std::srand(seed);
   const Eigen::MatrixXd a = Eigen::MatrixXd::Random(kStateCount, kStateCount);
-  return CovarianceMatrix(a * a.transpose() / kStateCount) +
-         CovarianceMatrix::Identity() * 0.01;
+  return CovarianceMatrix(a * a.transpose() / kStateCount) + CovarianceMatrix::Identity() * 0.01;
 }
 
 Eigen::Matrix<double, kCloneDim, kStateCount> poseRows() {
-  Eigen::Matrix<double, kCloneDim, kStateCount> j = Eigen::Matrix<double, kCloneDim, kStateCount>::Zero();
+  Eigen::Matrix<double, kCloneDim, kStateCount> j =
+      Eigen::Matrix<double, kCloneDim, kStateCount>::Zero();
   j.block<3, 3>(0, StateIndex::kPosition).setIdentity();
   j.block<3, 3>(3, StateIndex::kAttitude).setIdentity();
   return j;
@@ -99,8 +99,8 @@ TEST(PoseClonesTest, RelativePoseJacobianMatchesNumeric) {
   clones.add(b, zero);
   ins::RelativePose measured;
   measured.translation_frd_m = Eigen::Vector3d(1.2, 0.1, -0.05);
-  measured.rotation_frd = Eigen::AngleAxisd(0.04, Eigen::Vector3d(0.1, 0.2, 1.0).normalized())
-                              .toRotationMatrix();
+  measured.rotation_frd =
+      Eigen::AngleAxisd(0.04, Eigen::Vector3d(0.1, 0.2, 1.0).normalized()).toRotationMatrix();
   const ins::CloneMeasurement m = ins::relativePoseMeasurement(clones, 0, 1, measured);
   ASSERT_EQ(m.jacobian.rows(), 6);
   ASSERT_EQ(m.jacobian.cols(), 12);
@@ -127,7 +127,8 @@ TEST(PoseClonesTest, RelativePoseJacobianMatchesNumeric) {
 
 TEST(PoseClonesTest, RelativePoseFromMapRotatesIntoTheEarlierBody) {
   Eigen::Isometry3d from = Eigen::Isometry3d::Identity(), to = Eigen::Isometry3d::Identity();
-  from.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();  // north
+  from.linear() =
+      Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();  // north
   from.translation() = Eigen::Vector3d(10.0, 5.0, 1.0);
   to.linear() = from.linear();
   to.translation() = Eigen::Vector3d(10.0, 7.0, 1.5);  // 2 m north, 0.5 m up
@@ -181,7 +182,9 @@ struct AidedLine {
     std::unique_ptr<ins::InsGnssCore> core_owner = start();
     ins::InsGnssCore& core = *core_owner;
     const Eigen::Matrix<double, 6, 6> pose_covariance =
-        (Eigen::Matrix<double, 6, 1>() << 0.25, 0.25, 0.25, 1e-4, 1e-4, 1e-4).finished().asDiagonal();
+        (Eigen::Matrix<double, 6, 1>() << 0.25, 0.25, 0.25, 1e-4, 1e-4, 1e-4)
+            .finished()
+            .asDiagonal();
     for (int k = 1; k <= 300; ++k) {
       const double t = k * 0.01;
       if (k == 100 || k == 110) core.requestPoseClone(t);
@@ -305,7 +308,8 @@ double largestErrorAroundAJump(bool aided, double jump_m) {
     if (aided && scan != last_scan && last_scan >= 10) {
       const double from = 0.1 * last_scan, to = 0.1 * scan;
       Eigen::Isometry3d measured = pose(to);
-      measured.translation() += sigma_m * Eigen::Vector3d(normal(random), normal(random), normal(random));
+      measured.translation() +=
+          sigma_m * Eigen::Vector3d(normal(random), normal(random), normal(random));
       core.fuseLidarMotion(from, to, ins::relativePoseFromMap(pose(from), measured, covariance));
     }
     last_scan = scan;

@@ -16,9 +16,7 @@ Eigen::Isometry3d poseAt(double t, double speed = 10.0, double yaw_rate = 0.2) {
   return p;
 }
 
-double yawOf(const Eigen::Isometry3d& p) {
-  return std::atan2(p.linear()(1, 0), p.linear()(0, 0));
-}
+double yawOf(const Eigen::Isometry3d& p) { return std::atan2(p.linear()(1, 0), p.linear()(0, 0)); }
 
 PoseTimeline drive(int scans, double dt = 0.1) {
   PoseTimeline timeline(30.0, 1.0);

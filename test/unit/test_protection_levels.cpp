@@ -1,4 +1,5 @@
-/** @brief Protection levels: Gaussian quantiles, closed-form levels, solution separation, bad input. */
+/** @brief Protection levels: Gaussian quantiles, closed-form levels, solution separation, bad
+ * input. */
 #include "integrity_evaluator.h"
 #include "protection_levels.h"
 
@@ -15,13 +16,14 @@ namespace {
 constexpr double kDeg = M_PI / 180.0;
 
 /** Covariance with std sigma_lon along the heading, sigma_lat across, sigma_up, sigma_heading. */
-Eigen::Matrix4d alongAcross(double heading_rad, double sigma_lon, double sigma_lat,
-                            double sigma_up, double sigma_heading) {
+Eigen::Matrix4d alongAcross(double heading_rad, double sigma_lon, double sigma_lat, double sigma_up,
+                            double sigma_heading) {
   Eigen::Matrix2d r;
   r << std::cos(heading_rad), -std::sin(heading_rad), std::sin(heading_rad), std::cos(heading_rad);
   Eigen::Matrix4d p = Eigen::Matrix4d::Zero();
   p.topLeftCorner<2, 2>() =
-      r * Eigen::Vector2d(sigma_lon * sigma_lon, sigma_lat * sigma_lat).asDiagonal() * r.transpose();
+      r * Eigen::Vector2d(sigma_lon * sigma_lon, sigma_lat * sigma_lat).asDiagonal() *
+      r.transpose();
   p(2, 2) = sigma_up * sigma_up;
   p(3, 3) = sigma_heading * sigma_heading;
   return p;
@@ -187,11 +189,11 @@ TEST_P(EvaluatorBadInput, IsCountedAndTheEpochUnavailable) {
 
 INSTANTIATE_TEST_SUITE_P(
     Cases, EvaluatorBadInput,
-    ::testing::Values(
-        BadCovariance{"nan", 0, 0, std::numeric_limits<double>::quiet_NaN(), true, "not_finite"},
-        BadCovariance{"unknown", 1, 1, -1.0, true, "not_positive_definite"},
-        BadCovariance{"indefinite", 2, 8, 1.0, true, "not_positive_definite"},
-        BadCovariance{"asymmetric", 0, 1, 1e-3, false, "not_symmetric"}),
+    ::testing::Values(BadCovariance{"nan", 0, 0, std::numeric_limits<double>::quiet_NaN(), true,
+                                    "not_finite"},
+                      BadCovariance{"unknown", 1, 1, -1.0, true, "not_positive_definite"},
+                      BadCovariance{"indefinite", 2, 8, 1.0, true, "not_positive_definite"},
+                      BadCovariance{"asymmetric", 0, 1, 1e-3, false, "not_symmetric"}),
     [](const auto& info) { return info.param.name; });
 
 TEST(Evaluator, AMissingSubFilterEpochIsUnavailable) {
@@ -211,19 +213,20 @@ TEST(Evaluator, LevelsAgainstTheAlertLimitSets) {
     const AlertLimits al = alertLimitsByName(set);
     const double k = 5.326723886;
     // sigma just below and above lateral AL / k
-    const IntegrityStatus within =
-        evaluator.evaluate(navState(1.0, Eigen::Vector3d::Zero(), 0.3, 0.99 * al.lateral_m / k), {});
+    const IntegrityStatus within = evaluator.evaluate(
+        navState(1.0, Eigen::Vector3d::Zero(), 0.3, 0.99 * al.lateral_m / k), {});
     EXPECT_TRUE(within.available) << set << " " << within.lateral_protection_level_m;
     EXPECT_FALSE(within.alert());
     EXPECT_EQ(within.reason, "ok");
-    const IntegrityStatus beyond =
-        evaluator.evaluate(navState(1.0, Eigen::Vector3d::Zero(), 0.3, 1.01 * al.lateral_m / k), {});
+    const IntegrityStatus beyond = evaluator.evaluate(
+        navState(1.0, Eigen::Vector3d::Zero(), 0.3, 1.01 * al.lateral_m / k), {});
     EXPECT_FALSE(beyond.available) << set;
     EXPECT_TRUE(beyond.alert());
     EXPECT_EQ(beyond.reason, "pl_exceeds_al");
-    EXPECT_NEAR(beyond.horizontal_protection_level_m,
-                std::hypot(beyond.lateral_protection_level_m, beyond.longitudinal_protection_level_m),
-                1e-12);
+    EXPECT_NEAR(
+        beyond.horizontal_protection_level_m,
+        std::hypot(beyond.lateral_protection_level_m, beyond.longitudinal_protection_level_m),
+        1e-12);
   }
   EXPECT_EQ(alertLimitsByName("freeway").longitudinal_m, 1.40);
   EXPECT_EQ(alertLimitsByName("local_street").lateral_m, 0.29);
@@ -232,8 +235,9 @@ TEST(Evaluator, LevelsAgainstTheAlertLimitSets) {
 
 TEST(Evaluator, ADetectedFaultRaisesBothAlerts) {
   const IntegrityEvaluator evaluator(IntegrityMonitorParams{});
-  const IntegrityStatus s = evaluator.evaluate(navState(1.0, Eigen::Vector3d(0, 0, 0), 0.0, 0.01),
-                                               {navState(1.0, Eigen::Vector3d(5, 0, 0), 0.0, 0.02)});
+  const IntegrityStatus s =
+      evaluator.evaluate(navState(1.0, Eigen::Vector3d(0, 0, 0), 0.0, 0.01),
+                         {navState(1.0, Eigen::Vector3d(5, 0, 0), 0.0, 0.02)});
   EXPECT_TRUE(s.fault_detected);
   EXPECT_EQ(s.detected_by, "ins_gnss_fi");
   EXPECT_TRUE(s.horizontal_alert);

@@ -62,11 +62,11 @@ TEST(TimeOrderingBuffer, CountsNonFiniteDuplicateBackwardsAndLateMessages) {
   std::get<ImuSample>(bad.payload).angular_rate_radps.x() = NAN;
   buffer.push(bad);
   buffer.push(imuAt(std::numeric_limits<double>::infinity()));
-  buffer.push(imuAt(1.0));   // duplicate stamp
-  buffer.push(imuAt(0.9));   // backwards within the stream
+  buffer.push(imuAt(1.0));  // duplicate stamp
+  buffer.push(imuAt(0.9));  // backwards within the stream
   buffer.push(imuAt(2.0));
   ASSERT_TRUE(buffer.popReady().has_value());  // pops 1.0
-  buffer.push(fixAt(0.8));   // older than what was already delivered
+  buffer.push(fixAt(0.8));                     // older than what was already delivered
   EXPECT_EQ(stats.skipped("/imu", "non_finite"), 2u);
   EXPECT_EQ(stats.skipped("/imu", "duplicate_stamp"), 1u);
   EXPECT_EQ(stats.skipped("/imu", "stamp_backwards"), 1u);

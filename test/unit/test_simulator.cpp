@@ -104,9 +104,10 @@ TEST(SimWorldScenario, RejectsNegativeRateNamingTheKey) {
 }
 
 TEST(SimWorldScenario, RejectsRouteThroughABuildingNamingThePlace) {
-  const std::string blocked = std::string(kWallScenario).replace(
-      std::string(kWallScenario).find("    - {center_m: [110.0"), 0,
-      "    - {center_m: [60.0, 0.0, 2.0], size_m: [10.0, 10.0, 4.0]}\n");
+  const std::string blocked =
+      std::string(kWallScenario)
+          .replace(std::string(kWallScenario).find("    - {center_m: [110.0"), 0,
+                   "    - {center_m: [60.0, 0.0, 2.0], size_m: [10.0, 10.0, 4.0]}\n");
   const std::string e = errorOf(blocked);
   EXPECT_TRUE(contains(e, "world.extra_boxes[1]") && contains(e, "route.legs[0]") &&
               contains(e, "s = "))
@@ -205,8 +206,8 @@ TEST(SimRayCasterGrid, EqualsBruteForceOnRandomRays) {
         rayFrom(o, {std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el)});
     const Hit grid = caster.cast(ray, 100.0), brute = caster.castBruteForce(ray, 100.0);
     ++compared;
-    const bool same = grid.valid() == brute.valid() &&
-                      (!grid.valid() || std::abs(grid.t - brute.t) < 1e-4);
+    const bool same =
+        grid.valid() == brute.valid() && (!grid.valid() || std::abs(grid.t - brute.t) < 1e-4);
     // A ray skimming the terrain (< 6 deg) may touch it between the grid's samples: the
     // brute force marches in 5 cm steps, the grid checks column exits. Counted, bounded.
     if (!same && brute.primitive_id == Hit::kGround &&

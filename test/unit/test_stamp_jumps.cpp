@@ -73,9 +73,8 @@ TEST_P(StampJumps, OneImuStampFarAheadCostsThatMessageOnly) {
 
 TEST_P(StampJumps, EveryClockJumpingTogetherLosesNothing) {
   // The recording paused at 5 s and resumed 100 s later: every stream jumps.
-  const FeedResult r = feed(GetParam(), [](const std::string&, double t) {
-    return t >= 5.0 ? t + 100.0 : t;
-  });
+  const FeedResult r =
+      feed(GetParam(), [](const std::string&, double t) { return t >= 5.0 ? t + 100.0 : t; });
   EXPECT_EQ(r.stats.totalSkipped(), 0u) << r.stats.summary();
   EXPECT_EQ(r.popped_stamps.size(), r.pushed);
   EXPECT_TRUE(nonDecreasing(r.popped_stamps));
