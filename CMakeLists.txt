@@ -458,7 +458,8 @@ if(CATKIN_ENABLE_TESTING)
     test/unit/test_ins_constraints.cpp test/unit/test_ins_pose_rts.cpp
     test/unit/test_imu_generator.cpp
     test/unit/test_ins_gnss_vertical.cpp test/unit/test_pose_clones.cpp test/unit/test_noise_scale.cpp
-    test/unit/test_lidar_motion_noise_scale.cpp test/unit/test_lockout_consensus.cpp)
+    test/unit/test_lidar_motion_noise_scale.cpp test/unit/test_lockout_consensus.cpp
+    test/unit/test_gnss_correlated_error.cpp)
   target_link_libraries(test_ins_gnss_filter ins_ndt_fdie_ins ins_ndt_fdie_sim gtest_main)
   target_compile_definitions(test_ins_gnss_filter PRIVATE ${test_definitions})
 

@@ -24,6 +24,8 @@ filter:
   gate_lidar_motion: true
   gate_pose: true
   gate_vehicle_speed: true
+  gnss_correlated_error_fraction: 0
+  gnss_correlated_error_time_constant_s: 20
   gnss_covariance_scale: 1
   gnss_default_horizontal_sigma_m: 2
   gnss_default_vertical_sigma_m: 4

@@ -62,6 +62,11 @@ double decayRate(double time_constant_s, SensorErrorProcess process) {
 
 }  // namespace
 
+Eigen::Vector3d gnssErrorNoiseDensity(const ProcessNoise& n) {
+  if (!(n.gnss_error_time_constant_s > 0.0)) return Eigen::Vector3d::Zero();
+  return 2.0 * n.gnss_error_variance_ned_m2.cwiseMax(0.0) / n.gnss_error_time_constant_s;
+}
+
 ErrorVector continuousNoiseDiagonal(const ProcessNoise& n) {
   auto gauss_markov_density = [](double sigma, double tau) {
     return tau > 0.0 ? 2.0 * sigma * sigma / tau : 0.0;
@@ -80,6 +85,7 @@ ErrorVector continuousNoiseDiagonal(const ProcessNoise& n) {
   q.segment<3>(StateIndex::kGyroScale)
       .setConstant(gauss_markov_density(n.gyro_scale_sigma, n.scale_time_constant_s));
   q(StateIndex::kSpeedScale) = std::pow(n.speed_scale_random_walk_per_sqrt_s, 2);
+  q.segment<3>(StateIndex::kGnssError) = gnssErrorNoiseDensity(n);
   return q;
 }
 
@@ -121,7 +127,7 @@ CovarianceMatrix TransitionAccumulator::multiplyByIntegratedF(const CovarianceMa
   const auto row = [&m](int first) { return m.middleRows<3>(first); };
   const Rows r = row(StateIndex::kPosition), v = row(StateIndex::kVelocity),
              a = row(StateIndex::kAttitude);
-  // lazyProduct: coefficient-based 3x3 * 3x22 products (Eigen would route 3+22+3 >= 20 to
+  // lazyProduct: coefficient-based 3x3 * 3xN products (Eigen would route 3+N+3 >= 20 to
   // its blocked GEMM, whose packing costs more than the arithmetic at this size).
   CovarianceMatrix out;
   out.middleRows<3>(StateIndex::kPosition) = b.rr.lazyProduct(r) + duration_s_ * v;
@@ -143,6 +149,11 @@ CovarianceMatrix TransitionAccumulator::multiplyByIntegratedF(const CovarianceMa
   decay_rows(StateIndex::kGyroScale, noise_.scale_time_constant_s);
   out.row(StateIndex::kSpeedScale).setZero();
   out.middleRows<2>(StateIndex::kMounting).setZero();  // a constant boresight
+  // The correlated GNSS error decays whatever the IMU's sensor-error process.
+  const double gnss_decay =
+      noise_.gnss_error_time_constant_s > 0.0 ? 1.0 / noise_.gnss_error_time_constant_s : 0.0;
+  out.middleRows<3>(StateIndex::kGnssError) =
+      -duration_s_ * gnss_decay * row(StateIndex::kGnssError);
   return out;
 }
 

@@ -21,6 +21,10 @@ struct ProcessNoise {
   double gyro_scale_sigma = 0.0;
   double scale_time_constant_s = 3600.0;
   double speed_scale_random_walk_per_sqrt_s = 0.0;  ///< 0: constant vehicle-speed scale
+  /** Correlated GNSS error: correlation time [s] (0: not modelled, the states are inert) and
+   *  steady-state variance per NED axis [m²] (set from each fix's reported covariance). */
+  double gnss_error_time_constant_s = 0.0;
+  Eigen::Vector3d gnss_error_variance_ned_m2 = Eigen::Vector3d::Zero();
   SensorErrorProcess process = SensorErrorProcess::kGaussMarkov;
 };
 
@@ -30,6 +34,8 @@ struct ProcessNoise {
  * Gauss-Markov driving noise: q = 2 sigma² / tau.
  */
 ErrorVector continuousNoiseDiagonal(const ProcessNoise& noise);
+/** The correlated GNSS error's driving noise density 2 variance / tau per NED axis (0: off). */
+Eigen::Vector3d gnssErrorNoiseDensity(const ProcessNoise& noise);
 
 /** The non-trivial 3x3 blocks of the error dynamics F (error_dynamics.cpp). */
 struct ErrorDynamicsBlocks {

@@ -93,7 +93,7 @@ CovarianceMatrix multiplyTransitions(const CovarianceMatrix& later,
 CovarianceMatrix transitionSandwich(const CovarianceMatrix& phi, const CovarianceMatrix& p) {
   // Phi = [A B; 0 D] with D diagonal: sensor errors only decay, so their rows of F, and of
   // every product of (I + F dt + ...), are diagonal. Blockwise this costs ~6k multiply-adds
-  // instead of 2 x 22³ for the dense product.
+  // instead of 2 x N³ for the dense product.
   constexpr int kNav = StateIndex::kAccelBias;  // position, velocity, attitude
   constexpr int kSensor = kStateCount - kNav;
   const auto a = phi.topLeftCorner<kNav, kNav>();
@@ -136,6 +136,11 @@ CovarianceMatrix ErrorStateEkf::propagateCovariance() {
   covariance_.diagonal() += half_q;
   clones_.propagate(phi);
   return phi;
+}
+
+void ErrorStateEkf::setGnssErrorVariance(const Eigen::Vector3d& variance_ned_m2) {
+  noise_.gnss_error_variance_ned_m2 = variance_ned_m2;
+  continuous_noise_.segment<3>(StateIndex::kGnssError) = gnssErrorNoiseDensity(noise_);
 }
 
 void ErrorStateEkf::addNavigationNoise(const Eigen::Matrix<double, 9, 1>& variance) {

@@ -139,6 +139,9 @@ class ErrorStateEkf {
 
   /** P <- Phi (P + Qc T/2) Phi^T + Qc T/2 (trapezoidal Q); returns the Phi used. */
   CovarianceMatrix propagateCovariance();
+  /** The correlated GNSS error's steady-state variance per NED axis [m²]: its driving noise
+   *  from now on (no effect when its time constant is 0). */
+  void setGnssErrorVariance(const Eigen::Vector3d& variance_ned_m2);
   /** Adds independent noise to the position, velocity and attitude variances (NED, 9 values)
    *  at the current time (after propagateCovariance): the clones' cross-covariances stay. */
   void addNavigationNoise(const Eigen::Matrix<double, 9, 1>& variance);

@@ -52,6 +52,9 @@ CovarianceMatrix initialCovariance(const InsGnssParams& params, const InitialUnc
   p.diagonal()
       .segment<2>(StateIndex::kMounting)
       .setConstant(std::pow(params.imu_mounting_sigma_deg * kDegreesToRadians, 2));
+  // The correlated GNSS error at its steady state for the position's initial uncertainty.
+  p.diagonal().segment<3>(StateIndex::kGnssError) =
+      params.gnss_correlated_error_fraction * u.position_covariance_ned_m2.diagonal();
   return p;
 }
 
@@ -76,6 +79,9 @@ ProcessNoise processNoiseFromParams(const InsGnssParams& params) {
   const bool estimate_speed_scale = params.vehicle_speed_scale_mode == "estimate";
   n.speed_scale_random_walk_per_sqrt_s =
       estimate_speed_scale ? params.vehicle_speed_scale_random_walk_per_sqrt_s : 0.0;
+  n.gnss_error_time_constant_s = params.gnss_correlated_error_fraction > 0.0
+                                     ? params.gnss_correlated_error_time_constant_s
+                                     : 0.0;
   n.process = params.sensor_error_process == "random_walk" ? SensorErrorProcess::kRandomWalk
                                                            : SensorErrorProcess::kGaussMarkov;
   return n;

@@ -154,6 +154,9 @@ void InsGnssCore::integrateTo(Time t_target) {
         compensateImuStep(imu_samples_.step(state_.t, step_end), state_.imu_errors);
     const Time step_start = state_.t;
     const StrapdownStepInfo info = strapdownStep(step, state_);
+    if (noise_.gnss_error_time_constant_s > 0.0)  // the Gauss-Markov mean decays
+      state_.gnss_error_ned_m *=
+          std::exp(-(state_.t - step_start) / noise_.gnss_error_time_constant_s);
     ekf_.accumulateStep(state_, info);
     if (step_start < imu_gaps_.to_t && state_.t > imu_gaps_.from_t) {
       addImuGapNoise(step_start, state_.t);

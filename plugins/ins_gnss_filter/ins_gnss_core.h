@@ -204,6 +204,9 @@ class InsGnssCore {
    *  stationarity window plus gravity, in the attitude of `s`. */
   double forwardAcceleration_mps2(const InsState& s) const;
   bool gnssPositionCovariance(const GnssFix& fix, Eigen::Matrix3d& covariance_ned) const;
+  /** With gnss_correlated_error_fraction > 0: that share of the fix's variance becomes the
+   *  correlated error state's steady-state variance; returns the white rest (the fix's R). */
+  Eigen::Matrix3d splitCorrelatedGnssError(const Eigen::Matrix3d& covariance_ned);
   Eigen::Matrix3d gnssVelocityCovariance(const GnssVelocity& velocity) const;
   void tryAlignment();
   void recordDecision(const UpdateDecision& decision);

@@ -231,6 +231,13 @@ bool InsGnssCore::gnssPositionCovariance(const GnssFix& fix, Eigen::Matrix3d& co
   return known;
 }
 
+Eigen::Matrix3d InsGnssCore::splitCorrelatedGnssError(const Eigen::Matrix3d& cov_ned) {
+  const double fraction = params_.gnss_correlated_error_fraction;
+  if (!(fraction > 0.0)) return cov_ned;
+  ekf_.setGnssErrorVariance(fraction * cov_ned.diagonal());
+  return (1.0 - fraction) * cov_ned;
+}
+
 Eigen::Matrix3d InsGnssCore::gnssVelocityCovariance(const GnssVelocity& velocity) const {
   Eigen::Matrix3d cov_ned;
   if (usableCovariance(velocity.covariance_known, velocity.covariance_enu_m2ps2)) {
@@ -255,6 +262,7 @@ void InsGnssCore::applyMeasurement(const Pending& p) {
     case Pending::Type::kGnssFix: {
       Eigen::Matrix3d cov_ned;
       if (!gnssPositionCovariance(p.fix, cov_ned)) ++counters_.fixes_default_covariance;
+      cov_ned = splitCorrelatedGnssError(cov_ned);
       const GeodeticRad fix =
           geodeticRadFromDeg(p.fix.latitude_deg, p.fix.longitude_deg, p.fix.height_m);
       fuseGnssPosition(gnssPositionMeasurement(at, fix, cov_ned, lever_arm_imu_to_gnss_frd_m_), p.t,

@@ -58,6 +58,16 @@ struct InsGnssParams {
   double gnss_default_vertical_sigma_m = 4.0;
   double gnss_covariance_scale = 1.0;  ///< multiplies the reported covariance
   double gnss_min_sigma_m = 0.02;
+  /**
+   * The share of each fix's variance (reported, or the default) that is time-correlated
+   * (multipath that changes with the geometry over tens of seconds, not from fix to fix),
+   * estimated as a first-order Gauss-Markov error state with correlation time
+   * gnss_correlated_error_time_constant_s; the rest is white. Fused as white noise, a
+   * correlated error averages down as if every fix were independent and the position
+   * covariance becomes too small (NEES far above its dof). 0: all white (the paper's model).
+   */
+  double gnss_correlated_error_fraction = 0.0;
+  double gnss_correlated_error_time_constant_s = 20.0;  ///< [s]
   bool use_gnss_velocity = true;
   double gnss_velocity_default_sigma_mps = 0.2;  ///< horizontal, when no covariance is given
   /** NMEA-derived velocities (RMC) carry no vertical component (up = 0): weak by default. */
@@ -181,6 +191,9 @@ struct InsGnssParams {
     v.number("gnss_default_vertical_sigma_m", gnss_default_vertical_sigma_m, 1e-3, 1e4);
     v.number("gnss_covariance_scale", gnss_covariance_scale, 1e-3, 1e4);
     v.number("gnss_min_sigma_m", gnss_min_sigma_m, 0.0, 100.0);
+    v.number("gnss_correlated_error_fraction", gnss_correlated_error_fraction, 0.0, 0.95);
+    v.number("gnss_correlated_error_time_constant_s", gnss_correlated_error_time_constant_s, 0.1,
+             3600.0);
     v.boolean("use_gnss_velocity", use_gnss_velocity);
     v.number("gnss_velocity_default_sigma_mps", gnss_velocity_default_sigma_mps, 1e-4, 100.0);
     v.number("gnss_velocity_default_vertical_sigma_mps", gnss_velocity_default_vertical_sigma_mps,

@@ -51,6 +51,7 @@ void injectErrorState(const ErrorVector& error, InsState& state) {
                                  error(StateIndex::kMounting + 1));
   state.q_mounting_correction =
       (quaternionFromRotationVector(mounting) * state.q_mounting_correction).normalized();
+  state.gnss_error_ned_m += error.segment<3>(StateIndex::kGnssError);
 }
 
 ErrorVector errorStateBetween(const InsState& from, const InsState& to) {
@@ -77,6 +78,7 @@ ErrorVector errorStateBetween(const InsState& from, const InsState& to) {
       rotationVectorFromQuaternion(to.q_mounting_correction *
                                    from.q_mounting_correction.conjugate())
           .tail<2>();
+  error.segment<3>(StateIndex::kGnssError) = to.gnss_error_ned_m - from.gnss_error_ned_m;
   return error;
 }
 
@@ -86,7 +88,8 @@ bool isFinite(const InsState& s) {
          s.q_ned_from_frd.coeffs().allFinite() && s.imu_errors.accel_bias_frd_mps2.allFinite() &&
          s.imu_errors.gyro_bias_frd_radps.allFinite() && s.imu_errors.accel_scale.allFinite() &&
          s.imu_errors.gyro_scale.allFinite() && std::isfinite(s.vehicle_speed_scale) &&
-         s.q_mounting_correction.coeffs().allFinite() && std::abs(s.latitude_rad) < 0.5 * kPi;
+         s.q_mounting_correction.coeffs().allFinite() && s.gnss_error_ned_m.allFinite() &&
+         std::abs(s.latitude_rad) < 0.5 * kPi;
 }
 
 }  // namespace ins_ndt_fdie::ins

@@ -11,13 +11,16 @@ namespace ins_ndt_fdie::ins {
 /** The paper's eq. 1: [dr dv dphi ba bg sa sg], 3 each. */
 constexpr int kPaperStateCount = 21;
 /**
- * Three states beyond the paper: the vehicle-speed scale factor (index 21) and the pitch and
- * yaw misalignment of the IMU in the vehicle (22, 23: the boresight error of the configured
- * imu_mounting_rpy_deg). Only the vehicle speed and NHC updates observe them; without those
- * updates (or with zero initial variance) they are uncorrelated with the other states and
- * inert (zero noise), so the filter is the paper's 21-state EKF.
+ * Six states beyond the paper: the vehicle-speed scale factor (index 21), the pitch and yaw
+ * misalignment of the IMU in the vehicle (22, 23: the boresight error of the configured
+ * imu_mounting_rpy_deg) and the time-correlated part of the GNSS position error (24-26, NED:
+ * multipath that changes over tens of seconds, a first-order Gauss-Markov process). Only the
+ * vehicle speed and NHC updates observe the first three, only GNSS fixes the last three;
+ * without those updates, or with zero initial variance and zero noise (the defaults of the
+ * speed scale's and the GNSS error's parameters), they are uncorrelated with the other states
+ * and inert, so the filter is the paper's 21-state EKF.
  */
-constexpr int kStateCount = 24;
+constexpr int kStateCount = 27;
 
 /** First index of each 3-vector block of the error state. */
 struct StateIndex {
@@ -30,6 +33,7 @@ struct StateIndex {
   static constexpr int kGyroScale = 18;   ///< fraction
   static constexpr int kSpeedScale = 21;  ///< fraction (measured = (1 + k) * true speed)
   static constexpr int kMounting = 22;    ///< 2: vehicle-frame pitch, yaw misalignment [rad]
+  static constexpr int kGnssError = 24;   ///< correlated GNSS position error, NED [m]
 };
 
 using ErrorVector = Eigen::Matrix<double, kStateCount, 1>;
@@ -61,6 +65,8 @@ struct InsState {
    * Errors (pitch, yaw about the vehicle y and z axes) are injected as q <- Exp([0 dp dy]) q.
    */
   Eigen::Quaterniond q_mounting_correction = Eigen::Quaterniond::Identity();
+  /** The correlated part of the GNSS position error (fix = antenna + this + white noise). */
+  Eigen::Vector3d gnss_error_ned_m = Eigen::Vector3d::Zero();
 };
 
 /**

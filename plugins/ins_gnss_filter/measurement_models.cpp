@@ -61,9 +61,10 @@ Measurement gnssPositionMeasurement(const InsState& s, const GeodeticRad& fix,
                                     const Eigen::Vector3d& lever_arm_frd_m) {
   Measurement m(UpdateKind::kGnssPosition, 3);
   const Eigen::Vector3d lever_ned = s.q_ned_from_frd * lever_arm_frd_m;
-  m.innovation = nedDifference_m(positionOf(s), fix) - lever_ned;
+  m.innovation = nedDifference_m(positionOf(s), fix) - lever_ned - s.gnss_error_ned_m;
   m.jacobian.block<3, 3>(0, kR).setIdentity();
   m.jacobian.block<3, 3>(0, kA) = -skew(lever_ned);
+  m.jacobian.block<3, 3>(0, StateIndex::kGnssError).setIdentity();
   m.noise_covariance = covariance_ned_m2;
   return m;
 }
