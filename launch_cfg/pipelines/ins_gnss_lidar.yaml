@@ -43,6 +43,15 @@ plugins:
         # GNSS only after 30 s of disagreement (3 s re-admitted the NLOS fixes that follow
         # an outage in a canyon: bench/results/aided_ekf_rules_urban_loop.md).
         lockout_min_duration_s: 30
+        # The GNSS multipath that changes over tens of seconds as a Gauss-Markov error state,
+        # not white noise: with the LiDAR holding the relative motion, fusing it as white
+        # made the position covariance 10x too small in variance (horizontal NEES 32 for 2
+        # dof) and the filter followed the slow error. A quarter of each fix's reported
+        # variance, correlation time 20 s: the receiver model of the simulator's GNSS (reported
+        # 0.4 / 0.8 m, of which 0.2 / 0.4 m Gauss-Markov over 20 s; see
+        # bench/results/aided_ekf_gnss_correlated_error.md).
+        gnss_correlated_error_fraction: 0.25
+        gnss_correlated_error_time_constant_s: 20
   - module: libins_ndt_fdie_ins_gnss_filter.so
     class_name: ins_ndt_fdie::InsGnssFilter
     name: ins_gnss_fi
