@@ -84,6 +84,7 @@ add_library(ins_ndt_fdie_core SHARED
   src/core/plugin_base.cpp
   src/core/plugin_loader.cpp
   src/core/sensor_source.cpp
+  src/core/solution_files.cpp
   src/core/time_ordering_buffer.cpp
   src/core/trajectory.cpp
   src/core/types.cpp)
@@ -401,7 +402,8 @@ if(CATKIN_ENABLE_TESTING)
     test/unit/test_sensor_source.cpp
     test/unit/test_stamp_jumps.cpp
     test/unit/test_config_malformed.cpp
-    test/unit/test_trajectory.cpp)
+    test/unit/test_trajectory.cpp
+    test/unit/test_solution_files.cpp)
   # The gnss_only plugin's Params (header only) for the shipped-params check.
   target_include_directories(test_core PRIVATE plugins/gnss_only)
   target_link_libraries(test_core ins_ndt_fdie_core gtest_main)

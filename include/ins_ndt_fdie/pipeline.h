@@ -45,11 +45,22 @@ struct PipelineConfig {
 
 /** Geodetic records of a solution's epochs (strictly increasing time; empty without a datum). */
 Trajectory trajectoryOf(const std::vector<NavSolution>& epochs, const Datum& datum);
+/** The geodetic record of one epoch (the datum must be set). */
+TrajectoryRecord trajectoryRecordOf(const NavSolution& epoch, const Datum& datum);
 
-/** Collects NavSolution events per solution name, in arrival order. */
+/**
+ * Collects NavSolution events per solution name, in arrival order; or, with a sink, hands each
+ * epoch to it and keeps only the counts (a long drive's epochs streamed to files, not held).
+ */
 class SolutionRecorder : public mrpt::system::CObserver {
  public:
+  using Sink = std::function<void(const NavSolution&)>;
+  /** From now on each epoch goes to `sink` and is not kept in solutions(). */
+  void streamTo(Sink sink) { sink_ = std::move(sink); }
+  /** The epochs kept (none of those streamed). */
   const std::map<std::string, std::vector<NavSolution>>& solutions() const { return solutions_; }
+  /** Epochs received per solution name, kept or streamed. */
+  const std::map<std::string, size_t>& epochCounts() const { return counts_; }
   /** Geodetic records of one solution (empty if the datum was never set). */
   Trajectory trajectory(const std::string& solution, const Datum& datum) const;
 
@@ -58,6 +69,8 @@ class SolutionRecorder : public mrpt::system::CObserver {
 
  private:
   std::map<std::string, std::vector<NavSolution>> solutions_;
+  std::map<std::string, size_t> counts_;
+  Sink sink_;
 };
 
 /**
@@ -128,6 +141,7 @@ class Pipeline {
   const PipelineContext& context() const { return context_; }
   const std::vector<PluginBase::Ptr>& plugins() const { return plugins_; }
   const SolutionRecorder& recorder() const { return recorder_; }
+  SolutionRecorder& recorder() { return recorder_; }
   /** Counts of messages delivered by stream. */
   const std::map<std::string, size_t>& deliveredByRole() const { return delivered_; }
   /** Events published by each plugin (by instance name). */

@@ -3,6 +3,7 @@
 
 #include <ins_ndt_fdie/geodesy.h>
 
+#include <fstream>
 #include <limits>
 #include <string>
 #include <vector>
@@ -29,6 +30,33 @@ Trajectory readTrajectoryCsv(const std::string& path);
 /** Writes a reference CSV with the header comment; throws on I/O failure. */
 void writeTrajectoryCsv(const std::string& path, const Trajectory& trajectory,
                         const std::string& comment = "");
+
+/** Writes a reference CSV row by row (a long drive's epochs need not be held in memory): the
+ *  header at construction, each row as it comes; throws on I/O failure. */
+class TrajectoryCsvWriter {
+ public:
+  TrajectoryCsvWriter(const std::string& path, const std::string& comment = "");
+  void write(const TrajectoryRecord& record);
+  /** Flushes and checks the stream; throws naming the file if a write failed. */
+  void close();
+
+ private:
+  std::string path_;
+  std::ofstream file_;
+};
+
+/** Writes TUM rows one by one (see writeTrajectoryTum); throws on I/O failure. */
+class TrajectoryTumWriter {
+ public:
+  TrajectoryTumWriter(const std::string& path, const Datum& datum);
+  void write(const TrajectoryRecord& record);
+  void close();
+
+ private:
+  std::string path_;
+  Datum datum_;
+  std::ofstream file_;
+};
 
 /** Writes TUM `t x y z qx qy qz qw`: ENU position in `datum`, quaternion body FLU -> ENU. */
 void writeTrajectoryTum(const std::string& path, const Trajectory& trajectory, const Datum& datum);

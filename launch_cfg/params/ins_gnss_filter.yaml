@@ -84,7 +84,7 @@ filter:
   nhc_sigma_vertical_mps: 0.1
   nhc_update_interval_s: 0.1
   sensor_error_process: gauss_markov
-  state_history_s: 3600
+  state_history_s: 10
   stationary_gnss_speed_timeout_s: 1.5
   stationary_max_accel_std_mps2: 0.05
   stationary_max_gnss_speed_mps: 0.5

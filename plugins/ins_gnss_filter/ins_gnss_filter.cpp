@@ -19,6 +19,12 @@ void InsGnssFilter::initialize(const mrpt::containers::yaml& params,
                                const PipelineContext& context) {
   params_ = loadParams<InsGnssFilterParams>(params, name() + ".params");
   if (!params_.rts_solution_name.empty()) params_.filter.store_forward_pass = true;
+  if (params_.filter.state_history_s < params_.filter.max_measurement_latency_s)
+    throw ConfigError(name() + ".params: filter.state_history_s (" +
+                      std::to_string(params_.filter.state_history_s) +
+                      " s) must cover filter.max_measurement_latency_s (" +
+                      std::to_string(params_.filter.max_measurement_latency_s) +
+                      " s): a late measurement needs the state at its stamp");
   if (const auto from_tf =
           lookupStaticTransform(context.static_transforms, params_.imu_frame, params_.gnss_frame);
       from_tf && !params_.gnss_frame.empty()) {

@@ -135,8 +135,11 @@ struct InsGnssParams {
 
   // Bookkeeping.
   double max_measurement_latency_s = 0.2;  ///< older measurements are dropped and counted
-  double state_history_s = 3600.0;         ///< span kept for stateAt(t)
-  bool store_forward_pass = false;         ///< for the RTS smoother
+  /** [s] span of IMU-rate states kept for stateAt(t): a late measurement's innovation uses the
+   *  state at its stamp, so the span must cover max_measurement_latency_s (checked); longer only
+   *  costs memory (88 B per IMU sample: 10 s at 100 Hz is 88 kB, an hour 32 MB). */
+  double state_history_s = 10.0;
+  bool store_forward_pass = false;  ///< for the RTS smoother
   int max_decision_records = 1000000;
 
   template <class V>

@@ -8,6 +8,7 @@
 #include <ins_ndt_fdie/evaluation.h>
 #include <ins_ndt_fdie/pipeline.h>
 #include <ins_ndt_fdie/rawlog_source.h>
+#include <ins_ndt_fdie/solution_files.h>
 
 #include <unistd.h>
 
@@ -72,32 +73,20 @@ void applyTopicOverrides(const std::vector<std::string>& overrides, TopicMap& to
   }
 }
 
-/** Primary first, then the others by name. */
-std::vector<std::string> solutionOrder(const Pipeline& pipeline) {
-  std::vector<std::string> names = {pipeline.config().primary_solution};
-  for (const auto& [name, epochs] : pipeline.recorder().solutions())
-    if (name != names.front()) names.push_back(name);
-  return names;
+/** Warns of every solution that published epochs but wrote no file (no datum). */
+void warnOfUnwritten(const SolutionRecorder& recorder, const std::vector<std::string>& written) {
+  for (const auto& [name, count] : recorder.epochCounts())
+    if (std::find(written.begin(), written.end(), name) == written.end())
+      std::cerr << "warning: solution '" << name << "' has no epochs\n";
 }
 
-/** Writes every solution's trajectory; returns name -> trajectory of the written ones. */
-std::vector<std::pair<std::string, Trajectory>> writeTrajectories(const Pipeline& pipeline,
-                                                                  const fs::path& out) {
-  std::vector<std::pair<std::string, Trajectory>> written;
-  const Datum& datum = pipeline.context().datum;
-  for (const auto& name : solutionOrder(pipeline)) {
-    Trajectory t = pipeline.recorder().trajectory(name, datum);
-    if (t.empty()) {
-      std::cerr << "warning: solution '" << name << "' has no epochs\n";
-      continue;
-    }
-    const bool primary = name == pipeline.config().primary_solution;
-    const std::string stem = primary ? "trajectory" : "trajectory_" + name;
-    writeTrajectoryCsv((out / (stem + ".csv")).string(), t, "solution: " + name);
-    writeTrajectoryTum((out / (stem + ".tum")).string(), t, datum);
-    written.emplace_back(name, std::move(t));
-  }
-  return written;
+/** The written trajectories read back from their CSVs, for the report (after the drive: the
+ *  epochs are not held while it runs). */
+std::vector<std::pair<std::string, Trajectory>> readWritten(const SolutionFiles& files,
+                                                            const std::vector<std::string>& names) {
+  std::vector<std::pair<std::string, Trajectory>> out;
+  for (const auto& name : names) out.emplace_back(name, readTrajectoryCsv(files.csvPath(name)));
+  return out;
 }
 
 void writeSummary(const Pipeline& pipeline, const SensorSource& source, const fs::path& out,
@@ -111,8 +100,8 @@ void writeSummary(const Pipeline& pipeline, const SensorSource& source, const fs
     for (const auto& [key, value] : h.values) s << " " << key << "=" << value;
     s << "\n";
   }
-  for (const auto& [name, epochs] : pipeline.recorder().solutions())
-    s << "solution " << name << ": " << epochs.size() << " epochs\n";
+  for (const auto& [name, count] : pipeline.recorder().epochCounts())
+    s << "solution " << name << ": " << count << " epochs\n";
   if (!error.empty()) s << "ERROR: " << error << "\n";
   std::cerr << s.str();
   std::ofstream((out / "run_summary.txt").string()) << s.str();
@@ -175,6 +164,26 @@ Trajectory scenarioTruth(const SensorSource& source, const fs::path& out, std::s
   return truth;
 }
 
+/** DIR/report.md, report.json and errors_<solution>.csv of the written solutions. */
+void writeEvaluation(const PipelineConfig& config, const Trajectory& reference,
+                     const std::string& reference_path,
+                     const std::vector<std::pair<std::string, Trajectory>>& written,
+                     const fs::path& out) {
+  EvaluationReport report;
+  report.title = config.name;
+  report.reference_path = reference_path;
+  report.baseline =
+      config.baseline_solution.empty() ? written.front().first : config.baseline_solution;
+  std::vector<NamedTrajectory> estimates;
+  for (const auto& [name, trajectory] : written) {
+    report.solutions.push_back(evaluateSolution(name, reference, trajectory));
+    estimates.push_back({name, trajectory});
+  }
+  if (estimates.size() > 1) report.common = evaluateOnCommonEpochs(reference, estimates);
+  writeReport(report, out.string());
+  std::cout << reportMarkdown(report);
+}
+
 int runPipeline(const CommandLine& cl) {
   PipelineConfig config = PipelineConfig::fromFile(cl.get("pipeline"));
   applyTopicOverrides(cl.getAll("topic"), config.topics);
@@ -186,6 +195,8 @@ int runPipeline(const CommandLine& cl) {
   std::unique_ptr<SensorSource> source = openSource(cl, config.topics);
   if (reference_path.empty()) reference = scenarioTruth(*source, out, reference_path);
   Pipeline pipeline(config, out.string(), source->staticTransforms());
+  SolutionFiles files(out.string(), config.primary_solution, pipeline.context().datum);
+  pipeline.recorder().streamTo([&files](const NavSolution& epoch) { files.add(epoch); });
   ProgressPrinter progress(cl.has("quiet"));
   std::string error;
   try {
@@ -193,28 +204,16 @@ int runPipeline(const CommandLine& cl) {
   } catch (const std::exception& e) {
     error = e.what();  // keep what was computed: outputs are still written below
   }
-  const auto written = writeTrajectories(pipeline, out);
+  const std::vector<std::string> written_names = files.finish();
+  warnOfUnwritten(pipeline.recorder(), written_names);
   writeSummary(pipeline, *source, out, error);
-  if (!reference.empty() && !written.empty()) {
-    EvaluationReport report;
-    report.title = config.name;
-    report.reference_path = reference_path;
-    report.baseline =
-        config.baseline_solution.empty() ? written.front().first : config.baseline_solution;
-    std::vector<NamedTrajectory> estimates;
-    for (const auto& [name, trajectory] : written) {
-      report.solutions.push_back(evaluateSolution(name, reference, trajectory));
-      estimates.push_back({name, trajectory});
-    }
-    if (estimates.size() > 1) report.common = evaluateOnCommonEpochs(reference, estimates);
-    writeReport(report, out.string());
-    std::cout << reportMarkdown(report);
-  }
+  if (!reference.empty() && !written_names.empty())
+    writeEvaluation(config, reference, reference_path, readWritten(files, written_names), out);
   if (!error.empty()) {
     std::cerr << "ins_ndt_fdie run: " << error << "\n";
     return 1;
   }
-  if (written.empty()) {
+  if (written_names.empty()) {
     std::cerr << "ins_ndt_fdie run: no solution was produced (see run_summary.txt)\n";
     return 1;
   }

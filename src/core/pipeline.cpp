@@ -13,8 +13,29 @@
 namespace ins_ndt_fdie {
 
 void SolutionRecorder::OnEvent(const mrpt::system::mrptEvent& e) {
-  if (auto* s = e.getAs<NavSolutionEvent>())
+  auto* s = e.getAs<NavSolutionEvent>();
+  if (!s) return;
+  ++counts_[s->solution.solution];
+  if (sink_)
+    sink_(s->solution);
+  else
     solutions_[s->solution.solution].push_back(s->solution);
+}
+
+TrajectoryRecord trajectoryRecordOf(const NavSolution& s, const Datum& datum) {
+  TrajectoryRecord r;
+  r.time_s = s.state.t;
+  r.position = datum.toGeodetic(s.state.position_enu_m);
+  if (s.has_velocity) {
+    r.vel_east_mps = s.state.velocity_enu_mps.x();
+    r.vel_north_mps = s.state.velocity_enu_mps.y();
+    r.vel_up_mps = s.state.velocity_enu_mps.z();
+  }
+  if (s.has_attitude) {
+    const EulerNedDeg euler = eulerNedFromEnuFlu(s.state.attitude);
+    r.roll_deg = euler.roll_deg, r.pitch_deg = euler.pitch_deg, r.heading_deg = euler.heading_deg;
+  }
+  return r;
 }
 
 Trajectory trajectoryOf(const std::vector<NavSolution>& epochs, const Datum& datum) {
@@ -22,19 +43,7 @@ Trajectory trajectoryOf(const std::vector<NavSolution>& epochs, const Datum& dat
   if (!datum.isSet()) return out;
   for (const NavSolution& s : epochs) {
     if (!out.empty() && s.state.t <= out.back().time_s) continue;  // keep time strictly increasing
-    TrajectoryRecord r;
-    r.time_s = s.state.t;
-    r.position = datum.toGeodetic(s.state.position_enu_m);
-    if (s.has_velocity) {
-      r.vel_east_mps = s.state.velocity_enu_mps.x();
-      r.vel_north_mps = s.state.velocity_enu_mps.y();
-      r.vel_up_mps = s.state.velocity_enu_mps.z();
-    }
-    if (s.has_attitude) {
-      const EulerNedDeg euler = eulerNedFromEnuFlu(s.state.attitude);
-      r.roll_deg = euler.roll_deg, r.pitch_deg = euler.pitch_deg, r.heading_deg = euler.heading_deg;
-    }
-    out.push_back(r);
+    out.push_back(trajectoryRecordOf(s, datum));
   }
   return out;
 }

@@ -95,41 +95,66 @@ Trajectory readTrajectoryCsv(const std::string& path) {
   return out;
 }
 
+TrajectoryCsvWriter::TrajectoryCsvWriter(const std::string& path, const std::string& comment)
+    : path_(path), file_(path) {
+  if (!file_) throw std::runtime_error(path + ": cannot write the trajectory file");
+  file_ << kCsvHeader << "\n";
+  file_ << "# height above the WGS84 ellipsoid; attitude: body x-forward y-right z-down relative"
+           " to local NED, heading clockwise from north; nan = not estimated\n";
+  if (!comment.empty()) file_ << "# " << comment << "\n";
+}
+
+void TrajectoryCsvWriter::write(const TrajectoryRecord& r) {
+  file_ << formatNumber(r.time_s, 4) << ',' << formatNumber(r.position.latitude_deg, 9) << ','
+        << formatNumber(r.position.longitude_deg, 9) << ',' << formatNumber(r.position.height_m, 4)
+        << ',' << formatNumber(r.vel_east_mps, 4) << ',' << formatNumber(r.vel_north_mps, 4) << ','
+        << formatNumber(r.vel_up_mps, 4) << ',' << formatNumber(r.roll_deg, 4) << ','
+        << formatNumber(r.pitch_deg, 4) << ',' << formatNumber(r.heading_deg, 4) << "\n";
+}
+
+void TrajectoryCsvWriter::close() {
+  file_.flush();
+  if (!file_) throw std::runtime_error(path_ + ": write failed");
+  file_.close();
+}
+
 void writeTrajectoryCsv(const std::string& path, const Trajectory& trajectory,
                         const std::string& comment) {
-  std::ofstream f(path);
-  if (!f) throw std::runtime_error(path + ": cannot write the trajectory file");
-  f << kCsvHeader << "\n";
-  f << "# height above the WGS84 ellipsoid; attitude: body x-forward y-right z-down relative to"
-       " local NED, heading clockwise from north; nan = not estimated\n";
-  if (!comment.empty()) f << "# " << comment << "\n";
-  for (const auto& r : trajectory) {
-    f << formatNumber(r.time_s, 4) << ',' << formatNumber(r.position.latitude_deg, 9) << ','
-      << formatNumber(r.position.longitude_deg, 9) << ',' << formatNumber(r.position.height_m, 4)
-      << ',' << formatNumber(r.vel_east_mps, 4) << ',' << formatNumber(r.vel_north_mps, 4) << ','
-      << formatNumber(r.vel_up_mps, 4) << ',' << formatNumber(r.roll_deg, 4) << ','
-      << formatNumber(r.pitch_deg, 4) << ',' << formatNumber(r.heading_deg, 4) << "\n";
-  }
-  if (!f) throw std::runtime_error(path + ": write failed");
+  TrajectoryCsvWriter writer(path, comment);
+  for (const auto& r : trajectory) writer.write(r);
+  writer.close();
+}
+
+TrajectoryTumWriter::TrajectoryTumWriter(const std::string& path, const Datum& datum)
+    : path_(path), datum_(datum), file_(path) {
+  if (!file_) throw std::runtime_error(path + ": cannot write the TUM file");
+  file_ << "# t x y z qx qy qz qw  (ENU in the datum "
+        << formatNumber(datum.origin().latitude_deg, 9) << " "
+        << formatNumber(datum.origin().longitude_deg, 9) << " "
+        << formatNumber(datum.origin().height_m, 4) << "; quaternion body FLU -> ENU)\n";
+}
+
+void TrajectoryTumWriter::write(const TrajectoryRecord& r) {
+  const Eigen::Vector3d p = datum_.toEnu(r.position);
+  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+  if (std::isfinite(r.roll_deg) && std::isfinite(r.pitch_deg) && std::isfinite(r.heading_deg))
+    q = enuFluFromEulerNed({r.roll_deg, r.pitch_deg, r.heading_deg});
+  file_ << formatNumber(r.time_s, 4) << ' ' << formatNumber(p.x(), 4) << ' '
+        << formatNumber(p.y(), 4) << ' ' << formatNumber(p.z(), 4) << ' ' << formatNumber(q.x(), 9)
+        << ' ' << formatNumber(q.y(), 9) << ' ' << formatNumber(q.z(), 9) << ' '
+        << formatNumber(q.w(), 9) << "\n";
+}
+
+void TrajectoryTumWriter::close() {
+  file_.flush();
+  if (!file_) throw std::runtime_error(path_ + ": write failed");
+  file_.close();
 }
 
 void writeTrajectoryTum(const std::string& path, const Trajectory& trajectory, const Datum& datum) {
-  std::ofstream f(path);
-  if (!f) throw std::runtime_error(path + ": cannot write the TUM file");
-  f << "# t x y z qx qy qz qw  (ENU in the datum " << formatNumber(datum.origin().latitude_deg, 9)
-    << " " << formatNumber(datum.origin().longitude_deg, 9) << " "
-    << formatNumber(datum.origin().height_m, 4) << "; quaternion body FLU -> ENU)\n";
-  for (const auto& r : trajectory) {
-    const Eigen::Vector3d p = datum.toEnu(r.position);
-    Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
-    if (std::isfinite(r.roll_deg) && std::isfinite(r.pitch_deg) && std::isfinite(r.heading_deg))
-      q = enuFluFromEulerNed({r.roll_deg, r.pitch_deg, r.heading_deg});
-    f << formatNumber(r.time_s, 4) << ' ' << formatNumber(p.x(), 4) << ' ' << formatNumber(p.y(), 4)
-      << ' ' << formatNumber(p.z(), 4) << ' ' << formatNumber(q.x(), 9) << ' '
-      << formatNumber(q.y(), 9) << ' ' << formatNumber(q.z(), 9) << ' ' << formatNumber(q.w(), 9)
-      << "\n";
-  }
-  if (!f) throw std::runtime_error(path + ": write failed");
+  TrajectoryTumWriter writer(path, datum);
+  for (const auto& r : trajectory) writer.write(r);
+  writer.close();
 }
 
 Trajectory readTrajectoryTum(const std::string& path, const Datum& datum) {

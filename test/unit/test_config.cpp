@@ -164,6 +164,23 @@ TEST(ShippedParams, EveryPluginsShippedFileEqualsItsDefaults) {
   }
 }
 
+TEST(InsGnssFilterParams, StateHistoryShorterThanTheLatencyItServesIsRejected) {
+  const auto plugin = ins_ndt_fdie::createPlugin("ins_ndt_fdie::InsGnssFilter",
+                                                 "libins_ndt_fdie_ins_gnss_filter.so");
+  yaml params = ins_ndt_fdie::loadYamlFile(std::string(INS_NDT_FDIE_SOURCE_DIR) +
+                                           "/launch_cfg/params/ins_gnss_filter.yaml");
+  params["filter"]["max_measurement_latency_s"] = 0.5;
+  params["filter"]["state_history_s"] = 0.4;
+  try {
+    plugin->initialize(params, ins_ndt_fdie::PipelineContext{});
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("state_history_s"), std::string::npos) << e.what();
+  }
+  params["filter"]["state_history_s"] = 0.5;
+  EXPECT_NO_THROW(plugin->initialize(params, ins_ndt_fdie::PipelineContext{}));
+}
+
 TEST(ShippedParams, GnssOnlyEqualsDefaults) {
   expectShippedParamsEqualDefaults<ins_ndt_fdie::GnssOnlyParams>(
       "launch_cfg/params/gnss_only.yaml");

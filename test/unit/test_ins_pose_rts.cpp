@@ -57,6 +57,30 @@ TEST(ErrorStateEkfPoseTest, FusePoseCorrectsLateAndGatesFarPoses) {
   EXPECT_LT((core.navState()->position_enu_m - line.at(3.0).position_enu_m).norm(), 0.3);
 }
 
+TEST(InsStateHistoryTest, KeepsExactlyItsSpanForLateMeasurements) {
+  const sim::StraightLineTrajectory line(0.0, 60.0, {0.0, 0.0, 0.0}, 0.2, 0.0, 0.0, 10.0, 0.0);
+  const sim::ImuGenerator generator(kDatum, sim::ImuGeneratorParams::noiseFree(100.0));
+  ins::InsGnssParams params = tacticalParams();
+  params.state_history_s = 2.0;
+  ins::InsGnssCore core(params);
+  core.setDatum(kDatum);
+  core.initializeFromReference(line.at(0.0).navState());
+  size_t served_at_span = 0;
+  for (int k = 1; k <= 5000; ++k) {  // 50 s: 25 spans
+    const double t = k * 0.01;
+    core.processImu(generator.idealSample(line.at(t)));
+    // Nothing older than the span is kept (the memory bound) ...
+    ASSERT_FALSE(core.insStateAt(t - params.state_history_s - 1e-6).has_value()) << "t=" << t;
+    // ... and everything within it is, interpolated to the stamp.
+    if (t < params.state_history_s + 0.02) continue;
+    const std::optional<InsState> old = core.insStateAt(t - params.state_history_s + 0.005);
+    ASSERT_TRUE(old.has_value()) << "t=" << t;
+    EXPECT_NEAR(old->t, t - params.state_history_s + 0.005, 1e-9);
+    ++served_at_span;
+  }
+  EXPECT_GT(served_at_span, 4700u);
+}
+
 /** Counts the fields a Params visit() lists and checks each default is inside its range. */
 struct CheckingVisitor {
   std::set<std::string> keys;
@@ -112,6 +136,7 @@ TEST(RtsSmootherTest, SmoothedRmseBelowForwardRmseOnSimulatedDrive) {
   const SimulatedDrive drive = simulateLoop(150.0, 11, 1.0, gnss_params, loop);
   ins::InsGnssParams params = tacticalParams();
   params.store_forward_pass = true;
+  params.state_history_s = 200.0;  // the whole drive: smoothedStateAt between epochs, below
   ins::InsGnssCore core(params);
   core.setDatum(kDatum);
   NavState start = loop.at(0.0).navState();
