@@ -5,9 +5,9 @@ start). Runs `ins_ndt_fdie run` on a bag, samples the process's resident set (Vm
 --interval seconds, and takes the per-scan time from ndt_scans_<name>.csv (the matcher's
 total_cpu_ms and total_ms of every scan it matched).
 
-  start / end RSS: the median of the samples in the first / last --window fraction of the run's
-  wall time after the first --warmup fraction (the maps, windows and caches fill in the first
-  lap); per-scan time: the median over the first / last --scan-window-s of drive time (one
+  start / end RSS: the median of the samples taken while the run read the drive from --warmup
+  to --warmup + --window of it (the maps, windows and caches fill in the first lap) and from
+  90 to 100 % of it (the drive fraction from the run's progress lines); per-scan time: the median over the first / last --scan-window-s of drive time (one
   lap: each scan of the last lap paired with the first lap's scan at the same place).
 
 usage: bench/soak.py --pipeline P.yaml --bag B.bag [--reference R.csv] --out DIR
@@ -41,27 +41,40 @@ def rss_kb(pid):
     return None
 
 
+def last_progress(log):
+    """The drive fraction of the run's last `progress: N%` line (0 before the first)."""
+    try:
+        with open(log, errors="replace") as f:
+            lines = [l for l in f if l.startswith("progress: ")]
+    except OSError:
+        return 0.0
+    return float(lines[-1].split()[1].rstrip("%")) / 100.0 if lines else 0.0
+
+
 def run_sampled(cmd, log, interval_s):
-    samples = []  # (wall s since start, rss kB), also written as they come (rss.csv beside log)
+    """Runs cmd, sampling its RSS: (wall s since start, rss kB, drive fraction read so far),
+    also written as they come (rss.csv beside log). The fraction comes from the run's progress
+    lines (every 10 % of the drive), so start and end are places in the drive, not wall times
+    on a machine whose load changes; 1.0 once the drive is read (the report is written then)."""
+    samples = []
     started = time.time()
     with open(log, "w") as out, open(os.path.join(os.path.dirname(log), "rss.csv"), "w") as series:
-        series.write("wall_s,rss_kb\n")
+        series.write("wall_s,rss_kb,drive_fraction\n")
         proc = subprocess.Popen(cmd, stdout=out, stderr=subprocess.STDOUT)
         while proc.poll() is None:
             value = rss_kb(proc.pid)
             if value is not None:
-                samples.append((time.time() - started, value))
-                series.write(f"{samples[-1][0]:.1f},{value}\n")
+                samples.append((time.time() - started, value, last_progress(log)))
+                series.write(f"{samples[-1][0]:.1f},{value},{samples[-1][2]:.2f}\n")
                 series.flush()
             time.sleep(interval_s)
     return proc.returncode, time.time() - started, samples
 
 
-def window_median(samples, begin, end):
-    values = [v for t, v in samples if begin <= t <= end]
-    if not values:  # a short run: the sample nearest to the window
-        return min(samples, key=lambda s: min(abs(s[0] - begin), abs(s[0] - end)))[1]
-    return statistics.median(values)
+def drive_window_median(samples, begin, end):
+    """Median RSS of the samples taken while the drive fraction read was in [begin, end)."""
+    values = [v for _, v, f in samples if begin <= f < end]
+    return statistics.median(values) if values else None
 
 
 def scan_times(path, window_s, pair_radius_m=5.0):
@@ -103,27 +116,32 @@ def main():
     p.add_argument("--out", required=True)
     p.add_argument("--interval", type=float, default=2.0)
     p.add_argument("--warmup", type=float, default=0.1)
-    p.add_argument("--window", type=float, default=0.05)
+    p.add_argument("--window", type=float, default=0.1)
     p.add_argument("--scan-window-s", type=float, default=300.0)
     p.add_argument("--md")
     p.add_argument("--json")
     a = p.parse_args()
     os.makedirs(a.out, exist_ok=True)
-    cmd = [PROGRAM, "run", "--pipeline", a.pipeline, "--bag", a.bag, "--out", a.out, "--quiet"]
+    cmd = [PROGRAM, "run", "--pipeline", a.pipeline, "--bag", a.bag, "--out", a.out]
     if a.reference:
         cmd += ["--reference", a.reference]
     rc, wall_s, samples = run_sampled(cmd, os.path.join(a.out, "soak_run.log"), a.interval)
     if not samples:
         sys.exit("soak: no RSS sample (the run ended at once, see soak_run.log)")
-    begin = a.warmup * wall_s
-    rss_start = window_median(samples, begin, begin + a.window * wall_s)
-    rss_end = window_median(samples, (1.0 - a.window) * wall_s, wall_s)
+    # start: after the first --warmup of the drive (the first lap fills the maps and windows);
+    # end: the last tenth before the whole drive is read (the report phase is reported apart).
+    rss_start = drive_window_median(samples, a.warmup, a.warmup + a.window)
+    rss_end = drive_window_median(samples, 0.9, 1.0)
+    if rss_start is None or rss_end is None:
+        sys.exit("soak: no RSS sample in the start or end window of the drive")
+    rss_report = [v for _, v, f in samples if f >= 1.0]
     name = os.path.splitext(os.path.basename(a.pipeline))[0]
     scans_csv = [f for f in os.listdir(a.out) if f.startswith("ndt_scans_") and f.endswith(".csv")]
     scans = scan_times(os.path.join(a.out, scans_csv[0]), a.scan_window_s) if scans_csv else None
     result = {"pipeline": name, "bag": a.bag, "exit_code": rc, "wall_s": round(wall_s, 1),
               "rss_start_kb": rss_start, "rss_end_kb": rss_end,
-              "rss_max_kb": max(v for _, v in samples),
+              "rss_max_kb": max(v for _, v, _ in samples),
+              "rss_report_max_kb": max(rss_report) if rss_report else None,
               "rss_growth": (rss_end / rss_start - 1.0) if rss_start else None,
               "scan_time": scans, "rss_samples": samples}
     if scans:
@@ -144,8 +162,9 @@ def markdown(r, a):
              f"{os.path.basename(a.bag)}`: exit {r['exit_code']}, {r['wall_s']:.0f} s wall.", "",
              "| measure | start | end | ratio | bound | within |", "|---|---:|---:|---:|---:|---|"]
     growth = r["rss_growth"]
-    lines.append(f"| RSS [MB] (median of the samples at {a.warmup:.0%}-{a.warmup + a.window:.0%} "
-                 f"and the last {a.window:.0%} of the wall time) | {r['rss_start_kb'] / 1024:.1f} | "
+    lines.append(f"| RSS [MB] (median of the samples while {a.warmup:.0%}-"
+                 f"{a.warmup + a.window:.0%} and 90-100 % of the drive were read) | "
+                 f"{r['rss_start_kb'] / 1024:.1f} | "
                  f"{r['rss_end_kb'] / 1024:.1f} | {1 + growth:.3f} | < {1 + RSS_GROWTH_LIMIT:.2f} | "
                  f"{verdict(growth < RSS_GROWTH_LIMIT)} |")
     s = r["scan_time"]
@@ -158,7 +177,10 @@ def markdown(r, a):
                          f"{ratio:.3f} | <= {SCAN_TIME_RATIO_LIMIT:.1f} | "
                          f"{verdict(ratio <= SCAN_TIME_RATIO_LIMIT)} |")
     lines.append("")
-    lines.append(f"Peak RSS {r['rss_max_kb'] / 1024:.1f} MB; {len(r['rss_samples'])} samples every "
+    report = r["rss_report_max_kb"]
+    lines.append(f"Peak RSS {r['rss_max_kb'] / 1024:.1f} MB"
+                 + (f" (after the drive, while the report was computed: {report / 1024:.1f} MB)"
+                    if report else "") + f"; {len(r['rss_samples'])} samples every "
                  f"{a.interval:g} s; drive of {s['drive_s']:.0f} s between the first and last matched "
                  "scan." if s else "")
     return "\n".join(lines) + "\n"

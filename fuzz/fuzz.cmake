@@ -8,11 +8,22 @@ set(fuzz_plugin_modules ins_ndt_fdie_gnss_only ins_ndt_fdie_ins_gnss_filter
   ins_ndt_fdie_ndt_matcher ins_ndt_fdie_fdie_arbitrator)
 get_filename_component(fuzz_source_dir ${PROJECT_SOURCE_DIR} REALPATH)
 
+# What each libFuzzer program links (only what its harness calls: an instrumented build of
+# every library is slow on a small machine; the decoders and readers need only the io library).
+set(fuzz_libraries_pointcloud2 ins_ndt_fdie_io)
+set(fuzz_libraries_velodyne ins_ndt_fdie_io mrpt::obs)
+set(fuzz_libraries_rawlog ins_ndt_fdie_io mrpt::obs)
+set(fuzz_libraries_bag ins_ndt_fdie_io)
+set(fuzz_libraries_navsatfix ins_ndt_fdie_io)
+set(fuzz_libraries_pipeline_yaml ins_ndt_fdie_core)
+set(fuzz_libraries_scenario_yaml ins_ndt_fdie_sim)
+set(fuzz_libraries_params_yaml ins_ndt_fdie_core)
+
 if(INS_NDT_FDIE_FUZZ)
   foreach(harness ${fuzz_harnesses})
     add_executable(fuzz_${harness} fuzz/fuzz_${harness}.cpp)
     target_include_directories(fuzz_${harness} PRIVATE ${catkin_INCLUDE_DIRS})
-    target_link_libraries(fuzz_${harness} PRIVATE ${fuzz_link_libraries})
+    target_link_libraries(fuzz_${harness} PRIVATE ${fuzz_libraries_${harness}} ${catkin_LIBRARIES})
     target_compile_definitions(fuzz_${harness} PRIVATE INS_NDT_FDIE_LIBFUZZER
       INS_NDT_FDIE_SOURCE_DIR="${fuzz_source_dir}")
     target_link_options(fuzz_${harness} PRIVATE -fsanitize=fuzzer)
