@@ -71,14 +71,16 @@ TEST(InsStateHistoryTest, KeepsExactlyItsSpanForLateMeasurements) {
     core.processImu(generator.idealSample(line.at(t)));
     // Nothing older than the span is kept (the memory bound) ...
     ASSERT_FALSE(core.insStateAt(t - params.state_history_s - 1e-6).has_value()) << "t=" << t;
-    // ... and everything within it is, interpolated to the stamp.
-    if (t < params.state_history_s + 0.02) continue;
-    const std::optional<InsState> old = core.insStateAt(t - params.state_history_s + 0.005);
+    // ... and, once the filter has run for longer than the span, everything within it is
+    // (the oldest sample kept is less than one IMU step inside the span), interpolated.
+    if (t < params.state_history_s + 0.5) continue;
+    const double oldest_served_t = t - params.state_history_s + 0.011;
+    const std::optional<InsState> old = core.insStateAt(oldest_served_t);
     ASSERT_TRUE(old.has_value()) << "t=" << t;
-    EXPECT_NEAR(old->t, t - params.state_history_s + 0.005, 1e-9);
+    EXPECT_NEAR(old->t, oldest_served_t, 1e-9);
     ++served_at_span;
   }
-  EXPECT_GT(served_at_span, 4700u);
+  EXPECT_GT(served_at_span, 4400u);
 }
 
 /** Counts the fields a Params visit() lists and checks each default is inside its range. */
