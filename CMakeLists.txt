@@ -279,15 +279,13 @@ add_library(ins_ndt_fdie_ros_conversions SHARED
   src/ros/part_message_conversions.cpp)
 target_include_directories(ins_ndt_fdie_ros_conversions PUBLIC ${catkin_INCLUDE_DIRS}
   ${CATKIN_DEVEL_PREFIX}/include ${OCTOMAP_INCLUDE_DIRS})
-# ins_ndt_fdie_map: the dynamic map's output types (OctomapBytes, TopView).
-target_link_libraries(ins_ndt_fdie_ros_conversions PUBLIC ins_ndt_fdie_core ins_ndt_fdie_map
+target_link_libraries(ins_ndt_fdie_ros_conversions PUBLIC ins_ndt_fdie_core
   ${catkin_LIBRARIES} ${OCTOMAP_LIBRARIES})
 add_dependencies(ins_ndt_fdie_ros_conversions ${PROJECT_NAME}_generate_messages_cpp)
 
 # The nodelets (nodelet_plugins.xml): the pipeline host, the trajectory recorder and the split
-# deployment's nodelets, one per plugin kind. The host
-# publishes a DynamicMap's maps through its accessors: it links the map library that the
-# dynamic_map module links (one copy of the class when the module is loaded).
+# deployment's nodelets, one per plugin kind. They see the plugins through their events only
+# (a DynamicMap's maps: include/ins_ndt_fdie/map_events.h), so they link no plugin code.
 add_library(ins_ndt_fdie_nodelets SHARED
   src/ros/event_publisher.cpp
   src/ros/host_params.cpp
@@ -302,7 +300,7 @@ add_library(ins_ndt_fdie_nodelets SHARED
   src/ros/fdie_arbitrator_nodelet.cpp
   src/ros/dynamic_map_nodelet.cpp)
 target_link_libraries(ins_ndt_fdie_nodelets PRIVATE ins_ndt_fdie_ros_conversions ins_ndt_fdie_io
-  ins_ndt_fdie_map ${catkin_LIBRARIES})
+  ${catkin_LIBRARIES})
 # The host loads the plugin modules at run time; build them with it.
 add_dependencies(ins_ndt_fdie_nodelets ins_ndt_fdie_gnss_only ins_ndt_fdie_ins_gnss_filter
   ins_ndt_fdie_ndt_matcher ins_ndt_fdie_fdie_arbitrator ins_ndt_fdie_dynamic_map)
@@ -486,7 +484,9 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_ros_conversions test/ros/test_conversions.cpp
     test/ros/test_map_conversions.cpp)
   target_include_directories(test_ros_conversions PRIVATE src/ros)
-  target_link_libraries(test_ros_conversions ins_ndt_fdie_ros_conversions gtest_main)
+  # ins_ndt_fdie_map: the plugin's OcTree -> OctomapBytes, the messages' source in the host.
+  target_link_libraries(test_ros_conversions ins_ndt_fdie_ros_conversions ins_ndt_fdie_map
+    gtest_main)
   # The split deployment's messages and plugin lists (hosted_plugins.cpp is ROS-free).
   catkin_add_gtest(test_split_deployment test/ros/test_split_deployment.cpp
     src/ros/hosted_plugins.cpp)

@@ -21,14 +21,20 @@ uint8 KIND_NAV_SOLUTION=2      # in nav_state: source = the solution's name
 uint8 KIND_SCAN_MATCH=3
 uint8 KIND_FDIE_DECISION=4
 uint8 KIND_INTEGRITY=5
+uint8 KIND_REGISTERED_SCAN=6   # a map plugin's inserted scan
 uint8 kind
 bool has_velocity              # NAV_SOLUTION
 bool has_attitude              # NAV_SOLUTION
 NavState[] nav_state           # one for NAV_STATE and NAV_SOLUTION, else none
 ScanMatch[] scan_match         # one for SCAN_MATCH
-# SCAN_MATCH: its poses bit for bit, [R | t] row major (12 each): the message's quaternions
+# SCAN_MATCH (and REGISTERED_SCAN: body_in_map): its poses bit for bit, [R | t] row major (12 each): the message's quaternions
 # lose the rotation's last bits, which the NDT's voxel filter can turn into centimetres.
 float64[] body_in_map
 float64[] prior_body_in_map
 FdieDecision[] fdie_decision   # one for FDIE_DECISION
 IntegrityStatus[] integrity    # one for INTEGRITY
+# REGISTERED_SCAN: the points x y z (float32, 3 per point) in the map frame `map_frame`,
+# placed at body_in_map by the solution `map_solution`
+string map_solution
+string map_frame
+float32[] map_points

@@ -177,6 +177,8 @@ void DynamicMap::processScan(const LidarScan& scan) {
   ++scans_inserted_;
   newest_scan_t_ = scan.t;
   timings_.push_back(timing);
+  publishEvent(
+      RegisteredScanEvent(scan.t, solution_, params_.frame_id, *body, newest_scan_in_map_));
 }
 
 void DynamicMap::insertIntoLocalMap(const std::vector<Eigen::Vector3f>& points_sensor,
@@ -189,7 +191,7 @@ void DynamicMap::insertIntoLocalMap(const std::vector<Eigen::Vector3f>& points_s
   for (size_t i = 0; i < points_sensor.size(); ++i) endpoints[i] = to_map * points_sensor[i];
   const ScanInsertStats stats = local_->insertScan(sensor_in_map.translation(), endpoints, t,
                                                    params_.local_map.map.stop_after_cleared_cells);
-  newest_scan_in_map_ = std::move(endpoints);
+  newest_scan_in_map_ = std::make_shared<const std::vector<Eigen::Vector3f>>(std::move(endpoints));
   timing.free_updates = stats.free_updates;
   timing.local_ms = millisecondsSince(start);
   timing.local_cpu_ms = threadCpuMilliseconds() - cpu_start;

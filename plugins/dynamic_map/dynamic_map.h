@@ -1,6 +1,7 @@
 /** @brief DynamicMap plugin: the sliding-window local OctoMap and the drive map (paper Fig. 10). */
 #pragma once
 
+#include <ins_ndt_fdie/map_events.h>
 #include <ins_ndt_fdie/plugin_base.h>
 
 #include "dynamic_map_params.h"
@@ -34,8 +35,9 @@ struct MapUpdateTiming {
  * beyond the radius / window) and into the drive map, which is built from the drive solution
  * (e.g. the RTS smoother's, known at the end of data) and written to <output>/maps/ at the end
  * of data. Scans the solution has no pose for, empty scans and scans without finite points
- * are counted skips. A ROS host publishes localMapBytes() / localOccupiedCells() /
- * localTopView() and calls saveMaps() for a ~save_map service; nothing else is needed.
+ * are counted skips. Hosts see the plugin through events only (map_events.h): it publishes a
+ * RegisteredScanEvent per inserted scan and answers a LocalMapRequest (the local map's bytes,
+ * cells and top view) and a SaveMapsRequest (saveMaps()) delivered to it.
  */
 class DynamicMap : public PluginBase {
   DEFINE_MRPT_OBJECT(DynamicMap, ins_ndt_fdie)
@@ -56,7 +58,7 @@ class DynamicMap : public PluginBase {
   const OccupancyGrid& driveMap();
   Time newestScanTime() const { return newest_scan_t_; }
   /** The newest inserted scan, deskewed and cropped, in the map frame (at newestScanTime()). */
-  const std::vector<Eigen::Vector3f>& newestScanInMap() const { return newest_scan_in_map_; }
+  const std::vector<Eigen::Vector3f>& newestScanInMap() const { return *newest_scan_in_map_; }
   /**
    * Writes dir/<stem>.bt/.ot/.pcd/_top.png (drive map) and dir/<stem>_local.bt; returns the
    * paths. Throws std::runtime_error naming the path that could not be written; the maps stay
@@ -67,6 +69,8 @@ class DynamicMap : public PluginBase {
   size_t peakLocalMapBytes() const { return peak_local_bytes_; }
 
  protected:
+  /** The hosts' requests (map_events.h), then the pipeline's events. */
+  void OnEvent(const mrpt::system::mrptEvent& e) override;
   void onLidarScan(const LidarScanEvent& e) override;
   void onNavSolution(const NavSolutionEvent& e) override;
   void onEndOfData(const EndOfDataEvent& e) override;
@@ -87,6 +91,8 @@ class DynamicMap : public PluginBase {
   void insertIntoDriveMap(const std::vector<Eigen::Vector3f>& points_sensor,
                           const Eigen::Isometry3d& sensor_in_map, Time t);
   void insertHeldScans();
+  void answer(const LocalMapRequest& request) const;
+  void answer(const SaveMapsRequest& request);
   std::string fileStem() const;
 
   DynamicMapParams params_;
@@ -99,7 +105,8 @@ class DynamicMap : public PluginBase {
   std::deque<std::shared_ptr<const LidarScan>> pending_;
   std::vector<HeldScan> held_;
   std::vector<MapUpdateTiming> timings_;
-  std::vector<Eigen::Vector3f> newest_scan_in_map_;
+  std::shared_ptr<const std::vector<Eigen::Vector3f>> newest_scan_in_map_ =
+      std::make_shared<std::vector<Eigen::Vector3f>>();
   std::deque<Time> local_scan_times_;  ///< of the last max_scans scans in the local map
   Time newest_scan_t_ = 0.0, last_forget_t_ = -1e300;
   size_t peak_local_bytes_ = 0;

@@ -46,6 +46,38 @@ std::vector<std::string> DynamicMap::saveMaps(const std::string& dir) {
   return paths;
 }
 
+void DynamicMap::OnEvent(const mrpt::system::mrptEvent& e) {
+  if (const auto* request = e.getAs<LocalMapRequest>()) return answer(*request);
+  if (const auto* request = e.getAs<SaveMapsRequest>()) return answer(*request);
+  PluginBase::OnEvent(e);
+}
+
+void DynamicMap::answer(const LocalMapRequest& request) const {
+  if (local_->scansInserted() == 0) return;
+  LocalMapSnapshot& reply = *request.reply;
+  const std::unique_ptr<octomap::OcTree> tree = toOcTree(*local_, newest_scan_t_);
+  for (OctomapBytes* bytes : {&reply.binary, &reply.full}) {
+    *bytes = octomapBytes(*tree, /*binary=*/bytes == &reply.binary);
+    bytes->frame_id = params_.frame_id;
+    bytes->stamp_s = newest_scan_t_;
+  }
+  reply.occupied_cells = localOccupiedCells();
+  reply.top_view = localTopView(request.grid_min_z_m, request.grid_max_z_m);
+  reply.stamp_s = newest_scan_t_;
+  reply.frame_id = params_.frame_id;
+  reply.answered = true;
+}
+
+void DynamicMap::answer(const SaveMapsRequest& request) {
+  SavedMaps& reply = *request.reply;
+  reply.answered = true;
+  try {
+    reply.files = saveMaps(request.directory);
+  } catch (const std::exception& error) {
+    reply.error = error.what();
+  }
+}
+
 OctomapBytes DynamicMap::localMapBytes(bool binary) const {
   OctomapBytes bytes = octomapBytes(*toOcTree(*local_, newest_scan_t_), binary);
   bytes.frame_id = params_.frame_id;

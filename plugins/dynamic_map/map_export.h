@@ -4,6 +4,8 @@
 
 #include "occupancy_grid.h"
 
+#include <ins_ndt_fdie/map_types.h>
+
 #include <octomap/OcTree.h>
 
 #include <memory>
@@ -15,32 +17,11 @@ namespace ins_ndt_fdie {
 /** The grid's known cells at time t as an OcTree (same resolution and sensor model; pruned). */
 std::unique_ptr<octomap::OcTree> toOcTree(const OccupancyGrid& grid, double t);
 
-/**
- * An OctoMap as octomap_msgs/Octomap carries it: `id` the tree type, `data` the bytes of
- * OcTree::writeBinaryData (binary: occupied/free bits) or writeData (full: log-odds).
- */
-struct OctomapBytes {
-  std::string id = "OcTree";
-  double resolution = 0.0;  ///< [m]
-  std::string frame_id = "map";
-  double stamp_s = 0.0;
-  bool binary = true;
-  std::vector<int8_t> data;
-};
+/** The tree as octomap_msgs/Octomap carries it (OctomapBytes: map_types.h). */
 OctomapBytes octomapBytes(const octomap::OcTree& tree, bool binary);
 /** Reads OctomapBytes back into a tree (what a subscriber does); throws on malformed data. */
 std::unique_ptr<octomap::OcTree> treeFromBytes(const OctomapBytes& bytes);
 
-/** A top view of the occupied cells: a cell per pixel, shade by the highest occupied cell. */
-struct TopView {
-  int width = 0, height = 0;
-  double resolution = 0.0;                           ///< [m] per pixel
-  Eigen::Vector2d origin = Eigen::Vector2d::Zero();  ///< [m] x-y of pixel (0, 0)'s corner
-  /** Row-major from the minimum y (as nav_msgs/OccupancyGrid): -1 unknown, 0 free, 100
-   *  occupied (a column with an occupied cell between min_z and max_z). */
-  std::vector<int8_t> occupancy;
-  std::vector<float> max_occupied_z;  ///< [m] NaN where none
-};
 /** The columns of the grid at time t, cells with centre z in [min_z_m, max_z_m]. */
 TopView topView(const OccupancyGrid& grid, double t, double min_z_m, double max_z_m);
 /** Writes the top view as an 8-bit RGB PNG (north up): unknown white, free light grey,

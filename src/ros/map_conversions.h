@@ -7,7 +7,7 @@
 
 #include "messages.h"
 
-#include <map_export.h>  // OctomapBytes, TopView (plugins/dynamic_map)
+#include <ins_ndt_fdie/map_types.h>
 
 #include <nav_msgs/OccupancyGrid.h>
 #include <sensor_msgs/PointCloud2.h>

@@ -6,13 +6,14 @@
  * the map's body at its newest epoch), and per inserted scan `registered_scan` (PointCloud2: the
  * scan deskewed, cropped and placed in the map at the followed solution's pose). Serves `save_map`
  * (ins_ndt_fdie/SaveMap): writes the maps into the requested folder, or <output_dir>/maps.
+ * Reads the plugin through events only (map_events.h): its RegisteredScanEvents, and the
+ * replies to the LocalMapRequest / SaveMapsRequest it delivers to the plugin.
  */
 #pragma once
 
 #include "messages.h"
 
-#include <dynamic_map.h>  // plugins/dynamic_map
-
+#include <ins_ndt_fdie/map_events.h>
 #include <ins_ndt_fdie/pipeline.h>
 
 #include <ros/ros.h>
@@ -37,10 +38,11 @@ class MapPublisher : public mrpt::system::CObserver {
   MapPublisher(ros::NodeHandle& private_nh, MapPublisherOptions options,
                std::function<const Pipeline*()> running_pipeline);
 
-  /** Follows the DynamicMap of `pipeline` (none: publishes nothing, save_map answers false). */
+  /** Follows the (last) DynamicMap of `pipeline` (none: publishes nothing, save_map answers
+   *  false). */
   void attach(Pipeline& pipeline);
-  /** The attached DynamicMap while its pipeline runs, else nullptr. */
-  DynamicMap* map() const;
+  /** The attached DynamicMap plugin while its pipeline runs, else nullptr. */
+  PluginBase* map() const;
   /** Publishes the newest scan when it is new, and the maps when it is publish_period_s past
    *  their last publication (force: whenever a scan is newer). */
   void update(bool force = false);
@@ -48,7 +50,7 @@ class MapPublisher : public mrpt::system::CObserver {
   const std::map<std::string, size_t>& counts() const { return counts_; }
 
  protected:
-  /** Keeps the z of the map's followed solution (the occupancy grid's height band). */
+  /** Keeps the map's newest registered scan (and its body z: the occupancy grid's band). */
   void OnEvent(const mrpt::system::mrptEvent& e) override;
 
  private:
@@ -61,9 +63,8 @@ class MapPublisher : public mrpt::system::CObserver {
   MapPublisherOptions options_;
   std::function<const Pipeline*()> running_pipeline_;
   const Pipeline* attached_ = nullptr;
-  DynamicMap* map_ = nullptr;
-  std::string followed_solution_;
-  double body_z_m_ = 0.0;
+  PluginBase* map_ = nullptr;
+  std::shared_ptr<const RegisteredScanEvent> newest_scan_;
   double last_published_t_ = -1e300, last_scan_t_ = -1e300;
   ros::Publisher binary_, full_, cells_, grid_, scan_;
   ros::ServiceServer save_;

@@ -1,6 +1,8 @@
 /** @brief PartMessage <-> PipelineEvent (see part_message_conversions.h). */
 #include "part_message_conversions.h"
 
+#include <ins_ndt_fdie/map_events.h>
+
 #include <cmath>
 #include <stdexcept>
 #include <vector>
@@ -48,6 +50,12 @@ bool writeEvent(const TimedEvent& e, const Frames& frames, Msg& m) {
   } else if (auto* i = e.getAs<IntegrityEvent>()) {
     m.kind = Msg::KIND_INTEGRITY;
     m.integrity.push_back(toRos(i->status, frames));
+  } else if (auto* r = e.getAs<RegisteredScanEvent>()) {
+    m.kind = Msg::KIND_REGISTERED_SCAN;
+    m.map_solution = r->solution, m.map_frame = r->frame_id;
+    m.body_in_map = exactly(r->body_in_map);
+    for (const Eigen::Vector3f& p : *r->points_in_map)
+      m.map_points.insert(m.map_points.end(), p.data(), p.data() + 3);
   } else {
     return false;
   }
@@ -94,6 +102,16 @@ std::shared_ptr<const TimedEvent> readEvent(const Msg& m) {
       IntegrityStatus s = fromRos(only(m.integrity, "integrity"));
       s.t = t;
       return std::make_shared<IntegrityEvent>(s);
+    }
+    case Msg::KIND_REGISTERED_SCAN: {
+      if (m.map_points.size() % 3 != 0)
+        throw std::invalid_argument("PipelineEvent: map_points has " +
+                                    std::to_string(m.map_points.size()) + " values, not 3 a point");
+      auto points = std::make_shared<std::vector<Eigen::Vector3f>>();
+      for (size_t i = 0; i < m.map_points.size(); i += 3)
+        points->emplace_back(m.map_points[i], m.map_points[i + 1], m.map_points[i + 2]);
+      return std::make_shared<RegisteredScanEvent>(t, m.map_solution, m.map_frame,
+                                                   exactly(m.body_in_map, "body_in_map"), points);
     }
     default:
       throw std::invalid_argument("PipelineEvent: unknown kind " + std::to_string(m.kind));

@@ -57,17 +57,28 @@ def test_includes_go_through_the_include_path():
     assert not offenders, f"relative includes: {offenders}"
 
 
-def test_core_io_and_simulator_include_no_plugin_header():
-    """The core, the data sources and the simulator sit below the plugins: the models they
-    share with a plugin (Earth model, IMU grades) live in include/ins_ndt_fdie."""
+def plugin_header_includes(*dirs):
+    """`file: include` of the files under dirs that include a plugin's header: a name of a
+    header under plugins/ that is neither next to the including file nor under include/."""
     plugin_headers = {p.name for p in (SOURCE_DIR / "plugins").rglob("*.h")}
     include = re.compile(r'#include\s*[<"]([^>"]+)[>"]')
-    offenders = []
-    for path in cxx_files("src/core", "src/io", "src/sim", "include"):
+    found = []
+    for path in cxx_files(*dirs):
         for name in include.findall(path.read_text()):
-            if name.split("/")[-1] in plugin_headers or name.startswith(("plugins/", "../")):
-                offenders.append(f"{path.relative_to(SOURCE_DIR)}: {name}")
-    assert not offenders, f"plugin headers below the plugins: {offenders}"
+            local = (path.parent / name).exists() or (SOURCE_DIR / "include" / name).exists()
+            if name.startswith(("plugins/", "../")) or \
+                    (name.split("/")[-1] in plugin_headers and not local):
+                found.append(f"{path.relative_to(SOURCE_DIR)}: {name}")
+    return found
+
+
+def test_src_and_include_include_no_plugin_header():
+    """The core, the data sources, the simulator, the programs and the ROS layer sit below or
+    beside the plugins and see them through include/ins_ndt_fdie only: the models they share
+    with a plugin (Earth model, IMU grades) live there, and a host reads a plugin's outputs as
+    events (e.g. a DynamicMap's maps: map_events.h), never through the plugin's classes."""
+    offenders = plugin_header_includes("src", "include")
+    assert not offenders, f"plugin headers outside the plugins: {offenders}"
 
 
 def test_io_library_links_no_roscpp():

@@ -2,6 +2,8 @@
 #include "map_conversions.h"
 #include "octomap_conversions.h"
 
+#include <map_export.h>  // octomapBytes: what the DynamicMap plugin puts in its events
+
 #include "wire_round_trip.h"
 
 #include <gtest/gtest.h>

@@ -7,6 +7,8 @@
 #include "part_message_conversions.h"
 #include "wire_round_trip.h"
 
+#include <ins_ndt_fdie/map_events.h>
+
 #include <ins_ndt_fdie/config.h>
 
 #include <gtest/gtest.h>
@@ -132,6 +134,26 @@ TEST(SplitDeploymentMessages, ScanMatchDecisionAndIntegrityKeepTheExactStamp) {
   ASSERT_NE(integrity.event->getAs<IntegrityEvent>(), nullptr);
   EXPECT_EQ(integrity.event->getAs<IntegrityEvent>()->status.t, t);
   EXPECT_EQ(integrity.event->getAs<IntegrityEvent>()->status.horizontal_protection_level_m, 2.5);
+}
+
+TEST(SplitDeploymentMessages, ARegisteredScanRoundTripsExactly) {
+  Eigen::Isometry3d body = Eigen::Isometry3d::Identity();
+  body.linear() = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  body.translation() = Eigen::Vector3d(5.0, -2.0, 0.25);
+  auto points = std::make_shared<const std::vector<Eigen::Vector3f>>(
+      std::vector<Eigen::Vector3f>{{1.f, 2.f, 3.f}, {-4.5f, 0.125f, 7.f}});
+  const PartMessage m = roundTrip(withEvent(
+      std::make_shared<RegisteredScanEvent>(1234.5678901, "ins_gnss_lidar", "map", body, points)));
+  const auto* r = m.event->getAs<RegisteredScanEvent>();
+  ASSERT_NE(r, nullptr);
+  EXPECT_EQ(r->stamp_s, 1234.5678901);
+  EXPECT_EQ(r->solution, "ins_gnss_lidar");
+  EXPECT_EQ(r->frame_id, "map");
+  EXPECT_EQ(r->body_in_map.matrix(), body.matrix());
+  EXPECT_EQ(*r->points_in_map, *points);
+  ins_ndt_fdie_msgs::PipelineEvent torn = rc::toRos(withEvent(m.event), rc::Frames{});
+  torn.map_points.pop_back();  // not 3 values a point
+  EXPECT_THROW(rc::fromRos(torn), std::invalid_argument);
 }
 
 TEST(SplitDeploymentMessages, AnEventWithoutAKindOrAPayloadIsAnError) {

@@ -218,5 +218,58 @@ TEST(DynamicMapPlugin, TheLocalMapAccessorsGiveOctomapBytesCellsAndAGrid) {
   EXPECT_EQ(grid.occupancy[size_t(row) * grid.width + col], 100);
 }
 
+/** What a host sees of the plugin: its events. */
+class EventLog : public mrpt::system::CObserver {
+ public:
+  std::vector<RegisteredScanEvent> scans;
+
+ protected:
+  void OnEvent(const mrpt::system::mrptEvent& e) override {
+    if (auto* s = e.getAs<RegisteredScanEvent>()) scans.push_back(*s);
+  }
+};
+
+TEST(DynamicMapPlugin, HostsGetTheMapsThroughEventsAndRequests) {
+  Harness h("drive_map: {enabled: false}\nframe_id: odom\n");
+  EventLog log;
+  log.observeBegin(*h.map);
+  const LocalMapRequest early(0.5, 2.0);
+  h.map->deliver(early);
+  EXPECT_FALSE(early.reply->answered);  // no scan yet
+  h.drive(0.0, 0.5);
+  ASSERT_EQ(log.scans.size(), 5u);
+  const RegisteredScanEvent& newest = log.scans.back();
+  EXPECT_NEAR(newest.stamp_s, 0.4, 1e-9);
+  EXPECT_EQ(newest.solution, "fwd");
+  EXPECT_EQ(newest.frame_id, "odom");
+  EXPECT_NEAR(newest.body_in_map.translation().x(), 4.0, 1e-9);
+  EXPECT_EQ(*newest.points_in_map, h.map->newestScanInMap());
+
+  const LocalMapRequest request(0.5, 2.0);
+  h.map->deliver(request);
+  const LocalMapSnapshot& local = *request.reply;
+  ASSERT_TRUE(local.answered);
+  EXPECT_NEAR(local.stamp_s, 0.4, 1e-9);
+  EXPECT_EQ(local.binary.data, h.map->localMapBytes(true).data);
+  EXPECT_EQ(local.full.data, h.map->localMapBytes(false).data);
+  EXPECT_EQ(local.full.frame_id, "odom");
+  EXPECT_EQ(local.occupied_cells.size(), h.map->localOccupiedCells().size());
+  EXPECT_EQ(local.top_view.occupancy, h.map->localTopView(0.5, 2.0).occupancy);
+
+  const fs::path dir = fs::temp_directory_path() / "ins_ndt_fdie_dynamic_map_request";
+  fs::remove_all(dir);
+  const SaveMapsRequest save(dir.string());
+  h.map->deliver(save);
+  ASSERT_TRUE(save.reply->answered);
+  EXPECT_EQ(save.reply->error, "");
+  ASSERT_FALSE(save.reply->files.empty());
+  for (const auto& p : save.reply->files) EXPECT_TRUE(fs::exists(p)) << p;
+  const SaveMapsRequest unwritable("/proc/no_such_dir");
+  h.map->deliver(unwritable);
+  EXPECT_TRUE(unwritable.reply->answered);
+  EXPECT_NE(unwritable.reply->error.find("/proc/no_such_dir"), std::string::npos)
+      << unwritable.reply->error;
+}
+
 }  // namespace
 }  // namespace ins_ndt_fdie
