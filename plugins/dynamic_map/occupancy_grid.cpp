@@ -37,7 +37,9 @@ Eigen::Vector3d OccupancyGrid::center(const octomap::OcTreeKey& k) const {
 }
 
 OccupancyGrid::Block* OccupancyGrid::lookupBlock(uint64_t code) {
-  auto& recent = recent_[(code ^ (code >> 13) ^ (code >> 29)) & (kRecentBlocks - 1)];
+  // Fibonacci hashing: neighbouring blocks (codes differing in any of the three fields) land
+  // in different slots
+  auto& recent = recent_[(code * 0x9E3779B97F4A7C15ull) >> (64 - kRecentBlockBits)];
   if (recent.first == code) return recent.second;
   auto& slot = blocks_[code];
   if (!slot) {
@@ -50,15 +52,14 @@ OccupancyGrid::Block* OccupancyGrid::lookupBlock(uint64_t code) {
 
 inline OccupancyGrid::Block& OccupancyGrid::blockAt(int x, int y, int z) {
   const uint64_t code = blockCode(x, y, z);
-  if (code != cached_code_) {
-    cached_block_ = lookupBlock(code);
-    cached_code_ = code;
-  }
+  if (code == cached_code_) return *cached_block_;  // the block of the previous cell
+  cached_block_ = lookupBlock(code);
+  cached_code_ = code;
   Block& b = *cached_block_;
   if (b.scan != scan_) {  // the first visit of this scan: its per-scan marks start empty
-    b.touched.fill(0);
-    b.hit.fill(0);
+    b.marks.fill({});
     b.scan = scan_;
+    scan_blocks_.push_back(&b);
   }
   return b;
 }
@@ -73,7 +74,16 @@ inline void OccupancyGrid::update(Block& b, int i, float delta, float now_s) {
   }
   b.log_odds[i] = std::clamp(before + delta, model_.clamp_min_log_odds, model_.clamp_max_log_odds);
   if (b.stamps_s) (*b.stamps_s)[i] = now_s;
-  setBit(b.touched, i);
+}
+
+void OccupancyGrid::applyMarks(Block& b, float now_s) {
+  for (size_t w = 0; w < b.marks.size(); ++w) {
+    const int base = int(w) * 64;
+    for (uint64_t bits = b.marks[w].hit; bits != 0; bits &= bits - 1)
+      update(b, base + __builtin_ctzll(bits), model_.hit_log_odds, now_s);
+    for (uint64_t bits = b.marks[w].on_ray & ~b.marks[w].hit; bits != 0; bits &= bits - 1)
+      update(b, base + __builtin_ctzll(bits), model_.miss_log_odds, now_s);
+  }
 }
 
 ScanInsertStats OccupancyGrid::insertScan(const Eigen::Vector3d& origin,
@@ -88,9 +98,10 @@ ScanInsertStats OccupancyGrid::insertScan(const Eigen::Vector3d& origin,
   if (!epoch_s_) epoch_s_ = t;
   const float now_s = static_cast<float>(t - *epoch_s_);
   ++scan_;
-  std::vector<octomap::OcTreeKey> hits;
-  hits.reserve(endpoints.size());
-  for (const Eigen::Vector3f& p : endpoints) {  // 1. the endpoints: one hit per cell
+  cached_code_ = ~uint64_t(0);  // its marks are of the previous scan
+  scan_blocks_.clear();
+  hits_.clear();
+  for (const Eigen::Vector3f& p : endpoints) {  // 1. the endpoint cells, each marked once
     const auto k = key(p.cast<double>());
     if (!k) {
       ++stats.skipped_points;
@@ -98,15 +109,16 @@ ScanInsertStats OccupancyGrid::insertScan(const Eigen::Vector3d& origin,
     }
     Block& b = blockAt((*k)[0], (*k)[1], (*k)[2]);
     const int i = cellIndex((*k)[0], (*k)[1], (*k)[2]);
-    if (bit(b.hit, i)) continue;
-    update(b, i, model_.hit_log_odds, now_s);
-    setBit(b.hit, i);
-    hits.push_back(*k);
+    uint64_t& hit = b.marks[i >> 6].hit;
+    if (hit & mask(i)) continue;
+    hit |= mask(i);
+    hits_.push_back(*k);
   }
-  stats.endpoints = hits.size();
-  // 2. the rays, from each endpoint cell's centre to the origin: one miss per cell, none on a hit
+  stats.endpoints = hits_.size();
+  // 2. the rays, from each endpoint cell's centre to the origin: a cell is marked free once,
+  // never on a hit
   const Eigen::Vector3d origin_cells = origin * inverse_resolution_;
-  for (const octomap::OcTreeKey& k : hits) {
+  for (const octomap::OcTreeKey& k : hits_) {
     const Eigen::Vector3d from(int(k[0]) - kKeyOffset + 0.5, int(k[1]) - kKeyOffset + 0.5,
                                int(k[2]) - kKeyOffset + 0.5);
     int cleared_in_a_row = 0;
@@ -124,15 +136,19 @@ ScanInsertStats OccupancyGrid::insertScan(const Eigen::Vector3d& origin,
       }
       Block& b = blockAt(x, y, z);
       const int i = cellIndex(x, y, z);
-      if (bit(b.hit, i)) return true;
-      if (bit(b.touched, i))
+      ScanMarks& marks = b.marks[i >> 6];
+      if (marks.hit & mask(i)) return true;
+      if (marks.on_ray & mask(i))
         return stop_after_cleared_cells <= 0 || ++cleared_in_a_row < stop_after_cleared_cells;
       cleared_in_a_row = 0;
-      update(b, i, model_.miss_log_odds, now_s);
+      marks.on_ray |= mask(i);
       ++stats.free_updates;
       return true;
     });
   }
+  // 3. one bulk update, block by block: the cells' log-odds and stamps are touched once, in
+  // memory order, instead of at random along the rays
+  for (Block* b : scan_blocks_) applyMarks(*b, now_s);
   return stats;
 }
 

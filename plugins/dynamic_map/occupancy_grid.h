@@ -46,11 +46,12 @@ struct ScanInsertStats {
  * already holds, so an update costs a few memory accesses per cell, independent of the map's
  * size. Per scan (insertScan): every endpoint cell gets one hit, every other cell on the rays
  * from the sensor origin one miss (a cell gets at most one update per scan and a hit wins, as
- * OctoMap's insertPointCloud). Rays run from the endpoint toward the origin, so they converge:
- * optionally a ray stops once it has run through a number of cells in a row that earlier rays
- * of the scan cleared (it has joined their bundle; the rest of its path is theirs), which
- * bounds the cost near the sensor where all rays meet. A cell costs 4 bytes (8 with stamps)
- * and 3 bits.
+ * OctoMap's insertPointCloud). The rays only mark cells (bits of the blocks they visit); the
+ * log-odds are updated afterwards in one pass over the marked blocks. Rays run from the endpoint
+ * toward the origin, so they converge: optionally a ray stops once it has run through a number of
+ * cells in a row that earlier rays of the scan cleared (it has joined their bundle; the rest of its
+ * path is theirs), which bounds the cost near the sensor where all rays meet. A cell costs 4 bytes
+ * (8 with stamps) and 3 bits.
  */
 class OccupancyGrid {
  public:
@@ -59,13 +60,19 @@ class OccupancyGrid {
   static constexpr int kBlockCells = kBlockSide * kBlockSide * kBlockSide;
   using CellBits = std::array<uint64_t, kBlockCells / 64>;
   /** 8x8x8 cells: log-odds (4 bytes a cell; + 4 for the stamp when decay is on) and bit sets. */
+  /** One scan's marks of 64 cells: on a ray (a miss), an endpoint (a hit); side by side, as a
+   *  ray tests both. */
+  struct ScanMarks {
+    uint64_t on_ray = 0, hit = 0;
+  };
   struct Block {
+    // first what a ray reads (one or two cache lines), then the cells
+    uint32_t scan = 0;  ///< the scan the marks are of
+    uint32_t known_count = 0;
+    std::array<ScanMarks, kBlockCells / 64> marks{};
+    CellBits known{};  ///< observed at least once
     std::array<float, kBlockCells> log_odds{};
     std::unique_ptr<std::array<float, kBlockCells>> stamps_s;  ///< of the last update (decay)
-    CellBits known{};                                          ///< observed at least once
-    CellBits touched{}, hit{};  ///< updated by scan number `scan` (a miss or a hit)
-    uint32_t scan = 0;
-    uint32_t known_count = 0;
   };
 
   /** @param with_stamps keep each cell's last update time (needed for decay and
@@ -113,7 +120,7 @@ class OccupancyGrid {
   Block& blockAt(int x, int y, int z);
   Block* lookupBlock(uint64_t code);
   void clearRecentBlocks() {
-    recent_.fill({~uint64_t(0), nullptr});
+    std::fill(recent_.begin(), recent_.end(), std::make_pair(~uint64_t(0), nullptr));
     cached_code_ = ~uint64_t(0), cached_block_ = nullptr;
   }
   float effective(const Block& b, int i, float now_s) const {
@@ -123,6 +130,8 @@ class OccupancyGrid {
     return l > 0.f ? std::max(0.f, l - loss) : std::min(0.f, l + loss);
   }
   void update(Block& b, int i, float delta, float now_s);
+  /** The scan's updates of a block: a hit per hit mark, a miss per other mark. */
+  void applyMarks(Block& b, float now_s);
   void forget(Block& b, int i);
   template <class Drop>
   size_t forgetCells(Drop&& drop);
@@ -130,6 +139,7 @@ class OccupancyGrid {
   static bool bit(const CellBits& bits, int i) { return (bits[i >> 6] >> (i & 63)) & 1u; }
   static void setBit(CellBits& bits, int i) { bits[i >> 6] |= uint64_t(1) << (i & 63); }
   static void clearBit(CellBits& bits, int i) { bits[i >> 6] &= ~(uint64_t(1) << (i & 63)); }
+  static uint64_t mask(int i) { return uint64_t(1) << (i & 63); }
   static uint64_t blockCode(int x, int y, int z) {
     return (uint64_t(x >> kBlockBits) << 32) | (uint64_t(y >> kBlockBits) << 16) |
            uint64_t(z >> kBlockBits);
@@ -147,10 +157,14 @@ class OccupancyGrid {
   Block* cached_block_ = nullptr;
   /** Recently used blocks by code (direct mapped): neighbouring rays share blocks, so most
    *  block changes of a ray are found here instead of in the hash map. */
-  static constexpr size_t kRecentBlocks = 1024;
-  std::array<std::pair<uint64_t, Block*>, kRecentBlocks> recent_{};
+  static constexpr int kRecentBlockBits = 14;  ///< 16384 slots (256 kB, about a scan's blocks)
+  static constexpr size_t kRecentBlocks = size_t(1) << kRecentBlockBits;
+  std::vector<std::pair<uint64_t, Block*>> recent_ =
+      std::vector<std::pair<uint64_t, Block*>>(kRecentBlocks);
   uint32_t scan_ = 0;
   std::optional<double> epoch_s_;
+  std::vector<Block*> scan_blocks_;       ///< visited by the scan being inserted
+  std::vector<octomap::OcTreeKey> hits_;  ///< its endpoint cells
 };
 
 template <class F>

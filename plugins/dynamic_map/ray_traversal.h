@@ -38,13 +38,23 @@ void traverseCells(const Eigen::Vector3d& from, const Eigen::Vector3d& to, Visit
   // cannot overshoot), so the walk ends exactly at the target.
   for (int a = 0; a < 3; ++a)
     if (cell[a] == target[a]) t_max[a] = std::numeric_limits<double>::infinity();
+  // The walk on scalars (the hot loop of a scan's insertion: indexing the arrays by the axis
+  // would keep them in memory).
+  int x = cell[0], y = cell[1], z = cell[2];
+  double tx = t_max[0], ty = t_max[1], tz = t_max[2];
+  const double inf = std::numeric_limits<double>::infinity();
   while (remaining-- > 0) {
-    const int a =
-        t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
-    cell[a] += step[a];
-    t_max[a] =
-        cell[a] == target[a] ? std::numeric_limits<double>::infinity() : t_max[a] + t_delta[a];
-    if (!visit(cell[0], cell[1], cell[2])) return;
+    if (tx < ty && tx < tz) {
+      x += step[0];
+      tx = x == target[0] ? inf : tx + t_delta[0];
+    } else if (!(tx < ty) && ty < tz) {
+      y += step[1];
+      ty = y == target[1] ? inf : ty + t_delta[1];
+    } else {
+      z += step[2];
+      tz = z == target[2] ? inf : tz + t_delta[2];
+    }
+    if (!visit(x, y, z)) return;
   }
 }
 
