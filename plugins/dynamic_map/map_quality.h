@@ -8,13 +8,23 @@
 
 namespace ins_ndt_fdie {
 
-/** A set of cells (OctoMap keys packed in 48 bits), sorted for lookups; 8 bytes per cell. */
+/**
+ * A set of cells (OctoMap keys packed in 48 bits), sorted for lookups; 8 bytes per cell. Built
+ * from surface points: a point within face_tolerance_m of a cell face lies on the surface the
+ * two cells share, so both cells hold it and each is marked with that face (the world's ground
+ * at z = 0 and walls at whole metres lie on the faces of 0.2 m cells); face_tolerance_m < 0:
+ * each point is in the one cell floor() keys it to.
+ */
 class CellSet {
  public:
   CellSet() = default;
   /** The cells of `grid`'s resolution holding the points. */
-  CellSet(const OccupancyGrid& grid, const std::vector<Eigen::Vector3f>& points);
+  CellSet(const OccupancyGrid& grid, const std::vector<Eigen::Vector3f>& points,
+          double face_tolerance_m = -1.0);
   bool contains(const octomap::OcTreeKey& k) const;
+  /** The faces of k that a surface point lies on: bit 2a the face toward -axis a, bit 2a+1 the
+   *  face toward +axis a; 0 if none or k is not in the set. */
+  uint8_t faces(const octomap::OcTreeKey& k) const;
   size_t size() const { return codes_.size(); }
   static uint64_t code(const octomap::OcTreeKey& k) {
     return (uint64_t(k[0]) << 32) | (uint64_t(k[1]) << 16) | k[2];
@@ -22,6 +32,7 @@ class CellSet {
 
  private:
   std::vector<uint64_t> codes_;
+  std::vector<uint8_t> faces_;  ///< per code
 };
 
 /**
@@ -35,8 +46,9 @@ struct OccupancyScore {
   size_t recalled = 0;        ///< observed truth cells with an occupied map cell within it
   double precision = 0.0, recall = 0.0;
 };
-/** @param tolerance_cells 0: the same cell; 1: a cell of the 3x3x3 neighbourhood (a surface
- *  on a cell boundary spreads its noisy returns over both cells). */
+/** @param tolerance_cells 0: the same cell (a truth cell on a face, see CellSet, is also
+ *  recalled by an occupied cell across that face: the two cells share the surface); 1: a cell
+ *  of the 3x3x3 neighbourhood. */
 OccupancyScore scoreAgainstTruth(const OccupancyGrid& map, double t, const CellSet& truth,
                                  int tolerance_cells = 0);
 

@@ -43,6 +43,33 @@ TEST(MapQuality, PrecisionAndRecallCountTheObservedTruthCells) {
   EXPECT_DOUBLE_EQ(near.precision, 0.6);
 }
 
+TEST(MapQuality, ASurfaceOnACellFaceIsInBothCells) {
+  const OccupancyGrid keys(1.0, OccupancyModel{});
+  // a floor at z = 1 (the face between the cells z 0..1 and 1..2), and a point inside a cell
+  const std::vector<Eigen::Vector3f> points = {{0.5f, 0.5f, 1.0f}, {5.5f, 5.5f, 5.5f}};
+  const CellSet floor_keyed(keys, points);
+  const CellSet shared(keys, points, 1e-4);
+  EXPECT_EQ(floor_keyed.size(), 2u);
+  EXPECT_FALSE(floor_keyed.contains(*keys.key({0.5, 0.5, 0.5})));
+  ASSERT_EQ(shared.size(), 3u);
+  EXPECT_TRUE(shared.contains(*keys.key({0.5, 0.5, 0.5})));
+  EXPECT_EQ(shared.faces(*keys.key({0.5, 0.5, 0.5})), 1u << 5);  // its +z face
+  EXPECT_EQ(shared.faces(*keys.key({0.5, 0.5, 1.5})), 1u << 4);  // its -z face
+  EXPECT_EQ(shared.faces(*keys.key({5.5, 5.5, 5.5})), 0u);
+  // an edge (x = 1, z = 1) is in the four cells around it
+  EXPECT_EQ(CellSet(keys, {Eigen::Vector3f(1.0f, 0.5f, 1.0f)}, 1e-4).size(), 4u);
+
+  // the map has the floor's returns below the face only: exact against the shared surface
+  const OccupancyGrid map = gridWith({{0.5f, 0.5f, 0.5f}}, {});
+  const OccupancyScore against_floor_keyed = scoreAgainstTruth(map, 0.0, floor_keyed);
+  EXPECT_DOUBLE_EQ(against_floor_keyed.precision, 0.0);
+  const OccupancyScore against_shared = scoreAgainstTruth(map, 0.0, shared);
+  EXPECT_DOUBLE_EQ(against_shared.precision, 1.0);
+  // both cells of the floor were observed (the ray crossed the upper one): both recalled
+  EXPECT_EQ(against_shared.truth_observed, 2u);
+  EXPECT_DOUBLE_EQ(against_shared.recall, 1.0);
+}
+
 TEST(MapQuality, GhostTrackerChecksCellsTheDelayAfterTheObjectLeft) {
   const OccupancyGrid map = gridWith({{0.5f, 0.5f, 0.5f}}, {{1.5f, 0.5f, 0.5f}});
   const CellSet no_truth;
