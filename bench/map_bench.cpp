@@ -49,6 +49,10 @@ struct Options {
   std::string extra_params;  ///< DynamicMap params (YAML) over the bench's, for experiments
 };
 
+/** [m] A truth point this close to a cell face lies on it (the world's surfaces at whole
+ *  metres and z = 0 are within float rounding of the faces of 0.2 m cells). */
+constexpr double kFaceToleranceM = 1e-4;
+
 class Feeder : public mrpt::system::CObservable {
  public:
   void send(const mrpt::system::mrptEvent& e) const { publishEvent(e); }
@@ -100,17 +104,37 @@ double decileMedian(const std::vector<double>& v, bool last) {
               : quantilesOf({v.begin(), v.begin() + n}).median;
 }
 
+/** The static world's cells: each surface point in its floor() cell, and with the points on
+ *  a cell face in both cells (CellSet). */
+struct TruthCells {
+  CellSet cells, on_faces;
+};
+
 /** The DynamicMap's drive-map row of the quality table. */
-QualityRow qualityRow(const std::string& name, DynamicMap& map, const CellSet& truth,
-                      const std::vector<uint64_t>& dynamic_cells) {
+/** @param stamp_offset_s the scenario time of stamp t is t - stamp_offset_s (the pipeline's
+ *  stamps are UTC, the truth run's scenario time). */
+QualityRow qualityRow(const std::string& name, DynamicMap& map, const TruthCells& truth,
+                      const std::vector<uint64_t>& dynamic_cells, const sim::Simulation& sim,
+                      double stamp_offset_s) {
   QualityRow row;
   row.solution = name;
+  map.driveMap();  // the held scans go in first (their poses too)
+  std::vector<double> errors;
+  for (const auto& [t, sensor] : map.driveSensorPoses()) {
+    const Eigen::Isometry3d truth_sensor =
+        sim.route().poseAt(t - stamp_offset_s) * sim.lidar().bodyToLidar();
+    errors.push_back((sensor.translation() - truth_sensor.translation()).norm());
+  }
+  row.sensor_position_error_m = quantilesOf(errors);
   const double t_end = map.newestScanTime();
-  row.score = scoreAgainstTruth(map.driveMap(), t_end, truth);
-  row.score_within_1 = scoreAgainstTruth(map.driveMap(), t_end, truth, 1);
+  row.score = scoreAgainstTruth(map.driveMap(), t_end, truth.on_faces);
+  row.score_floor_keyed = scoreAgainstTruth(map.driveMap(), t_end, truth.cells);
+  row.score_within_1 = scoreAgainstTruth(map.driveMap(), t_end, truth.cells, 1);
   row.drive_ghost_share =
-      occupiedShare(map.driveMap(), t_end, dynamic_cells, truth, &row.drive_ghost_cells);
+      occupiedShare(map.driveMap(), t_end, dynamic_cells, truth.cells, &row.drive_ghost_cells);
   row.scans_inserted = std::stoul(map.health().values.at("scans_inserted"));
+  row.drive_scans_at_fallback_pose =
+      std::stoul(map.health().values.at("drive_scans_at_fallback_pose"));
   row.scans_not_accepted = std::stoul(map.health().values.at("scans_not_accepted"));
   return row;
 }
@@ -118,7 +142,7 @@ QualityRow qualityRow(const std::string& name, DynamicMap& map, const CellSet& t
 /** Part 1: the truth poses, scan by scan; the baseline gets the same points. */
 class TruthRun {
  public:
-  TruthRun(const sim::Simulation& simulation, const Options& o, const CellSet& truth)
+  TruthRun(const sim::Simulation& simulation, const Options& o, const TruthCells& truth)
       : simulation_(simulation), o_(o), truth_(truth), baseline_(o.resolution_m) {
     PipelineContext context;
     context.static_transforms.push_back(
@@ -181,7 +205,7 @@ class TruthRun {
     std::sort(dynamic_cells_.begin(), dynamic_cells_.end());
     dynamic_cells_.erase(std::unique(dynamic_cells_.begin(), dynamic_cells_.end()),
                          dynamic_cells_.end());
-    report.quality.push_back(qualityRow("truth", *map_, truth_, dynamic_cells_));
+    report.quality.push_back(qualityRow("truth", *map_, truth_, dynamic_cells_, simulation_, 0.0));
   }
   const std::vector<uint64_t>& dynamicCells() const { return dynamic_cells_; }
 
@@ -202,13 +226,13 @@ class TruthRun {
         if (const auto key = map_->localMap().key(world)) moving.push_back(*key);
     }
     ghosts_.observe(moving, t0);
-    ghosts_.check(map_->localMap(), t0, truth_);
+    ghosts_.check(map_->localMap(), t0, truth_.cells);
     for (const auto& key : moving) dynamic_cells_.push_back(CellSet::code(key));
   }
 
   const sim::Simulation& simulation_;
   const Options& o_;
-  const CellSet& truth_;
+  const TruthCells& truth_;
   std::shared_ptr<DynamicMap> map_;
   Feeder feeder_;
   octomap::OcTree baseline_;
@@ -228,7 +252,8 @@ std::vector<std::string> split(const std::string& list) {
 }
 
 /** Part 2: the pipeline with one DynamicMap per solution, in the simulator's ENU frame. */
-void runSolutions(const sim::Scenario& scenario, const Options& o, const CellSet& truth,
+void runSolutions(const sim::Simulation& simulation, const sim::Scenario& scenario,
+                  const Options& o, const TruthCells& truth,
                   const std::vector<uint64_t>& dynamic_cells, MapBenchReport& report) {
   PipelineConfig config = PipelineConfig::fromFile(o.pipeline);
   std::vector<PluginSpec> plugins;
@@ -263,7 +288,8 @@ void runSolutions(const sim::Scenario& scenario, const Options& o, const CellSet
   });
   for (const auto& plugin : pipeline.plugins())
     if (const auto map = std::dynamic_pointer_cast<DynamicMap>(plugin))
-      report.quality.push_back(qualityRow(plugin->name().substr(4), *map, truth, dynamic_cells));
+      report.quality.push_back(qualityRow(plugin->name().substr(4), *map, truth, dynamic_cells,
+                                          simulation, scenario.header.start_time_s));
 }
 
 bool parse(int argc, char** argv, Options* o) {
@@ -318,9 +344,16 @@ int runMapBench(int argc, char** argv) {
   report.range_m = o.range_m;
   report.azimuth_step_deg = scenario.lidar.azimuth_step_deg;
   const OccupancyGrid keys(o.resolution_m, OccupancyModel{});
-  const CellSet truth(keys, simulation.staticWorldPoints(0.5 * o.resolution_m, o.range_m + 5.0));
-  report.truth_cells = truth.size();
-  std::fprintf(stderr, "bench map: %zu truth cells\n", truth.size());
+  TruthCells truth;
+  {
+    const auto points = simulation.staticWorldPoints(0.5 * o.resolution_m, o.range_m + 5.0);
+    truth.cells = CellSet(keys, points);
+    truth.on_faces = CellSet(keys, points, kFaceToleranceM);
+  }
+  report.truth_cells = truth.cells.size();
+  report.truth_cells_on_faces = truth.on_faces.size();
+  std::fprintf(stderr, "bench map: %zu truth cells (%zu with the surfaces on faces in both)\n",
+               truth.cells.size(), truth.on_faces.size());
   TruthRun truth_run(simulation, o, truth);
   for (size_t k = 0; k < simulation.sweepCount(); ++k) {
     truth_run.scan(k);
@@ -328,7 +361,8 @@ int runMapBench(int argc, char** argv) {
       std::fprintf(stderr, "  truth poses: scan %zu / %zu\n", k, simulation.sweepCount());
   }
   truth_run.finish(report);
-  if (o.solutions != "-") runSolutions(scenario, o, truth, truth_run.dynamicCells(), report);
+  if (o.solutions != "-")
+    runSolutions(simulation, scenario, o, truth, truth_run.dynamicCells(), report);
   double load[1] = {0.0};
   if (getloadavg(load, 1) == 1) report.load_average_1min = load[0];
   const std::string md = mapBenchMarkdown(report);

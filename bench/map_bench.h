@@ -30,12 +30,15 @@ struct SpeedResult {
 };
 
 struct QualityRow {
-  std::string solution;            ///< truth or a pipeline solution
-  OccupancyScore score;            ///< the same cell
-  OccupancyScore score_within_1;   ///< within one cell
-  double drive_ghost_share = 0.0;  ///< moving-object cells occupied in the final drive map
+  std::string solution;              ///< truth or a pipeline solution
+  OccupancyScore score;              ///< the same cell; a surface on a face is in both cells
+  OccupancyScore score_floor_keyed;  ///< the same cell, a truth point in its floor() cell only
+  OccupancyScore score_within_1;     ///< within one cell (of the floor()-keyed truth)
+  double drive_ghost_share = 0.0;    ///< moving-object cells occupied in the final drive map
   size_t drive_ghost_cells = 0;
   size_t scans_inserted = 0, scans_not_accepted = 0;
+  size_t drive_scans_at_fallback_pose = 0;  ///< no drive-solution pose: the local map's
+  Quantiles sensor_position_error_m;        ///< of the drive map's scan poses against the truth
 };
 
 struct MapBenchReport {
@@ -45,7 +48,8 @@ struct MapBenchReport {
   SpeedResult speed;
   double local_ghost_share = 0.0;  ///< moving-object cells still occupied 2 s after
   size_t local_ghost_checked = 0;
-  size_t truth_cells = 0;
+  size_t truth_cells = 0;           ///< each surface point in its floor() cell
+  size_t truth_cells_on_faces = 0;  ///< with a point on a cell face in both cells
   std::vector<QualityRow> quality;  ///< truth first
 };
 

@@ -83,18 +83,27 @@ std::string mapBenchMarkdown(const MapBenchReport& r) {
      << format("%.2f %%", 100.0 * r.local_ghost_share) << " of " << r.local_ghost_checked
      << " cells.\n\n"
      << "Precision: occupied drive-map cells that are truth cells; recall: truth cells the map "
-        "observed (rays reached them) that it has occupied; exact cell and within one cell "
-        "(a surface on a cell boundary spreads its returns over both).\n\n"
-     << "| drive map from | precision | recall | precision (1 cell) | recall (1 cell) | "
-        "occupied cells | truth cells observed | moving-object cells still occupied | "
-        "scans inserted | not accepted |\n"
-     << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+        "observed (rays reached them) that it has occupied (or, for a truth cell on a face, "
+        "the cell across it). Exact: the same cell, a truth surface that lies on a cell face ("
+     << r.truth_cells_on_faces - r.truth_cells
+     << " more cells: the ground at z = 0, walls at whole metres) in both cells it bounds; "
+        "floor-keyed: each truth point in the one cell floor() puts it in; 1 cell: within the "
+        "3x3x3 neighbourhood of the floor-keyed truth.\n\n"
+     << "| drive map from | precision | recall | precision (floor-keyed) | recall (floor-keyed) | "
+        "precision (1 cell) | recall (1 cell) | occupied cells | truth cells observed | "
+        "moving-object cells still occupied | scans inserted | not accepted | drive scans at the "
+        "local pose | sensor position error median / p90 m |\n"
+     << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const QualityRow& q : r.quality)
     md << "| " << q.solution << " | " << format("%.3f | %.3f", q.score.precision, q.score.recall)
+       << " | " << format("%.3f | %.3f", q.score_floor_keyed.precision, q.score_floor_keyed.recall)
        << " | " << format("%.3f | %.3f", q.score_within_1.precision, q.score_within_1.recall)
-       << " | " << q.score.map_occupied << " | " << q.score.truth_observed << " | "
+       << " | " << q.score.map_occupied << " | " << q.score_floor_keyed.truth_observed << " | "
        << format("%.2f %%", 100.0 * q.drive_ghost_share) << " of " << q.drive_ghost_cells << " | "
-       << q.scans_inserted << " | " << q.scans_not_accepted << " |\n";
+       << q.scans_inserted << " | " << q.scans_not_accepted << " | "
+       << q.drive_scans_at_fallback_pose << " | "
+       << format("%.3f / %.3f", q.sensor_position_error_m.median, q.sensor_position_error_m.p90)
+       << " |\n";
   return md.str();
 }
 
@@ -123,19 +132,25 @@ bool writeMapBenchJson(const MapBenchReport& r, const std::string& path) {
       << ", \"local_export_ms\": " << s.local_export_ms
       << "},\n  \"local_ghost_share\": " << r.local_ghost_share
       << ", \"local_ghost_checked\": " << r.local_ghost_checked
-      << ", \"truth_cells\": " << r.truth_cells << ",\n  \"quality\": [";
+      << ", \"truth_cells\": " << r.truth_cells
+      << ", \"truth_cells_on_faces\": " << r.truth_cells_on_faces << ",\n  \"quality\": [";
   for (size_t i = 0; i < r.quality.size(); ++i) {
     const QualityRow& q = r.quality[i];
     out << (i ? ",\n    " : "\n    ") << "{\"solution\": \"" << q.solution
         << "\", \"precision\": " << q.score.precision << ", \"recall\": " << q.score.recall
+        << ", \"precision_floor_keyed\": " << q.score_floor_keyed.precision
+        << ", \"recall_floor_keyed\": " << q.score_floor_keyed.recall
+        << ", \"truth_observed_on_faces\": " << q.score.truth_observed
         << ", \"precision_within_1_cell\": " << q.score_within_1.precision
         << ", \"recall_within_1_cell\": " << q.score_within_1.recall
         << ", \"occupied_cells\": " << q.score.map_occupied
-        << ", \"truth_observed\": " << q.score.truth_observed
+        << ", \"truth_observed\": " << q.score_floor_keyed.truth_observed
         << ", \"drive_ghost_share\": " << q.drive_ghost_share
         << ", \"drive_ghost_cells\": " << q.drive_ghost_cells
         << ", \"scans_inserted\": " << q.scans_inserted
-        << ", \"scans_not_accepted\": " << q.scans_not_accepted << "}";
+        << ", \"scans_not_accepted\": " << q.scans_not_accepted
+        << ", \"drive_scans_at_fallback_pose\": " << q.drive_scans_at_fallback_pose
+        << ", \"sensor_position_error_m\": " << quantilesJson(q.sensor_position_error_m) << "}";
   }
   out << "\n  ]\n}\n";
   return bool(out);

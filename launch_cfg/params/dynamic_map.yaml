@@ -39,4 +39,5 @@ drive_map:
     stop_after_cleared_cells: 0
     protect_grazed_layer_min_drop_m: 1.2
   solution: ''                 # e.g. rts ('' = the local map's solution)
+  max_pose_gap_s: 1.0          # [s] drive epochs around a scan: their correction interpolated
   file_stem: ''                # maps/<file_stem>.bt ... ('' = the output folder's name)

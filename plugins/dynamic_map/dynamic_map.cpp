@@ -72,6 +72,7 @@ void DynamicMap::onNavSolution(const NavSolutionEvent& e) {
            s.solution.c_str(), s.state.t, epochs_not_finite_);
   if (!finite) return;
   if (local) track_.add(s.state.t, body);
+  if (local && !params_.drive_map.solution.empty()) local_history_.add(s.state.t, body);
   if (drive && !local) drive_track_.add(s.state.t, body);
   if (local) processReadyScans(false);
 }
@@ -220,6 +221,7 @@ void DynamicMap::insertIntoDriveMap(const std::vector<Eigen::Vector3f>& points_s
   for (size_t i = 0; i < points_sensor.size(); ++i) endpoints[i] = to_map * points_sensor[i];
   drive_->insertScan(sensor_in_map.translation(), endpoints, t,
                      params_.drive_map.map.stop_after_cleared_cells);
+  drive_sensor_poses_.emplace_back(t, sensor_in_map);
 }
 
 mrpt::containers::yaml DynamicMap::defaultParams() const {

@@ -66,6 +66,11 @@ class DynamicMap : public PluginBase {
    */
   std::vector<std::string> saveMaps(const std::string& dir);
   const std::vector<MapUpdateTiming>& timings() const { return timings_; }
+  /** The sensor pose (map frame) and stamp of every scan in the drive map, in insertion order
+   *  (the bench compares them with the truth). */
+  const std::vector<std::pair<Time, Eigen::Isometry3d>>& driveSensorPoses() const {
+    return drive_sensor_poses_;
+  }
   size_t peakLocalMapBytes() const { return peak_local_bytes_; }
 
  protected:
@@ -101,10 +106,12 @@ class DynamicMap : public PluginBase {
   Eigen::Isometry3d sensor_in_body_ = Eigen::Isometry3d::Identity();
   SolutionTrack track_{30.0};
   SolutionTrack drive_track_;
+  SolutionTrack local_history_;  ///< the local map's solution, whole, when a drive solution waits
   std::unique_ptr<OccupancyGrid> local_, drive_;
   std::deque<std::shared_ptr<const LidarScan>> pending_;
   std::vector<HeldScan> held_;
   std::vector<MapUpdateTiming> timings_;
+  std::vector<std::pair<Time, Eigen::Isometry3d>> drive_sensor_poses_;
   std::shared_ptr<const std::vector<Eigen::Vector3f>> newest_scan_in_map_ =
       std::make_shared<std::vector<Eigen::Vector3f>>();
   std::deque<Time> local_scan_times_;  ///< of the last max_scans scans in the local map

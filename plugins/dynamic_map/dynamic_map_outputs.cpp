@@ -10,7 +10,9 @@ namespace ins_ndt_fdie {
 
 void DynamicMap::insertHeldScans() {
   for (const HeldScan& held : held_) {
-    std::optional<Eigen::Isometry3d> body = drive_track_.at(held.t, params_.max_pose_gap_s);
+    std::optional<Eigen::Isometry3d> body = drive_track_.correcting(
+        local_history_, held.t, params_.drive_map.max_pose_gap_s, params_.max_pose_gap_s);
+    if (!body) body = drive_track_.at(held.t, params_.max_pose_gap_s);
     if (!body) {
       ++drive_scans_fallback_;
       body = held.body_in_map;

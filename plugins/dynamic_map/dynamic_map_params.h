@@ -71,6 +71,11 @@ struct DriveMapParams {
   /** NavSolution for the drive map's poses, e.g. rts; "" = the local map's solution. Scans
    *  wait for it in memory (their points at map.resolution_m) until the end of data. */
   std::string solution = "";
+  /** [s] Between two epochs of the drive solution at most this far apart, a scan's pose is the
+   *  local map's solution at the scan corrected by the drive solution's correction of it,
+   *  interpolated (an RTS smoother has epochs at the filter's updates only, sparser than the
+   *  scans). */
+  double max_pose_gap_s = 1.0;
   std::string file_stem = "";  ///< maps/<file_stem>.bt ...; "" = the output folder's name
 
   template <class V>
@@ -78,6 +83,7 @@ struct DriveMapParams {
     v.boolean("enabled", enabled);
     v.section("map", map);
     v.text("solution", solution);
+    v.number("max_pose_gap_s", max_pose_gap_s, 0.0, 60.0);
     v.text("file_stem", file_stem);
   }
 };

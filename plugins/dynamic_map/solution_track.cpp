@@ -26,4 +26,24 @@ std::optional<Eigen::Isometry3d> SolutionTrack::at(Time t, double max_gap_s) con
                          (t - before->first) / (after->first - before->first));
 }
 
+std::optional<Eigen::Isometry3d> SolutionTrack::correcting(const SolutionTrack& dense, Time t,
+                                                           double max_gap_s,
+                                                           double dense_max_gap_s) const {
+  if (poses_.empty() || !std::isfinite(t)) return std::nullopt;
+  const auto after = std::lower_bound(poses_.begin(), poses_.end(), t,
+                                      [](const auto& p, Time v) { return p.first < v; });
+  if (after != poses_.end() && after->first == t) return after->second;
+  if (after == poses_.begin() || after == poses_.end()) return std::nullopt;
+  const auto before = std::prev(after);
+  if (after->first - before->first > max_gap_s) return std::nullopt;
+  const auto dense_t = dense.at(t, dense_max_gap_s);
+  const auto dense_before = dense.at(before->first, dense_max_gap_s);
+  const auto dense_after = dense.at(after->first, dense_max_gap_s);
+  if (!dense_t || !dense_before || !dense_after) return std::nullopt;
+  const Eigen::Isometry3d correction_before = before->second * dense_before->inverse();
+  const Eigen::Isometry3d correction_after = after->second * dense_after->inverse();
+  const double f = (t - before->first) / (after->first - before->first);
+  return interpolatePose(correction_before, correction_after, f) * *dense_t;
+}
+
 }  // namespace ins_ndt_fdie

@@ -20,6 +20,15 @@ class SolutionTrack {
   /** Appends an epoch; non-finite poses and stamps that do not increase are refused (false). */
   bool add(Time t, const Eigen::Isometry3d& body_in_map);
   std::optional<Eigen::Isometry3d> at(Time t, double max_gap_s) const;
+  /**
+   * The pose at t of this (sparser) track from `dense`: dense's pose at t corrected by this
+   * track's correction of dense (this * dense^-1, in the map frame) interpolated between this
+   * track's epochs around t, at most max_gap_s apart (an epoch at t answers itself). What the
+   * RTS smoother's epochs (at the filter's updates) give the scans between them; nothing if
+   * either track has no pose there (dense: within dense_max_gap_s).
+   */
+  std::optional<Eigen::Isometry3d> correcting(const SolutionTrack& dense, Time t, double max_gap_s,
+                                              double dense_max_gap_s) const;
   Time newest() const { return poses_.empty() ? -1e300 : poses_.back().first; }
   bool empty() const { return poses_.empty(); }
   size_t size() const { return poses_.size(); }

@@ -182,6 +182,25 @@ TEST(DynamicMapPlugin, TheDriveMapUsesTheDriveSolutionKnownAtTheEndAndIsWritten)
   EXPECT_EQ(h.value("drive_scans_at_fallback_pose"), "0");
 }
 
+TEST(DynamicMapPlugin, ScansBetweenSparseDriveEpochsGetTheInterpolatedCorrection) {
+  // An RTS smoother has epochs at the filter's updates only: here every 0.5 s, its correction
+  // of the forward solution growing from 1 m north to 2 m north. Every scan between them is
+  // placed at its forward pose plus the interpolated correction, none at the forward pose.
+  Harness h("drive_map: {solution: rts}\n");
+  h.drive(0.0, 1.0);
+  for (double t : {0.0, 0.5, 1.0}) h.feeder.send(epoch("rts", t, {0.0, 1.0 + t, 0.0}));
+  h.feeder.send(EndOfDataEvent(1.0));
+  h.map->driveMap();
+  EXPECT_EQ(h.value("drive_scans_at_fallback_pose"), "0");
+  const auto& poses = h.map->driveSensorPoses();
+  ASSERT_EQ(poses.size(), 10u);
+  for (const auto& [t, sensor] : poses) {
+    EXPECT_NEAR(sensor.translation().x(), 10.0 * t, 1e-9) << t;
+    EXPECT_NEAR(sensor.translation().y(), 1.0 + t, 1e-9) << t;
+    EXPECT_NEAR(sensor.translation().z(), 1.8, 1e-9) << t;
+  }
+}
+
 TEST(DynamicMapPlugin, AnUnwritableExportFolderIsAnErrorAndTheMapsAreKept) {
   const fs::path blocker = fs::temp_directory_path() / "ins_ndt_fdie_dynamic_map_blocker";
   fs::remove_all(blocker);
