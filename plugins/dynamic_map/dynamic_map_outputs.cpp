@@ -10,7 +10,9 @@ namespace ins_ndt_fdie {
 
 void DynamicMap::insertHeldScans() {
   for (const HeldScan& held : held_) {
-    std::optional<Eigen::Isometry3d> body = drive_track_.at(held.t, params_.max_pose_gap_s);
+    std::optional<Eigen::Isometry3d> body = drive_track_.correcting(
+        local_history_, held.t, params_.drive_map.max_pose_gap_s, params_.max_pose_gap_s);
+    if (!body) body = drive_track_.at(held.t, params_.max_pose_gap_s);
     if (!body) {
       ++drive_scans_fallback_;
       body = held.body_in_map;
@@ -44,6 +46,38 @@ std::vector<std::string> DynamicMap::saveMaps(const std::string& dir) {
     throw std::runtime_error(local_path + ": cannot write");
   paths.push_back(local_path);
   return paths;
+}
+
+void DynamicMap::OnEvent(const mrpt::system::mrptEvent& e) {
+  if (const auto* request = e.getAs<LocalMapRequest>()) return answer(*request);
+  if (const auto* request = e.getAs<SaveMapsRequest>()) return answer(*request);
+  PluginBase::OnEvent(e);
+}
+
+void DynamicMap::answer(const LocalMapRequest& request) const {
+  if (local_->scansInserted() == 0) return;
+  LocalMapSnapshot& reply = *request.reply;
+  const std::unique_ptr<octomap::OcTree> tree = toOcTree(*local_, newest_scan_t_);
+  for (OctomapBytes* bytes : {&reply.binary, &reply.full}) {
+    *bytes = octomapBytes(*tree, /*binary=*/bytes == &reply.binary);
+    bytes->frame_id = params_.frame_id;
+    bytes->stamp_s = newest_scan_t_;
+  }
+  reply.occupied_cells = localOccupiedCells();
+  reply.top_view = localTopView(request.grid_min_z_m, request.grid_max_z_m);
+  reply.stamp_s = newest_scan_t_;
+  reply.frame_id = params_.frame_id;
+  reply.answered = true;
+}
+
+void DynamicMap::answer(const SaveMapsRequest& request) {
+  SavedMaps& reply = *request.reply;
+  reply.answered = true;
+  try {
+    reply.files = saveMaps(request.directory);
+  } catch (const std::exception& error) {
+    reply.error = error.what();
+  }
 }
 
 OctomapBytes DynamicMap::localMapBytes(bool binary) const {

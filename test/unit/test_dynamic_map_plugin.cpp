@@ -182,6 +182,25 @@ TEST(DynamicMapPlugin, TheDriveMapUsesTheDriveSolutionKnownAtTheEndAndIsWritten)
   EXPECT_EQ(h.value("drive_scans_at_fallback_pose"), "0");
 }
 
+TEST(DynamicMapPlugin, ScansBetweenSparseDriveEpochsGetTheInterpolatedCorrection) {
+  // An RTS smoother has epochs at the filter's updates only: here every 0.5 s, its correction
+  // of the forward solution growing from 1 m north to 2 m north. Every scan between them is
+  // placed at its forward pose plus the interpolated correction, none at the forward pose.
+  Harness h("drive_map: {solution: rts}\n");
+  h.drive(0.0, 1.0);
+  for (double t : {0.0, 0.5, 1.0}) h.feeder.send(epoch("rts", t, {0.0, 1.0 + t, 0.0}));
+  h.feeder.send(EndOfDataEvent(1.0));
+  h.map->driveMap();
+  EXPECT_EQ(h.value("drive_scans_at_fallback_pose"), "0");
+  const auto& poses = h.map->driveSensorPoses();
+  ASSERT_EQ(poses.size(), 10u);
+  for (const auto& [t, sensor] : poses) {
+    EXPECT_NEAR(sensor.translation().x(), 10.0 * t, 1e-9) << t;
+    EXPECT_NEAR(sensor.translation().y(), 1.0 + t, 1e-9) << t;
+    EXPECT_NEAR(sensor.translation().z(), 1.8, 1e-9) << t;
+  }
+}
+
 TEST(DynamicMapPlugin, AnUnwritableExportFolderIsAnErrorAndTheMapsAreKept) {
   const fs::path blocker = fs::temp_directory_path() / "ins_ndt_fdie_dynamic_map_blocker";
   fs::remove_all(blocker);
@@ -216,6 +235,59 @@ TEST(DynamicMapPlugin, TheLocalMapAccessorsGiveOctomapBytesCellsAndAGrid) {
   const int col = int((2.05 - grid.origin.x()) / grid.resolution);
   const int row = int((8.05 - grid.origin.y()) / grid.resolution);
   EXPECT_EQ(grid.occupancy[size_t(row) * grid.width + col], 100);
+}
+
+/** What a host sees of the plugin: its events. */
+class EventLog : public mrpt::system::CObserver {
+ public:
+  std::vector<RegisteredScanEvent> scans;
+
+ protected:
+  void OnEvent(const mrpt::system::mrptEvent& e) override {
+    if (auto* s = e.getAs<RegisteredScanEvent>()) scans.push_back(*s);
+  }
+};
+
+TEST(DynamicMapPlugin, HostsGetTheMapsThroughEventsAndRequests) {
+  Harness h("drive_map: {enabled: false}\nframe_id: odom\n");
+  EventLog log;
+  log.observeBegin(*h.map);
+  const LocalMapRequest early(0.5, 2.0);
+  h.map->deliver(early);
+  EXPECT_FALSE(early.reply->answered);  // no scan yet
+  h.drive(0.0, 0.5);
+  ASSERT_EQ(log.scans.size(), 5u);
+  const RegisteredScanEvent& newest = log.scans.back();
+  EXPECT_NEAR(newest.stamp_s, 0.4, 1e-9);
+  EXPECT_EQ(newest.solution, "fwd");
+  EXPECT_EQ(newest.frame_id, "odom");
+  EXPECT_NEAR(newest.body_in_map.translation().x(), 4.0, 1e-9);
+  EXPECT_EQ(*newest.points_in_map, h.map->newestScanInMap());
+
+  const LocalMapRequest request(0.5, 2.0);
+  h.map->deliver(request);
+  const LocalMapSnapshot& local = *request.reply;
+  ASSERT_TRUE(local.answered);
+  EXPECT_NEAR(local.stamp_s, 0.4, 1e-9);
+  EXPECT_EQ(local.binary.data, h.map->localMapBytes(true).data);
+  EXPECT_EQ(local.full.data, h.map->localMapBytes(false).data);
+  EXPECT_EQ(local.full.frame_id, "odom");
+  EXPECT_EQ(local.occupied_cells.size(), h.map->localOccupiedCells().size());
+  EXPECT_EQ(local.top_view.occupancy, h.map->localTopView(0.5, 2.0).occupancy);
+
+  const fs::path dir = fs::temp_directory_path() / "ins_ndt_fdie_dynamic_map_request";
+  fs::remove_all(dir);
+  const SaveMapsRequest save(dir.string());
+  h.map->deliver(save);
+  ASSERT_TRUE(save.reply->answered);
+  EXPECT_EQ(save.reply->error, "");
+  ASSERT_FALSE(save.reply->files.empty());
+  for (const auto& p : save.reply->files) EXPECT_TRUE(fs::exists(p)) << p;
+  const SaveMapsRequest unwritable("/proc/no_such_dir");
+  h.map->deliver(unwritable);
+  EXPECT_TRUE(unwritable.reply->answered);
+  EXPECT_NE(unwritable.reply->error.find("/proc/no_such_dir"), std::string::npos)
+      << unwritable.reply->error;
 }
 
 }  // namespace
