@@ -170,6 +170,7 @@ add_library(ins_ndt_fdie_ins SHARED
   plugins/ins_gnss_filter/error_dynamics.cpp
   plugins/ins_gnss_filter/error_state_ekf.cpp
   plugins/ins_gnss_filter/frame_boundary.cpp
+  plugins/ins_gnss_filter/gnss_lockout_tracker.cpp
   plugins/ins_gnss_filter/imu_flat_top_detector.cpp
   plugins/ins_gnss_filter/initial_alignment.cpp
   plugins/ins_gnss_filter/ins_gnss_core.cpp
@@ -237,6 +238,7 @@ target_link_libraries(ins_ndt_fdie_fdie_arbitrator PRIVATE ins_ndt_fdie_fdie)
 # (tests, bench) and the plugin that runs them per epoch of the primary solution.
 add_library(ins_ndt_fdie_integrity SHARED
   plugins/integrity_monitor/alert_limits.cpp
+  plugins/integrity_monitor/consistency_inflation.cpp
   plugins/integrity_monitor/integrity_csv.cpp
   plugins/integrity_monitor/integrity_evaluator.cpp
   plugins/integrity_monitor/protection_levels.cpp)
@@ -458,9 +460,11 @@ if(CATKIN_ENABLE_TESTING)
     test/unit/test_ins_constraints.cpp test/unit/test_ins_pose_rts.cpp
     test/unit/test_imu_generator.cpp
     test/unit/test_ins_gnss_vertical.cpp test/unit/test_pose_clones.cpp test/unit/test_noise_scale.cpp
-    test/unit/test_lidar_motion_noise_scale.cpp test/unit/test_lockout_consensus.cpp)
+    test/unit/test_lidar_motion_noise_scale.cpp test/unit/test_lockout_consensus.cpp
+    test/unit/test_gnss_lockout_tracker.cpp test/unit/test_gnss_excluded_filter.cpp)
   target_link_libraries(test_ins_gnss_filter ins_ndt_fdie_ins ins_ndt_fdie_sim gtest_main)
   target_compile_definitions(test_ins_gnss_filter PRIVATE ${test_definitions})
+  add_dependencies(test_ins_gnss_filter ins_ndt_fdie_ins_gnss_filter)
 
   catkin_add_gtest(test_imu_faults test/unit/test_imu_faults.cpp)
   target_link_libraries(test_imu_faults ins_ndt_fdie_ins ins_ndt_fdie_sim gtest_main)
@@ -472,7 +476,7 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(test_fdie ins_ndt_fdie_fdie_arbitrator)
 
   catkin_add_gtest(test_integrity test/unit/test_protection_levels.cpp
-    test/unit/test_integrity_monitor.cpp)
+    test/unit/test_integrity_monitor.cpp test/unit/test_consistency_inflation.cpp)
   target_link_libraries(test_integrity ins_ndt_fdie_integrity gtest_main)
   target_compile_definitions(test_integrity PRIVATE ${test_definitions})
   add_dependencies(test_integrity ins_ndt_fdie_integrity_monitor)

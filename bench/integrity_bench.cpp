@@ -41,7 +41,7 @@ struct Result {
 Result run(int sub_filters, long epochs) {
   integrity::IntegrityMonitorParams params;
   params.gnss_excluded_solution = sub_filters > 1 ? "ins_lidar" : "";
-  const integrity::IntegrityEvaluator evaluator(params);
+  integrity::IntegrityEvaluator evaluator(params);
   std::mt19937_64 rng(17);
   std::vector<NavState> primaries;
   std::vector<std::vector<std::optional<NavState>>> subs;

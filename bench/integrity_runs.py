@@ -3,11 +3,11 @@
 whose IntegrityMonitor writes integrity_<solution>.csv) on a scenario once per seed (the
 scenario copied into --work with its `seed:` changed), then scripts/integrity_report.py over
 all runs: availability per segment type for both alert-limit sets, the largest error/PL ratio,
-MI and HMI counts, per-fault errors, and the Stanford diagrams. Runs one drive at a time
+MI and HMI counts, per-fault errors, and the Stanford diagrams. Runs --jobs drives at a time
 (nice), prints progress, and keeps finished runs (a rerun skips them).
 
 usage: integrity_runs.py --program PATH [--scenario S.yaml] [--pipeline P.yaml]
-       --seeds 'own,1,2' [--work DIR] --out PREFIX [--title T]
+       --seeds 'own,1,2' [--jobs N] [--work DIR] --out PREFIX [--title T]
        (writes PREFIX.md, PREFIX.json, PREFIX_stanford_<axis>.png)
 """
 import argparse
@@ -36,43 +36,58 @@ def seeded_scenario(scenario, seed, work):
     return path, "%s_seed%s" % (stem, seed)
 
 
+def start_run(args, seed):
+    """Starts one drive (nice); returns (name, out, process, start time) or a finished entry."""
+    scenario, name = seeded_scenario(args.scenario, seed, args.work)
+    out = os.path.join(args.work, name)
+    if os.path.exists(os.path.join(out, "errors_ins_gnss_lidar.csv")):
+        print("%s: done before, kept" % name, flush=True)
+        return name, out, None, 0.0
+    process = subprocess.Popen(["nice", args.program, "run", "--pipeline", args.pipeline,
+                                "--scenario", scenario, "--out", out, "--quiet"],
+                               stdout=subprocess.DEVNULL, stderr=open(out + ".log", "w"))
+    return name, out, process, time.time()
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--program", required=True)
     parser.add_argument("--scenario", default=os.path.join(SOURCE, "launch_cfg/scenarios/urban_loop.yaml"))
     parser.add_argument("--pipeline", default=os.path.join(SOURCE, "launch_cfg/pipelines/ins_gnss_lidar.yaml"))
     parser.add_argument("--seeds", default="own")
+    parser.add_argument("--jobs", type=int, default=1, help="drives run at once")
     parser.add_argument("--work", default="/tmp/ins_ndt_fdie_integrity_runs")
     parser.add_argument("--out", required=True)
     parser.add_argument("--title", default="Integrity of ins_gnss_lidar on urban_loop")
     args = parser.parse_args()
     os.makedirs(args.work, exist_ok=True)
-    run_dirs = []
-    for seed in [s for s in args.seeds.split(",") if s]:
-        scenario, name = seeded_scenario(args.scenario, seed, args.work)
-        out = os.path.join(args.work, name)
-        if os.path.exists(os.path.join(out, "errors_ins_gnss_lidar.csv")):
-            print("%s: done before, kept" % name, flush=True)
-            run_dirs.append(out)
+    queue = [s for s in args.seeds.split(",") if s]
+    run_dirs, running = [], {}
+    while queue or running:
+        while queue and len(running) < max(1, args.jobs):
+            name, out, process, started = start_run(args, queue.pop(0))
+            if process is None:
+                run_dirs.append(out)
+            else:
+                running[process.pid] = (name, out, process, started)
+        if not running:
             continue
-        start = time.time()
-        cpu_start = os.times()
-        code = subprocess.call(["nice", args.program, "run", "--pipeline", args.pipeline,
-                                "--scenario", scenario, "--out", out, "--quiet"],
-                               stdout=subprocess.DEVNULL, stderr=open(out + ".log", "w"))
-        cpu = os.times()
-        cpu_s = cpu.children_user + cpu.children_system - cpu_start.children_user - \
-            cpu_start.children_system
-        print("%s: exit %d, %.0f s wall, %.0f s CPU" % (name, code, time.time() - start, cpu_s),
-              flush=True)
-        if code == 0:
+        pid, status, usage = os.wait4(-1, 0)
+        if pid not in running:
+            continue
+        name, out, process, started = running.pop(pid)
+        process.returncode = os.waitstatus_to_exitcode(status)
+        print("%s: exit %d, %.0f s wall, %.0f s CPU" % (
+            name, process.returncode, time.time() - started, usage.ru_utime + usage.ru_stime),
+            flush=True)
+        if process.returncode == 0:
             run_dirs.append(out)
     if not run_dirs:
         sys.exit("no run finished")
     command = [os.path.join(SOURCE, "scripts/integrity_report.py"), "--md", args.out + ".md",
                "--json", args.out + ".json", "--stanford", args.out + "_stanford",
                "--title", args.title]
-    for d in run_dirs:
+    for d in sorted(run_dirs):
         command += ["--run", d]
     sys.exit(subprocess.call(command, stdout=subprocess.DEVNULL))
 

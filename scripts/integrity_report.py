@@ -41,7 +41,10 @@ ALERT_LIMITS = {  # Reid et al. 2019 (SAE J. CAV 2(3)); vertical: road-level sep
 }
 AXES = ("lateral", "longitudinal", "vertical")
 AFTER_FAULT_S = 10.0
-UNUSABLE_PREFIXES = ("primary_", "sub_filter_")
+# Reasons whose levels are not claimed (bad or missing input, no consistency factor yet).
+UNUSABLE_PREFIXES = ("primary_", "sub_filter_", "consistency_")
+# Reasons that alert whatever the levels (the primary's GNSS is locked out).
+FORCED_ALERT_REASONS = ("gnss_locked_out",)
 
 
 def read_csv(path):
@@ -60,7 +63,9 @@ def load_run(run_dir, solution):
     eheader, erows = read_csv(os.path.join(run_dir, "errors_%s.csv" % solution))
     ecol = {name: i for i, name in enumerate(eheader)}
     out = {k: [] for k in ("t", "pl_lateral", "pl_longitudinal", "pl_vertical", "usable",
-                           "detected", "err_lateral", "err_longitudinal", "err_vertical")}
+                           "detected", "forced_alert", "err_lateral", "err_longitudinal",
+                           "err_vertical", "reason", "inflation_lateral",
+                           "inflation_longitudinal", "inflation_vertical")}
     for e in erows:
         key = round(float(e[ecol["time_s"]]) * 1000.0)
         r = levels.get(key)
@@ -74,6 +79,11 @@ def load_run(run_dir, solution):
         out["pl_vertical"].append(float(r[col["vertical_pl_m"]]))
         out["usable"].append(not r[col["reason"]].startswith(UNUSABLE_PREFIXES))
         out["detected"].append(r[col["fault_detected"]] == "1")
+        out["forced_alert"].append(r[col["reason"]] in FORCED_ALERT_REASONS)
+        out["reason"].append(r[col["reason"]].split(":")[0])
+        for a in AXES:  # the consistency factor (1 where the CSV has none)
+            name = "%s_inflation" % a
+            out["inflation_" + a].append(float(r[col[name]]) if name in col else 1.0)
         out["err_lateral"].append(abs(cross) if np.isfinite(cross) else horizontal)
         out["err_longitudinal"].append(abs(along) if np.isfinite(along) else horizontal)
         out["err_vertical"].append(abs(float(e[ecol["up_m"]])))
@@ -108,7 +118,7 @@ def statistics(ep, mask, limits):
     within = ep["usable"].copy()
     for a in AXES:
         within &= ep["pl_" + a] <= limits[a]
-    available = within & ~ep["detected"]
+    available = within & ~ep["detected"] & ~ep["forced_alert"]
     alert = ~available
     s = {"epochs": n, "available": int((available & mask).sum()),
          "availability": float((available & mask).sum() / n) if n else float("nan")}
@@ -128,6 +138,11 @@ def evaluate_run(ep, faults):
     result = {"epochs": int(len(ep["t"])), "unmatched_levels": int(ep["unmatched_levels"]),
               "unusable_epochs": int((~ep["usable"]).sum()),
               "fault_detected_epochs": int(ep["detected"].sum()), "by_limits": {}}
+    reasons, counts = np.unique(ep["reason"], return_counts=True)
+    result["reasons"] = {str(r): int(c) for r, c in zip(reasons, counts)}
+    result["inflation"] = {a: {q: float(np.percentile(ep["inflation_" + a], p))
+                               for q, p in (("median", 50), ("p95", 95), ("max", 100))}
+                           for a in AXES}
     everything = np.ones(len(ep["t"]), dtype=bool)
     for name, limits in ALERT_LIMITS.items():
         per = {"all": statistics(ep, everything, limits)}
@@ -217,6 +232,16 @@ def markdown(report):
                 " / ".join(str(s[a]["mi"]) for a in AXES),
                 " / ".join(str(s[a]["hmi"]) for a in AXES)))
         lines.append("")
+    pooled = report["pooled"]
+    lines += ["## Reasons of the epochs (local_street levels; `ok`: available)", "",
+              "| reason | epochs |", "|---|---|"]
+    lines += ["| %s | %d |" % (r, c) for r, c in sorted(pooled["reasons"].items(),
+                                                        key=lambda rc: -rc[1])]
+    lines += ["", "Consistency factor (sigma scale from the separations) median / p95 / max: " +
+              "; ".join("%s %.2f / %.2f / %.2f" % (a, pooled["inflation"][a]["median"],
+                                                  pooled["inflation"][a]["p95"],
+                                                  pooled["inflation"][a]["max"]) for a in AXES),
+              ""]
     lines += ["## Per run", "", "| run | epochs | availability local / freeway | "
               "max err/PL lat / lon / vert | MI (lat+lon+vert) | HMI local / freeway |",
               "|---|---|---|---|---|---|"]

@@ -112,7 +112,9 @@ filter:
   zupt_sigma_mps: 0.02
   zupt_update_interval_s: 0.1
 fuse_lidar_pose: false
+gnss_excluded_after_alignment_s: 30
 gnss_frame: gnss_link
+gnss_fusion: all
 imu_frame: base_link
 initial_state_from_reference: ''
 lidar_motion_covariance_scale: 1

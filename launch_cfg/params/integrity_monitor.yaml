@@ -10,4 +10,9 @@ continuity_risk_per_epoch: 1.0e-5      # per axis: false alerts of the separatio
 lidar_fault_prior: 0.001               # per epoch: a fault the LiDAR aiding hides in the primary
 gnss_fault_prior: 0.001                # per epoch: a GNSS fault the filter's gate missed
 max_time_offset_s: 0.02                # [s] sub-filter epochs farther from the primary's: missing
+consistency_inflation: true            # sigmas x the overbound factor of the recent separations
+consistency_window_s: 120              # [s] separations the factor is fitted to
+consistency_sample_interval_s: 1       # [s] one separation taken per this
+consistency_min_samples: 20            # fewer: the epoch is unavailable (no level claimed)
+gnss_lockout_source: ins_gnss_lidar    # alert while this filter has its GNSS locked out ('': never)
 write_csv: true                        # integrity_<solution_name>.csv in the run's output folder

@@ -4,7 +4,8 @@
 # prior is the aided filter, so the loop is filter -> matcher -> FDE -> filter: the filter
 # observes the FDE (`observes`). trajectory.csv is the aided filter (ins_gnss_lidar); beside it
 # the unaided INS/GNSS+FI of the same data (the baseline), its RTS smoother, the NDT and the
-# FDE's per-scan choice.
+# FDE's per-scan choice. The integrity monitor bounds the aided filter by solution separation
+# against the unaided filter (no LiDAR) and the INS+LiDAR filter ins_lidar (no GNSS).
 #   ins_ndt_fdie run --pipeline launch_cfg/pipelines/ins_gnss_lidar.yaml --scenario S.yaml --out DIR
 name: ins_gnss_lidar
 datum: {source: first_fix}
@@ -58,6 +59,31 @@ plugins:
         gnss_position_test: horizontal_vertical
         imu_mounting_sigma_deg: 3
         lockout_readmission: by_cause
+  # The integrity monitor's GNSS-excluded sub-filter: the same IMU, vehicle constraints and
+  # LiDAR motions (the FDE's accepted registrations) as the aided filter, GNSS fused only
+  # until 30 s after the alignment (to align the heading), never afterwards; its solution
+  # ins_lidar starts then.
+  - module: libins_ndt_fdie_ins_gnss_filter.so
+    class_name: ins_ndt_fdie::InsGnssFilter
+    name: ins_lidar
+    observes: [sensors, fdie]
+    params:
+      file: ../params/ins_gnss_filter.yaml
+      solution_name: ins_lidar
+      write_decisions_csv: false
+      lidar_motion_source: fdie
+      gnss_fusion: alignment_only
+      gnss_excluded_after_alignment_s: 30
+      filter:                       # as the aided filter's
+        imu_saturation_min_duration_s: 0.2
+        imu_grade: tactical
+        gnss_noise_scale_adaptive: true
+        gnss_noise_scale_learn_from: gate_passed
+        lidar_motion_noise_scale_adaptive: true
+        gnss_position_test: horizontal_vertical
+        imu_mounting_sigma_deg: 3
+        lockout_readmission: by_cause
+        lockout_min_duration_s: 30
   - module: libins_ndt_fdie_ndt_matcher.so
     class_name: ins_ndt_fdie::NdtMatcher
     name: ndt
@@ -82,6 +108,7 @@ plugins:
   - module: libins_ndt_fdie_integrity_monitor.so
     class_name: ins_ndt_fdie::IntegrityMonitor
     name: integrity
-    observes: [ins_gnss_lidar, ins_gnss_fi, fdie]
+    observes: [ins_gnss_lidar, ins_gnss_fi, ins_lidar, fdie]
     params:
       file: ../params/integrity_monitor.yaml  # integrity_ins_gnss_lidar.csv: PLs, alerts, events
+      gnss_excluded_solution: ins_lidar

@@ -3,6 +3,7 @@
 
 #include <ins_ndt_fdie/attitude.h>
 #include <ins_ndt_fdie/config.h>
+#include <ins_ndt_fdie/gnss_lockout_event.h>
 #include <ins_ndt_fdie/trajectory.h>
 
 #include <mrpt/core/format.h>
@@ -29,6 +30,7 @@ void InsGnssFilter::initialize(const mrpt::containers::yaml& params,
            lever_arm.z());
   }
   core_ = std::make_unique<ins::InsGnssCore>(params_.filter);
+  lockouts_.emplace(params_.filter.gate.lockout_rejection_count);
   datum_ = context.datum;
   if (datum_.isSet()) core_->setDatum(datum_.origin());
   if (!params_.initial_state_from_reference.empty()) {
@@ -72,17 +74,32 @@ void InsGnssFilter::ensureDatum(const Geodetic& candidate) {
 
 void InsGnssFilter::onImu(const ImuEvent& e) {
   core_->processImu(e.sample);
+  last_imu_t_ = e.sample.t;
+  if (!aligned_t_ && core_->isInitialized()) aligned_t_ = e.sample.t;
   publishOutputs(e.sample.t);
+}
+
+bool InsGnssFilter::gnssExcluded() const {
+  return params_.gnss_fusion == "alignment_only" && aligned_t_ && core_->isInitialized() &&
+         last_imu_t_ - *aligned_t_ >= params_.gnss_excluded_after_alignment_s;
 }
 
 void InsGnssFilter::onGnssFix(const GnssFixEvent& e) {
   if (e.fix.isValid() && std::isfinite(e.fix.latitude_deg) && std::abs(e.fix.latitude_deg) <= 90.0)
     ensureDatum({e.fix.latitude_deg, e.fix.longitude_deg, e.fix.height_m});
-  core_->processGnssFix(e.fix);
+  if (gnssExcluded()) {
+    ++gnss_not_fused_;
+  } else {
+    core_->processGnssFix(e.fix);
+  }
   writeDecisions();
 }
 
 void InsGnssFilter::onGnssVelocity(const GnssVelocityEvent& e) {
+  if (gnssExcluded()) {
+    ++gnss_not_fused_;
+    return;
+  }
   core_->processGnssVelocity(e.velocity);
 }
 
@@ -151,8 +168,10 @@ void InsGnssFilter::publishOutputs(Time t) {
     last_nav_state_t_ = t;
     publishEvent(NavStateEvent(name(), *nav));
   }
-  if (solution_due) {
-    last_solution_t_ = t;
+  // The epochs keep the schedule from the alignment on, published or not: a GNSS-excluded
+  // filter's epochs then fall on those of the filters it is compared with.
+  if (solution_due) last_solution_t_ = t;
+  if (solution_due && (params_.gnss_fusion == "all" || gnssExcluded())) {
     NavSolution s;
     s.solution = params_.solution_name;
     s.state = *nav;
@@ -164,6 +183,8 @@ void InsGnssFilter::publishOutputs(Time t) {
 
 void InsGnssFilter::writeDecisions() {
   const std::vector<ins::UpdateDecision> decisions = core_->takeDecisions();
+  for (const ins::LockoutTransition& lock : lockouts_->add(decisions))
+    publishEvent(GnssLockoutEvent(name(), lock.t, lock.started, lock.kind));
   if (!decisions_csv_) return;
   for (const auto& d : decisions) {
     char line[256];
@@ -213,6 +234,9 @@ HealthReport InsGnssFilter::health() const {
   h.values["updates_accepted"] = std::to_string(c.updates_accepted);
   h.values["updates_rejected"] = std::to_string(c.updates_rejected);
   h.values["lockout_readmissions"] = std::to_string(c.lockout_readmissions);
+  h.values["gnss_lockouts"] = std::to_string(lockouts_->lockouts());
+  h.values["gnss_locked_out"] = lockouts_->lockedOut() ? "true" : "false";
+  if (params_.gnss_fusion != "all") h.values["gnss_not_fused"] = std::to_string(gnss_not_fused_);
   h.values["divergences"] = std::to_string(c.divergences);
   h.values["lidar_poses_fused"] = std::to_string(lidar_poses_fused_);
   h.values["lidar_motions_fused"] = std::to_string(c.lidar_motions_fused);

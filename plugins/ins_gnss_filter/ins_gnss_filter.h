@@ -3,6 +3,7 @@
 
 #include <ins_ndt_fdie/plugin_base.h>
 
+#include "gnss_lockout_tracker.h"
 #include "ins_gnss_core.h"
 
 #include <fstream>
@@ -38,6 +39,17 @@ struct InsGnssFilterParams {
   double lidar_motion_covariance_scale = 1.0;  ///< multiplies the registration covariance
   double lidar_motion_min_sigma_m = 0.005;   ///< [m] added in quadrature to each translation sigma
   double lidar_motion_min_sigma_deg = 0.02;  ///< [deg] added in quadrature to each rotation sigma
+  /**
+   * "all": GNSS fixes and velocities are fused throughout. "alignment_only": the GNSS-excluded
+   * sub-filter of the integrity monitor (IMU, vehicle constraints and speed, LiDAR motions):
+   * GNSS is fused only from the start until gnss_excluded_after_alignment_s after the
+   * alignment (an INS cannot align its heading without it, and a heading left at the
+   * alignment's few degrees would turn every metre driven into centimetres of drift), never
+   * afterwards (counted), and the solution is published only from then on: before, it is not
+   * free of GNSS.
+   */
+  std::string gnss_fusion = "all";
+  double gnss_excluded_after_alignment_s = 30.0;  ///< [s] see gnss_fusion
   bool write_decisions_csv = true;  ///< fault_isolation_<solution>.csv in the output folder
   /** tf frames: a static transform imu_frame <- gnss_frame in the data replaces the filter's
    *  lever_arm_imu_to_gnss_m. */
@@ -61,6 +73,8 @@ struct InsGnssFilterParams {
     v.number("lidar_motion_covariance_scale", lidar_motion_covariance_scale, 1e-6, 1e6);
     v.number("lidar_motion_min_sigma_m", lidar_motion_min_sigma_m, 0.0, 100.0);
     v.number("lidar_motion_min_sigma_deg", lidar_motion_min_sigma_deg, 0.0, 90.0);
+    v.choice("gnss_fusion", gnss_fusion, {"all", "alignment_only"});
+    v.number("gnss_excluded_after_alignment_s", gnss_excluded_after_alignment_s, 0.0, 1e6);
     v.boolean("write_decisions_csv", write_decisions_csv);
     v.text("imu_frame", imu_frame);
     v.text("gnss_frame", gnss_frame);
@@ -71,7 +85,8 @@ struct InsGnssFilterParams {
 /**
  * Feeds IMU, GNSS, vehicle speed (and optionally LiDAR poses) to InsGnssCore; publishes
  * NavStateEvent priors (for deskew and NDT) and NavSolution epochs; at the end of data the
- * RTS-smoothed solution. Every fault-isolation decision is written to a CSV.
+ * RTS-smoothed solution. Every fault-isolation decision is written to a CSV; GNSS lock-outs
+ * (gnss_lockout_tracker.h) are published as GnssLockoutEvents.
  */
 class InsGnssFilter : public PluginBase {
   DEFINE_MRPT_OBJECT(InsGnssFilter, ins_ndt_fdie)
@@ -99,6 +114,8 @@ class InsGnssFilter : public PluginBase {
   void publishOutputs(Time t);
   void writeDecisions();
   void publishSmoothed();
+  /** gnss_fusion alignment_only and the alignment long enough ago: GNSS is not fused. */
+  bool gnssExcluded() const;
   /** The relative motion from the last accepted registration to `match`, if they pair up. */
   void fuseLidarMotion(const ScanMatch& match);
 
@@ -110,6 +127,10 @@ class InsGnssFilter : public PluginBase {
   size_t solutions_published_ = 0, lidar_poses_fused_ = 0;
   std::optional<ScanMatch> lidar_motion_anchor_;      ///< the last accepted registration
   std::map<std::string, size_t> lidar_motion_skips_;  ///< by reason
+  std::optional<ins::GnssLockoutTracker> lockouts_;   ///< from the GNSS position decisions
+  std::optional<Time> aligned_t_;                     ///< the first epoch after the alignment
+  Time last_imu_t_ = -1e300;
+  size_t gnss_not_fused_ = 0;  ///< fixes and velocities gnss_fusion excluded
 };
 
 }  // namespace ins_ndt_fdie

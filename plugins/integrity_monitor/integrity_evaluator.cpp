@@ -1,6 +1,7 @@
 /** @brief IntegrityEvaluator: protection levels of an epoch against the alert limits. */
 #include "integrity_evaluator.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace ins_ndt_fdie::integrity {
@@ -30,7 +31,31 @@ IntegrityEvaluator::IntegrityEvaluator(const IntegrityMonitorParams& params)
       specs_(subFilterSpecs(params)),
       limits_(alertLimitsByName(params.alert_limits)),
       separation_({params.integrity_risk_per_epoch, params.continuity_risk_per_epoch},
-                  priorsOf(specs_)) {}
+                  priorsOf(specs_)) {
+  const ConsistencyParams consistency{params.consistency_window_s,
+                                      params.consistency_sample_interval_s,
+                                      params.consistency_min_samples};
+  if (params.consistency_inflation)
+    consistency_.assign(specs_.size(), std::vector<ConsistencyInflation>(
+                                           kAxisCount, ConsistencyInflation(consistency)));
+}
+
+bool IntegrityEvaluator::consistencyFactors(std::array<double, kAxisCount>& factors) const {
+  factors.fill(1.0);
+  bool estimated = true;
+  for (const auto& per_axis : consistency_)
+    for (int q = 0; q < kAxisCount; ++q) {
+      estimated = estimated && per_axis[q].estimated();
+      factors[q] = std::max(factors[q], per_axis[q].factor());
+    }
+  return estimated;
+}
+
+void IntegrityEvaluator::learnConsistency(Time t, const ProtectionLevels& levels) {
+  for (size_t j = 0; j < consistency_.size(); ++j)
+    for (int q = 0; q < kAxisCount; ++q)
+      consistency_[j][q].add(t, levels.normalized_separation[j][q]);
+}
 
 IntegrityStatus IntegrityEvaluator::unavailable(IntegrityStatus status,
                                                 const std::string& reason) const {
@@ -41,8 +66,9 @@ IntegrityStatus IntegrityEvaluator::unavailable(IntegrityStatus status,
   return status;
 }
 
-IntegrityStatus IntegrityEvaluator::evaluate(
-    const NavState& primary, const std::vector<std::optional<NavState>>& sub_states) const {
+IntegrityStatus IntegrityEvaluator::evaluate(const NavState& primary,
+                                             const std::vector<std::optional<NavState>>& sub_states,
+                                             bool gnss_locked_out) {
   IntegrityStatus status;
   status.t = primary.t;
   status.solution = params_.solution_name;
@@ -62,7 +88,12 @@ IntegrityStatus IntegrityEvaluator::evaluate(
     if (!xj) return unavailable(status, "sub_filter_" + problem + ":" + specs_[j].solution);
     subs.push_back(*xj);
   }
-  applyLevels(separation_.compute(*x0, subs), status);
+  const bool estimated = consistencyFactors(inflation_);
+  const ProtectionLevels levels = separation_.compute(*x0, subs, inflation_);
+  learnConsistency(primary.t, levels);
+  applyLevels(levels, status);
+  if (gnss_locked_out) return unavailable(status, "gnss_locked_out");
+  if (!estimated && !status.fault_detected) return unavailable(status, "consistency_not_estimated");
   return status;
 }
 

@@ -3,6 +3,7 @@
 #include "integrity_monitor.h"
 
 #include <ins_ndt_fdie/config.h>
+#include <ins_ndt_fdie/gnss_lockout_event.h>
 
 #include <cmath>
 #include <filesystem>
@@ -53,6 +54,30 @@ void IntegrityMonitor::onFdieDecision(const FdieDecisionEvent& e) {
   pending_events_ += "fde_excluded_ndt:" + e.decision.reason;
 }
 
+void IntegrityMonitor::OnEvent(const mrpt::system::mrptEvent& e) {
+  const auto* lock = e.getAs<GnssLockoutEvent>();
+  if (!lock) return PluginBase::OnEvent(e);
+  lockouts_ += lock->started;
+  lockout_transitions_.push_back(
+      {lock->stamp_s, lock->source, lock->source + ":" + lock->text(), lock->started, lock->kind});
+}
+
+bool IntegrityMonitor::applyLockouts(Time t, std::string& events) {
+  while (!lockout_transitions_.empty() && lockout_transitions_.front().t <= t) {
+    const LockoutTransition& lock = lockout_transitions_.front();
+    events += (events.empty() ? "" : ";") + lock.text;
+    if (lock.source == params_.gnss_lockout_source) {
+      if (lock.started) {
+        locked_kinds_.insert(lock.kind);
+      } else {
+        locked_kinds_.erase(lock.kind);
+      }
+    }
+    lockout_transitions_.pop_front();
+  }
+  return !locked_kinds_.empty();
+}
+
 void IntegrityMonitor::onEndOfData(const EndOfDataEvent&) {
   evaluateReady(true);
   if (csv_) csv_->flush();
@@ -84,14 +109,20 @@ std::optional<NavState> IntegrityMonitor::nearestSubState(size_t j, Time t) cons
 void IntegrityMonitor::evaluate(const NavState& primary) {
   std::vector<std::optional<NavState>> subs;
   for (size_t j = 0; j < sub_history_.size(); ++j) subs.push_back(nearestSubState(j, primary.t));
-  IntegrityStatus status = evaluator_->evaluate(primary, subs);
-  status.events = pending_events_;
+  std::string events = pending_events_;
   pending_events_.clear();
+  const bool locked_out = applyLockouts(primary.t, events);
+  IntegrityStatus status = evaluator_->evaluate(primary, subs, locked_out);
+  status.events = events;
   ++epochs_;
+  locked_out_epochs_ += locked_out;
   unavailable_ += !status.available;
   alerts_ += status.alert();
   detections_ += status.fault_detected;
-  if (csv_) csv_->write(status);
+  const auto& inflation = evaluator_->inflation();
+  if (csv_)
+    csv_->write(status, {inflation[integrity::kLateral], inflation[integrity::kLongitudinal],
+                         inflation[integrity::kVertical]});
   publishEvent(IntegrityEvent(status));
 }
 
@@ -102,6 +133,8 @@ HealthReport IntegrityMonitor::health() const {
   h.values["alerts"] = std::to_string(alerts_);
   h.values["faults_detected"] = std::to_string(detections_);
   h.values["fde_exclusions"] = std::to_string(exclusions_);
+  h.values["gnss_lockouts"] = std::to_string(lockouts_);
+  h.values["gnss_locked_out_epochs"] = std::to_string(locked_out_epochs_);
   if (evaluator_)
     for (const auto& [reason, count] : evaluator_->skips())
       h.values["unavailable." + reason] = std::to_string(count);

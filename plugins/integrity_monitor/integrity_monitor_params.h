@@ -32,7 +32,18 @@ struct IntegrityMonitorParams {
   double lidar_fault_prior = 1e-3;  ///< per epoch, a fault the LiDAR aiding hides in the primary
   double gnss_fault_prior = 1e-3;   ///< per epoch, a GNSS fault the filter's gate missed
   double max_time_offset_s = 0.02;  ///< [s] a sub-filter epoch farther from the primary's: missing
-  bool write_csv = true;            ///< DIR/integrity_<solution_name>.csv
+  /** Scale the sigmas by the overbound factor of the recent separations
+   *  (consistency_inflation.h); an epoch before the factor is estimated is unavailable. */
+  bool consistency_inflation = true;
+  double consistency_window_s = 120.0;         ///< [s] separations the factor is fitted to
+  double consistency_sample_interval_s = 1.0;  ///< [s] one separation taken per this
+  int consistency_min_samples = 20;            ///< fewer: no level claimed
+  /** While this plugin (a filter) has its GNSS locked out (gnss_lockout_event.h), the epoch
+   *  is alerted: the filter's position then rests on INS and LiDAR alone, and a lock-out is
+   *  also how a filter that took a wrong position keeps rejecting the right fixes. "": no
+   *  alert (the lock-outs are still events). */
+  std::string gnss_lockout_source = "ins_gnss_lidar";
+  bool write_csv = true;  ///< DIR/integrity_<solution_name>.csv
 
   template <class V>
   void visit(V& v) {
@@ -45,6 +56,11 @@ struct IntegrityMonitorParams {
     v.number("lidar_fault_prior", lidar_fault_prior, 1e-15, 1.0);
     v.number("gnss_fault_prior", gnss_fault_prior, 1e-15, 1.0);
     v.number("max_time_offset_s", max_time_offset_s, 0.0, 1.0);
+    v.boolean("consistency_inflation", consistency_inflation);
+    v.number("consistency_window_s", consistency_window_s, 1.0, 1e5);
+    v.number("consistency_sample_interval_s", consistency_sample_interval_s, 0.01, 1e3);
+    v.integer("consistency_min_samples", consistency_min_samples, 1, 100000);
+    v.text("gnss_lockout_source", gnss_lockout_source);
     v.boolean("write_csv", write_csv);
   }
 };

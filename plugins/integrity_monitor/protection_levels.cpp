@@ -92,26 +92,35 @@ SolutionSeparation::SolutionSeparation(const RiskBudget& budget, std::vector<dou
   }
 }
 
-ProtectionLevels SolutionSeparation::compute(const PoseEstimate& primary,
-                                             const std::vector<PoseEstimate>& sub_filters) const {
+ProtectionLevels SolutionSeparation::compute(
+    const PoseEstimate& primary, const std::vector<PoseEstimate>& sub_filters,
+    const std::array<double, kAxisCount>& inflation) const {
   if (sub_filters.size() != k_missed_detection_.size())
     throw std::invalid_argument(
         "SolutionSeparation::compute: " + std::to_string(sub_filters.size()) + " sub-filters for " +
         std::to_string(k_missed_detection_.size()) + " fault priors");
+  for (double factor : inflation)
+    if (!(factor >= 1.0) || !std::isfinite(factor))
+      throw std::invalid_argument(
+          "SolutionSeparation::compute: an inflation factor must be a "
+          "finite number >= 1, got " +
+          std::to_string(factor));
   ProtectionLevels out;
+  out.normalized_separation.assign(sub_filters.size(), {});
   const auto axes = axisDirections(primary.heading_rad);
   for (int q = 0; q < kAxisCount; ++q) {
     const Eigen::Vector4d& u = axes[q];
-    const double sigma_0 = std::sqrt(u.dot(primary.covariance * u));
+    const double sigma_0 = inflation[q] * std::sqrt(u.dot(primary.covariance * u));
     out.fault_free_level[q] = out.level[q] = k_fault_free_ * sigma_0;
     for (size_t j = 0; j < sub_filters.size(); ++j) {
       const PoseEstimate& sub = sub_filters[j];
       const double separation = std::abs(u.dot(difference(sub, primary)));
-      const double sigma_j = std::sqrt(u.dot(sub.covariance * u));
+      const double sigma_j = inflation[q] * std::sqrt(u.dot(sub.covariance * u));
       double separation_variance = u.dot((sub.covariance - primary.covariance) * u);
       if (separation_variance <= 0.0)
         separation_variance = u.dot((sub.covariance + primary.covariance) * u);
-      const double threshold = k_false_alert_ * std::sqrt(separation_variance);
+      out.normalized_separation[j][q] = separation / std::sqrt(separation_variance);
+      const double threshold = k_false_alert_ * inflation[q] * std::sqrt(separation_variance);
       out.level[q] = std::max(out.level[q], threshold + k_missed_detection_[j] * sigma_j);
       const double ratio = separation / threshold;
       out.largest_test_ratio = std::max(out.largest_test_ratio, ratio);

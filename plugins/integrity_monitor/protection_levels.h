@@ -70,6 +70,9 @@ struct ProtectionLevels {
   std::array<double, kAxisCount> level{};             ///< [m, m, m, rad]
   std::array<double, kAxisCount> fault_free_level{};  ///< PL_0
   std::array<bool, kAxisCount> separation_exceeded{};
+  /** |u'(x_j - x_0)| / sigma_dj per sub-filter j and axis, before any inflation: the samples
+   *  of the consistency factor (consistency_inflation.h). */
+  std::vector<std::array<double, kAxisCount>> normalized_separation;
   int detecting_sub_filter = -1;    ///< index of the first sub-filter whose test failed
   double largest_test_ratio = 0.0;  ///< max_j,q |separation| / T_j (> 1: detected)
   bool faultDetected() const { return detecting_sub_filter >= 0; }
@@ -82,9 +85,13 @@ class SolutionSeparation {
    *  std::invalid_argument on risks outside (0, 1). */
   SolutionSeparation(const RiskBudget& budget, std::vector<double> fault_priors);
 
-  /** sub_filters[j] is the epoch of the sub-filter with fault_priors[j]; sizes must match. */
+  /** sub_filters[j] is the epoch of the sub-filter with fault_priors[j]; sizes must match.
+   *  inflation[q] (>= 1) scales every sigma of axis q (sigma_0, sigma_j, sigma_dj): the
+   *  covariances taken as too small by inflation^2 (consistency_inflation.h). */
   ProtectionLevels compute(const PoseEstimate& primary,
-                           const std::vector<PoseEstimate>& sub_filters) const;
+                           const std::vector<PoseEstimate>& sub_filters,
+                           const std::array<double, kAxisCount>& inflation = {1.0, 1.0, 1.0,
+                                                                              1.0}) const;
 
   double faultFreeK() const { return k_fault_free_; }
   double falseAlertK() const { return k_false_alert_; }

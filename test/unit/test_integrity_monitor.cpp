@@ -1,5 +1,6 @@
 /** @brief The IntegrityMonitor module: loaded by name, fed solutions and FDE decisions, its CSV. */
 #include <gtest/gtest.h>
+#include <ins_ndt_fdie/gnss_lockout_event.h>
 #include <ins_ndt_fdie/plugin_loader.h>
 
 #include <filesystem>
@@ -50,13 +51,15 @@ struct Monitor {
   Feeder feeder;
   Sink sink;
   std::filesystem::path dir;
-  explicit Monitor(const std::string& test) {
+  explicit Monitor(
+      const std::string& test,
+      const std::string& params = "alert_limits: freeway\nconsistency_inflation: false\n") {
     plugin = createPlugin("ins_ndt_fdie::IntegrityMonitor", "libins_ndt_fdie_integrity_monitor.so");
     dir = std::filesystem::path(::testing::TempDir()) / ("integrity_monitor_" + test);
     std::filesystem::remove_all(dir);
     PipelineContext context;
     context.output_dir = dir.string();
-    plugin->initialize(yaml::FromText("alert_limits: freeway\n"), context);
+    plugin->initialize(yaml::FromText(params), context);
     plugin->observeBegin(feeder);
     sink.observeBegin(*plugin);
   }
@@ -112,6 +115,34 @@ TEST(IntegrityMonitorPlugin, ASubFilterThatNeverPublishesGivesUnavailableEpochs)
     EXPECT_EQ(s.reason, "sub_filter_missing:ins_gnss_fi");
   }
   EXPECT_EQ(m.plugin->health().values.at("unavailable.sub_filter_missing:ins_gnss_fi"), "5");
+}
+
+TEST(IntegrityMonitorPlugin, APrimaryGnssLockOutIsAnEventAndAlertsUntilItEnds) {
+  Monitor m("lockout");
+  for (int k = 0; k < 10; ++k) {
+    const double t = 100.0 + 0.1 * k;
+    if (k == 3)
+      m.feeder.send(GnssLockoutEvent("ins_gnss_lidar", t - 0.05, true, "gnss_horizontal"));
+    if (k == 4) m.feeder.send(GnssLockoutEvent("ins_gnss_fi", t - 0.05, true, "gnss_vertical"));
+    if (k == 7)
+      m.feeder.send(GnssLockoutEvent("ins_gnss_lidar", t - 0.05, false, "gnss_horizontal"));
+    m.feeder.send(NavSolutionEvent(solutionAt("ins_gnss_lidar", t, 0.0, 0.02)));
+    m.feeder.send(NavSolutionEvent(solutionAt("ins_gnss_fi", t, 0.1, 0.05)));
+  }
+  m.plugin->deliver(EndOfDataEvent(101.0));
+  ASSERT_EQ(m.sink.integrity.size(), 10u);
+  for (size_t k = 0; k < m.sink.integrity.size(); ++k) {
+    const IntegrityStatus& s = m.sink.integrity[k];
+    const bool locked = k >= 3 && k < 7;  // the sub-filter's lock-out is an event only
+    EXPECT_EQ(s.alert(), locked) << k;
+    EXPECT_EQ(s.reason, locked ? "gnss_locked_out" : "ok") << k;
+    EXPECT_GT(s.lateral_protection_level_m, 0.0) << k;
+  }
+  EXPECT_EQ(m.sink.integrity[3].events, "ins_gnss_lidar:gnss_lockout_start:gnss_horizontal");
+  EXPECT_EQ(m.sink.integrity[4].events, "ins_gnss_fi:gnss_lockout_start:gnss_vertical");
+  EXPECT_EQ(m.sink.integrity[7].events, "ins_gnss_lidar:gnss_lockout_end:gnss_horizontal");
+  EXPECT_EQ(m.plugin->health().values.at("gnss_lockouts"), "2");
+  EXPECT_EQ(m.plugin->health().values.at("gnss_locked_out_epochs"), "4");
 }
 
 TEST(IntegrityMonitorPlugin, UnknownParamsAreRejectedNamingTheKey) {

@@ -171,7 +171,7 @@ class EvaluatorBadInput : public ::testing::TestWithParam<BadCovariance> {};
 
 TEST_P(EvaluatorBadInput, IsCountedAndTheEpochUnavailable) {
   IntegrityMonitorParams params;
-  const IntegrityEvaluator evaluator(params);
+  IntegrityEvaluator evaluator(params);
   NavState primary = navState(1.0, Eigen::Vector3d::Zero(), 0.0, 0.02);
   primary.covariance(GetParam().row, GetParam().col) = GetParam().value;
   if (GetParam().symmetric) primary.covariance(GetParam().col, GetParam().row) = GetParam().value;
@@ -197,7 +197,7 @@ INSTANTIATE_TEST_SUITE_P(
     [](const auto& info) { return info.param.name; });
 
 TEST(Evaluator, AMissingSubFilterEpochIsUnavailable) {
-  const IntegrityEvaluator evaluator(IntegrityMonitorParams{});
+  IntegrityEvaluator evaluator(IntegrityMonitorParams{});
   const IntegrityStatus s =
       evaluator.evaluate(navState(1.0, Eigen::Vector3d::Zero(), 0.0, 0.02), {std::nullopt});
   EXPECT_FALSE(s.available);
@@ -209,7 +209,7 @@ TEST(Evaluator, LevelsAgainstTheAlertLimitSets) {
   params.lidar_excluded_solution = "";  // fault-free level only: K(1e-7) sigma
   for (const std::string set : {"local_street", "freeway"}) {
     params.alert_limits = set;
-    const IntegrityEvaluator evaluator(params);
+    IntegrityEvaluator evaluator(params);
     const AlertLimits al = alertLimitsByName(set);
     const double k = 5.326723886;
     // sigma just below and above lateral AL / k
@@ -234,7 +234,7 @@ TEST(Evaluator, LevelsAgainstTheAlertLimitSets) {
 }
 
 TEST(Evaluator, ADetectedFaultRaisesBothAlerts) {
-  const IntegrityEvaluator evaluator(IntegrityMonitorParams{});
+  IntegrityEvaluator evaluator(IntegrityMonitorParams{});
   const IntegrityStatus s =
       evaluator.evaluate(navState(1.0, Eigen::Vector3d(0, 0, 0), 0.0, 0.01),
                          {navState(1.0, Eigen::Vector3d(5, 0, 0), 0.0, 0.02)});
