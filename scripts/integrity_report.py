@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """@brief Integrity evaluation of `ins_ndt_fdie run` outputs: availability, error/PL, MI, HMI.
 
-usage: integrity_report.py --run DIR [--run DIR ...] [--solution NAME] [--md OUT.md]
+usage: integrity_report.py --run DIR [--run DIR ...] [--solution NAME] [--levels FILE.csv]
+                           [--md OUT.md]
                            [--json OUT.json] [--stanford PREFIX] [--title T]
 
 Each DIR holds integrity_<NAME>.csv (the IntegrityMonitor's levels), errors_<NAME>.csv (the
@@ -53,9 +54,9 @@ def read_csv(path):
     return rows[0], rows[1:]
 
 
-def load_run(run_dir, solution):
+def load_run(run_dir, solution, levels_file=None):
     """Epochs with levels and errors, joined on time (ms)."""
-    header, rows = read_csv(os.path.join(run_dir, "integrity_%s.csv" % solution))
+    header, rows = read_csv(os.path.join(run_dir, levels_file or "integrity_%s.csv" % solution))
     col = {name: i for i, name in enumerate(header)}
     levels = {}
     for r in rows:
@@ -277,6 +278,8 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--run", action="append", required=True)
     parser.add_argument("--solution", default="ins_gnss_lidar")
+    parser.add_argument("--levels", help="the levels CSV in each DIR (default "
+                        "integrity_<solution>.csv)")
     parser.add_argument("--md")
     parser.add_argument("--json")
     parser.add_argument("--stanford")
@@ -284,7 +287,7 @@ def main():
     args = parser.parse_args()
     epoch_sets, runs = [], []
     for run_dir in args.run:
-        ep = load_run(run_dir, args.solution)
+        ep = load_run(run_dir, args.solution, args.levels)
         if len(ep["t"]) == 0:
             sys.exit("%s: no epoch with both levels and errors" % run_dir)
         epoch_sets.append(ep)

@@ -16,3 +16,4 @@ consistency_sample_interval_s: 1       # [s] one separation taken per this
 consistency_min_samples: 20            # fewer: the epoch is unavailable (no level claimed)
 gnss_lockout_source: ins_gnss_lidar    # alert while this filter has its GNSS locked out ('': never)
 write_csv: true                        # integrity_<solution_name>.csv in the run's output folder
+csv_file_name: ''                      # '': integrity_<solution_name>.csv

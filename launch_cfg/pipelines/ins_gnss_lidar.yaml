@@ -112,3 +112,12 @@ plugins:
     params:
       file: ../params/integrity_monitor.yaml  # integrity_ins_gnss_lidar.csv: PLs, alerts, events
       gnss_excluded_solution: ins_lidar
+  # The same levels without the GNSS fault mode (the LiDAR-excluded sub-filter only), for
+  # comparison: they do not cover a GNSS fault the filters' gates miss.
+  - module: libins_ndt_fdie_integrity_monitor.so
+    class_name: ins_ndt_fdie::IntegrityMonitor
+    name: integrity_lidar_mode_only
+    observes: [ins_gnss_lidar, ins_gnss_fi, fdie]
+    params:
+      file: ../params/integrity_monitor.yaml
+      csv_file_name: integrity_ins_gnss_lidar_lidar_mode_only.csv

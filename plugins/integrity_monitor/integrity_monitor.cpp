@@ -24,10 +24,11 @@ void IntegrityMonitor::initialize(const mrpt::containers::yaml& params,
   sub_history_.assign(evaluator_->specs().size(), {});
   if (params_.write_csv && !context.output_dir.empty()) {
     std::filesystem::create_directories(context.output_dir);
-    csv_ =
-        std::make_unique<integrity::IntegrityCsv>((std::filesystem::path(context.output_dir) /
-                                                   ("integrity_" + params_.solution_name + ".csv"))
-                                                      .string());
+    const std::string file = params_.csv_file_name.empty()
+                                 ? "integrity_" + params_.solution_name + ".csv"
+                                 : params_.csv_file_name;
+    csv_ = std::make_unique<integrity::IntegrityCsv>(
+        (std::filesystem::path(context.output_dir) / file).string());
   }
 }
 

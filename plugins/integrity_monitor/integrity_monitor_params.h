@@ -44,6 +44,9 @@ struct IntegrityMonitorParams {
    *  alert (the lock-outs are still events). */
   std::string gnss_lockout_source = "ins_gnss_lidar";
   bool write_csv = true;  ///< DIR/integrity_<solution_name>.csv
+  /** The CSV's file name in the output folder ("": integrity_<solution_name>.csv), for a
+   *  second monitor of the same solution with other sub-filters. */
+  std::string csv_file_name;
 
   template <class V>
   void visit(V& v) {
@@ -62,6 +65,7 @@ struct IntegrityMonitorParams {
     v.integer("consistency_min_samples", consistency_min_samples, 1, 100000);
     v.text("gnss_lockout_source", gnss_lockout_source);
     v.boolean("write_csv", write_csv);
+    v.text("csv_file_name", csv_file_name);
   }
 };
 
