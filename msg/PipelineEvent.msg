@@ -21,6 +21,7 @@ uint8 KIND_NAV_SOLUTION=2      # in nav_state: source = the solution's name
 uint8 KIND_SCAN_MATCH=3
 uint8 KIND_FDIE_DECISION=4
 uint8 KIND_INTEGRITY=5
+uint8 KIND_GNSS_LOCKOUT=6      # a filter's GNSS lock-out started or ended (source: plugin)
 uint8 kind
 bool has_velocity              # NAV_SOLUTION
 bool has_attitude              # NAV_SOLUTION
@@ -32,3 +33,5 @@ float64[] body_in_map
 float64[] prior_body_in_map
 FdieDecision[] fdie_decision   # one for FDIE_DECISION
 IntegrityStatus[] integrity    # one for INTEGRITY
+bool lockout_started           # GNSS_LOCKOUT: true started, false ended
+string lockout_kind            # GNSS_LOCKOUT: gnss_position | gnss_horizontal | gnss_vertical

@@ -11,7 +11,8 @@ namespace ins_ndt_fdie {
  * Published by the INS/GNSS filter when a GNSS lock-out starts or ends (a run of GNSS position
  * fixes of one kind rejected by the chi² gate: gnss_lockout_tracker.h). Not one of the events
  * PluginBase dispatches: an observer that needs it (the integrity monitor) picks it out in its
- * own OnEvent. Not carried between ROS pipeline parts.
+ * own OnEvent. The split deployment carries it between nodelets (PipelineEvent
+ * KIND_GNSS_LOCKOUT).
  */
 struct GnssLockoutEvent : public EventOf<GnssLockoutEvent> {
   GnssLockoutEvent(const std::string& source_name, Time t, bool lockout_started,

@@ -1,6 +1,8 @@
 /** @brief PartMessage <-> PipelineEvent (see part_message_conversions.h). */
 #include "part_message_conversions.h"
 
+#include <ins_ndt_fdie/gnss_lockout_event.h>
+
 #include <cmath>
 #include <stdexcept>
 #include <vector>
@@ -48,6 +50,9 @@ bool writeEvent(const TimedEvent& e, const Frames& frames, Msg& m) {
   } else if (auto* i = e.getAs<IntegrityEvent>()) {
     m.kind = Msg::KIND_INTEGRITY;
     m.integrity.push_back(toRos(i->status, frames));
+  } else if (auto* l = e.getAs<GnssLockoutEvent>()) {
+    m.kind = Msg::KIND_GNSS_LOCKOUT;  // the source is the message's plugin
+    m.lockout_started = l->started, m.lockout_kind = l->kind;
   } else {
     return false;
   }
@@ -95,6 +100,8 @@ std::shared_ptr<const TimedEvent> readEvent(const Msg& m) {
       s.t = t;
       return std::make_shared<IntegrityEvent>(s);
     }
+    case Msg::KIND_GNSS_LOCKOUT:
+      return std::make_shared<GnssLockoutEvent>(m.plugin, t, m.lockout_started, m.lockout_kind);
     default:
       throw std::invalid_argument("PipelineEvent: unknown kind " + std::to_string(m.kind));
   }

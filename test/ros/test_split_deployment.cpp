@@ -8,6 +8,7 @@
 #include "wire_round_trip.h"
 
 #include <ins_ndt_fdie/config.h>
+#include <ins_ndt_fdie/gnss_lockout_event.h>
 
 #include <gtest/gtest.h>
 
@@ -132,6 +133,18 @@ TEST(SplitDeploymentMessages, ScanMatchDecisionAndIntegrityKeepTheExactStamp) {
   ASSERT_NE(integrity.event->getAs<IntegrityEvent>(), nullptr);
   EXPECT_EQ(integrity.event->getAs<IntegrityEvent>()->status.t, t);
   EXPECT_EQ(integrity.event->getAs<IntegrityEvent>()->status.horizontal_protection_level_m, 2.5);
+}
+
+TEST(SplitDeploymentMessages, AGnssLockOutKeepsItsSourceKindAndStamp) {
+  const Time t = 1600000123.123456789;
+  const PartMessage lockout = roundTrip(
+      withEvent(std::make_shared<GnssLockoutEvent>("ins_gnss_fi", t, false, "gnss_vertical")));
+  const auto* e = lockout.event->getAs<GnssLockoutEvent>();
+  ASSERT_NE(e, nullptr);
+  EXPECT_EQ(e->stamp_s, t);
+  EXPECT_EQ(e->source, "ins_gnss_fi");
+  EXPECT_FALSE(e->started);
+  EXPECT_EQ(e->kind, "gnss_vertical");
 }
 
 TEST(SplitDeploymentMessages, AnEventWithoutAKindOrAPayloadIsAnError) {
