@@ -141,6 +141,10 @@ def evaluate_run(ep, faults):
               "fault_detected_epochs": int(ep["detected"].sum()), "by_limits": {}}
     reasons, counts = np.unique(ep["reason"], return_counts=True)
     result["reasons"] = {str(r): int(c) for r, c in zip(reasons, counts)}
+    usable = ep["usable"]
+    result["pl_m"] = {a: {q: float(np.percentile(ep["pl_" + a][usable], p)) if usable.any()
+                          else float("nan") for q, p in (("p5", 5), ("median", 50), ("p95", 95))}
+                      for a in AXES}
     result["inflation"] = {a: {q: float(np.percentile(ep["inflation_" + a], p))
                                for q, p in (("median", 50), ("p95", 95), ("max", 100))}
                            for a in AXES}
@@ -242,6 +246,10 @@ def markdown(report):
               "; ".join("%s %.2f / %.2f / %.2f" % (a, pooled["inflation"][a]["median"],
                                                   pooled["inflation"][a]["p95"],
                                                   pooled["inflation"][a]["max"]) for a in AXES),
+              "", "Protection levels over the usable epochs, p5 / median / p95 [m]: " +
+              "; ".join("%s %.2f / %.2f / %.2f" % (a, pooled["pl_m"][a]["p5"],
+                                                  pooled["pl_m"][a]["median"],
+                                                  pooled["pl_m"][a]["p95"]) for a in AXES),
               ""]
     lines += ["## Per run", "", "| run | epochs | availability local / freeway | "
               "max err/PL lat / lon / vert | MI (lat+lon+vert) | HMI local / freeway |",
