@@ -22,6 +22,7 @@ uint8 KIND_SCAN_MATCH=3
 uint8 KIND_FDIE_DECISION=4
 uint8 KIND_INTEGRITY=5
 uint8 KIND_REGISTERED_SCAN=6   # a map plugin's inserted scan
+uint8 KIND_GNSS_LOCKOUT=7      # a filter's GNSS lock-out started or ended (source: plugin)
 uint8 kind
 bool has_velocity              # NAV_SOLUTION
 bool has_attitude              # NAV_SOLUTION
@@ -38,3 +39,5 @@ IntegrityStatus[] integrity    # one for INTEGRITY
 string map_solution
 string map_frame
 float32[] map_points
+bool lockout_started           # GNSS_LOCKOUT: true started, false ended
+string lockout_kind            # GNSS_LOCKOUT: gnss_position | gnss_horizontal | gnss_vertical

@@ -2,6 +2,7 @@
 #include "part_message_conversions.h"
 
 #include <ins_ndt_fdie/map_events.h>
+#include <ins_ndt_fdie/gnss_lockout_event.h>
 
 #include <cmath>
 #include <stdexcept>
@@ -56,6 +57,9 @@ bool writeEvent(const TimedEvent& e, const Frames& frames, Msg& m) {
     m.body_in_map = exactly(r->body_in_map);
     for (const Eigen::Vector3f& p : *r->points_in_map)
       m.map_points.insert(m.map_points.end(), p.data(), p.data() + 3);
+  } else if (auto* l = e.getAs<GnssLockoutEvent>()) {
+    m.kind = Msg::KIND_GNSS_LOCKOUT;  // the source is the message's plugin
+    m.lockout_started = l->started, m.lockout_kind = l->kind;
   } else {
     return false;
   }
@@ -113,6 +117,8 @@ std::shared_ptr<const TimedEvent> readEvent(const Msg& m) {
       return std::make_shared<RegisteredScanEvent>(t, m.map_solution, m.map_frame,
                                                    exactly(m.body_in_map, "body_in_map"), points);
     }
+    case Msg::KIND_GNSS_LOCKOUT:
+      return std::make_shared<GnssLockoutEvent>(m.plugin, t, m.lockout_started, m.lockout_kind);
     default:
       throw std::invalid_argument("PipelineEvent: unknown kind " + std::to_string(m.kind));
   }

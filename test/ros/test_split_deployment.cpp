@@ -10,6 +10,7 @@
 #include <ins_ndt_fdie/map_events.h>
 
 #include <ins_ndt_fdie/config.h>
+#include <ins_ndt_fdie/gnss_lockout_event.h>
 
 #include <gtest/gtest.h>
 
@@ -154,6 +155,18 @@ TEST(SplitDeploymentMessages, ARegisteredScanRoundTripsExactly) {
   ins_ndt_fdie_msgs::PipelineEvent torn = rc::toRos(withEvent(m.event), rc::Frames{});
   torn.map_points.pop_back();  // not 3 values a point
   EXPECT_THROW(rc::fromRos(torn), std::invalid_argument);
+}
+
+TEST(SplitDeploymentMessages, AGnssLockOutKeepsItsSourceKindAndStamp) {
+  const Time t = 1600000123.123456789;
+  const PartMessage lockout = roundTrip(
+      withEvent(std::make_shared<GnssLockoutEvent>("ins_gnss_fi", t, false, "gnss_vertical")));
+  const auto* e = lockout.event->getAs<GnssLockoutEvent>();
+  ASSERT_NE(e, nullptr);
+  EXPECT_EQ(e->stamp_s, t);
+  EXPECT_EQ(e->source, "ins_gnss_fi");
+  EXPECT_FALSE(e->started);
+  EXPECT_EQ(e->kind, "gnss_vertical");
 }
 
 TEST(SplitDeploymentMessages, AnEventWithoutAKindOrAPayloadIsAnError) {
