@@ -174,8 +174,11 @@ add_library(ins_ndt_fdie_ins SHARED
   plugins/ins_gnss_filter/initial_alignment.cpp
   plugins/ins_gnss_filter/ins_gnss_core.cpp
   plugins/ins_gnss_filter/ins_gnss_core_alignment.cpp
+  plugins/ins_gnss_filter/ins_gnss_core_latency.cpp
+  plugins/ins_gnss_filter/ins_gnss_core_noise_bootstrap.cpp
   plugins/ins_gnss_filter/ins_gnss_core_updates.cpp
   plugins/ins_gnss_filter/ins_state.cpp
+  plugins/ins_gnss_filter/measurement_latency.cpp
   plugins/ins_gnss_filter/measurement_models.cpp
   plugins/ins_gnss_filter/noise_scale_estimator.cpp
   plugins/ins_gnss_filter/pose_clones.cpp
@@ -458,7 +461,8 @@ if(CATKIN_ENABLE_TESTING)
     test/unit/test_ins_constraints.cpp test/unit/test_ins_pose_rts.cpp
     test/unit/test_imu_generator.cpp
     test/unit/test_ins_gnss_vertical.cpp test/unit/test_pose_clones.cpp test/unit/test_noise_scale.cpp
-    test/unit/test_lidar_motion_noise_scale.cpp test/unit/test_lockout_consensus.cpp)
+    test/unit/test_lidar_motion_noise_scale.cpp test/unit/test_lockout_consensus.cpp
+    test/unit/test_measurement_latency.cpp)
   target_link_libraries(test_ins_gnss_filter ins_ndt_fdie_ins ins_ndt_fdie_sim gtest_main)
   target_compile_definitions(test_ins_gnss_filter PRIVATE ${test_definitions})
 

@@ -29,6 +29,7 @@ filter:
   gnss_default_vertical_sigma_m: 4
   gnss_min_sigma_m: 0.02
   gnss_noise_scale_adaptive: false
+  gnss_noise_scale_bootstrap: receiver
   gnss_noise_scale_learn_from: all
   gnss_noise_scale_max: 10000
   gnss_noise_scale_min_epochs: 5
@@ -37,6 +38,8 @@ filter:
   gnss_velocity_default_sigma_mps: 0.2
   gnss_velocity_default_vertical_sigma_mps: 1
   gnss_velocity_min_sigma_mps: 0.02
+  gnss_velocity_latency: fixed
+  gnss_velocity_latency_s: 0
   gnss_velocity_vertical: auto
   imu_gap_heading_noise_deg_per_sqrt_s: 10
   imu_gap_roll_pitch_noise_deg_per_sqrt_s: 1
@@ -64,6 +67,10 @@ filter:
     - 0
     - 0
     - 0
+  latency_estimate_max_s: 0.5
+  latency_estimate_max_sigma_s: 0.02
+  latency_estimate_min_pairs: 20
+  latency_estimate_window_s: 60
   lidar_motion_noise_scale_adaptive: false
   lidar_motion_noise_scale_learn_from: all
   lidar_motion_noise_scale_max: 10000
@@ -100,6 +107,7 @@ filter:
   use_vehicle_speed: true
   use_zihr: true
   use_zupt: true
+  vehicle_speed_latency: fixed
   vehicle_speed_latency_s: 0
   vehicle_speed_scale_initial: 0
   vehicle_speed_scale_mode: estimate

@@ -13,6 +13,9 @@
 #   at its gate-pass level (a stop on frozen multipath, an NLOS street) the guard re-admits with
 #   an inflated R, not an inflated covariance (that is kept for re-admissions after outages); it
 #   assumes an INS that cannot drift past the gate within the run: a tactical one.
+# - gnss_noise_scale_bootstrap: own_epoch: until the scale has its first epochs, each fix is
+#   judged by its own innovation too (UrbanNav's first DGPS fix is 4.4 m off with a 7 cm sigma;
+#   with the receiver's R the filter jumped onto it and kept the error for a minute).
 # - ZIHR (the params default) observes the gyro bias from the mean vertical rate of each second
 #   at rest; it does not measure the heading, so it cannot make it overconfident.
 # NHC always; vehicle speed whenever the bag has /vehicle/speed.
@@ -43,6 +46,7 @@ plugins:
         gnss_position_test: horizontal_vertical
         imu_mounting_sigma_deg: 3
         lockout_readmission: by_cause
+        gnss_noise_scale_bootstrap: own_epoch
   - module: libins_ndt_fdie_ins_gnss_filter.so
     class_name: ins_ndt_fdie::InsGnssFilter
     name: ins_gnss_fi
@@ -57,3 +61,4 @@ plugins:
         gnss_position_test: horizontal_vertical
         imu_mounting_sigma_deg: 3
         lockout_readmission: by_cause
+        gnss_noise_scale_bootstrap: own_epoch

@@ -44,7 +44,14 @@ InsGnssCore::InsGnssCore(const InsGnssParams& params)
       imu_flat_tops_(params.imu_saturation_min_duration_s),
       gnss_position_noise_scales_(kFixStatusClasses, PositionNoiseScales(params.gnss_noise_scale)),
       gnss_velocity_noise_scale_(params.gnss_noise_scale),
-      lidar_motion_noise_scale_(params.lidar_motion_noise_scale) {
+      lidar_motion_noise_scale_(params.lidar_motion_noise_scale),
+      propagated_velocity_(
+          params.latency_estimate.window_s + params.latency_estimate.max_pair_interval_s +
+          std::max({params.latency_estimate.max_latency_s, params.gnss_velocity_latency_s,
+                    params.vehicle_speed_latency_s}) +
+          1.0),
+      gnss_velocity_latency_(params.latency_estimate, params.gnss_velocity_latency_s),
+      vehicle_speed_latency_(params.latency_estimate, params.vehicle_speed_latency_s) {
   imu_samples_.quadratic = params.imu_rate_interpolation == "quadratic";
   imu_samples_.max_quadratic_interval_s = params.imu_max_gap_s;
   mounting_.c_vehicle_from_imu = vehicleFromImuFrd(params.imu_mounting_rpy_deg);
@@ -153,7 +160,9 @@ void InsGnssCore::integrateTo(Time t_target) {
     const ImuStep step =
         compensateImuStep(imu_samples_.step(state_.t, step_end), state_.imu_errors);
     const Time step_start = state_.t;
+    const Eigen::Vector3d velocity_before = state_.velocity_ned_mps;
     const StrapdownStepInfo info = strapdownStep(step, state_);
+    propagated_velocity_.add(state_.t, state_.velocity_ned_mps - velocity_before);
     ekf_.accumulateStep(state_, info);
     if (step_start < imu_gaps_.to_t && state_.t > imu_gaps_.from_t) {
       addImuGapNoise(step_start, state_.t);

@@ -5,6 +5,7 @@
 #include "frame_boundary.h"
 #include "imu_flat_top_detector.h"
 #include "initial_alignment.h"
+#include "measurement_latency.h"
 #include "relative_pose_model.h"
 #include "ins_gnss_params.h"
 #include "rts_smoother.h"
@@ -149,6 +150,9 @@ class InsGnssCore {
   const ImuGapSummary& imuGaps() const { return imu_gaps_; }
   const std::vector<UpdateDecision>& decisions() const { return decisions_; }
   std::vector<UpdateDecision> takeDecisions();
+  /** The latencies in use (configured, or estimated online: *_latency "estimate"). */
+  double gnssVelocityLatency_s() const;
+  double vehicleSpeedLatency_s() const;
   const ForwardPassStore& forwardPass() const { return forward_pass_; }
   /** RTS over the stored forward pass (store_forward_pass must be on). */
   std::vector<SmoothedEpoch> smooth() const { return smoothRts(forward_pass_.epochs()); }
@@ -188,6 +192,10 @@ class InsGnssCore {
    *  from this epoch unless the gate re-admitted it after a lock-out or the vehicle stands. */
   void fuseWithNoiseScale(Measurement m, Time t, bool gate_this_kind,
                           NoiseScaleEstimator& estimator);
+  /** The scale for m's R: the estimator's, from the epochs before this one, or while it has
+   *  fewer than min_epochs and gnss_noise_scale_bootstrap is own_epoch, with m's own. */
+  double noiseScaleFor(const NoiseScaleEstimator& estimator, const Measurement& m,
+                       const Measurement::Noise& predicted_hpht) const;
   /** The LiDAR motion noise scale learns from one relative motion (`predicted`: its prior
    *  covariance H P_cc H^T), under the rule of lidar_motion_noise_scale.learn_from. */
   void learnLidarMotionNoiseScale(const CloneMeasurement& m, const Eigen::MatrixXd& predicted,
@@ -203,6 +211,11 @@ class InsGnssCore {
   /** [m/s²] along the vehicle's forward axis: the IMU's mean specific force over the
    *  stationarity window plus gravity, in the attitude of `s`. */
   double forwardAcceleration_mps2(const InsState& s) const;
+  /** The GNSS velocity carried to its stamp (gnss_velocity_latency*), NED; the online latency
+   *  estimate learns from the measured value first. */
+  Eigen::Vector3d gnssVelocityAtStamp(Time t, const Eigen::Vector3d& measured_ned);
+  /** The vehicle speed carried to its stamp (vehicle_speed_latency*) in the state `at`. */
+  double vehicleSpeedAtStamp(Time t, double measured_mps, const InsState& at);
   bool gnssPositionCovariance(const GnssFix& fix, Eigen::Matrix3d& covariance_ned) const;
   Eigen::Matrix3d gnssVelocityCovariance(const GnssVelocity& velocity) const;
   void tryAlignment();
@@ -243,6 +256,9 @@ class InsGnssCore {
   NoiseScaleEstimator gnss_velocity_noise_scale_;
   NoiseScaleEstimator lidar_motion_noise_scale_;
   std::deque<Pending> pending_;
+  PropagatedVelocityTrack propagated_velocity_;  ///< for the measurement latencies
+  LatencyEstimator gnss_velocity_latency_;
+  LatencyEstimator vehicle_speed_latency_;
   std::optional<GnssFix> alignment_fix_;
   std::optional<GnssFix> alignment_previous_fix_;
   std::optional<GnssVelocity> alignment_velocity_;

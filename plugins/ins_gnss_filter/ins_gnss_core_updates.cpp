@@ -262,9 +262,11 @@ void InsGnssCore::applyMeasurement(const Pending& p) {
       break;
     }
     case Pending::Type::kGnssVelocity: {
-      const Measurement m = gnssVelocityMeasurement(at, nedFromEnu(p.velocity.velocity_enu_mps),
-                                                    gnssVelocityCovariance(p.velocity),
-                                                    lever_arm_imu_to_gnss_frd_m_, current_raw_);
+      const Eigen::Vector3d velocity_ned =
+          gnssVelocityAtStamp(p.t, nedFromEnu(p.velocity.velocity_enu_mps));
+      const Measurement m =
+          gnssVelocityMeasurement(at, velocity_ned, gnssVelocityCovariance(p.velocity),
+                                  lever_arm_imu_to_gnss_frd_m_, current_raw_);
       const bool vertical_measured =
           params_.gnss_velocity_vertical == "fuse" ||
           (params_.gnss_velocity_vertical == "auto" && p.velocity.velocity_enu_mps.z() != 0.0);
@@ -277,11 +279,8 @@ void InsGnssCore::applyMeasurement(const Pending& p) {
       const double variance = p.speed.variance_m2ps2 > 0.0
                                   ? p.speed.variance_m2ps2
                                   : std::pow(params_.vehicle_speed_sigma_mps, 2);
-      // A speed stamped t that is `latency` late describes t - latency: carried to t with the
-      // IMU's forward acceleration (not with the filter's past state, which predates the
-      // corrections made since and would count them twice).
-      const double speed_at_stamp =
-          p.speed.speed_mps + params_.vehicle_speed_latency_s * forwardAcceleration_mps2(at);
+      // A speed stamped t that is `latency` late describes t - latency (vehicleSpeedAtStamp).
+      const double speed_at_stamp = vehicleSpeedAtStamp(p.t, p.speed.speed_mps, at);
       fuse(vehicleSpeedMeasurement(at, mounting_, current_raw_, speed_at_stamp, variance), p.t,
            params_.gate_vehicle_speed);
       break;
@@ -327,7 +326,7 @@ void InsGnssCore::fuseWithNoiseScale(Measurement m, Time t, bool gate_this_kind,
       m.jacobian.lazyProduct(ekf_.covariance());
   const Measurement::Noise predicted_hpht = hp.lazyProduct(m.jacobian.transpose());
   const Measurement::Noise reported_r = m.noise_covariance;
-  const double scale = estimator.scale();  // from the epochs before this one
+  const double scale = noiseScaleFor(estimator, m, predicted_hpht);
   m.noise_covariance *= scale;
   const UpdateDecision decision = fuse(m, t, gate_this_kind, scale);
   // A re-admission after a lock-out means the guard found the prediction drifted: that

@@ -210,6 +210,8 @@ HealthReport InsGnssFilter::health() const {
   h.values["imu_saturated_skipped"] = std::to_string(c.imu_saturated_skipped);
   h.values["fixes_received"] = std::to_string(c.fixes_received);
   h.values["gnss_velocities_horizontal_only"] = std::to_string(c.gnss_velocities_horizontal_only);
+  h.values["gnss_velocity_latency_s"] = mrpt::format("%.3f", core_->gnssVelocityLatency_s());
+  h.values["vehicle_speed_latency_s"] = mrpt::format("%.3f", core_->vehicleSpeedLatency_s());
   h.values["updates_accepted"] = std::to_string(c.updates_accepted);
   h.values["updates_rejected"] = std::to_string(c.updates_rejected);
   h.values["lockout_readmissions"] = std::to_string(c.lockout_readmissions);

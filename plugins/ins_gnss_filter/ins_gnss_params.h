@@ -4,6 +4,7 @@
 #include "error_dynamics.h"
 #include "error_state_ekf.h"
 #include <ins_ndt_fdie/imu_grades.h>
+#include "measurement_latency.h"
 #include "noise_scale_estimator.h"
 #include "stationarity_detector.h"
 
@@ -68,6 +69,12 @@ struct InsGnssParams {
    *  10 Hz, it pulls the vertical velocity to level on every grade), "fuse" always, "ignore"
    *  never. The horizontal part is fused either way. */
   std::string gnss_velocity_vertical = "auto";
+  /** Latency of the GNSS velocity behind the IMU clock, as vehicle_speed_latency: "fixed" uses
+   *  gnss_velocity_latency_s, "estimate" fits it online (LatencyEstimator, starting from
+   *  gnss_velocity_latency_s). A receiver's velocity is often filtered (u-blox F9P in
+   *  UrbanNav HK: 0.3 s behind its own positions); at 1 m/s² each 0.1 s is 0.1 m/s. */
+  std::string gnss_velocity_latency = "fixed";
+  double gnss_velocity_latency_s = 0.0;
   /** Scale overconfident reported GNSS covariances from the recent innovations (robust
    *  covariance matching, noise_scale_estimator.h), one scale per fix status; off: the
    *  reported covariance as it is. */
@@ -106,6 +113,11 @@ struct InsGnssParams {
    *  tens of ms late; at 1 m/s² each 0.1 s is 0.1 m/s of error). Measure it offline, e.g. by
    *  cross-correlating the speed's derivative with the forward accelerometer. */
   double vehicle_speed_latency_s = 0.0;
+  /** "fixed": vehicle_speed_latency_s; "estimate": fitted online from the speed's changes
+   *  against the propagated velocity (LatencyEstimator), starting from vehicle_speed_latency_s,
+   *  and the speed is carried to its stamp with that propagated velocity change. */
+  std::string vehicle_speed_latency = "fixed";
+  LatencyEstimatorParams latency_estimate;  ///< for both "estimate" modes
   /** "estimate": scale-factor state 21 (random walk); "fixed": vehicle_speed_scale stays put. */
   std::string vehicle_speed_scale_mode = "estimate";
   double vehicle_speed_scale_initial = 0.0;  ///< measured = (1 + k) * true
@@ -187,12 +199,15 @@ struct InsGnssParams {
              1e-4, 100.0);
     v.number("gnss_velocity_min_sigma_mps", gnss_velocity_min_sigma_mps, 0.0, 100.0);
     v.choice("gnss_velocity_vertical", gnss_velocity_vertical, {"auto", "fuse", "ignore"});
+    v.choice("gnss_velocity_latency", gnss_velocity_latency, {"fixed", "estimate"});
+    v.number("gnss_velocity_latency_s", gnss_velocity_latency_s, 0.0, 1.0);
     v.choice("gnss_position_test", gnss_position_test, {"joint", "horizontal_vertical"});
     v.boolean("gnss_noise_scale_adaptive", gnss_noise_scale_adaptive);
     v.integer("gnss_noise_scale_window_epochs", gnss_noise_scale.window_epochs, 1, 100000);
     v.integer("gnss_noise_scale_min_epochs", gnss_noise_scale.min_epochs, 1, 100000);
     v.number("gnss_noise_scale_max", gnss_noise_scale.max_scale, 1.0, 1e8);
     v.choice("gnss_noise_scale_learn_from", gnss_noise_scale.learn_from, {"all", "gate_passed"});
+    v.choice("gnss_noise_scale_bootstrap", gnss_noise_scale.bootstrap, {"receiver", "own_epoch"});
     v.vector("imu_mounting_rpy_deg", imu_mounting_rpy_deg, 3);
     v.number("imu_mounting_sigma_deg", imu_mounting_sigma_deg, 0.0, 20.0);
     v.vector("lever_arm_imu_to_rear_axle_m", lever_arm_imu_to_rear_axle_m, 3);
@@ -211,6 +226,11 @@ struct InsGnssParams {
     v.number("vehicle_speed_sigma_mps", vehicle_speed_sigma_mps, 1e-4, 100.0);
     v.number("vehicle_speed_update_interval_s", vehicle_speed_update_interval_s, 0.0, 10.0);
     v.number("vehicle_speed_latency_s", vehicle_speed_latency_s, 0.0, 1.0);
+    v.choice("vehicle_speed_latency", vehicle_speed_latency, {"fixed", "estimate"});
+    v.number("latency_estimate_max_s", latency_estimate.max_latency_s, 0.02, 2.0);
+    v.number("latency_estimate_window_s", latency_estimate.window_s, 1.0, 3600.0);
+    v.integer("latency_estimate_min_pairs", latency_estimate.min_pairs, 3, 100000);
+    v.number("latency_estimate_max_sigma_s", latency_estimate.max_sigma_s, 0.0, 1.0);
     v.choice("vehicle_speed_scale_mode", vehicle_speed_scale_mode, {"estimate", "fixed"});
     v.number("vehicle_speed_scale_initial", vehicle_speed_scale_initial, -0.5, 0.5);
     v.number("vehicle_speed_scale_sigma", vehicle_speed_scale_sigma, 0.0, 0.5);

@@ -29,6 +29,15 @@ void NoiseScaleEstimator::add(const Measurement::Vector& innovation,
   scale_ = static_cast<int>(window_.size()) < params_.min_epochs ? 1.0 : solve();
 }
 
+double NoiseScaleEstimator::scaleIncluding(const Measurement::Vector& innovation,
+                                           const Measurement::Noise& predicted_hpht,
+                                           const Measurement::Noise& reported_r) const {
+  NoiseScaleEstimator with_epoch = *this;
+  with_epoch.params_.min_epochs = 1;
+  with_epoch.add(innovation, predicted_hpht, reported_r);
+  return with_epoch.scale();
+}
+
 double NoiseScaleEstimator::medianNis(double s) const {
   std::vector<double> nis;
   nis.reserve(window_.size());

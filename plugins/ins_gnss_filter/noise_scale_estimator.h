@@ -16,6 +16,10 @@ struct NoiseScaleParams {
    *  (a run of NLOS fixes then cannot inflate R into admitting itself); the target median is
    *  then that of chi² truncated at the gate. */
   std::string learn_from = "all";
+  /** Until min_epochs epochs are learnt: "receiver": R as reported (scale 1); "own_epoch":
+   *  each epoch's scale includes its own innovation (an overconfident receiver's first fix
+   *  is then fused with the weight its innovation justifies, not as a centimetre truth). */
+  std::string bootstrap = "receiver";
 };
 
 /**
@@ -40,6 +44,12 @@ class NoiseScaleEstimator {
            const Measurement::Noise& reported_r, double gate_probability = 1.0);
   /** The current variance scale (1 with fewer than min_epochs epochs). */
   double scale() const { return scale_; }
+  /** The scale the window would give with this epoch added, whatever min_epochs (the window
+   *  itself is not changed): for the first epochs, whose R nothing but their own innovation
+   *  can judge yet. */
+  double scaleIncluding(const Measurement::Vector& innovation,
+                        const Measurement::Noise& predicted_hpht,
+                        const Measurement::Noise& reported_r) const;
   size_t epochs() const { return window_.size(); }
   void reset();
 

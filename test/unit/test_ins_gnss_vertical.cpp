@@ -50,12 +50,18 @@ struct HeightErrors {
   double filter_rmse_m = 0.0;
   double fixes_rmse_m = 0.0;
   double filter_2d_rmse_m = 0.0;
+  double speed_latency_s = 0.0;          ///< the filter's at the end (configured or estimated)
+  double gnss_velocity_latency_s = 0.0;  ///< likewise
 };
 
 struct DriveOptions {
   std::string gnss_velocity_vertical = "auto";
-  double speed_delay_s = 0.0;               ///< the CAN speed is stamped this late
-  double configured_latency_s = 0.0;        ///< vehicle_speed_latency_s
+  double speed_delay_s = 0.0;                ///< the CAN speed is stamped this late
+  double configured_latency_s = 0.0;         ///< vehicle_speed_latency_s
+  std::string speed_latency_mode = "fixed";  ///< vehicle_speed_latency
+  double gnss_velocity_delay_s = 0.0;        ///< the GNSS velocity describes this much earlier
+  std::string gnss_velocity_latency_mode = "fixed";  ///< gnss_velocity_latency
+  bool use_vehicle_speed = true;
   double speed_accel_amplitude_mps2 = 0.0;  ///< speed 20 + A/w sin(w t): accelerates and brakes
 };
 
@@ -94,6 +100,10 @@ HeightErrors heightErrors(const DriveOptions& o) {
   std::vector<sim::GnssEpoch> gnss =
       sim::GnssGenerator(kOrigin, gnss_params).generate(road, 0.0, 60.0);
   for (sim::GnssEpoch& e : gnss) {  // speed and course only (NMEA RMC): up reported as 0
+    if (o.gnss_velocity_delay_s > 0.0 && e.velocity.t >= o.gnss_velocity_delay_s)
+      e.velocity.velocity_enu_mps +=
+          road.at(e.velocity.t - o.gnss_velocity_delay_s).velocity_enu_mps -
+          road.at(e.velocity.t).velocity_enu_mps;
     e.velocity.velocity_enu_mps.z() = 0.0;
     e.velocity.covariance_enu_m2ps2(2, 2) = 1.0;
   }
@@ -102,6 +112,9 @@ HeightErrors heightErrors(const DriveOptions& o) {
   params.imu_mounting_sigma_deg = 3.0;
   params.gnss_velocity_vertical = o.gnss_velocity_vertical;
   params.vehicle_speed_latency_s = o.configured_latency_s;
+  params.vehicle_speed_latency = o.speed_latency_mode;
+  params.gnss_velocity_latency = o.gnss_velocity_latency_mode;
+  params.use_vehicle_speed = o.use_vehicle_speed;
   ins::InsGnssCore core(params);
   core.setDatum(kOrigin);
   core.initializeFromReference(road.at(0.0).navState());
@@ -144,7 +157,8 @@ HeightErrors heightErrors(const DriveOptions& o) {
   EXPECT_GT(fixes_count, 400);
   return {std::sqrt(filter_sum / std::max(filter_count, 1)),
           std::sqrt(fixes_sum / std::max(fixes_count, 1)),
-          std::sqrt(horizontal_sum / std::max(filter_count, 1))};
+          std::sqrt(horizontal_sum / std::max(filter_count, 1)), core.vehicleSpeedLatency_s(),
+          core.gnssVelocityLatency_s()};
 }
 
 TEST(InsGnssVerticalTest, SpeedAndCourseVelocitiesDoNotPullTheHeightToLevel) {
@@ -182,6 +196,54 @@ TEST(InsGnssVerticalTest, ALateSpeedIsFusedAtTheTimeItDescribes) {
       on_time, at_stamp, shifted);
   EXPECT_GT(at_stamp, 2.0 * on_time);
   EXPECT_LT(shifted, 1.25 * on_time);
+}
+
+TEST(InsGnssVerticalTest, TheSpeedLatencyIsEstimatedOnline) {
+  // The same late speed with vehicle_speed_latency: estimate and no latency configured: the
+  // fit of the speed's changes against the propagated velocity finds the 0.1 s within 0.025 s.
+  // It is adopted only once its sigma is below 0.02 s, so the first part of the drive runs
+  // uncompensated: measured 0.227 m against 0.314 m at the stamp and 0.064 m configured.
+  DriveOptions punctual;
+  punctual.speed_accel_amplitude_mps2 = 1.5;
+  DriveOptions late = punctual;
+  late.speed_delay_s = 0.1;
+  DriveOptions estimated = late;
+  estimated.speed_latency_mode = "estimate";
+  const HeightErrors on_time = heightErrors(punctual);
+  const HeightErrors at_stamp = heightErrors(late);
+  const HeightErrors online = heightErrors(estimated);
+  std::printf(
+      "[ measured ] 2D RMSE with the speed punctual %.3f m, 0.1 s late at its stamp %.3f m, "
+      "with the latency estimated online %.3f m (estimate %.3f s)\n",
+      on_time.filter_2d_rmse_m, at_stamp.filter_2d_rmse_m, online.filter_2d_rmse_m,
+      online.speed_latency_s);
+  EXPECT_NEAR(online.speed_latency_s, 0.1, 0.025);
+  EXPECT_LT(online.filter_2d_rmse_m, 0.85 * at_stamp.filter_2d_rmse_m);
+}
+
+TEST(InsGnssVerticalTest, ALateGnssVelocityIsFusedAtTheTimeItDescribes) {
+  // Without a CAN speed, GNSS velocities 0.3 s late (a receiver that filters its velocity):
+  // fused at their stamp they drag the along-track position while the car accelerates and
+  // brakes; with gnss_velocity_latency: estimate the filter finds the delay itself.
+  DriveOptions punctual;
+  punctual.speed_accel_amplitude_mps2 = 1.5;
+  punctual.use_vehicle_speed = false;
+  DriveOptions late = punctual;
+  late.gnss_velocity_delay_s = 0.3;
+  DriveOptions estimated = late;
+  estimated.gnss_velocity_latency_mode = "estimate";
+  const HeightErrors on_time = heightErrors(punctual);
+  const HeightErrors at_stamp = heightErrors(late);
+  const HeightErrors online = heightErrors(estimated);
+  std::printf(
+      "[ measured ] 2D RMSE, GNSS velocity punctual %.3f m, 0.3 s late at its stamp %.3f m, "
+      "latency estimated online %.3f m (estimate %.3f s)\n",
+      on_time.filter_2d_rmse_m, at_stamp.filter_2d_rmse_m, online.filter_2d_rmse_m,
+      online.gnss_velocity_latency_s);
+  EXPECT_GT(at_stamp.filter_2d_rmse_m, 1.5 * on_time.filter_2d_rmse_m);
+  EXPECT_NEAR(online.gnss_velocity_latency_s, 0.3, 0.03);
+  // Adopted late in the drive (sigma limit), so the gain is partial: 0.582 vs 0.677 m measured.
+  EXPECT_LT(online.filter_2d_rmse_m, 0.95 * at_stamp.filter_2d_rmse_m);
 }
 
 }  // namespace

@@ -67,6 +67,16 @@ TEST(NoiseScaleEstimatorTest, LearningFromGatedEpochsConvergesToTheTrueScale) {
   EXPECT_LT(estimator.scale(), 1.4 * true_scale);
 }
 
+TEST(NoiseScaleEstimatorTest, TheFirstEpochIsJudgedByItsOwnInnovation) {
+  // Known answer: one 1-D epoch, H P H^T = 0, R = 1, nu = 3: the scale that makes its NIS the
+  // chi²(1) median is 9 / median; the window itself stays empty (scale 1 until min_epochs).
+  const ins::NoiseScaleEstimator estimator;
+  const double s = estimator.scaleIncluding(scalar(3.0), scalarNoise(0.0), scalarNoise(1.0));
+  EXPECT_NEAR(s, 9.0 / ins::chi2Quantile(0.5, 1), 1e-6 * s);
+  EXPECT_EQ(estimator.epochs(), 0u);
+  EXPECT_EQ(estimator.scale(), 1.0);
+}
+
 TEST(NoiseScaleEstimatorTest, NonFiniteEpochsAreSkipped) {
   ins::NoiseScaleParams params;
   params.min_epochs = 1;
