@@ -73,4 +73,20 @@ std::unique_ptr<InputSubscribers> subscribeCheckedInputs(
       });
 }
 
+void writeOutputCounts(std::ostream& out, const EventPublisher& events, const MapPublisher* maps) {
+  for (const auto& [topic, count] : events.counts())
+    out << "output " << topic << " " << count << "\n";
+  if (maps)
+    for (const auto& [topic, count] : maps->counts())
+      out << "output " << topic << " " << count << "\n";
+}
+
+void writeLatency(std::ostream& out, const EventPublisher& events) {
+  std::vector<double> latency = events.primaryLatencies();
+  if (latency.empty()) return;
+  std::sort(latency.begin(), latency.end());
+  out << "latency_s median " << latency[latency.size() / 2] << " p95 "
+      << latency[latency.size() * 95 / 100] << " max " << latency.back() << "\n";
+}
+
 }  // namespace ins_ndt_fdie::ros_host

@@ -14,6 +14,7 @@
 #include <ros/ros.h>
 
 #include <memory>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -41,5 +42,11 @@ std::unique_ptr<InputSubscribers> subscribeCheckedInputs(
     ros::NodeHandle& nh, ros::NodeHandle& pnh, const PipelineConfig& config,
     const std::string& base_frame, InputHealth& health, InputSubscribers::MessageSink sink,
     InputSubscribers::TransformSink static_transforms);
+
+/** Lines "output TOPIC N" for every topic `events` and `maps` (may be null) published. */
+void writeOutputCounts(std::ostream& out, const EventPublisher& events, const MapPublisher* maps);
+
+/** The line "latency_s median M p95 P max X" of the primary solution's latencies, if any. */
+void writeLatency(std::ostream& out, const EventPublisher& events);
 
 }  // namespace ins_ndt_fdie::ros_host

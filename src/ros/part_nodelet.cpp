@@ -6,7 +6,6 @@
 
 #include <diagnostic_msgs/DiagnosticArray.h>
 
-#include <algorithm>
 #include <sstream>
 
 namespace ins_ndt_fdie::ros_host {
@@ -156,21 +155,12 @@ bool PartNodelet::onFinish(std_srvs::Trigger::Request&, std_srvs::Trigger::Respo
 std::string PartNodelet::finishReport() const {
   std::ostringstream s;
   if (!part_) return s.str();
-  for (const auto& [topic, count] : events_->counts())
-    s << "output " << topic << " " << count << "\n";
-  if (maps_)
-    for (const auto& [topic, count] : maps_->counts())
-      s << "output " << topic << " " << count << "\n";
+  writeOutputCounts(s, *events_, maps_.get());
   if (part_->observesSensors())
     for (const auto& [key, value] : input_health_.report(part_->stats()).values)
       s << key << " " << value << "\n";
   s << "late_events " << part_->lateEvents() << "\n";
-  std::vector<double> latency = events_->primaryLatencies();
-  if (!latency.empty()) {
-    std::sort(latency.begin(), latency.end());
-    s << "latency_s median " << latency[latency.size() / 2] << " p95 "
-      << latency[latency.size() * 95 / 100] << " max " << latency.back() << "\n";
-  }
+  writeLatency(s, *events_);
   return s.str();
 }
 

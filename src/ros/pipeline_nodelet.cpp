@@ -23,7 +23,6 @@
 #include <pluginlib/class_list_macros.hpp>
 #include <std_srvs/Trigger.h>
 
-#include <algorithm>
 #include <memory>
 #include <sstream>
 
@@ -114,16 +113,10 @@ bool PipelineNodelet::onFinish(std_srvs::Trigger::Request&, std_srvs::Trigger::R
 
 std::string PipelineNodelet::finishReport() const {
   std::ostringstream s;
-  for (const auto* counts : {&events_->counts(), &maps_->counts()})
-    for (const auto& [topic, count] : *counts) s << "output " << topic << " " << count << "\n";
+  writeOutputCounts(s, *events_, maps_.get());
   const HealthReport inputs = input_health_.report(live_->stats());
   for (const auto& [key, value] : inputs.values) s << key << " " << value << "\n";
-  std::vector<double> latency = events_->primaryLatencies();
-  if (!latency.empty()) {
-    std::sort(latency.begin(), latency.end());
-    s << "latency_s median " << latency[latency.size() / 2] << " p95 "
-      << latency[latency.size() * 95 / 100] << " max " << latency.back() << "\n";
-  }
+  writeLatency(s, *events_);
   return s.str();
 }
 
