@@ -5,6 +5,7 @@
  */
 #include "fdie_bench_report.h"
 
+#include <gnss_faults.h>
 #include <sim_source.h>
 
 #include <ins_ndt_fdie/events.h>
@@ -96,6 +97,21 @@ std::map<double, Eigen::Vector3d> errorsByTime(const SolutionEvaluation& e) {
   return out;
 }
 
+/** DIR/report.md, report.json, errors_<solution>.csv, segments.csv and faults.csv (if any):
+ *  the files `run --scenario` writes, so that scripts/integrity_report.py reads a bench run. */
+void writeRunFiles(const std::string& out, const sim::SimSource& source, EvaluationReport& report) {
+  if (report.solutions.empty()) return;
+  bool baseline_found = false;
+  for (const SolutionEvaluation& e : report.solutions) baseline_found |= e.name == report.baseline;
+  if (!baseline_found) report.baseline = report.solutions.front().name;
+  writeReport(report, out);
+  sim::writeSegmentsCsv((fs::path(out) / "segments.csv").string(), source.simulation());
+  const auto& faults = source.gnssParams().faults;
+  if (!faults.empty())
+    sim::writeGnssFaultsCsv((fs::path(out) / "faults.csv").string(), faults,
+                            source.simulation().scenario().header.start_time_s);
+}
+
 RunStats runOne(const std::string& pipeline_path, const std::string& scenario_path, int seed,
                 const Options& o) {
   sim::Scenario scenario = sim::loadScenario(scenario_path);
@@ -132,12 +148,17 @@ RunStats runOne(const std::string& pipeline_path, const std::string& scenario_pa
   const double t0 = scenario.header.start_time_s;
   const auto segments = simulation.segments();
   std::map<std::string, std::map<double, Eigen::Vector3d>> errors;  // by solution
+  EvaluationReport report;  // the run's files in DIR, as `run --scenario` writes them
+  report.title = config.name;
+  report.reference_path = "the simulator's truth";
+  report.baseline = config.baseline_solution;
   for (const auto& [name, solutions] : pipeline.recorder().solutions()) {
     const Trajectory estimate = pipeline.recorder().trajectory(name, datum);
     if (estimate.empty()) continue;
     EvaluationOptions options;
     options.epochs = EvaluationEpochs::kEstimate;
     const SolutionEvaluation e = evaluateSolution(name, truth, estimate, options);
+    report.solutions.push_back(e);
     std::vector<std::string> labels;
     for (const EpochError& epoch : e.epochs) labels.push_back(labelAt(segments, epoch.time_s - t0));
     run.solutions.push_back(solutionStats(e, labels));
@@ -145,6 +166,7 @@ RunStats runOne(const std::string& pipeline_path, const std::string& scenario_pa
     addPositionNees(run.solutions.back(), solutions, errors[name],
                     [&](double t) { return labelAt(segments, t - t0); });
   }
+  if (!out.empty()) writeRunFiles(out, *source, report);
   // Matchers: their scans with the truth; a matcher's solution is named by its params.
   std::map<std::string, std::vector<TruthScan>> scans_by_solution;
   for (const PluginSpec& spec : config.plugins) {
