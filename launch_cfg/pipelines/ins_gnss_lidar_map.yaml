@@ -21,13 +21,34 @@ plugins:
       solution_name: ins_gnss_lidar
       write_decisions_csv: true
       lidar_motion_source: fdie
-      filter:                       # as ins_gnss_fi_tactical.yaml (urban GNSS, tactical IMU)
+      filter:                       # as ins_gnss_lidar.yaml (a test keeps them equal)
         imu_saturation_min_duration_s: 0.2   # a flat top this long is a saturated axis
         imu_grade: tactical
         gnss_noise_scale_adaptive: true
+        # The GNSS noise scale learns only from fixes that pass the chi² test: a run of NLOS
+        # fixes cannot inflate R until it admits itself, since the LiDAR-held prediction
+        # is the better judge.
+        gnss_noise_scale_learn_from: gate_passed
+        # The LiDAR motions' covariance scaled to their innovations (the registration's
+        # Laplace covariance is several times too small): the filter keeps them instead of
+        # rejecting half of them.
+        lidar_motion_noise_scale_adaptive: true
         gnss_position_test: horizontal_vertical
         imu_mounting_sigma_deg: 3
         lockout_readmission: by_cause
+        # The LiDAR-aided prediction holds for longer than an NLOS street lasts: give way to
+        # GNSS only after 30 s of disagreement (3 s re-admitted the NLOS fixes that follow
+        # an outage in a canyon: bench/results/aided_ekf_rules_urban_loop.md).
+        lockout_min_duration_s: 30
+        # The GNSS multipath that changes over tens of seconds as a Gauss-Markov error state,
+        # not white noise: with the LiDAR holding the relative motion, fusing it as white
+        # made the position covariance 10x too small in variance (horizontal NEES 32 for 2
+        # dof) and the filter followed the slow error. A quarter of each fix's reported
+        # variance, correlation time 20 s: the receiver model of the simulator's GNSS (reported
+        # 0.4 / 0.8 m, of which 0.2 / 0.4 m Gauss-Markov over 20 s; see
+        # bench/results/aided_ekf_gnss_correlated_error.md).
+        gnss_correlated_error_fraction: 0.25
+        gnss_correlated_error_time_constant_s: 20
   - module: libins_ndt_fdie_ins_gnss_filter.so
     class_name: ins_ndt_fdie::InsGnssFilter
     name: ins_gnss_fi
