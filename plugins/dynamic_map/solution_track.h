@@ -34,8 +34,17 @@ class SolutionTrack {
   size_t size() const { return poses_.size(); }
 
  private:
+  using Epoch = std::pair<Time, Eigen::Isometry3d>;
+  /** The epochs around a time: both the same epoch when one is at the time itself. */
+  struct Bracket {
+    const Epoch *before, *after;
+    double fraction(Time t) const { return (t - before->first) / (after->first - before->first); }
+  };
+  /** The epochs around t at most max_gap_s apart (or the epoch at t); nothing otherwise. */
+  std::optional<Bracket> bracket(Time t, double max_gap_s) const;
+
   double max_age_s_;
-  std::deque<std::pair<Time, Eigen::Isometry3d>> poses_;
+  std::deque<Epoch> poses_;
 };
 
 }  // namespace ins_ndt_fdie
