@@ -3,6 +3,8 @@
 
 #include <ins_ndt_fdie/geodesy.h>
 
+#include <Eigen/Geometry>
+
 #include <fstream>
 #include <limits>
 #include <string>
@@ -49,7 +51,12 @@ class TrajectoryCsvWriter {
 class TrajectoryTumWriter {
  public:
   TrajectoryTumWriter(const std::string& path, const Datum& datum);
+  /** Without a datum: rows in the pipeline's map frame (writeInMapFrame only). */
+  explicit TrajectoryTumWriter(const std::string& path);
   void write(const TrajectoryRecord& record);
+  /** A row as given: position in the map frame, attitude body FLU -> map. */
+  void writeInMapFrame(double time_s, const Eigen::Vector3d& position,
+                       const Eigen::Quaterniond& attitude);
   void close();
 
  private:

@@ -205,7 +205,14 @@ int runPipeline(const CommandLine& cl) {
     error = e.what();  // keep what was computed: outputs are still written below
   }
   const std::vector<std::string> written_names = files.finish();
-  warnOfUnwritten(pipeline.recorder(), written_names);
+  std::vector<std::string> all_written = written_names;
+  for (const std::string& name : files.writtenInMapFrame()) {
+    all_written.push_back(name);
+    std::cerr << "ins_ndt_fdie run: no datum was set (no GNSS fix): solution '" << name
+              << "' written to " << files.tumPath(name)
+              << " in the pipeline's map frame only (no geodetic .csv, not evaluated)\n";
+  }
+  warnOfUnwritten(pipeline.recorder(), all_written);
   writeSummary(pipeline, *source, out, error);
   if (!reference.empty() && !written_names.empty())
     writeEvaluation(config, reference, reference_path, readWritten(files, written_names), out);
@@ -213,7 +220,7 @@ int runPipeline(const CommandLine& cl) {
     std::cerr << "ins_ndt_fdie run: " << error << "\n";
     return 1;
   }
-  if (written_names.empty()) {
+  if (all_written.empty()) {
     std::cerr << "ins_ndt_fdie run: no solution was produced (see run_summary.txt)\n";
     return 1;
   }

@@ -71,6 +71,7 @@ std::vector<std::string> SolutionFiles::finish() {
     waited.swap(waiting_);
     for (const NavSolution& w : waited) write(w);
   }
+  if (!datum_.isSet() && !waiting_.empty()) writeInMapFrame();
   std::vector<std::string> names;
   if (files_.count(primary_)) names.push_back(primary_);
   for (auto& [name, files] : files_) {
@@ -79,6 +80,27 @@ std::vector<std::string> SolutionFiles::finish() {
     if (name != primary_) names.push_back(name);
   }
   return names;
+}
+
+void SolutionFiles::writeInMapFrame() {
+  std::map<std::string, std::unique_ptr<TrajectoryTumWriter>> writers;
+  std::map<std::string, double> last_time_s;
+  for (const NavSolution& epoch : waiting_) {
+    auto& writer = writers[epoch.solution];
+    if (!writer) writer = std::make_unique<TrajectoryTumWriter>(tumPath(epoch.solution));
+    const auto last = last_time_s.find(epoch.solution);
+    if (last != last_time_s.end() && epoch.state.t <= last->second) continue;  // as write()
+    writer->writeInMapFrame(
+        epoch.state.t, epoch.state.position_enu_m,
+        epoch.has_attitude ? epoch.state.attitude : Eigen::Quaterniond::Identity());
+    last_time_s[epoch.solution] = epoch.state.t;
+  }
+  waiting_.clear();
+  if (writers.count(primary_)) map_frame_only_.push_back(primary_);
+  for (auto& [name, writer] : writers) {
+    writer->close();
+    if (name != primary_) map_frame_only_.push_back(name);
+  }
 }
 
 }  // namespace ins_ndt_fdie

@@ -134,15 +134,25 @@ TrajectoryTumWriter::TrajectoryTumWriter(const std::string& path, const Datum& d
         << formatNumber(datum.origin().height_m, 4) << "; quaternion body FLU -> ENU)\n";
 }
 
+TrajectoryTumWriter::TrajectoryTumWriter(const std::string& path) : path_(path), file_(path) {
+  if (!file_) throw std::runtime_error(path + ": cannot write the TUM file");
+  file_ << "# t x y z qx qy qz qw  (the pipeline's map frame: no datum was set, so no geodetic "
+           "position; quaternion body FLU -> map)\n";
+}
+
 void TrajectoryTumWriter::write(const TrajectoryRecord& r) {
-  const Eigen::Vector3d p = datum_.toEnu(r.position);
   Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
   if (std::isfinite(r.roll_deg) && std::isfinite(r.pitch_deg) && std::isfinite(r.heading_deg))
     q = enuFluFromEulerNed({r.roll_deg, r.pitch_deg, r.heading_deg});
-  file_ << formatNumber(r.time_s, 4) << ' ' << formatNumber(p.x(), 4) << ' '
-        << formatNumber(p.y(), 4) << ' ' << formatNumber(p.z(), 4) << ' ' << formatNumber(q.x(), 9)
-        << ' ' << formatNumber(q.y(), 9) << ' ' << formatNumber(q.z(), 9) << ' '
-        << formatNumber(q.w(), 9) << "\n";
+  writeInMapFrame(r.time_s, datum_.toEnu(r.position), q);
+}
+
+void TrajectoryTumWriter::writeInMapFrame(double time_s, const Eigen::Vector3d& p,
+                                          const Eigen::Quaterniond& q) {
+  file_ << formatNumber(time_s, 4) << ' ' << formatNumber(p.x(), 4) << ' ' << formatNumber(p.y(), 4)
+        << ' ' << formatNumber(p.z(), 4) << ' ' << formatNumber(q.x(), 9) << ' '
+        << formatNumber(q.y(), 9) << ' ' << formatNumber(q.z(), 9) << ' ' << formatNumber(q.w(), 9)
+        << "\n";
 }
 
 void TrajectoryTumWriter::close() {

@@ -44,6 +44,19 @@ std::string freshDir(const std::string& name) {
   return dir;
 }
 
+/** The rows of a TUM file (8 numbers each), the header skipped. */
+std::vector<std::vector<double>> tumRows(const std::string& path) {
+  std::ifstream f(path);
+  std::vector<std::vector<double>> rows;
+  for (std::string line; std::getline(f, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream fields(line);
+    rows.emplace_back(8);
+    for (double& v : rows.back()) fields >> v;
+  }
+  return rows;
+}
+
 /** Publishes events to the observers (the recorder) as a pipeline's plugin does. */
 class EventSource : public mrpt::system::CObservable {
  public:
@@ -91,13 +104,31 @@ TEST(SolutionFiles, StreamedFilesEqualTheFilesWrittenFromEveryEpoch) {
   EXPECT_EQ(contents(dir + "/trajectory_ndt.tum"), contents(batch + "/ndt.tum"));
 }
 
-TEST(SolutionFiles, WithoutADatumNothingIsWritten) {
+TEST(SolutionFiles, WithoutADatumOnlyTheMapFrameTumIsWritten) {
+  // A pipeline without GNSS (LiDAR odometry) never sets the datum: its epochs go to the .tum
+  // files in the map frame at finish(), no geodetic .csv.
   Datum datum;
   const std::string dir = freshDir("solution_files_no_datum");
   SolutionFiles files(dir, "fused", datum);
+  files.add(epoch("ndt", 1.0, false));
   files.add(epoch("fused", 1.0));
+  files.add(epoch("fused", 2.0));
+  files.add(epoch("fused", 2.0));  // not later: skipped
   EXPECT_TRUE(files.finish().empty());
+  EXPECT_EQ(files.writtenInMapFrame(), (std::vector<std::string>{"fused", "ndt"}));
   EXPECT_FALSE(std::filesystem::exists(dir + "/trajectory.csv"));
+  std::ifstream tum(dir + "/trajectory.tum");
+  std::string header;
+  std::getline(tum, header);
+  EXPECT_NE(header.find("map frame"), std::string::npos) << header;
+  const std::vector<std::vector<double>> rows = tumRows(dir + "/trajectory.tum");
+  ASSERT_EQ(rows.size(), 2u);
+  const Eigen::Quaterniond q = epoch("fused", 2.0).state.attitude;
+  const std::vector<double> expected = {2.0, 6.0, -2.0, 0.2, q.x(), q.y(), q.z(), q.w()};
+  for (size_t i = 0; i < expected.size(); ++i) EXPECT_NEAR(rows[1][i], expected[i], 1e-6) << i;
+  const std::vector<std::vector<double>> ndt = tumRows(dir + "/trajectory_ndt.tum");
+  ASSERT_EQ(ndt.size(), 1u);
+  EXPECT_EQ(ndt[0], (std::vector<double>{1.0, 3.0, -1.0, 0.1, 0, 0, 0, 1}));  // identity attitude
 }
 
 TEST(SolutionRecorder, WithASinkEpochsAreCountedAndHandedOnNotKept) {
