@@ -32,6 +32,8 @@ const char* kUsage =
     "M]\n"
     "         [--baseline-every N] [--pipeline P.yaml] [--solutions a,b,...] [--json F] [--md F]\n"
     "         [--params YAML]  (DynamicMap params over the bench's, e.g. '{local_map: {...}}')\n"
+    "         [--truth-offsets M,M,...]  (more truth-pose drive maps, each pose shifted by M\n"
+    "         metres horizontally: what a constant pose error costs the map)\n"
     "  1. truth poses: per-scan local-map update of DynamicMap vs OcTree::insertPointCloud of\n"
     "     the same scans (every N-th scan, default 10), memory, ghost cells 2 s after moving\n"
     "     objects left, drive-map precision/recall against the static world;\n"
@@ -47,7 +49,13 @@ struct Options {
   int baseline_every = 10;
   std::string json_path, md_path;
   std::string extra_params;  ///< DynamicMap params (YAML) over the bench's, for experiments
+  std::vector<double> truth_offsets_m;  ///< horizontal pose offsets of more truth-pose maps
 };
+
+/** The direction of the injected pose offsets: horizontal, 30 deg from east, so that it is
+ *  aligned with neither axis of the grid (an offset of a whole cell along an axis would shift
+ *  the axis-aligned walls onto the next cells exactly). */
+const Eigen::Vector3d kOffsetDirection(0.8660254037844386, 0.5, 0.0);
 
 /** [m] A truth point this close to a cell face lies on it (the world's surfaces at whole
  *  metres and z = 0 are within float rounding of the faces of 0.2 m cells). */
@@ -62,6 +70,13 @@ class Feeder : public mrpt::system::CObservable {
 double threadCpuMs() {
   timespec t{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
+}
+
+/** Wall time [ms] (monotonic). */
+double wallMs() {
+  timespec t{};
+  clock_gettime(CLOCK_MONOTONIC, &t);
   return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
 }
 
@@ -86,12 +101,14 @@ std::shared_ptr<DynamicMap> createMap(const mrpt::containers::yaml& params,
   return map;
 }
 
-NavSolutionEvent truthEpoch(const sim::Route& route, double t) {
+/** The truth pose at t, its position shifted by `offset_m` (ENU). */
+NavSolutionEvent truthEpoch(const sim::Route& route, double t,
+                            const Eigen::Vector3d& offset_m = Eigen::Vector3d::Zero()) {
   const sim::VehicleState state = route.stateAt(t);
   NavSolution s;
   s.solution = "truth";
   s.state.t = t;
-  s.state.position_enu_m = state.position_enu_m;
+  s.state.position_enu_m = state.position_enu_m + offset_m;
   s.state.attitude = state.attitude;
   s.has_attitude = true;
   return NavSolutionEvent(s);
@@ -149,19 +166,30 @@ class TruthRun {
         {"base_link", "velodyne", simulation.lidar().bodyToLidar()});
     map_ = createMap(mapParams(o, "truth", ""), context);
     map_->observeBegin(feeder_);
+    for (const double offset_m : o.truth_offsets_m) {
+      offset_maps_.push_back(
+          {offset_m, createMap(mapParams(o, "truth", ""), context), std::make_unique<Feeder>()});
+      offset_maps_.back().map->observeBegin(*offset_maps_.back().feeder);
+    }
   }
 
   void scan(size_t k) {
     const sim::SimulatedSweep sweep = simulation_.sweep(k);
     const double t0 = sweep.scan.t, period = simulation_.lidar().sweepPeriod();
-    for (; next_epoch_t_ <= t0 + period + 1e-9; next_epoch_t_ += 0.01)
+    const LidarScanEvent scan_event(std::make_shared<LidarScan>(sweep.scan));
+    for (; next_epoch_t_ <= t0 + period + 1e-9; next_epoch_t_ += 0.01) {
       feeder_.send(truthEpoch(simulation_.route(), next_epoch_t_));
+      for (const OffsetMap& m : offset_maps_)
+        m.feeder->send(
+            truthEpoch(simulation_.route(), next_epoch_t_, m.offset_m * kOffsetDirection));
+    }
+    for (const OffsetMap& m : offset_maps_) m.feeder->send(scan_event);
     const size_t inserted_before = map_->timings().size();
-    feeder_.send(
-        LidarScanEvent(std::make_shared<LidarScan>(sweep.scan)));  // deskewed by the plugin
+    feeder_.send(scan_event);  // deskewed by the plugin
     if (map_->timings().size() == inserted_before) return;
     const MapUpdateTiming& timing = map_->timings().back();
     local_ms_.push_back(timing.local_cpu_ms);
+    local_wall_ms_.push_back(timing.local_ms);
     prepare_.push_back(timing.prepare_ms);
     if (timing.forget_ms > 0.0) forget_.push_back(timing.forget_ms);
     points_.push_back(double(timing.points));
@@ -171,11 +199,13 @@ class TruthRun {
     octomap::Pointcloud cloud;
     trackMovingObjects(sweep, sensor, t0, &cloud);
     if (o_.baseline_every > 0 && k % o_.baseline_every == 0) {
-      const double start = threadCpuMs();
+      const double start = threadCpuMs(), wall_start = wallMs();
       const Eigen::Vector3d origin = sensor.translation();
       baseline_.insertPointCloud(cloud, octomap::point3d(origin.x(), origin.y(), origin.z()));
       baseline_ms_.push_back(threadCpuMs() - start);
+      baseline_wall_ms_.push_back(wallMs() - wall_start);
       local_on_baseline_.push_back(timing.local_cpu_ms);
+      local_wall_on_baseline_.push_back(timing.local_ms);
     }
   }
 
@@ -186,6 +216,9 @@ class TruthRun {
     s.local_ms = quantilesOf(local_ms_);
     s.local_ms_baseline_scans = quantilesOf(local_on_baseline_);
     s.baseline_ms = quantilesOf(baseline_ms_);
+    s.local_wall_ms = quantilesOf(local_wall_ms_);
+    s.local_wall_ms_baseline_scans = quantilesOf(local_wall_on_baseline_);
+    s.baseline_wall_ms = quantilesOf(baseline_wall_ms_);
     s.prepare_ms = quantilesOf(prepare_);
     s.forget_ms = quantilesOf(forget_);
     s.points_per_scan = quantilesOf(points_);
@@ -206,6 +239,11 @@ class TruthRun {
     dynamic_cells_.erase(std::unique(dynamic_cells_.begin(), dynamic_cells_.end()),
                          dynamic_cells_.end());
     report.quality.push_back(qualityRow("truth", *map_, truth_, dynamic_cells_, simulation_, 0.0));
+    for (const OffsetMap& m : offset_maps_) {
+      char name[64];
+      std::snprintf(name, sizeof(name), "truth + %.2f m offset", m.offset_m);
+      report.quality.push_back(qualityRow(name, *m.map, truth_, dynamic_cells_, simulation_, 0.0));
+    }
   }
   const std::vector<uint64_t>& dynamicCells() const { return dynamic_cells_; }
 
@@ -233,14 +271,22 @@ class TruthRun {
   const sim::Simulation& simulation_;
   const Options& o_;
   const TruthCells& truth_;
+  /** A truth-pose map whose poses are shifted by a constant horizontal offset. */
+  struct OffsetMap {
+    double offset_m;
+    std::shared_ptr<DynamicMap> map;
+    std::unique_ptr<Feeder> feeder;
+  };
+
   std::shared_ptr<DynamicMap> map_;
   Feeder feeder_;
+  std::vector<OffsetMap> offset_maps_;
   octomap::OcTree baseline_;
   GhostTracker ghosts_{2.0};
   std::vector<uint64_t> dynamic_cells_;
   double next_epoch_t_ = 0.0;
   std::vector<double> local_ms_, local_on_baseline_, baseline_ms_, prepare_, forget_, points_,
-      updates_;
+      updates_, local_wall_ms_, local_wall_on_baseline_, baseline_wall_ms_;
 };
 
 std::vector<std::string> split(const std::string& list) {
@@ -315,6 +361,9 @@ bool parse(int argc, char** argv, Options* o) {
       o->md_path = value;
     else if (flag == "--params")
       o->extra_params = value;
+    else if (flag == "--truth-offsets")
+      for (const std::string& item : split(value))
+        o->truth_offsets_m.push_back(std::atof(item.c_str()));
     else
       return false;
   }

@@ -16,11 +16,14 @@ Quantiles quantilesOf(std::vector<double> values);
 
 /** Local-map speed on the truth poses, against OcTree::insertPointCloud of the same scans. */
 struct SpeedResult {
-  Quantiles local_ms;                 ///< every scan: DynamicMap's local-map update
+  // CPU time of the thread (what the update costs on one core) and wall time (what it took on
+  // this machine, with the other jobs' share)
+  Quantiles local_ms;                 ///< every scan: DynamicMap's local-map update, CPU
   Quantiles local_ms_baseline_scans;  ///< the same, on the scans the baseline also inserted
   Quantiles baseline_ms;              ///< OcTree::insertPointCloud, every baseline_every-th scan
-  Quantiles prepare_ms;               ///< deskew, crop, georeferencing
-  Quantiles forget_ms;                ///< the forgetting passes (once per forget interval)
+  Quantiles local_wall_ms, local_wall_ms_baseline_scans, baseline_wall_ms;  ///< the same, wall
+  Quantiles prepare_ms;  ///< deskew, crop, georeferencing
+  Quantiles forget_ms;   ///< the forgetting passes (once per forget interval)
   double first_decile_median_ms = 0.0, last_decile_median_ms = 0.0;
   double baseline_first_decile_ms = 0.0, baseline_last_decile_ms = 0.0;
   Quantiles points_per_scan, free_updates_per_scan;

@@ -35,6 +35,18 @@ std::string quantilesJson(const Quantiles& q) {
   return s.str();
 }
 
+/** A row of the timing table: CPU quantiles (median, p90, max), wall median and p90; "-" for
+ *  what was not measured. */
+std::string timingRow(const char* step, const Quantiles* cpu, const Quantiles* wall) {
+  std::ostringstream row;
+  row << "| " << step << " | "
+      << (cpu ? format("%.2f | %.2f | %.2f", cpu->median, cpu->p90, cpu->max)
+              : std::string("- | - | -"))
+      << " | " << (wall ? format("%.2f | %.2f", wall->median, wall->p90) : std::string("- | -"))
+      << " | " << (cpu ? cpu->count : wall->count) << " |\n";
+  return row.str();
+}
+
 }  // namespace
 
 std::string mapBenchMarkdown(const MapBenchReport& r) {
@@ -43,29 +55,26 @@ std::string mapBenchMarkdown(const MapBenchReport& r) {
   md << "# Dynamic map: " << r.scenario << " (" << r.duration_s << " s, " << s.scans
      << " scans, VLP-16 azimuth step " << r.azimuth_step_deg << " deg)\n\n"
      << "Resolution " << r.resolution_m << " m, ray range " << r.range_m
-     << " m; times are CPU ms of the one thread both run on; load average " << r.load_average_1min
-     << ".\n\n"
+     << " m; CPU: CPU time of the one thread both run on (the cost on one core), wall: elapsed "
+        "time; load average at the end "
+     << r.load_average_1min << ".\n\n"
      << "## Local-map update per scan (truth poses)\n\n"
-     << "| step | median ms | p90 ms | max ms | scans |\n|---|---:|---:|---:|---:|\n"
-     << "| DynamicMap local update (rays + updates) | "
-     << format("%.2f | %.2f | %.2f", s.local_ms.median, s.local_ms.p90, s.local_ms.max) << " | "
-     << s.local_ms.count << " |\n"
-     << "| same, on the baseline's scans | "
-     << format("%.2f | %.2f | %.2f", s.local_ms_baseline_scans.median,
-               s.local_ms_baseline_scans.p90, s.local_ms_baseline_scans.max)
-     << " | " << s.local_ms_baseline_scans.count << " |\n"
-     << "| baseline OcTree::insertPointCloud | "
-     << format("%.2f | %.2f | %.2f", s.baseline_ms.median, s.baseline_ms.p90, s.baseline_ms.max)
-     << " | " << s.baseline_ms.count << " |\n"
-     << "| prepare (deskew, crop, georeference) | "
-     << format("%.2f | %.2f | %.2f", s.prepare_ms.median, s.prepare_ms.p90, s.prepare_ms.max)
-     << " | " << s.prepare_ms.count << " |\n"
-     << "| forgetting pass (1 per s) | "
-     << format("%.2f | %.2f | %.2f", s.forget_ms.median, s.forget_ms.p90, s.forget_ms.max) << " | "
-     << s.forget_ms.count << " |\n\n"
-     << "Speed-up on the same scans (median): "
+     << "| step | CPU median ms | CPU p90 ms | CPU max ms | wall median ms | wall p90 ms | scans "
+        "|\n|---|---:|---:|---:|---:|---:|---:|\n"
+     << timingRow("DynamicMap local update (rays + updates)", &s.local_ms, &s.local_wall_ms)
+     << timingRow("same, on the baseline's scans", &s.local_ms_baseline_scans,
+                  &s.local_wall_ms_baseline_scans)
+     << timingRow("baseline OcTree::insertPointCloud", &s.baseline_ms, &s.baseline_wall_ms)
+     << timingRow("prepare (deskew, crop, georeference)", nullptr, &s.prepare_ms)
+     << timingRow("forgetting pass (1 per s)", nullptr, &s.forget_ms) << "\n"
+     << "Speed-up on the same scans (median): CPU "
      << format("%.1fx", s.baseline_ms.median / std::max(1e-9, s.local_ms_baseline_scans.median))
-     << ". Flat with map size: median of the last 10 % of scans / first 10 %: DynamicMap "
+     << ", wall "
+     << format("%.1fx",
+               s.baseline_wall_ms.median / std::max(1e-9, s.local_wall_ms_baseline_scans.median))
+     << "; p90 CPU "
+     << format("%.1fx", s.baseline_ms.p90 / std::max(1e-9, s.local_ms_baseline_scans.p90))
+     << ". Flat with map size (CPU): median of the last 10 % of scans / first 10 %: DynamicMap "
      << format("%.2f / %.2f ms = %.2f", s.last_decile_median_ms, s.first_decile_median_ms,
                s.last_decile_median_ms / std::max(1e-9, s.first_decile_median_ms))
      << ", baseline "
@@ -118,6 +127,9 @@ bool writeMapBenchJson(const MapBenchReport& r, const std::string& path) {
       << ", \"local_ms\": " << quantilesJson(s.local_ms)
       << ", \"local_ms_on_baseline_scans\": " << quantilesJson(s.local_ms_baseline_scans)
       << ", \"baseline_insert_point_cloud_ms\": " << quantilesJson(s.baseline_ms)
+      << ", \"local_wall_ms\": " << quantilesJson(s.local_wall_ms)
+      << ", \"local_wall_ms_on_baseline_scans\": " << quantilesJson(s.local_wall_ms_baseline_scans)
+      << ", \"baseline_insert_point_cloud_wall_ms\": " << quantilesJson(s.baseline_wall_ms)
       << ", \"prepare_ms\": " << quantilesJson(s.prepare_ms)
       << ", \"forget_ms\": " << quantilesJson(s.forget_ms)
       << ", \"first_decile_median_ms\": " << s.first_decile_median_ms
