@@ -9,7 +9,7 @@
   An empty *_topic argument keeps the pipeline's topic.
 -->
 <launch>
-  <arg name="pipeline" default="$(find ins_ndt_fdie)/launch_cfg/pipelines/ins_gnss_lidar.yaml"/>
+  <arg name="pipeline" default="$(find ins_ndt_fdie)/launch_cfg/pipelines/ins_gnss_lidar_live.yaml"/>
   <arg name="imu_topic" default=""/>
   <arg name="gnss_fix_topic" default=""/>
   <arg name="gnss_velocity_topic" default=""/>

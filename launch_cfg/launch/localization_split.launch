@@ -11,7 +11,7 @@
   play_bag.launch split:=true plays a bag through it.
 -->
 <launch>
-  <arg name="pipeline" default="$(find ins_ndt_fdie)/launch_cfg/pipelines/ins_gnss_lidar.yaml"/>
+  <arg name="pipeline" default="$(find ins_ndt_fdie)/launch_cfg/pipelines/ins_gnss_lidar_live.yaml"/>
   <arg name="filter_plugins" default=""/>
   <arg name="ndt_plugins" default=""/>
   <arg name="fdie_plugins" default=""/>
