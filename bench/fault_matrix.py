@@ -108,6 +108,44 @@ def summary_counts(run_dir):
     return skipped, health, epochs
 
 
+def missing_epochs(errors, clean_errors, begin, end):
+    """How many fewer epochs than the clean run this run has up to its last epoch, outside the
+    fault's window and the second after it: output lost. Counted, not matched by time: after a
+    gap or reordered input the epochs may follow at another phase of the same rate."""
+    if not errors:
+        return len(clean_errors)
+    last_t = errors[-1][0]
+
+    def outside(ts):
+        return sum(1 for t, _ in ts if t <= last_t + 0.005 and not begin - 0.005 <= t <= end + 1.0)
+
+    return max(0, outside(clean_errors) - outside(errors))
+
+
+def verdict(cell):
+    """The issue's numbers for one cell: no crash (exit 0, or 1 with an error for a truncated
+    bag), nothing lost (no clean epoch missing outside the fault; at the end the clean run's last
+    epoch, but for a truncated bag), back under 1 m within the 10 s after the fault, under 2 m
+    during a 40 m GNSS jump. Returns the list of what is not met (empty: all met)."""
+    truncated = cell["fault"].startswith("truncate")
+    failed = []
+    if cell["exit_code"] != (1 if truncated else 0):
+        failed.append(f"exit {cell['exit_code']}")
+    if cell["missing_epochs"]:
+        failed.append(f"{cell['missing_epochs']} epochs lost")
+    if not truncated:
+        lag = cell["last_epoch_lag_s"]
+        if lag is None or lag > 0.15:
+            failed.append(f"last epoch {fmt(lag)} s early")
+        if cell["recovery_s"] is None:
+            failed.append("not under 1 m within 10 s")
+    if cell["fault"].startswith("gnss_jump") and "magnitude=40" in cell["fault"]:
+        during = cell["max_2d_during_m"]
+        if during is None or during >= JUMP_LIMIT_2D_M:
+            failed.append(f"{fmt(during)} m during the jump")
+    return failed
+
+
 def cell_metrics(errors, begin, end, clean_last_t):
     during = [e for t, e in errors if begin <= t <= end]
     after = [e for t, e in errors if end < t <= end + AFTER_WINDOW_S]
@@ -209,6 +247,8 @@ def main():
                     "skipped": skipped, "health": health, "epochs": epochs,
                     "clean_exit_code": clean[name]["rc"]}
             cell.update(cell_metrics(errors, begin, end, clean[name]["last_t"]))
+            cell["missing_epochs"] = missing_epochs(errors, clean[name]["errors"], begin, end)
+            cell["not_met"] = verdict(cell)
             baseline = cell_metrics(clean[name]["errors"], begin, end, clean[name]["last_t"])
             cell["clean_max_2d_during_m"] = baseline["max_2d_during_m"]
             cell["clean_max_2d_after_m"] = baseline["max_2d_after_m"]
@@ -267,17 +307,23 @@ def markdown(cells, scenario, duration_s=None):
              f"[m] during the fault and in the {AFTER_WINDOW_S:.0f} s after, recovery = time "
              f"after the fault's end from which the 2D error stays under {RECOVERED_2D_M} m "
              f"through the {AFTER_WINDOW_S:.0f} s after (– : not within them), lag = the "
-             "clean run's last epoch minus this run's (0: nothing lost at the end); in "
-             "parentheses the clean run's value over the same window (the baseline).", "",
-             "| fault | pipeline | exit | max 2D during (clean) | max 2D after (clean) | "
-             "recovery s | lag s | skipped | health |", "|---|---|---:|---:|---:|---:|---:|---|---|"]
+             "clean run's last epoch minus this run's (0: nothing lost at the end), lost = "
+             "how many fewer epochs than the clean run this run has up to its last one, outside "
+             "the fault and the second after it; in parentheses the clean run's value over the same "
+             "window (the baseline). Met: exit 0 (1 for a truncated bag), nothing lost, "
+             f"recovered within {AFTER_WINDOW_S:.0f} s, a 40 m jump under {JUMP_LIMIT_2D_M:g} m.",
+             "", "| fault | pipeline | exit | max 2D during (clean) | max 2D after (clean) | "
+             "recovery s | lag s | lost | met | skipped | health |",
+             "|---|---|---:|---:|---:|---:|---:|---:|---|---|---|"]
     for c in cells:
         skipped = ", ".join(f"{k}: {v}" for k, v in c["skipped"].items()) or "none"
         health = ", ".join(f"{k}: {v}" for k, v in c["health"].items())
         lines.append(f"| `{c['fault']}` | {c['pipeline']} | {c['exit_code']} | "
                      f"{fmt(c['max_2d_during_m'])} ({fmt(c['clean_max_2d_during_m'])}) | "
                      f"{fmt(c['max_2d_after_m'])} ({fmt(c['clean_max_2d_after_m'])}) | "
-                     f"{fmt(c['recovery_s'])} | {fmt(c['last_epoch_lag_s'])} | {skipped} | {health} |")
+                     f"{fmt(c['recovery_s'])} | {fmt(c['last_epoch_lag_s'])} | "
+                     f"{c['missing_epochs']} | {'yes' if not c['not_met'] else 'no: ' + '; '.join(c['not_met'])} | "
+                     f"{skipped} | {health} |")
     return "\n".join(lines) + "\n"
 
 
