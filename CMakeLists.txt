@@ -373,7 +373,7 @@ target_link_libraries(ins_ndt_fdie_bench_map PRIVATE ins_ndt_fdie_map ins_ndt_fd
 add_dependencies(ins_ndt_fdie_bench_map ins_ndt_fdie_dynamic_map ins_ndt_fdie_ndt_matcher
   ins_ndt_fdie_ins_gnss_filter ins_ndt_fdie_fdie_arbitrator)
 ins_ndt_fdie_bench(fdie bench/fdie_bench.cpp bench/fdie_bench_stats.cpp bench/fdie_bench_report.cpp
-  bench/fdie_bench_nees_report.cpp)
+  bench/fdie_bench_nees_report.cpp bench/fdie_bench_scan_csv.cpp)
 target_link_libraries(ins_ndt_fdie_bench_fdie PRIVATE ins_ndt_fdie_sim ins_ndt_fdie_ins)
 add_dependencies(ins_ndt_fdie_bench_fdie ins_ndt_fdie_ndt_matcher ins_ndt_fdie_ins_gnss_filter
   ins_ndt_fdie_fdie_arbitrator)

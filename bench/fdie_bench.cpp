@@ -4,6 +4,7 @@
  * NDT covariances, spreads over seeds and the per-seed improvement against the baseline.
  */
 #include "fdie_bench_report.h"
+#include "fdie_bench_scan_csv.h"
 
 #include <sim_source.h>
 
@@ -168,6 +169,14 @@ RunStats runOne(const std::string& pipeline_path, const std::string& scenario_pa
         matcher_solution = ms.params["solution_name"].as<std::string>();
     run.fde[solution] = fdeStats(collector.decisions[solution], scans_by_solution[matcher],
                                  errors[matcher_solution]);
+    if (!out.empty()) {
+      const auto& states = pipeline.recorder().solutions();
+      const auto ins = states.find(run.baseline);
+      writeTruthScansCsv((fs::path(out) / ("truth_scans_" + solution + ".csv")).string(),
+                         scans_by_solution[matcher], errors[matcher_solution],
+                         ins == states.end() ? std::vector<NavSolution>{} : ins->second,
+                         errors[run.baseline], collector.decisions[solution]);
+    }
   }
   return run;
 }

@@ -13,6 +13,7 @@ fde:
   ndt_position_std_floor_m: 0.0   # [m] added in quadrature to the NDT position std
   ndt_attitude_std_floor_deg: 0.0 # [deg] added in quadrature to the NDT attitude std
   choose: smaller_horizontal_variance  # of two consistent solutions (ndt_when_consistent, fused)
+  ndt_covariance: absolute        # what ScanMatch::covariance describes (relative_to_prior)
   ins_position_std_scale: 1.0     # INS/GNSS position std multiplier in the test and the choice
   horizontal_k: 6.0               # HPL = k sigma_major (SBAS K_H)
   vertical_k: 5.33                # VPL = k sigma_up (SBAS K_V)

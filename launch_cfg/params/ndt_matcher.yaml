@@ -66,6 +66,7 @@ pose_covariance:
   position_drift_per_m: 0.002
   position_floor_m: 0.1
   registration_scale: 3
+  vertical_floor_m: 0
 preprocessing:
   body_box_max_m:
     - 2.5

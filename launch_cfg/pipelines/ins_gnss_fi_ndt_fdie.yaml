@@ -36,6 +36,12 @@ plugins:
       prior: nav_state
       prior_source: ins_gnss_fi
       mapping_fdi: true
+      # Each scan's guess is the last registered pose moved by the prior's motion since
+      # (propagated): the NDT keeps its own odometry instead of restarting from the INS/GNSS
+      # pose, so its error is not a copy of the INS/GNSS error (horizontal error correlation
+      # 0.46 against 0.74 with the prior as guess, measured on seed 7; see
+      # bench/results/fde_calibration_urban_loop.md).
+      initial_guess: propagated
   - module: libins_ndt_fdie_fdie_arbitrator.so
     class_name: ins_ndt_fdie::FdieArbitrator
     name: fdie
@@ -44,3 +50,7 @@ plugins:
       solution_name: ndt_fdie
       nav_state_source: ins_gnss_fi
       scan_match_source: ndt_fdi
+      # The INS/GNSS+FI covariance as a model of its real error: its horizontal NEES against
+      # the simulator's truth is 15.4 (seed 7; 26.5 and 40.0 on seeds 3 and 9), i.e. a std about
+      # 3 times too small; the FDE compares it with the NDT's at that scale.
+      fde: {ins_position_std_scale: 3.0}

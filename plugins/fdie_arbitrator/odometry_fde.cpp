@@ -147,7 +147,13 @@ OdometryFdeResult OdometryFde::evaluate(const NavState& ins, const ScanMatch& nd
   floor_variance.head<3>().setConstant(std::pow(params_.ndt_position_std_floor_m, 2));
   floor_variance.tail<3>().setConstant(
       std::pow(params_.ndt_attitude_std_floor_deg * M_PI / 180.0, 2));
-  const Matrix6d ndt_covariance = ndt.covariance + Matrix6d(floor_variance.asDiagonal());
+  // What the test compares (the NDT's deviation beyond the INS/GNSS error) and what the NDT
+  // pose's error is: the same unless the NDT covariance is relative to its prior, whose error
+  // the NDT pose carries on top (OdometryFdeParams::ndt_covariance).
+  const Matrix6d test_ndt_covariance = ndt.covariance + Matrix6d(floor_variance.asDiagonal());
+  const Matrix6d ndt_covariance = params_.ndt_covariance == "relative_to_prior"
+                                      ? Matrix6d(test_ndt_covariance + ins_covariance)
+                                      : test_ndt_covariance;
   const bool ins_pose_ok = ins_pose_problem.empty();
 
   auto choose = [&](FdeChoice choice, const std::string& reason, const std::string& detail) {
@@ -188,7 +194,7 @@ OdometryFdeResult OdometryFde::evaluate(const NavState& ins, const ScanMatch& nd
 
   r.difference.head<3>() = ndt.body_in_map.translation() - ins_pose.translation();
   r.difference.tail<3>() = rotationDifferenceMap(ndt.body_in_map.linear(), ins_pose.linear());
-  const Matrix6d combined = ins_covariance + ndt_covariance;  // PD: both are
+  const Matrix6d combined = ins_covariance + test_ndt_covariance;  // PD: both are
   const Eigen::LLT<Matrix6d> llt(combined);
   if (llt.info() != Eigen::Success)
     return choose(FdeChoice::kInsGnss, "combined_covariance_not_positive_definite", "");

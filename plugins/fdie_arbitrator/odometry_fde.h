@@ -53,6 +53,16 @@ struct OdometryFdeParams {
    */
   std::string choose = "smaller_horizontal_variance";
   /**
+   * What ScanMatch::covariance describes. absolute: the NDT pose against the truth.
+   * relative_to_prior: the NDT pose's deviation from its INS/GNSS prior; the NDT pose inherits
+   * the prior's error (its initial guess, and the window's re-anchoring at unconverged scans),
+   * so its error covariance is the INS/GNSS one plus this (used in the choice, the published
+   * solution and its protection levels) while the test's P_ins + P_ndt keeps it as it is.
+   * Measured on urban_loop (bench/results/fde_calibration_urban_loop.md): the NDT's error
+   * correlates 0.7-0.9 with the INS/GNSS error; its height error is the prior's.
+   */
+  std::string ndt_covariance = "absolute";
+  /**
    * Protection levels of the chosen solution, HPL = k_h sigma_major (largest semi-axis of the
    * East-North covariance) and VPL = k_v sigma_up, with SBAS's factors (RTCA DO-229):
    * K_H = 6.0 (precision approach) and K_V = 5.33, i.e. about 1e-9 / 1e-7 of Gaussian tail.
@@ -73,6 +83,7 @@ struct OdometryFdeParams {
     v.number("ndt_attitude_std_floor_deg", ndt_attitude_std_floor_deg, 0.0, 90.0);
     v.number("ins_position_std_scale", ins_position_std_scale, 0.01, 100.0);
     v.choice("choose", choose, {"smaller_horizontal_variance", "ndt_when_consistent", "fused"});
+    v.choice("ndt_covariance", ndt_covariance, {"absolute", "relative_to_prior"});
     v.number("horizontal_k", horizontal_k, 0.1, 100.0);
     v.number("vertical_k", vertical_k, 0.1, 100.0);
     v.number("horizontal_alert_limit_m", horizontal_alert_limit_m, 0.0, 1e4);

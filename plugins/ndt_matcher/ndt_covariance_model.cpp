@@ -53,6 +53,7 @@ NdtCovarianceOutcome calibratedNdtCovariance(const Matrix6d& registration_covari
   if (!out.valid) {  // nothing measured: every direction degenerate
     out.covariance.topLeftCorner<3, 3>().diagonal().setConstant(
         std::pow(p.degenerate_position_variance_std_m, 2) + position_added);
+    out.covariance(2, 2) += p.vertical_floor_m * p.vertical_floor_m;
     out.covariance.bottomRightCorner<3, 3>().diagonal().setConstant(
         std::pow(p.degenerate_attitude_variance_std_deg * kRadPerDeg, 2) + attitude_added);
     out.degenerate_position_directions = out.degenerate_attitude_directions = 3;
@@ -66,6 +67,7 @@ NdtCovarianceOutcome calibratedNdtCovariance(const Matrix6d& registration_covari
       registration_covariance.bottomRightCorner<3, 3>(), p.registration_scale,
       p.degenerate_attitude_std_deg * kRadPerDeg,
       p.degenerate_attitude_variance_std_deg * kRadPerDeg, attitude_added, &attitude);
+  position(2, 2) += p.vertical_floor_m * p.vertical_floor_m;
   out.covariance.topLeftCorner<3, 3>() = position;
   out.covariance.bottomRightCorner<3, 3>() = attitude;
   return out;

@@ -16,15 +16,20 @@ using Matrix6d = Eigen::Matrix<double, 6, 6>;
  * axis group (position, attitude), in the eigenbasis of the scaled registration covariance:
  *   variance_i = max(scale^2 lambda_i, degenerate variance if lambda_i is degenerate)
  *                + floor^2 + (drift_per_m * distance since the window was anchored)^2
+ * and vertical_floor^2 on the up axis.
  * A direction is degenerate when its scaled registration std exceeds degenerate_std (the
  * Hessian hardly constrains it: a tunnel's or a feature-poor road's along-track direction):
  * the pose there is the guess's, not a measurement, and gets a large variance instead of a
  * confident wrong value.
  */
 struct NdtCovarianceParams {
-  double registration_scale = 3.0;           ///< std multiplier of the Laplace covariance
-  double position_floor_m = 0.10;            ///< [m] std added in quadrature on every axis
-  double attitude_floor_deg = 0.10;          ///< [deg] as position_floor_m
+  double registration_scale = 3.0;   ///< std multiplier of the Laplace covariance
+  double position_floor_m = 0.10;    ///< [m] std added in quadrature on every axis
+  double attitude_floor_deg = 0.10;  ///< [deg] as position_floor_m
+  /** [m] std added in quadrature on the up axis only (beside position_floor_m): the NDT's
+   *  height against its prior wanders more than its horizontal position (ramps, the ground's
+   *  few height-only points; measured in bench/results/fde_calibration_urban_loop.md). */
+  double vertical_floor_m = 0.0;
   double position_drift_per_m = 0.002;       ///< [m/m] std growth with distance since the anchor
   double attitude_drift_deg_per_m = 0.0005;  ///< [deg/m] as position_drift_per_m
   double degenerate_position_std_m = 0.05;   ///< [m] scaled registration std above: degenerate
@@ -37,6 +42,7 @@ struct NdtCovarianceParams {
     v.number("registration_scale", registration_scale, 1e-3, 1e4);
     v.number("position_floor_m", position_floor_m, 0.0, 100.0);
     v.number("attitude_floor_deg", attitude_floor_deg, 0.0, 90.0);
+    v.number("vertical_floor_m", vertical_floor_m, 0.0, 100.0);
     v.number("position_drift_per_m", position_drift_per_m, 0.0, 1.0);
     v.number("attitude_drift_deg_per_m", attitude_drift_deg_per_m, 0.0, 1.0);
     v.number("degenerate_position_std_m", degenerate_position_std_m, 1e-6, 1e3);

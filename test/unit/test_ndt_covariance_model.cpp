@@ -52,6 +52,21 @@ TEST(NdtCovarianceModel, ScaledRegistrationPlusFloorPlusDriftSinceTheAnchor) {
   EXPECT_NEAR(at_anchor.covariance(0, 0), 9e-6 + 0.01, 1e-12);
 }
 
+TEST(NdtCovarianceModel, TheVerticalFloorWidensTheUpAxisOnly) {
+  NdtCovarianceParams p = testParams();
+  p.vertical_floor_m = 0.5;
+  p.position_drift_per_m = 0.0;
+  const auto c = calibratedNdtCovariance(diagonal(0.001, 0.001 * kDeg), 100.0, p);
+  ASSERT_TRUE(c.valid);
+  EXPECT_NEAR(c.covariance(0, 0), 9e-6 + 0.01, 1e-12);  // (3 mm)^2 + (0.1 m)^2
+  EXPECT_NEAR(c.covariance(1, 1), 9e-6 + 0.01, 1e-12);
+  EXPECT_NEAR(c.covariance(2, 2), 9e-6 + 0.01 + 0.25, 1e-12);                  // + (0.5 m)^2
+  EXPECT_NEAR(c.covariance(5, 5), (9e-6 + 0.01 + 0.01) * kDeg * kDeg, 1e-15);  // attitude as before
+  // Also where nothing was measured.
+  const auto unusable = calibratedNdtCovariance(Matrix6d::Zero(), 0.0, p);
+  EXPECT_NEAR(unusable.covariance(2, 2) - unusable.covariance(0, 0), 0.25, 1e-9);
+}
+
 TEST(NdtCovarianceModel, AWeaklyConstrainedDirectionGetsTheDegenerateVarianceAlongItOnly) {
   // Along-track (here 30 deg from East) registration std 0.1 m: scaled 0.3 m > 0.05 m.
   const Eigen::Matrix3d r =

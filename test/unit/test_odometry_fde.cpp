@@ -169,6 +169,28 @@ TEST(OdometryFde, StdFloorsWidenTheNdtCovarianceInTheTestAndTheOutput) {
   EXPECT_NEAR(r.test_statistic, std::pow(10.0 * kDeg, 2) / (4.01e-4 + std::pow(kDeg, 2)), 1e-9);
 }
 
+TEST(OdometryFde, ACovarianceRelativeToThePriorIsTestedAsItIsAndAddedToTheInsForTheChoice) {
+  OdometryFdeParams p;
+  p.ndt_covariance = "relative_to_prior";
+  // The NDT deviates 0.1 m East from the INS with a 0.02 m std: the test is the same as for an
+  // absolute covariance, D^2 = 0.01 / (0.04 + 4e-4).
+  auto r = OdometryFde(p).evaluate(insState(), ndtResult(Eigen::Vector3d(0.1, 0.0, 0.0)));
+  ASSERT_TRUE(r.test_performed);
+  EXPECT_NEAR(r.test_statistic, 0.01 / 0.0404, 1e-12);
+  EXPECT_TRUE(r.ndt_accepted);
+  // The NDT pose carries the INS error on top of its deviation: 0.0404 m^2 > 0.04 m^2 East.
+  EXPECT_EQ(r.choice, FdeChoice::kInsGnss);
+  EXPECT_EQ(r.reason, "ins_more_accurate");
+  // Output anyway, its published covariance and levels are the sum.
+  p.choose = "ndt_when_consistent";
+  r = OdometryFde(p).evaluate(insState(), ndtResult(Eigen::Vector3d(0.1, 0.0, 0.0)));
+  EXPECT_EQ(r.choice, FdeChoice::kInsGnssLidar);
+  EXPECT_NEAR(r.solution.covariance(0, 0), 0.04 + 4e-4, 1e-15);
+  EXPECT_NEAR(r.solution.covariance(2, 2), 0.09 + 4e-4, 1e-15);
+  EXPECT_NEAR(r.solution.covariance(8, 8), 4e-4 + 1e-6, 1e-15);  // yaw
+  EXPECT_NEAR(r.integrity.vertical_protection_level_m, 5.33 * std::sqrt(0.0904), 1e-12);
+}
+
 TEST(OdometryFde, UnhealthyNdtIsExcludedWithoutTesting) {
   const OdometryFde fde;
   struct Case {
