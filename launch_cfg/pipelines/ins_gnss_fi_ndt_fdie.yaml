@@ -36,12 +36,14 @@ plugins:
       prior: nav_state
       prior_source: ins_gnss_fi
       mapping_fdi: true
-      # Each scan's guess is the last registered pose moved by the prior's motion since
-      # (propagated): the NDT keeps its own odometry instead of restarting from the INS/GNSS
-      # pose, so its error is not a copy of the INS/GNSS error (horizontal error correlation
-      # 0.46 against 0.74 with the prior as guess, measured on seed 7; see
-      # bench/results/fde_calibration_urban_loop.md).
-      initial_guess: propagated
+      # ScanMatch::covariance as the NDT pose's deviation from its INS/GNSS prior (the FDE's
+      # ndt_covariance: relative_to_prior): the NDT's error is mostly the prior's (horizontal
+      # error correlation 0.7-0.9; the prior is each scan's guess and unconverged scans enter the
+      # window at it), so the deviation is what the FDE can test. The scaled registration
+      # covariance, 0.2 m horizontal and 0.5 m vertical floors, no growth with the distance since
+      # the window began (the deviation does not grow with it). Calibrated on seeds 7 and 9,
+      # checked on the others: bench/results/fde_calibration_urban_loop.md.
+      pose_covariance: {position_floor_m: 0.2, vertical_floor_m: 0.5, position_drift_per_m: 0.0}
   - module: libins_ndt_fdie_fdie_arbitrator.so
     class_name: ins_ndt_fdie::FdieArbitrator
     name: fdie
@@ -50,7 +52,4 @@ plugins:
       solution_name: ndt_fdie
       nav_state_source: ins_gnss_fi
       scan_match_source: ndt_fdi
-      # The INS/GNSS+FI covariance as a model of its real error: its horizontal NEES against
-      # the simulator's truth is 15.4 (seed 7; 26.5 and 40.0 on seeds 3 and 9), i.e. a std about
-      # 3 times too small; the FDE compares it with the NDT's at that scale.
-      fde: {ins_position_std_scale: 3.0}
+      fde: {ndt_covariance: relative_to_prior}
