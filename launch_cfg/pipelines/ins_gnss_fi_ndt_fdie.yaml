@@ -36,6 +36,14 @@ plugins:
       prior: nav_state
       prior_source: ins_gnss_fi
       mapping_fdi: true
+      # ScanMatch::covariance as the NDT pose's deviation from its INS/GNSS prior (the FDE's
+      # ndt_covariance: relative_to_prior): the NDT's error is mostly the prior's (horizontal
+      # error correlation 0.7-0.9; the prior is each scan's guess and unconverged scans enter the
+      # window at it), so the deviation is what the FDE can test. The scaled registration
+      # covariance, 0.2 m horizontal and 0.5 m vertical floors, no growth with the distance since
+      # the window began (the deviation does not grow with it). Calibrated on seeds 7 and 9,
+      # checked on the others: bench/results/fde_calibration_urban_loop.md.
+      pose_covariance: {position_floor_m: 0.2, vertical_floor_m: 0.5, position_drift_per_m: 0.0}
   - module: libins_ndt_fdie_fdie_arbitrator.so
     class_name: ins_ndt_fdie::FdieArbitrator
     name: fdie
@@ -44,3 +52,4 @@ plugins:
       solution_name: ndt_fdie
       nav_state_source: ins_gnss_fi
       scan_match_source: ndt_fdi
+      fde: {ndt_covariance: relative_to_prior}
