@@ -536,6 +536,8 @@ if(CATKIN_ENABLE_TESTING)
     RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
   add_rostest(test/rostest/map_outputs.test
     DEPENDENCIES ins_ndt_fdie ins_ndt_fdie_nodelets check_octomap_overlap)
+  add_rostest(test/rostest/map_outputs_split.test
+    DEPENDENCIES ins_ndt_fdie ins_ndt_fdie_nodelets check_octomap_overlap)
 
   catkin_add_gtest(test_dynamic_map test/unit/test_occupancy_grid.cpp
     test/unit/test_map_quality.cpp test/unit/test_dynamic_map_plugin.cpp)

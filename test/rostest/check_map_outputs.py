@@ -51,8 +51,9 @@ class MapOutputs(unittest.TestCase):
                              lambda m: cls.received["occupied_cells"].append(m)),
             rospy.Subscriber(HOST + "/occupancy_grid", OccupancyGrid,
                              lambda m: cls.received["occupancy_grid"].append(m))]
+        hosts = rospy.get_param("~hosts", "")  # the split deployment's nodelets
         run([program("play_bag_driver"), "--bag", os.path.join(sim, "drive.bag"),
-             "--out", cls.ros])
+             "--out", cls.ros] + (["--hosts", hosts] if hosts else []))
         time.sleep(1.0)  # wall time: the bag clock stopped with the bag
         done = subprocess.run([program("check_octomap_overlap"), cls.world, cls.scenario, "30"],
                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
