@@ -1,22 +1,32 @@
 /** @brief bagRecordLengthError: the record lengths of a bag checked against its size. */
 #include "bag_file_check.h"
 
+#include <algorithm>
 #include <cstdint>
+#include <cstdio>
 #include <fstream>
 #include <string>
 
 namespace ins_ndt_fdie {
 
 std::string bagRecordLengthError(const std::string& path) {
-  static const std::string kMagic = "#ROSBAG V2.0\n";
   std::ifstream file(path, std::ios::binary | std::ios::ate);
   if (!file) return "cannot open the file";
   const uint64_t size = static_cast<uint64_t>(file.tellg());
-  std::string magic(kMagic.size(), '\0');
+  // The version line as rosbag parses it ("#ROS%s V%d.%d": "#ROSBAC V2.0" is a 2.0 bag too).
+  std::string first(static_cast<size_t>(std::min<uint64_t>(size, 256)), '\0');
   file.seekg(0);
-  if (!file.read(magic.data(), static_cast<std::streamsize>(magic.size())) || magic != kMagic)
+  file.read(first.data(), static_cast<std::streamsize>(first.size()));
+  const size_t line_end = first.find('\n');
+  char name[257] = {};
+  int major = 0, minor = 0;
+  if (line_end == std::string::npos ||
+      std::sscanf(first.substr(0, line_end).c_str(), "#ROS%256s V%d.%d", name, &major, &minor) !=
+          3 ||
+      major != 2 || minor != 0)
     return "";  // another format (or none): rosbag's own checks decide
-  uint64_t position = kMagic.size();
+  file.clear();
+  uint64_t position = line_end + 1;
   while (position < size) {
     for (const char* part : {"header", "data"}) {
       uint32_t length = 0;
