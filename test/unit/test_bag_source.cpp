@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <ins_ndt_fdie/bag_source.h>
 
+#include <bag_file_check.h>
 #include <pointcloud2_decoding.h>
 #include "bag_fixtures.h"
 #include "test_paths.h"
@@ -116,6 +117,41 @@ TEST(BagSource, TruncatedOrForeignFilesAreErrorsNotCrashes) {
   const std::string text = tempPath("not_a_bag.bag");
   std::ofstream(text) << "hello\n";
   EXPECT_NE(errorOf(text, gnssTopics()).find("not_a_bag.bag"), std::string::npos);
+}
+
+/** A bag 2.0 file of one record whose header holds one field of `field_length` claimed bytes. */
+std::string bagWithOneHeaderField(const std::string& name, uint32_t field_length) {
+  const std::string field = "op=\x03";
+  std::string header(4, '\0');
+  std::copy_n(reinterpret_cast<const char*>(&field_length), 4, header.begin());
+  header += field;
+  const uint32_t header_length = static_cast<uint32_t>(header.size()), data_length = 0;
+  const std::string path = tempPath(name);
+  std::ofstream out(path, std::ios::binary);
+  out << "#ROSBAG V2.0\n";
+  out.write(reinterpret_cast<const char*>(&header_length), 4);
+  out << header;
+  out.write(reinterpret_cast<const char*>(&data_length), 4);
+  return path;
+}
+
+TEST(BagRecordCheck, AHeaderFieldLongerThanItsHeaderIsFoundBeforeRosbagParsesIt) {
+  // 4 + 4 header bytes: a field claiming 4 bytes fits, one claiming 458756 does not.
+  EXPECT_EQ(bagRecordLengthError(bagWithOneHeaderField("header_field_overflow.bag", 458756)),
+            "a field of the record header at byte 17 claims 458756 bytes, the header has 4 left");
+  EXPECT_EQ(bagRecordLengthError(bagWithOneHeaderField("header_field_fits.bag", 4)), "");
+}
+
+TEST(BagRecordCheck, ABagWithAnOverlongHeaderFieldIsReadWithoutRosbagsParser) {
+  // The damaged file goes to the chunk scanner (the messages before the damage: none here).
+  const std::string bag = bagWithOneHeaderField("header_field_overflow_source.bag", 458756);
+  size_t messages = 0;
+  try {
+    BagSource source(bag, gnssTopics());
+    while (source.next()) ++messages;
+  } catch (const std::runtime_error&) {  // a documented error is as good as no message
+  }
+  EXPECT_EQ(messages, 0u);
 }
 
 TEST(BagSource, BadMessagesAreSkippedAndCounted) {
