@@ -13,6 +13,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <random>
 #include <string>
 #include <vector>
@@ -198,6 +199,21 @@ TEST(InsGnssVerticalTest, ALateSpeedIsFusedAtTheTimeItDescribes) {
   EXPECT_LT(shifted, 1.25 * on_time);
 }
 
+/** One drive three ways: punctual, with a late measurement fused at its stamp (`make_late`), and
+ *  late with its latency estimated online (`make_late`, then `make_estimated`). */
+struct LateMeasurementRuns {
+  HeightErrors on_time, at_stamp, online;
+};
+LateMeasurementRuns lateMeasurementRuns(const DriveOptions& punctual,
+                                        const std::function<void(DriveOptions&)>& make_late,
+                                        const std::function<void(DriveOptions&)>& make_estimated) {
+  DriveOptions late = punctual;
+  make_late(late);
+  DriveOptions estimated = late;
+  make_estimated(estimated);
+  return {heightErrors(punctual), heightErrors(late), heightErrors(estimated)};
+}
+
 TEST(InsGnssVerticalTest, TheSpeedLatencyIsEstimatedOnline) {
   // The same late speed with vehicle_speed_latency: estimate and no latency configured: the
   // fit of the speed's changes against the propagated velocity finds the 0.1 s within 0.025 s.
@@ -205,13 +221,9 @@ TEST(InsGnssVerticalTest, TheSpeedLatencyIsEstimatedOnline) {
   // uncompensated: measured 0.227 m against 0.314 m at the stamp and 0.064 m configured.
   DriveOptions punctual;
   punctual.speed_accel_amplitude_mps2 = 1.5;
-  DriveOptions late = punctual;
-  late.speed_delay_s = 0.1;
-  DriveOptions estimated = late;
-  estimated.speed_latency_mode = "estimate";
-  const HeightErrors on_time = heightErrors(punctual);
-  const HeightErrors at_stamp = heightErrors(late);
-  const HeightErrors online = heightErrors(estimated);
+  const auto [on_time, at_stamp, online] = lateMeasurementRuns(
+      punctual, [](DriveOptions& o) { o.speed_delay_s = 0.1; },
+      [](DriveOptions& o) { o.speed_latency_mode = "estimate"; });
   std::printf(
       "[ measured ] 2D RMSE with the speed punctual %.3f m, 0.1 s late at its stamp %.3f m, "
       "with the latency estimated online %.3f m (estimate %.3f s)\n",
@@ -228,13 +240,9 @@ TEST(InsGnssVerticalTest, ALateGnssVelocityIsFusedAtTheTimeItDescribes) {
   DriveOptions punctual;
   punctual.speed_accel_amplitude_mps2 = 1.5;
   punctual.use_vehicle_speed = false;
-  DriveOptions late = punctual;
-  late.gnss_velocity_delay_s = 0.3;
-  DriveOptions estimated = late;
-  estimated.gnss_velocity_latency_mode = "estimate";
-  const HeightErrors on_time = heightErrors(punctual);
-  const HeightErrors at_stamp = heightErrors(late);
-  const HeightErrors online = heightErrors(estimated);
+  const auto [on_time, at_stamp, online] = lateMeasurementRuns(
+      punctual, [](DriveOptions& o) { o.gnss_velocity_delay_s = 0.3; },
+      [](DriveOptions& o) { o.gnss_velocity_latency_mode = "estimate"; });
   std::printf(
       "[ measured ] 2D RMSE, GNSS velocity punctual %.3f m, 0.3 s late at its stamp %.3f m, "
       "latency estimated online %.3f m (estimate %.3f s)\n",
