@@ -528,6 +528,10 @@ if(CATKIN_ENABLE_TESTING)
     DEPENDENCIES ins_ndt_fdie ins_ndt_fdie_nodelets)
   add_rostest(test/rostest/trajectory_equality_split_aided.test
     DEPENDENCIES ins_ndt_fdie ins_ndt_fdie_nodelets)
+  add_rostest(test/rostest/trajectory_equality_looped.test
+    DEPENDENCIES ins_ndt_fdie ins_ndt_fdie_nodelets)
+  add_rostest(test/rostest/trajectory_equality_split_looped.test
+    DEPENDENCIES ins_ndt_fdie ins_ndt_fdie_nodelets)
   # The dynamic map's topics and ~save_map; the latched octomap against the simulator's world.
   add_executable(check_octomap_overlap test/rostest/check_octomap_overlap.cpp)
   target_include_directories(check_octomap_overlap PRIVATE src/ros src/sim)

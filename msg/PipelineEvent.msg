@@ -10,6 +10,7 @@ float64 cause_stamp
 string cause_stream
 uint32[] path                  # the event's place in the cascade (observer, count, ...)
 bool finishing                 # the sender's inputs have ended
+uint32 generation              # the sender's restarts after time jumps back in the inputs
 bool datum_known               # the pipeline's datum (shared by every plugin), once set
 float64 datum_latitude_deg
 float64 datum_longitude_deg

@@ -18,6 +18,13 @@
  * after its mark: an observer elsewhere may then get it after a later input; such events are
  * counted (lateEvents()), none in the shipped pipelines (the filter publishes nothing when it
  * fuses a registration).
+ *
+ * A time jump backwards in the inputs (a bag played in a loop, a replay restarted) restarts
+ * every part, as LivePipeline restarts the whole pipeline: the part that sees it in its own
+ * inputs starts a new generation (fresh plugins, marks and queues) and tells its remote
+ * observers; a part that hears of a newer generation restarts to it and, if it reads inputs
+ * itself, drops its own inputs until they jump back too (the old run's tail). Messages of an
+ * older generation are dropped (staleMessages()). Every message carries its generation.
  */
 #pragma once
 
@@ -58,6 +65,7 @@ struct PartMessage {
   std::shared_ptr<const TimedEvent> event;  ///< nullptr: a progress mark at `cause`
   bool finishing = false;                   ///< the sender's inputs have ended
   std::optional<Geodetic> datum;            ///< the pipeline's datum once set
+  uint32_t generation = 0;                  ///< the sender's restarts after time jumps
 };
 
 class PipelinePart {
@@ -65,8 +73,8 @@ class PipelinePart {
   using Send = std::function<void(const PartMessage&)>;
 
   /** @param hosted instance names of the plugins this part runs (checked by Pipeline). */
-  /** @param time_jump_s an input older than the newest by more than this [s] is an error (the
-   *  parts do not restart together: restart the deployment). */
+  /** @param time_jump_s an input older than the newest by more than this [s] restarts the
+   *  parts (a new generation; see the file comment). */
   PipelinePart(PipelineConfig config, std::vector<std::string> hosted, std::string output_dir,
                Send send, double time_jump_s = 1.0);
   ~PipelinePart();
@@ -79,7 +87,7 @@ class PipelinePart {
   bool observesSensors() const { return observes_sensors_; }
   void addStaticTransforms(const std::vector<StaticTransform>& transforms);
 
-  /** An input message (counted skips as offline); throws on a time jump backwards. */
+  /** An input message (counted skips as offline); a time jump backwards restarts the parts. */
   void push(SensorMessage msg);
   /** A message of a remote plugin's part. */
   void receive(const PartMessage& m);
@@ -92,6 +100,10 @@ class PipelinePart {
   const Pipeline* pipeline() const { return pipeline_.get(); }
   const InputStats& stats() const { return stats_; }
   size_t lateEvents() const { return late_events_; }
+  /** Restarts after time jumps (own or told by another part): the current generation. */
+  uint32_t generation() const { return generation_; }
+  /** Messages of other parts dropped because they belong to an older generation. */
+  size_t staleMessages() const { return stale_messages_; }
   /** "waiting for <plugin>'s mark" or "" (what finish waits for, for a clear timeout). */
   std::string waitingFor() const;
   /** Called with each pipeline built (the host attaches its publishers). */
@@ -117,6 +129,10 @@ class PipelinePart {
   void ensurePipeline();
   void send(const std::string& plugin, const CascadePath& path,
             std::shared_ptr<const TimedEvent> event);
+  /** Sends m stamped with this part's generation. */
+  void sendMessage(PartMessage m);
+  /** Starts `generation` afresh and tells the remote observers. */
+  void restart(uint32_t generation);
 
   PipelineConfig config_;
   std::vector<std::string> hosted_;
@@ -141,6 +157,11 @@ class PipelinePart {
   Time last_stamp_ = 0.0;  ///< of the last input, for the end of data
   bool finishing_ = false;
   size_t late_events_ = 0;
+  uint32_t generation_ = 0;
+  size_t stale_messages_ = 0;
+  /** Restarted by another part: own inputs not older than this by time_jump_s are the old
+   *  run's tail, dropped until the own inputs jump back too. */
+  std::optional<Time> awaiting_jump_from_;
 };
 
 }  // namespace ins_ndt_fdie

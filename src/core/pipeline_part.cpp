@@ -74,15 +74,39 @@ void PipelinePart::addStaticTransforms(const std::vector<StaticTransform>& trans
 
 void PipelinePart::push(SensorMessage msg) {
   const Time t = stampOf(msg.payload);
-  if (std::isfinite(t) && t < last_own_.stamp - time_jump_s_)
-    throw std::runtime_error("'" + msg.stream + "' jumped back in time (" + std::to_string(t) +
-                             " s after " + std::to_string(last_own_.stamp) +
-                             " s): the split deployment cannot restart its parts together; "
-                             "restart the launch");
+  if (awaiting_jump_from_) {
+    if (!std::isfinite(t) || t >= *awaiting_jump_from_ - time_jump_s_)
+      return stats_.countSkip(msg.stream, "before_restart");
+    awaiting_jump_from_.reset();
+  } else if (std::isfinite(t) && t < last_own_.stamp - time_jump_s_ && !finishing_) {
+    restart(generation_ + 1);
+    awaiting_jump_from_.reset();  // this input is the jump
+  }
   if (finishing_) return stats_.countSkip(msg.stream, "after_finish");
   buffer_.push(std::move(msg));
   while (auto ready = buffer_.popReady()) releaseInput(std::move(*ready));
   step();
+}
+
+void PipelinePart::restart(uint32_t generation) {
+  const Time last_input = last_own_.stamp;
+  generation_ = generation;
+  pipeline_.reset();
+  stats_ = InputStats();
+  buffer_ =
+      TimeOrderingBuffer(config_.topics.reorder_window_s, &stats_, config_.topics.max_stamp_jump_s);
+  own_.clear();
+  last_own_ = {};
+  remote_.clear();
+  mark_of_.clear();
+  done_ = running_ = last_run_ = {};
+  pending_datum_.reset();
+  last_stamp_ = 0.0;
+  for (const std::string& plugin : remote_observed_hosted_)
+    sendMessage({plugin, done_, {}, nullptr, false, std::nullopt});
+  awaiting_jump_from_.reset();
+  if (observes_sensors_ && std::isfinite(last_input) && last_input > CauseKey{}.stamp)
+    awaiting_jump_from_ = last_input;
 }
 
 void PipelinePart::releaseInput(SensorMessage msg) {
@@ -91,6 +115,12 @@ void PipelinePart::releaseInput(SensorMessage msg) {
 }
 
 void PipelinePart::receive(const PartMessage& m) {
+  // After the finish, nothing restarts: a newer generation's messages are dropped too.
+  if (m.generation < generation_ || (m.generation > generation_ && finishing_)) {
+    ++stale_messages_;
+    return;
+  }
+  if (m.generation > generation_) restart(m.generation);
   if (m.datum) {
     if (pipeline_) {
       Datum shared = pipeline_->context().datum;  // a handle: sets the plugins' datum
@@ -120,7 +150,7 @@ void PipelinePart::finish() {
     own_.push_back({endOfDataCause(i), std::nullopt, hosted ? name : ""});
   }
   for (const std::string& plugin : remote_observed_hosted_)  // the others finish too
-    send_({plugin, done_, {}, nullptr, true, std::nullopt});
+    sendMessage({plugin, done_, {}, nullptr, true, std::nullopt});
   step();
 }
 
@@ -216,7 +246,7 @@ void PipelinePart::advanceTo(const CauseKey& done) {
   if (!(done_ < done)) return;
   done_ = done;
   for (const std::string& plugin : remote_observed_hosted_)
-    send_({plugin, done_, {}, nullptr, finishing_, std::nullopt});
+    sendMessage({plugin, done_, {}, nullptr, finishing_, std::nullopt});
 }
 
 void PipelinePart::ensurePipeline() {
@@ -235,7 +265,12 @@ void PipelinePart::send(const std::string& plugin, const CascadePath& path,
                         std::shared_ptr<const TimedEvent> event) {
   std::optional<Geodetic> datum;
   if (pipeline_ && pipeline_->context().datum.isSet()) datum = pipeline_->context().datum.origin();
-  send_({plugin, running_, path, std::move(event), finishing_, datum});
+  sendMessage({plugin, running_, path, std::move(event), finishing_, datum});
+}
+
+void PipelinePart::sendMessage(PartMessage m) {
+  m.generation = generation_;
+  send_(m);
 }
 
 }  // namespace ins_ndt_fdie

@@ -133,6 +133,7 @@ Msg toRos(const PartMessage& p, const Frames& frames) {
   m.cause_stamp = p.cause.stamp, m.cause_stream = p.cause.stream;
   m.path = p.path;
   m.finishing = p.finishing;
+  m.generation = p.generation;
   if (p.datum) {
     m.datum_known = true;
     m.datum_latitude_deg = p.datum->latitude_deg, m.datum_longitude_deg = p.datum->longitude_deg;
@@ -158,6 +159,7 @@ PartMessage fromRos(const Msg& m) {
   p.cause = {m.cause_stamp, m.cause_stream};
   p.path.assign(m.path.begin(), m.path.end());
   p.finishing = m.finishing;
+  p.generation = m.generation;
   if (m.datum_known)
     p.datum = Geodetic{m.datum_latitude_deg, m.datum_longitude_deg, m.datum_height_m};
   if (m.kind != Msg::KIND_MARK) p.event = readEvent(m);

@@ -114,6 +114,9 @@ void PartNodelet::publishPart(const PartMessage& m) {
 }
 
 void PartNodelet::afterDelivery() {
+  if (part_->generation() != restarts_logged_)
+    NODELET_WARN("%s nodelet: the inputs jumped back in time: plugins restarted (%u so far)",
+                 kind().name.c_str(), restarts_logged_ = part_->generation());
   if (maps_) maps_->update();
   if (maps_ && !maps_final_ && part_->finished()) {
     maps_->update(/*force=*/true);  // the map at the last scan, latched
@@ -159,7 +162,7 @@ std::string PartNodelet::finishReport() const {
   if (part_->observesSensors())
     for (const auto& [key, value] : input_health_.report(part_->stats()).values)
       s << key << " " << value << "\n";
-  s << "late_events " << part_->lateEvents() << "\n";
+  s << "late_events " << part_->lateEvents() << "\nrestarts " << part_->generation() << "\n";
   writeLatency(s, *events_);
   return s.str();
 }
@@ -174,6 +177,8 @@ void PartNodelet::publishDiagnostics() {
         ros_conversions::toRos(input_health_.report(part_->stats()), host + ": inputs", host));
   HealthReport split;
   split.values["late_events"] = std::to_string(part_->lateEvents());
+  split.values["restarts"] = std::to_string(part_->generation());
+  split.values["stale_messages"] = std::to_string(part_->staleMessages());
   for (const ros::Subscriber& s : part_subscribers_)
     if (s.getNumPublishers() == 0) {
       split.level = HealthLevel::kError;

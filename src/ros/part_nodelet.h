@@ -65,7 +65,8 @@ class PartNodelet : public nodelet::Nodelet {
   ros::ServiceServer finish_;
   ros::WallTimer diagnostics_timer_;
   bool maps_final_ = false;
-  std::string failure_;  ///< a plugin's exception: this part stopped
+  uint32_t restarts_logged_ = 0;  ///< the part's generation last logged
+  std::string failure_;           ///< a plugin's exception: this part stopped
 };
 
 }  // namespace ins_ndt_fdie::ros_host

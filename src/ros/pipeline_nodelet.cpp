@@ -116,6 +116,7 @@ std::string PipelineNodelet::finishReport() const {
   writeOutputCounts(s, *events_, maps_.get());
   const HealthReport inputs = input_health_.report(live_->stats());
   for (const auto& [key, value] : inputs.values) s << key << " " << value << "\n";
+  s << "restarts " << live_->restarts() << "\n";
   writeLatency(s, *events_);
   return s.str();
 }

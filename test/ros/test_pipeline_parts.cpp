@@ -3,7 +3,9 @@
  * PipelineParts (one per plugin kind) that exchange their messages through PipelineEvent
  * conversions in a random interleaving (as the nodelet manager's threads may) gives the
  * solutions of the whole pipeline, for the unaided INS/GNSS+FI -> NDT -> FDE pipeline and the
- * LiDAR-aided one whose cycle (filter -> NDT -> FDE -> filter) crosses three parts.
+ * LiDAR-aided one whose cycle (filter -> NDT -> FDE -> filter) crosses three parts; and the
+ * drive played twice (a time jump back, as `rosbag play -l`): every part restarts once, together,
+ * and the solutions are the whole pipeline's of the second play.
  */
 #include "part_message_conversions.h"
 #include "sim_source.h"
@@ -24,6 +26,7 @@ struct SplitCase {
   std::string pipeline;                         ///< path in the source tree
   std::vector<std::vector<std::string>> parts;  ///< plugins per part
   unsigned seed;                                ///< of the interleaving
+  int plays = 1;                                ///< the drive played this many times in a row
 };
 
 /** Parts connected by FIFO topics (one per publishing plugin), run in a random interleaving. */
@@ -92,13 +95,17 @@ TEST_P(PipelineParts, GiveTheWholePipelinesSolutions) {
       PipelineConfig::fromFile(test::sourceDir() + "/" + GetParam().pipeline);
   auto source = sim::SimSource::fromFile(test::sourceDir() + "/launch_cfg/scenarios/smoke.yaml",
                                          sim::SimSourceOptions::forTopics(config.topics));
+  std::vector<SensorMessage> drive;
+  while (auto m = source->next()) drive.push_back(*m);
   std::vector<SensorMessage> inputs;
-  while (auto m = source->next()) inputs.push_back(*m);
+  for (int play = 0; play < GetParam().plays; ++play)
+    inputs.insert(inputs.end(), drive.begin(), drive.end());
 
   LivePipeline whole(config, "");
   whole.addStaticTransforms(source->staticTransforms());
   for (const SensorMessage& m : inputs) whole.push(m);
   whole.finish();
+  ASSERT_EQ(whole.restarts(), static_cast<size_t>(GetParam().plays - 1));
   const auto& expected = whole.pipeline()->recorder().solutions();
 
   PartsUnderTest split(config, GetParam(), source->staticTransforms());
@@ -107,6 +114,14 @@ TEST_P(PipelineParts, GiveTheWholePipelinesSolutions) {
   for (const auto& part : split.parts()) {
     EXPECT_TRUE(part->finished()) << part->waitingFor();
     EXPECT_EQ(part->lateEvents(), 0u);
+    EXPECT_EQ(part->generation(), static_cast<uint32_t>(GetParam().plays - 1));
+    size_t before_restart = 0;
+    for (const auto& [stream_reason, count] : part->stats().skippedByReason())
+      if (stream_reason.find(": before_restart") != std::string::npos) before_restart += count;
+    std::printf("part of %s: %u restarts, %zu stale messages, %zu own inputs of the old play "
+                "dropped after a restart told by another part\n",
+                part->pipeline()->plugins().front()->name().c_str(), part->generation(),
+                part->staleMessages(), before_restart);
     ASSERT_NE(part->pipeline(), nullptr);
     for (const auto& [name, epochs] : part->pipeline()->recorder().solutions()) got[name] = epochs;
   }
@@ -148,7 +163,17 @@ INSTANTIATE_TEST_SUITE_P(
                   2},
         SplitCase{"test/rostest/ins_gnss_lidar_ndt_from_start.yaml",
                   {{"ins_gnss_lidar", "ins_gnss_fi"}, {"ndt"}, {"integrity"}, {"fdie"}},
-                  3}));
+                  3},
+        // Played twice; the NDT's part also reads the inputs, so it hears of the restart from
+        // the filter's part or sees the jump itself, whichever comes first.
+        SplitCase{"launch_cfg/pipelines/ins_gnss_fi_ndt_fde.yaml",
+                  {{"ins_gnss_fi"}, {"ndt"}, {"fdie"}},
+                  4,
+                  2},
+        SplitCase{"test/rostest/ins_gnss_lidar_ndt_from_start.yaml",
+                  {{"ins_gnss_lidar", "ins_gnss_fi"}, {"ndt"}, {"fdie", "integrity"}},
+                  5,
+                  2}));
 
 }  // namespace
 }  // namespace ins_ndt_fdie

@@ -63,10 +63,12 @@ TEST(SplitDeploymentMessages, MarkAtTheEndOfDataRoundTrips) {
   mark.plugin = "fdie";
   mark.cause = endOfDataCause(3);
   mark.finishing = true;
+  mark.generation = 3;
   const PartMessage back = roundTrip(mark);
   EXPECT_EQ(back.event, nullptr);
   EXPECT_EQ(back.cause, endOfDataCause(3));
   EXPECT_TRUE(back.finishing);
+  EXPECT_EQ(back.generation, 3u);
   EXPECT_TRUE(endOfInputsCause() < endOfDataCause(0));
   EXPECT_TRUE(endOfDataCause(9) < endOfDataCause(10));
 }

@@ -3,7 +3,9 @@
 
 Simulates the smoke drive (bag + truth), runs `ins_ndt_fdie run` on the bag, plays the bag
 through the running nodelets with play_bag_driver (what play_bag.launch runs), then compares
-the two trajectory.csv files epoch by epoch and their accuracy against the truth.
+the two trajectory.csv files epoch by epoch and their accuracy against the truth. With ~plays
+> 1 the bag is played that many times in a row (the clock jumps back, as with rosbag play -l):
+the nodelets restart, and the last play's trajectory must equal the offline run's.
 """
 import json
 import math
@@ -101,6 +103,26 @@ class OdometryListener:
             s.unregister()
 
 
+def last_play(items, stamp, jump_s=1.0):
+    """The items after the last jump back in time of more than jump_s (all of them if none)."""
+    start = 0
+    for i in range(1, len(items)):
+        if stamp(items[i]) < stamp(items[i - 1]) - jump_s:
+            start = i
+    return items[start:]
+
+
+def write_last_play(csv_path, out_path):
+    """The reference-format CSV's header and its last play's rows."""
+    with open(csv_path) as f:
+        lines = f.readlines()
+    header = [l for l in lines if l.startswith("#") or l.startswith("time") or not l.strip()]
+    rows = [l for l in lines if l not in header]
+    with open(out_path, "w") as f:
+        f.writelines(header + last_play(rows, lambda l: float(l.split(",")[0])))
+    return out_path
+
+
 def offline_epoch_rate(csv_path):
     stamps = sorted(read_csv(csv_path))
     return (len(stamps) - 1) / (stamps[-1] - stamps[0])
@@ -125,16 +147,18 @@ class TrajectoryEquality(unittest.TestCase):
         cls.tf_listener = tf2_ros.TransformListener(cls.tf_buffer)
         cls.listener = OdometryListener()
         hosts = rospy.get_param("~hosts", "")
-        run([program("play_bag_driver"), "--bag", bag, "--out", cls.ros] +
-            (["--hosts", hosts] if hosts else []))
+        cls.plays = rospy.get_param("~plays", 1)
+        run([program("play_bag_driver"), "--bag", bag, "--out", cls.ros,
+             "--plays", str(cls.plays)] + (["--hosts", hosts] if hosts else []))
         time.sleep(1.0)
         cls.listener.stop()
         cls.offline_dir = offline
-        run([cli, "eval", "--reference", cls.reference,
-             "--estimate", "ros=" + os.path.join(cls.ros, "trajectory.csv"),
+        ros_trajectory = write_last_play(os.path.join(cls.ros, "trajectory.csv"),
+                                         os.path.join(cls.ros, "trajectory_last_play.csv"))
+        run([cli, "eval", "--reference", cls.reference, "--estimate", "ros=" + ros_trajectory,
              "--out", os.path.join(cls.out, "eval")])
         cls.offline_csv = read_csv(os.path.join(offline, "trajectory.csv"))
-        cls.ros_csv = read_csv(os.path.join(cls.ros, "trajectory.csv"))
+        cls.ros_csv = read_csv(ros_trajectory)
         cls.offline_report = os.path.join(offline, "report.json")
         cls.ros_report = os.path.join(cls.out, "eval", "report.json")
 
@@ -170,14 +194,15 @@ class TrajectoryEquality(unittest.TestCase):
             if not received:  # advertised only at the end of data (RTS): no rate to test
                 print("%s: not published during the play" % topic)
                 continue
-            receipt = [t for t, _ in received]
+            receipt = last_play([t for t, _ in received], lambda t: t)
             rate = (len(receipt) - 1) / max(receipt[-1] - receipt[0], 1e-9)
             expected = offline_epoch_rate(csv_path)
             print("%s: %.2f Hz received, offline %.2f Hz" % (topic, rate, expected))
             self.assertLess(abs(rate - expected), 0.25 * expected, topic)
 
     def test_tf_map_to_base_link_at_scan_times(self):
-        primary = self.listener.received.get("/ins_ndt_fdie/odometry", [])
+        primary = last_play(self.listener.received.get("/ins_ndt_fdie/odometry", []),
+                            lambda r: r[0])
         self.assertGreater(len(primary), 50)
         for _, odometry in primary[::10]:
             t = self.tf_buffer.lookup_transform("map", "base_link", odometry.header.stamp)
@@ -191,6 +216,15 @@ class TrajectoryEquality(unittest.TestCase):
             late = [l.split()[1] for l in f if l.startswith("late_events ")]
         print("late events: %s" % (late or "none reported (one host)"))
         self.assertTrue(all(v == "0" for v in late), late)
+
+    def test_restarted_once_per_extra_play(self):
+        """Every host restarts its plugins at each jump back of the clock, and only then."""
+        with open(os.path.join(self.ros, "inputs.txt")) as f:
+            restarts = [l.split() for l in f if l.startswith("restarts ")]
+        print("restarts per host: %s" % restarts)
+        self.assertGreater(len(restarts), 0)
+        for _, count, host in restarts:
+            self.assertEqual(int(count), self.plays - 1, host)
 
     def test_outputs_of_the_play_bag_contract(self):
         with open(os.path.join(self.ros, "topics.txt")) as f:
