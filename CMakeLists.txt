@@ -368,7 +368,7 @@ target_link_libraries(ins_ndt_fdie_bench_sim PRIVATE ins_ndt_fdie_sim)
 ins_ndt_fdie_bench(ndt_sim bench/ndt_sim_bench.cpp bench/ndt_sim_report.cpp)
 target_link_libraries(ins_ndt_fdie_bench_ndt_sim PRIVATE ins_ndt_fdie_sim)
 add_dependencies(ins_ndt_fdie_bench_ndt_sim ins_ndt_fdie_ndt_matcher ins_ndt_fdie_ins_gnss_filter)
-ins_ndt_fdie_bench(map bench/map_bench.cpp bench/map_bench_report.cpp)
+ins_ndt_fdie_bench(map bench/map_bench.cpp bench/map_bench_truth_run.cpp bench/map_bench_report.cpp)
 target_link_libraries(ins_ndt_fdie_bench_map PRIVATE ins_ndt_fdie_map ins_ndt_fdie_sim)
 add_dependencies(ins_ndt_fdie_bench_map ins_ndt_fdie_dynamic_map ins_ndt_fdie_ndt_matcher
   ins_ndt_fdie_ins_gnss_filter ins_ndt_fdie_fdie_arbitrator)
