@@ -118,10 +118,11 @@ TEST_P(PipelineParts, GiveTheWholePipelinesSolutions) {
     size_t before_restart = 0;
     for (const auto& [stream_reason, count] : part->stats().skippedByReason())
       if (stream_reason.find(": before_restart") != std::string::npos) before_restart += count;
-    std::printf("part of %s: %u restarts, %zu stale messages, %zu own inputs of the old play "
-                "dropped after a restart told by another part\n",
-                part->pipeline()->plugins().front()->name().c_str(), part->generation(),
-                part->staleMessages(), before_restart);
+    std::printf(
+        "part of %s: %u restarts, %zu stale messages, %zu own inputs of the old play "
+        "dropped after a restart told by another part\n",
+        part->pipeline()->plugins().front()->name().c_str(), part->generation(),
+        part->staleMessages(), before_restart);
     ASSERT_NE(part->pipeline(), nullptr);
     for (const auto& [name, epochs] : part->pipeline()->recorder().solutions()) got[name] = epochs;
   }
