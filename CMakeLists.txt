@@ -18,6 +18,13 @@ endif()
 if(INS_NDT_FDIE_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
+# -O3 for the compute-heavy libraries (simulator, INS, NDT, map) in the normal build; the
+# sanitizer and fuzz builds keep their build type's -O1: instrumented -O3 builds of these
+# Eigen-heavy sources take several times longer to compile.
+set(ins_ndt_fdie_fast_code_flags -O3)
+if(INS_NDT_FDIE_SANITIZE OR INS_NDT_FDIE_FUZZ)
+  set(ins_ndt_fdie_fast_code_flags)
+endif()
 
 # ---------------------------------------------------------------------------------------------
 # Dependencies
@@ -100,6 +107,7 @@ target_compile_definitions(ins_ndt_fdie_core PRIVATE
 # Data sources: rosbag (storage API only, no master) and MRPT rawlog
 # ---------------------------------------------------------------------------------------------
 add_library(ins_ndt_fdie_io SHARED
+  src/io/bag_chunk_decompression.cpp
   src/io/bag_chunk_scanner.cpp
   src/io/bag_fault_injection.cpp
   src/io/bag_file_check.cpp
@@ -109,6 +117,8 @@ add_library(ins_ndt_fdie_io SHARED
   src/io/bag_writer.cpp
   src/io/pcd_file.cpp
   src/io/pointcloud2_decoding.cpp
+  src/io/rawlog_lookahead_stream.cpp
+  src/io/rawlog_object_check.cpp
   src/io/rawlog_source.cpp
   src/io/ros_message_bounds.cpp
   src/io/sensor_msg_decoding.cpp
@@ -148,7 +158,7 @@ add_library(ins_ndt_fdie_sim SHARED
   src/sim/world_builder.cpp)
 target_include_directories(ins_ndt_fdie_sim PUBLIC src/sim)
 target_link_libraries(ins_ndt_fdie_sim PUBLIC ins_ndt_fdie_core)
-target_compile_options(ins_ndt_fdie_sim PRIVATE -O3)
+target_compile_options(ins_ndt_fdie_sim PRIVATE ${ins_ndt_fdie_fast_code_flags})
 
 # ---------------------------------------------------------------------------------------------
 # Plugin modules (loaded at run time with mrpt::system::loadPluginModule)
@@ -190,7 +200,7 @@ add_library(ins_ndt_fdie_ins SHARED
   plugins/ins_gnss_filter/strapdown.cpp)
 target_include_directories(ins_ndt_fdie_ins PUBLIC plugins/ins_gnss_filter)
 target_link_libraries(ins_ndt_fdie_ins PUBLIC ins_ndt_fdie_core)
-target_compile_options(ins_ndt_fdie_ins PRIVATE -O3)
+target_compile_options(ins_ndt_fdie_ins PRIVATE ${ins_ndt_fdie_fast_code_flags})
 
 ins_ndt_fdie_plugin(ins_gnss_filter
   plugins/ins_gnss_filter/ins_gnss_filter.cpp
@@ -213,7 +223,7 @@ add_library(ins_ndt_fdie_ndt SHARED
   plugins/ndt_matcher/voxel_filter.cpp)
 target_include_directories(ins_ndt_fdie_ndt PUBLIC plugins/ndt_matcher)
 target_link_libraries(ins_ndt_fdie_ndt PUBLIC ins_ndt_fdie_core Threads::Threads)
-target_compile_options(ins_ndt_fdie_ndt PRIVATE -O3)
+target_compile_options(ins_ndt_fdie_ndt PRIVATE ${ins_ndt_fdie_fast_code_flags})
 
 ins_ndt_fdie_plugin(ndt_matcher
   plugins/ndt_matcher/ndt_matcher.cpp
@@ -268,7 +278,7 @@ add_library(ins_ndt_fdie_map SHARED
 target_include_directories(ins_ndt_fdie_map PUBLIC plugins/dynamic_map ${OCTOMAP_INCLUDE_DIRS})
 target_link_libraries(ins_ndt_fdie_map PUBLIC ins_ndt_fdie_core ${OCTOMAP_LIBRARIES}
   PRIVATE ins_ndt_fdie_io ins_ndt_fdie_ndt z)
-target_compile_options(ins_ndt_fdie_map PRIVATE -O3)
+target_compile_options(ins_ndt_fdie_map PRIVATE ${ins_ndt_fdie_fast_code_flags})
 
 ins_ndt_fdie_plugin(dynamic_map plugins/dynamic_map/register.cpp)
 target_link_libraries(ins_ndt_fdie_dynamic_map PRIVATE ins_ndt_fdie_map)
@@ -421,10 +431,11 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(test_plugin_kernel ins_ndt_fdie_gnss_only)
 
   catkin_add_gtest(test_io test/unit/test_bag_source.cpp test/unit/test_rawlog_source.cpp
-    test/unit/test_rawlog_written.cpp test/unit/test_velodyne_decoding.cpp
+    test/unit/test_rawlog_written.cpp test/unit/test_rawlog_object_check.cpp
+    test/unit/test_bag_index_check.cpp test/unit/test_velodyne_decoding.cpp
     test/unit/test_bag_bad_messages.cpp test/unit/test_bag_fault_injection.cpp)
   target_include_directories(test_io PRIVATE ${catkin_INCLUDE_DIRS})
-  target_link_libraries(test_io ins_ndt_fdie_io ${catkin_LIBRARIES} mrpt::obs gtest_main)
+  target_link_libraries(test_io ins_ndt_fdie_io ${catkin_LIBRARIES} mrpt::obs bz2 gtest_main)
   target_compile_definitions(test_io PRIVATE ${test_definitions})
 
   catkin_add_gtest(test_pipeline test/unit/test_pipeline.cpp)

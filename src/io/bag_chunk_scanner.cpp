@@ -1,8 +1,7 @@
 /** @brief BagChunkScanner: a bag's chunks read in file order, without the index. */
 #include "bag_chunk_scanner.h"
 
-#include <bzlib.h>
-#include <roslz4/lz4s.h>
+#include "bag_chunk_decompression.h"
 
 #include <cstring>
 
@@ -56,29 +55,6 @@ bool nextRecord(const uint8_t* data, size_t size, size_t& at,
   return true;
 }
 
-/** The chunk's records, decompressed; nullopt when the compression is unknown or broken. */
-std::optional<std::vector<uint8_t>> decompress(const std::string& compression,
-                                               std::vector<uint8_t>& data, uint32_t size) {
-  std::vector<uint8_t> out(size);
-  unsigned int out_size = size;
-  if (compression == "none") return data;
-  if (compression == "lz4") {
-    const int rc = roslz4_buffToBuffDecompress(reinterpret_cast<char*>(data.data()),
-                                               static_cast<unsigned int>(data.size()),
-                                               reinterpret_cast<char*>(out.data()), &out_size);
-    if (rc != ROSLZ4_OK || out_size != size) return std::nullopt;
-    return out;
-  }
-  if (compression == "bz2") {
-    const int rc = BZ2_bzBuffToBuffDecompress(reinterpret_cast<char*>(out.data()), &out_size,
-                                              reinterpret_cast<char*>(data.data()),
-                                              static_cast<unsigned int>(data.size()), 0, 0);
-    if (rc != BZ_OK || out_size != size) return std::nullopt;
-    return out;
-  }
-  return std::nullopt;
-}
-
 }  // namespace
 
 BagChunkScanner::BagChunkScanner(const std::string& path)
@@ -130,17 +106,17 @@ bool BagChunkScanner::readNextChunk() {
     const uint64_t record_start = position_;
     position_ = data_at + 4 + data_length;
     if (op == fields.end() || op->second.size() != 1 || op->second[0] != kOpChunk) continue;
-    std::vector<uint8_t> data(data_length);
-    file_.read(reinterpret_cast<char*>(data.data()), data_length);
+    std::string data(data_length, '\0');
+    file_.read(data.data(), data_length);
     const auto compression = fields.find("compression");
-    auto chunk = compression == fields.end()
-                     ? std::nullopt
-                     : decompress(compression->second, data, u32Field(fields, "size"));
+    const auto chunk = compression == fields.end() ? std::nullopt
+                                                   : decompressBagChunk(compression->second, data,
+                                                                        u32Field(fields, "size"));
     if (!chunk) {
       stop_reason_ = "the chunk at byte " + std::to_string(record_start) + " does not decompress";
       return false;
     }
-    parseChunkRecords(*chunk);
+    parseChunkRecords(std::vector<uint8_t>(chunk->begin(), chunk->end()));
     if (!pending_.empty()) return true;
   }
   return false;

@@ -1,20 +1,21 @@
 /** @brief MRPT rawlog reader: IMU, NMEA GGA/RMC and Velodyne observations -> SensorMessages. */
 #include <ins_ndt_fdie/rawlog_source.h>
 
+#include "rawlog_lookahead_stream.h"
+#include "rawlog_object_check.h"
 #include "velodyne_decoding.h"
 
 #include <mrpt/core/Clock.h>
-#include <mrpt/io/CFileGZInputStream.h>
 #include <mrpt/obs/CActionCollection.h>
 #include <mrpt/obs/CObservationGPS.h>
 #include <mrpt/obs/CObservationIMU.h>
 #include <mrpt/obs/CObservationVelodyneScan.h>
-#include <mrpt/obs/CRawlog.h>
 #include <mrpt/obs/CSensoryFrame.h>
 #include <mrpt/serialization/CArchive.h>
 
 #include <cmath>
 #include <filesystem>
+#include <iostream>
 #include <limits>
 #include <stdexcept>
 
@@ -30,6 +31,8 @@ using RmcFields = mrpt::obs::gnss::Message_NMEA_RMC::content_t;
 constexpr double kKnotsToMps = 1852.0 / 3600.0;
 constexpr double kDegToRad = M_PI / 180.0;
 const char* const kFileStream = "rawlog";  ///< stream of file-level skips (cut-off entry, ...)
+/** An entry that runs past the end of the file: cut off, or a length field beyond the end. */
+const char* const kTruncated = "truncated";
 /** GGA and RMC of one receiver share its stamps: separate streams, or the stamp check of the
  *  TimeOrderingBuffer would drop one of the two as a duplicate. */
 const char* const kVelocityStreamSuffix = "/velocity";
@@ -166,6 +169,8 @@ struct RawlogSource::Impl {
   Impl(const std::string& rawlog_path, const RawlogSourceOptions& source_options);
   void open();
   bool readEntry();
+  bool lengthsFitInFile();
+  void handleObject(const mrpt::serialization::CSerializable& object);
   void noteEndOfData(uint64_t position_before);
   void handleObservation(const mrpt::obs::CObservation& observation);
   void handleGps(const CObservationGPS& gps, const std::string& stream, Time t);
@@ -175,11 +180,10 @@ struct RawlogSource::Impl {
   std::string path;
   RawlogSourceOptions options;
   mrpt::obs::VelodyneCalibration calibration;  ///< empty: each scan's embedded calibration
-  mrpt::io::CFileGZInputStream file;
+  RawlogLookaheadStream file;
   mrpt::serialization::CArchive::UniquePtr archive;
   InputStats stats;
   TimeOrderingBuffer buffer;
-  size_t entry_counter = 0;  ///< MRPT's running entry index
   size_t entries_read = 0;
   size_t messages_pushed = 0;
   bool end_of_data = false;
@@ -220,31 +224,57 @@ void RawlogSource::Impl::open() {
   }
 }
 
-/** Reads one rawlog entry (an observation, or an action + sensory frame pair). */
+/**
+ * Reads one rawlog entry: an observation, a sensory frame of observations or an action
+ * collection (of the action/sensory-frame format), once its length fields fit in the file.
+ */
 bool RawlogSource::Impl::readEntry() {
   if (end_of_data) return false;
+  if (!lengthsFitInFile()) return false;
   const uint64_t position_before = file.getPosition();
-  mrpt::obs::CActionCollection::Ptr actions;
-  mrpt::obs::CSensoryFrame::Ptr frame;
-  mrpt::obs::CObservation::Ptr observation;
-  if (!mrpt::obs::CRawlog::getActionObservationPairOrObservation(*archive, actions, frame,
-                                                                 observation, entry_counter)) {
+  mrpt::serialization::CSerializable::Ptr object;
+  try {
+    object = archive->ReadObject();
+  } catch (const std::exception&) {
     noteEndOfData(position_before);
     return false;
   }
   ++entries_read;
-  if (actions) {
-    for (const auto& action : *actions) {
-      stats.countSkip(action->GetRuntimeClass()->className, "unsupported_action");
-    }
-  }
-  if (observation) handleObservation(*observation);
-  if (frame) {
+  if (object) handleObject(*object);
+  return true;
+}
+
+/**
+ * MRPT sizes strings and vectors from the length it reads before it reads their bytes: an entry
+ * with a corrupt length would cost gigabytes. An entry whose length field reaches past the end
+ * of the file (a cut-off file, or a corrupt length: the log line gives the field and its value)
+ * is a truncated entry; it ends the reading (MRPT's entries have no framing to find the next
+ * one after it).
+ */
+bool RawlogSource::Impl::lengthsFitInFile() {
+  const RawlogObjectCheck check = checkNextRawlogObject(file);
+  if (check.status != RawlogObjectCheck::Status::kCorruptLength) return true;
+  end_of_data = true;
+  stats.countSkip(kFileStream, kTruncated);
+  std::cerr << "RawlogSource '" << path << "': the entry at byte " << file.getPosition()
+            << " is damaged (" << check.detail << "); reading stops there\n";
+  return false;
+}
+
+void RawlogSource::Impl::handleObject(const mrpt::serialization::CSerializable& object) {
+  if (const auto* observation = dynamic_cast<const mrpt::obs::CObservation*>(&object)) {
+    handleObservation(*observation);
+  } else if (const auto* frame = dynamic_cast<const mrpt::obs::CSensoryFrame*>(&object)) {
     for (const auto& frame_observation : *frame) {
       if (frame_observation) handleObservation(*frame_observation);
     }
+  } else if (const auto* actions = dynamic_cast<const mrpt::obs::CActionCollection*>(&object)) {
+    for (const auto& action : *actions) {
+      stats.countSkip(action->GetRuntimeClass()->className, "unsupported_action");
+    }
+  } else {
+    stats.countSkip(object.GetRuntimeClass()->className, "unsupported_object");
   }
-  return true;
 }
 
 /**
@@ -255,9 +285,9 @@ bool RawlogSource::Impl::readEntry() {
 void RawlogSource::Impl::noteEndOfData(uint64_t position_before) {
   end_of_data = true;
   const bool consumed = file.getPosition() != position_before;
-  const bool at_end = file.checkEOF();
+  const bool at_end = file.atEnd();
   if (!consumed && at_end) return;  // a clean end between two entries
-  stats.countSkip(kFileStream, at_end ? "truncated" : "unreadable_entry");
+  stats.countSkip(kFileStream, at_end ? kTruncated : "unreadable_entry");
 }
 
 void RawlogSource::Impl::handleObservation(const mrpt::obs::CObservation& observation) {
