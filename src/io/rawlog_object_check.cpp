@@ -6,6 +6,7 @@
 #include <mrpt/obs/CObservationVelodyneScan.h>
 
 #include <cstring>
+#include <set>
 
 namespace ins_ndt_fdie {
 namespace {
@@ -202,9 +203,22 @@ void ObjectWalker::topconPzsFields(int version) {
   if (version >= 8) skip(sizeof(pzs.stats_rtk_fix_progress));
 }
 
-/** One message of CObservationGPS v10+: its type, then its internal_readFromStream() layout. */
+/** The GNSS messages MRPT 2.5 stores as a binary block: a byte count, then the bytes. */
+bool isBinaryBlockMessage(int32_t type) {
+  static const std::set<int32_t> kTypes = {
+      gnss::NMEA_GGA,         gnss::NMEA_GSA,          gnss::NMEA_RMC,        gnss::NMEA_ZDA,
+      gnss::NMEA_VTG,         gnss::NMEA_GLL,          gnss::NV_OEM6_BESTPOS, gnss::NV_OEM6_INSPVAS,
+      gnss::NV_OEM6_RXSTATUS, gnss::NV_OEM6_RAWEPHEM,  gnss::NV_OEM6_RAWIMUS, gnss::NV_OEM6_MARKPOS,
+      gnss::NV_OEM6_MARKTIME, gnss::NV_OEM6_MARK2TIME, gnss::NV_OEM6_IONUTC};
+  return kTypes.count(type) > 0;
+}
+
+/**
+ * One message of CObservationGPS v10+: its type, then its internal_readFromStream() layout.
+ * The type stays an int32 (a value outside gnss_message_type_t is not a valid enum value).
+ */
 void ObjectWalker::gnssMessage() {
-  const auto type = static_cast<gnss::gnss_message_type_t>(read<int32_t>());
+  const auto type = read<int32_t>();
   switch (type) {
     case gnss::TOPCON_PZS: {
       const gnss::Message_TOPCON_PZS pzs;
@@ -240,8 +254,7 @@ void ObjectWalker::gnssMessage() {
       return;
     }
     default:
-      // Every other message MRPT knows is a binary block: its byte count, then the bytes.
-      if (!gnss::gnss_message::FactoryKnowsMsgType(type)) throw NotModelled{};  // MRPT throws
+      if (!isBinaryBlockMessage(type)) throw NotModelled{};  // unknown to MRPT: it throws
       counted(1, "binary message");
       return;
   }
