@@ -1,6 +1,8 @@
 /** @brief YAML text of a fuzz input, parsed as every loader of the project parses its files. */
 #pragma once
 
+#include <ins_ndt_fdie/config.h>
+
 #include <mrpt/containers/yaml.h>
 
 #include <cstdint>
@@ -9,11 +11,11 @@
 
 namespace ins_ndt_fdie::fuzz {
 
-/** The parsed input, or nullopt when it is not YAML at all (MRPT's parser reports that). */
+/** The parsed input, or nullopt when it is not YAML at all (a ConfigError of the parser). */
 inline std::optional<mrpt::containers::yaml> parseYaml(const uint8_t* data, size_t size) {
   try {
-    return mrpt::containers::yaml::FromText(std::string(reinterpret_cast<const char*>(data), size));
-  } catch (const std::exception&) {
+    return parseYamlText(std::string(reinterpret_cast<const char*>(data), size), "fuzz input");
+  } catch (const ConfigError&) {
     return std::nullopt;
   }
 }

@@ -2,6 +2,7 @@
 #include <ins_ndt_fdie/config.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -35,6 +36,41 @@ bool parseDouble(const std::string& text, double& out) {
   return end && *end == '\0' && std::isfinite(out);
 }
 
+/**
+ * The byte offset of the first byte that is not valid UTF-8 (overlong forms, surrogates and code
+ * points past U+10FFFF included), or npos. YAML text is Unicode, and libfyaml (MRPT's parser)
+ * loops forever on a directive line holding such a byte (found by fuzz_scenario_yaml).
+ */
+size_t firstInvalidUtf8(const std::string& text) {
+  const auto* bytes = reinterpret_cast<const unsigned char*>(text.data());
+  for (size_t i = 0; i < text.size();) {
+    const unsigned char lead = bytes[i];
+    size_t length = 0;
+    uint32_t code = 0;
+    if (lead < 0x80) {
+      ++i;
+      continue;
+    } else if (lead >= 0xC2 && lead <= 0xDF) {
+      length = 2, code = lead & 0x1F;
+    } else if (lead >= 0xE0 && lead <= 0xEF) {
+      length = 3, code = lead & 0x0F;
+    } else if (lead >= 0xF0 && lead <= 0xF4) {
+      length = 4, code = lead & 0x07;
+    } else {
+      return i;
+    }
+    if (text.size() - i < length) return i;
+    for (size_t k = 1; k < length; ++k) {
+      if ((bytes[i + k] & 0xC0) != 0x80) return i;
+      code = (code << 6) | (bytes[i + k] & 0x3F);
+    }
+    const uint32_t smallest[] = {0, 0, 0x80, 0x800, 0x10000};
+    if (code < smallest[length] || code > 0x10FFFF || (code >= 0xD800 && code <= 0xDFFF)) return i;
+    i += length;
+  }
+  return std::string::npos;
+}
+
 std::string joinWords(const std::vector<std::string>& words) {
   std::string s;
   for (const auto& w : words) s += (s.empty() ? "" : ", ") + w;
@@ -43,16 +79,23 @@ std::string joinWords(const std::vector<std::string>& words) {
 
 }  // namespace
 
+yaml parseYamlText(const std::string& text, const std::string& context) {
+  const size_t invalid = firstInvalidUtf8(text);
+  if (invalid != std::string::npos)
+    throw ConfigError(context + ": not UTF-8 text (byte " + std::to_string(invalid) + ")");
+  try {
+    return yaml::FromText(text);
+  } catch (const std::exception& e) {
+    throw ConfigError(context + ": YAML syntax error: " + e.what());
+  }
+}
+
 yaml loadYamlFile(const std::string& path) {
-  std::ifstream f(path);
+  std::ifstream f(path, std::ios::binary);
   if (!f) throw ConfigError(path + ": cannot open the file");
   std::stringstream text;
   text << f.rdbuf();
-  try {
-    return yaml::FromText(text.str());
-  } catch (const std::exception& e) {
-    throw ConfigError(path + ": YAML syntax error: " + e.what());
-  }
+  return parseYamlText(text.str(), path);
 }
 
 yaml mergeYamlMaps(const yaml& base, const yaml& overrides) {
