@@ -1,7 +1,7 @@
 /** @brief YAML text of a fuzz input, parsed as every loader of the project parses its files. */
 #pragma once
 
-#include <ins_ndt_fdie/config.h>
+#include <ins_ndt_fdie/yaml_text.h>
 
 #include <mrpt/containers/yaml.h>
 

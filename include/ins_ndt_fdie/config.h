@@ -20,11 +20,6 @@ class ConfigError : public std::runtime_error {
 
 /** Reads a YAML file; throws ConfigError naming the file on a missing file or a syntax error. */
 mrpt::containers::yaml loadYamlFile(const std::string& path);
-/**
- * Parses YAML text (what loadYamlFile does with a file's content); throws ConfigError naming
- * `context` on text that is not UTF-8 (with the byte) or not YAML.
- */
-mrpt::containers::yaml parseYamlText(const std::string& text, const std::string& context);
 
 /** A copy of `base` with the keys of `overrides` replacing or adding values (maps merge by key). */
 mrpt::containers::yaml mergeYamlMaps(const mrpt::containers::yaml& base,

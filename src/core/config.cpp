@@ -1,5 +1,6 @@
 /** @brief Strict YAML parameter loading and writing (see config.h). */
 #include <ins_ndt_fdie/config.h>
+#include <ins_ndt_fdie/yaml_text.h>
 
 #include <cmath>
 #include <cstdint>

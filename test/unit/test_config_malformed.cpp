@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <ins_ndt_fdie/config.h>
 #include <ins_ndt_fdie/pipeline.h>
+#include <ins_ndt_fdie/yaml_text.h>
 
 using namespace ins_ndt_fdie;
 
