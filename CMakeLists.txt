@@ -202,6 +202,7 @@ target_link_libraries(ins_ndt_fdie_ins_gnss_filter PRIVATE ins_ndt_fdie_ins)
 add_library(ins_ndt_fdie_ndt SHARED
   plugins/ndt_matcher/more_thuente.cpp
   plugins/ndt_matcher/chunk_pool.cpp
+  plugins/ndt_matcher/geometric_degeneracy.cpp
   plugins/ndt_matcher/ndt_covariance_model.cpp
   plugins/ndt_matcher/ndt_voxel_map.cpp
   plugins/ndt_matcher/overlapping_grids.cpp
@@ -436,7 +437,8 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_ndt test/unit/test_ndt_voxel_map.cpp test/unit/test_p2d_ndt.cpp
     test/unit/test_ndt_idm_scan_analysis.cpp test/unit/test_ndt_matcher_plugin.cpp
     test/unit/test_ndt_ground_rings.cpp test/unit/test_ndt_overlapping_grids.cpp
-    test/unit/test_ndt_covariance_model.cpp test/unit/echo_plugin.cpp)
+    test/unit/test_ndt_covariance_model.cpp test/unit/test_ndt_geometric_degeneracy.cpp
+    test/unit/echo_plugin.cpp)
   target_link_libraries(test_ndt ins_ndt_fdie_ndt ins_ndt_fdie_io gtest_main)
   target_compile_definitions(test_ndt PRIVATE ${test_definitions})
   add_dependencies(test_ndt ins_ndt_fdie_ndt_matcher)

@@ -16,6 +16,11 @@ fdi:
   max_prior_roll_std_deg: 1
   max_roll_change_deg: 1
   roll_compensation_deg: 0.1
+geometric_degeneracy:
+  degenerate_std_m: 1
+  enabled: false
+  min_information_per_point: 0.02
+  min_matched_points: 50
 ground_height_only: true
 initial_guess: prior
 lever_arm_body_to_lidar_m:

@@ -138,6 +138,7 @@ HealthReport NdtMatcher::health() const {
   h.values["last_total_ms"] = std::to_string(last_total_ms_);
   h.values["last_reason"] = last_reason_;
   h.values["covariance_invalid"] = std::to_string(covariance_invalid_);
+  h.values["scans_geometrically_degenerate"] = std::to_string(scans_geometrically_degenerate_);
   for (const auto& [key, count] : fdi_counts_) h.values["fdi." + key] = std::to_string(count);
   if (scans_matched_ > 0 && scans_converged_ < 0.8 * scans_matched_) {
     h.level = HealthLevel::kWarn;
@@ -147,6 +148,18 @@ HealthReport NdtMatcher::health() const {
     h.reason = "scans were skipped (no prior or too many waiting)";
   }
   return h;
+}
+
+void NdtMatcher::flagGeometricDegeneracy(const PointCloudXYZ& source,
+                                         const Eigen::Isometry3d& sensor_pose, ScanMatch* m) {
+  const Eigen::Matrix3d vehicle_in_map = (sensor_pose * sensor_in_body_.inverse()).linear();
+  const GeometricDegeneracy d = geometricDegeneracy(window_->finestMap(), source, sensor_pose,
+                                                    vehicle_in_map, params_.geometric_degeneracy);
+  m->detail += (m->detail.empty() ? "" : "; ") + describe(d);
+  if (d.degenerate_directions == 0) return;
+  ++scans_geometrically_degenerate_;
+  m->registration_covariance = inflatedAlongDegenerateDirections(
+      m->registration_covariance, d, params_.geometric_degeneracy.degenerate_std_m);
 }
 
 mrpt::containers::yaml NdtMatcher::defaultParams() const {

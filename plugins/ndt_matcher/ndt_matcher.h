@@ -5,6 +5,7 @@
 #include <ins_ndt_fdie/plugin_base.h>
 #include <ins_ndt_fdie/pose_timeline.h>
 
+#include "geometric_degeneracy.h"
 #include "mapping_fdi.h"
 #include "ndt_covariance_model.h"
 #include "ndt_scan_csv.h"
@@ -79,6 +80,9 @@ struct NdtMatcherParams {
   fdie::MappingFdiParams fdi;
   /** ScanMatch::covariance (the pose against the truth) from the registration covariance. */
   NdtCovarianceParams pose_covariance;
+  /** Degenerate translation directions from the matched surfaces' normals, inflated in the
+   *  registration covariance (so in ScanMatch::covariance and the relative motions too). */
+  GeometricDegeneracyParams geometric_degeneracy;
   ScanPreprocessingParams preprocessing;
   SlidingWindowNdtParams matcher;
   ScanAnalysisParams selection_rule;
@@ -140,6 +144,13 @@ class NdtMatcher : public PluginBase {
   /** The mapping FDI on the registered body pose; the pose the scan enters the window at. */
   Eigen::Isometry3d applyMappingFdi(const Eigen::Isometry3d& registered_body,
                                     const Eigen::Isometry3d& prior_body, ScanMatch* m);
+  /**
+   * The geometric degeneracy of the converged registration of `source` at `sensor_pose`
+   * against the window's finest map: m->registration_covariance inflated along its degenerate
+   * directions, described in m->detail.
+   */
+  void flagGeometricDegeneracy(const PointCloudXYZ& source, const Eigen::Isometry3d& sensor_pose,
+                               ScanMatch* m);
   /** ScanMatch::covariance from the registration's and the distance since the window began. */
   void setPoseCovariance(ScanMatch* m);
   /** The distance travelled since the window's first scan, after a scan entered it. */
@@ -167,6 +178,7 @@ class NdtMatcher : public PluginBase {
   double distance_since_anchor_m_ = 0.0;      ///< travelled since the window's first scan
   std::optional<Eigen::Vector3d> last_window_position_;
   size_t covariance_invalid_ = 0;
+  size_t scans_geometrically_degenerate_ = 0;  ///< with a degenerate direction (geometry)
   /** Body prior and published body pose of the last scan that entered the window. */
   std::optional<std::pair<Eigen::Isometry3d, Eigen::Isometry3d>> last_prior_and_registered_;
   std::deque<std::shared_ptr<const LidarScan>> pending_;
@@ -201,6 +213,7 @@ void NdtMatcherParams::visit(V& v) {
   v.boolean("mapping_fdi", mapping_fdi);
   v.section("fdi", fdi);
   v.section("pose_covariance", pose_covariance);
+  v.section("geometric_degeneracy", geometric_degeneracy);
   v.section("preprocessing", preprocessing);
   v.section("matcher", matcher);
   v.section("selection_rule", selection_rule);

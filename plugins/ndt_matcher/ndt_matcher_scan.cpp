@@ -295,6 +295,7 @@ Eigen::Isometry3d NdtMatcher::registerScan(const PointCloudXYZ& points,
   m->match_ms = r.time_ms;
   if (!r.converged) return sensor_guess;
   m->registration_covariance = r.covariance;
+  if (params_.geometric_degeneracy.enabled) flagGeometricDegeneracy(*source, r.pose, m);
   return r.pose;
 }
 

@@ -1,0 +1,82 @@
+/** @brief Degenerate translation directions from the matched surfaces (geometric_degeneracy.h). */
+// GCC 12 reports a false -Wmaybe-uninitialized inside Eigen's SelfAdjointEigenSolver.
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include "geometric_degeneracy.h"
+
+#include <Eigen/Eigenvalues>
+
+#include <cstdio>
+#include <unordered_map>
+
+namespace ins_ndt_fdie {
+
+double voxelPlanarity(const Eigen::Matrix3d& inverse_covariance, Eigen::Vector3d* normal) {
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen;
+  eigen.computeDirect(inverse_covariance);
+  // Precisions mu1 <= mu2 <= mu3 are the inverse variances lambda3 >= lambda2 >= lambda1.
+  const Eigen::Vector3d mu = eigen.eigenvalues();
+  *normal = eigen.eigenvectors().col(2);
+  if (!(mu(0) > 0.0) || !mu.allFinite()) return 0.0;
+  return std::clamp(mu(0) / mu(1) - mu(0) / mu(2), 0.0, 1.0);
+}
+
+GeometricDegeneracy geometricDegeneracy(const NdtVoxelMap& map, const PointCloudXYZ& points_sensor,
+                                        const Eigen::Isometry3d& sensor_in_map,
+                                        const Eigen::Matrix3d& vehicle_in_map,
+                                        const GeometricDegeneracyParams& params) {
+  GeometricDegeneracy out;
+  // A voxel's planarity-weighted normal outer product, once per voxel.
+  std::unordered_map<const VoxelGaussian*, Eigen::Matrix3d> per_voxel;
+  Eigen::Matrix3d information = Eigen::Matrix3d::Zero();
+  const VoxelGaussian* own[27];
+  for (const Eigen::Vector3f& p : points_sensor) {
+    const Eigen::Vector3d point_map = sensor_in_map * p.cast<double>();
+    if (!point_map.allFinite() || map.neighbours(point_map, NeighbourMode::kDirect1, own) == 0)
+      continue;
+    auto [it, inserted] = per_voxel.try_emplace(own[0]);
+    if (inserted) {
+      Eigen::Vector3d normal;
+      const double planarity = voxelPlanarity(own[0]->inverse_covariance, &normal);
+      it->second = planarity * normal * normal.transpose();
+    }
+    information += it->second;
+    ++out.matched_points;
+  }
+  if (out.matched_points < params.min_matched_points) return out;
+  information /= out.matched_points;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(information);
+  if (eigen.info() != Eigen::Success) return out;
+  out.computed = true;
+  out.information_per_point = eigen.eigenvalues();
+  out.directions_map = eigen.eigenvectors();
+  out.directions_vehicle = vehicle_in_map.transpose() * out.directions_map;
+  while (out.degenerate_directions < 3 &&
+         out.information_per_point(out.degenerate_directions) < params.min_information_per_point)
+    ++out.degenerate_directions;
+  return out;
+}
+
+Matrix6d inflatedAlongDegenerateDirections(const Matrix6d& covariance,
+                                           const GeometricDegeneracy& degeneracy,
+                                           double degenerate_std_m) {
+  Matrix6d inflated = covariance;
+  for (int i = 0; i < degeneracy.degenerate_directions; ++i) {
+    const Eigen::Vector3d d = degeneracy.directions_map.col(i);
+    inflated.topLeftCorner<3, 3>() += degenerate_std_m * degenerate_std_m * d * d.transpose();
+  }
+  return inflated;
+}
+
+std::string describe(const GeometricDegeneracy& d) {
+  if (!d.computed) return "geometry: not computed";
+  const Eigen::Vector3d& i = d.information_per_point;
+  const Eigen::Vector3d w = d.directions_vehicle.col(0);
+  char text[160];
+  std::snprintf(text, sizeof(text),
+                "geometry: info %.4f %.4f %.4f per point, weakest (%.2f %.2f %.2f) vehicle, %d "
+                "degenerate",
+                i(0), i(1), i(2), w(0), w(1), w(2), d.degenerate_directions);
+  return text;
+}
+
+}  // namespace ins_ndt_fdie

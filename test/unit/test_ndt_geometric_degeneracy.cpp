@@ -1,0 +1,121 @@
+/** @brief The geometric degeneracy of a registration: corridors, a room, rotated corridors. */
+#include "geometric_degeneracy.h"
+
+#include "ndt_test_scenes.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace ins_ndt_fdie {
+namespace {
+
+using test_scenes::SurfaceSampler;
+
+const Eigen::Vector3d kX = Eigen::Vector3d::UnitX(), kY = Eigen::Vector3d::UnitY(),
+                      kZ = Eigen::Vector3d::UnitZ();
+
+/** Two walls 6.6 m apart along x over 40 m, 4 m high, on a floor 1.6 m below the origin. */
+PointCloudXYZ makeCorridor(uint32_t seed) {
+  SurfaceSampler s(seed, 0.01);
+  PointCloudXYZ points;
+  s.rectangle({-20, -3.3, -1.6}, 40 * kX, 6.6 * kY, 20, &points);  // floor
+  s.rectangle({-20, -3.3, -1.6}, 40 * kX, 4 * kZ, 20, &points);    // wall facing +y
+  s.rectangle({-20, 3.3, -1.6}, 40 * kX, 4 * kZ, 20, &points);     // wall facing -y
+  return points;
+}
+
+/** A closed 10 x 8 x 3 m room: floor and four walls. */
+PointCloudXYZ makeRoom(uint32_t seed) {
+  SurfaceSampler s(seed, 0.01);
+  PointCloudXYZ points;
+  s.rectangle({-5.3, -4.3, -1.6}, 10 * kX, 8 * kY, 20, &points);
+  s.rectangle({-5.3, -4.3, -1.6}, 10 * kX, 3 * kZ, 20, &points);
+  s.rectangle({-5.3, 3.7, -1.6}, 10 * kX, 3 * kZ, 20, &points);
+  s.rectangle({-5.3, -4.3, -1.6}, 8 * kY, 3 * kZ, 20, &points);
+  s.rectangle({4.7, -4.3, -1.6}, 8 * kY, 3 * kZ, 20, &points);
+  return points;
+}
+
+/** The scene in a 1 m map at `pose` and the measure of the same points registered there. */
+GeometricDegeneracy measure(const PointCloudXYZ& scene, const Eigen::Isometry3d& pose) {
+  NdtVoxelMap map;
+  map.addScan(scene, pose);
+  GeometricDegeneracyParams params;
+  params.enabled = true;
+  return geometricDegeneracy(map, scene, pose, pose.linear(), params);
+}
+
+TEST(GeometricDegeneracy, PlanarityOfAPlaneIsOneAndItsNormalFacesIt) {
+  Eigen::Vector3d normal;
+  const Eigen::Matrix3d plane_precision =
+      Eigen::Vector3d(1 / 0.08, 1 / 0.08, 1 / 8e-4).asDiagonal();
+  EXPECT_NEAR(voxelPlanarity(plane_precision, &normal), 0.99, 1e-9);
+  EXPECT_NEAR(std::abs(normal.z()), 1.0, 1e-12);
+  const Eigen::Matrix3d line_precision = Eigen::Vector3d(1 / 8e-4, 1 / 8e-4, 1 / 0.08).asDiagonal();
+  EXPECT_NEAR(voxelPlanarity(line_precision, &normal), 0.0, 1e-9);
+  EXPECT_EQ(voxelPlanarity(Eigen::Matrix3d::Zero(), &normal), 0.0);  // no precision: no plane
+}
+
+TEST(GeometricDegeneracy, ARoomHasNoDegenerateDirection) {
+  const GeometricDegeneracy d = measure(makeRoom(3), Eigen::Isometry3d::Identity());
+  ASSERT_TRUE(d.computed);
+  EXPECT_EQ(d.degenerate_directions, 0);
+  // Surface shares: x-facing walls 48 m^2, y-facing 60 m^2, floor 80 m^2 of 188 m^2.
+  EXPECT_GT(d.information_per_point(0), 0.1);  // corner voxels are not planar
+  EXPECT_LT(d.information_per_point.sum(), 1.0 + 1e-9);
+}
+
+TEST(GeometricDegeneracy, TooFewMatchedPointsAreNotJudged) {
+  NdtVoxelMap map;
+  map.addScan(makeCorridor(1), Eigen::Isometry3d::Identity());
+  GeometricDegeneracyParams params;
+  params.min_matched_points = 1000000;
+  const GeometricDegeneracy d = geometricDegeneracy(
+      map, makeCorridor(2), Eigen::Isometry3d::Identity(), Eigen::Matrix3d::Identity(), params);
+  EXPECT_FALSE(d.computed);
+  EXPECT_EQ(d.degenerate_directions, 0);
+  EXPECT_GT(d.matched_points, 1000);
+}
+
+/** A corridor rotated by a yaw in the map, the vehicle aligned with it. */
+class RotatedCorridor : public ::testing::TestWithParam<double> {};
+
+TEST_P(RotatedCorridor, FlagsTheAlongCorridorTranslationOnly) {
+  const double yaw_deg = GetParam();
+  const Eigen::Isometry3d pose = test_scenes::makePose(120.0, -40.0, 3.0, 0.0, 0.0, yaw_deg);
+  const GeometricDegeneracy d = measure(makeCorridor(7), pose);
+  ASSERT_TRUE(d.computed);
+  EXPECT_EQ(d.degenerate_directions, 1);
+  EXPECT_LT(d.information_per_point(0), 1e-3);
+  EXPECT_GT(d.information_per_point(1), 0.2);  // the walls (y) and the floor (z)
+  const double yaw = yaw_deg * M_PI / 180.0;
+  const Eigen::Vector3d along_map(std::cos(yaw), std::sin(yaw), 0.0);
+  EXPECT_NEAR(std::abs(d.directions_map.col(0).dot(along_map)), 1.0, 1e-4);
+  EXPECT_NEAR(std::abs(d.directions_vehicle.col(0).x()), 1.0, 1e-4);
+}
+
+INSTANTIATE_TEST_SUITE_P(Yaws, RotatedCorridor, ::testing::Values(0.0, 30.0, 90.0, 135.0, -60.0));
+
+TEST(GeometricDegeneracy, InflatesTheRegistrationCovarianceAlongTheDegenerateDirectionOnly) {
+  // A corridor along yaw 30 deg: its along direction first, the degenerate one.
+  const Eigen::Vector3d along(std::cos(M_PI / 6), std::sin(M_PI / 6), 0.0);
+  const Eigen::Vector3d across(-std::sin(M_PI / 6), std::cos(M_PI / 6), 0.0);
+  GeometricDegeneracy d;
+  d.computed = true;
+  d.directions_map << along, across, kZ;
+  d.degenerate_directions = 1;
+  const Matrix6d registration = Matrix6d::Identity() * 1e-6;
+  const Matrix6d inflated = inflatedAlongDegenerateDirections(registration, d, 2.0);
+  const Eigen::Matrix3d position = inflated.topLeftCorner<3, 3>();
+  EXPECT_NEAR(along.dot(position * along), 4.0 + 1e-6, 1e-12);
+  EXPECT_NEAR(across.dot(position * across), 1e-6, 1e-12);
+  EXPECT_NEAR(position(2, 2), 1e-6, 1e-12);
+  EXPECT_TRUE((inflated.bottomRightCorner<3, 3>() == registration.bottomRightCorner<3, 3>()));
+  EXPECT_TRUE((inflated.topRightCorner<3, 3>() == registration.topRightCorner<3, 3>()));
+  d.degenerate_directions = 0;  // nothing degenerate: unchanged
+  EXPECT_TRUE(inflatedAlongDegenerateDirections(registration, d, 2.0) == registration);
+}
+
+}  // namespace
+}  // namespace ins_ndt_fdie
