@@ -20,9 +20,13 @@ using Matrix6d = Eigen::Matrix<double, 6, 6>;
  * can: the point-to-plane information of the matched map voxels,
  *   A = 1/N sum_i planarity_i n_i n_i^T   (N matched points, n_i the voxel's normal),
  * is the share of the matched surface facing each direction (trace <= 1; a room gives about
- * 1/3 per axis, a corridor almost 0 along it). A translation direction whose share is below
- * min_information_per_point is degenerate: the registration's covariance is inflated along it
- * by degenerate_std_m, so the FDE and the aided filter take the INS there, not the scan.
+ * 1/3 per axis, a corridor almost 0 along it). Only its horizontal block (map East-North) is
+ * judged: the vertical is the ground's, whose share per point says how sparsely the
+ * registration samples the ground (source_ground_voxel_leaf_m), not how well it constrains the
+ * height (on the simulated loop the vertical share is the smallest at most intersections).
+ * A horizontal direction whose share is below min_information_per_point is degenerate: the
+ * registration's covariance is inflated along it by degenerate_std_m, so the FDE and the aided
+ * filter take the INS there, not the scan.
  */
 struct GeometricDegeneracyParams {
   bool enabled = false;  ///< off: the registration covariance is the Hessian's alone
@@ -44,15 +48,17 @@ struct GeometricDegeneracyParams {
   }
 };
 
-/** The translation information of one registration's matched surfaces. */
+/** The horizontal translation information of one registration's matched surfaces. */
 struct GeometricDegeneracy {
   bool computed = false;  ///< false: fewer than min_matched_points matched
   int matched_points = 0;
-  /** Eigenvalues of A (ascending) and its eigenvectors (columns), in map and vehicle axes. */
-  Eigen::Vector3d information_per_point = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d directions_map = Eigen::Matrix3d::Identity();
-  Eigen::Matrix3d directions_vehicle = Eigen::Matrix3d::Identity();
-  int degenerate_directions = 0;  ///< the first this many columns are degenerate
+  /** Eigenvalues (ascending) of A's East-North block and its eigenvectors (columns: unit
+   *  horizontal vectors in map axes, the same directions in vehicle axes). */
+  Eigen::Vector2d information_per_point = Eigen::Vector2d::Zero();
+  Eigen::Matrix<double, 3, 2> directions_map = Eigen::Matrix<double, 3, 2>::Identity();
+  Eigen::Matrix<double, 3, 2> directions_vehicle = Eigen::Matrix<double, 3, 2>::Identity();
+  double vertical_information_per_point = 0.0;  ///< A's up-up element (reported, not judged)
+  int degenerate_directions = 0;                ///< the first this many columns are degenerate
 };
 
 /**
@@ -65,8 +71,8 @@ double voxelPlanarity(const Eigen::Matrix3d& inverse_covariance, Eigen::Vector3d
 /**
  * A of the points `points_sensor` at `sensor_in_map` against the usable voxels of `map` (each
  * point's own voxel), eigen-decomposed; `vehicle_in_map` rotates the directions into the
- * vehicle frame. Directions with information below params.min_information_per_point are
- * degenerate.
+ * vehicle frame. Horizontal directions with information below params.min_information_per_point
+ * are degenerate.
  */
 GeometricDegeneracy geometricDegeneracy(const NdtVoxelMap& map, const PointCloudXYZ& points_sensor,
                                         const Eigen::Isometry3d& sensor_in_map,
@@ -79,7 +85,8 @@ Matrix6d inflatedAlongDegenerateDirections(const Matrix6d& covariance,
                                            const GeometricDegeneracy& degeneracy,
                                            double degenerate_std_m);
 
-/** "geometry: info 0.004 0.31 0.52 per point, weakest (0.99 0.05 0.00) vehicle, 1 degenerate" */
+/** "geometry: info 0.0040 0.3100 up 0.5200 per point, weakest (0.99 0.05 0.00) vehicle, 1
+ *  degenerate" */
 std::string describe(const GeometricDegeneracy& degeneracy);
 
 }  // namespace ins_ndt_fdie

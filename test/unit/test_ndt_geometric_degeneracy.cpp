@@ -63,7 +63,7 @@ TEST(GeometricDegeneracy, ARoomHasNoDegenerateDirection) {
   EXPECT_EQ(d.degenerate_directions, 0);
   // Surface shares: x-facing walls 48 m^2, y-facing 60 m^2, floor 80 m^2 of 188 m^2.
   EXPECT_GT(d.information_per_point(0), 0.1);  // corner voxels are not planar
-  EXPECT_LT(d.information_per_point.sum(), 1.0 + 1e-9);
+  EXPECT_LT(d.information_per_point.sum() + d.vertical_information_per_point, 1.0 + 1e-9);
 }
 
 TEST(GeometricDegeneracy, TooFewMatchedPointsAreNotJudged) {
@@ -88,7 +88,8 @@ TEST_P(RotatedCorridor, FlagsTheAlongCorridorTranslationOnly) {
   ASSERT_TRUE(d.computed);
   EXPECT_EQ(d.degenerate_directions, 1);
   EXPECT_LT(d.information_per_point(0), 1e-3);
-  EXPECT_GT(d.information_per_point(1), 0.2);  // the walls (y) and the floor (z)
+  EXPECT_GT(d.information_per_point(1), 0.2);        // the walls
+  EXPECT_GT(d.vertical_information_per_point, 0.2);  // the floor
   const double yaw = yaw_deg * M_PI / 180.0;
   const Eigen::Vector3d along_map(std::cos(yaw), std::sin(yaw), 0.0);
   EXPECT_NEAR(std::abs(d.directions_map.col(0).dot(along_map)), 1.0, 1e-4);
@@ -103,7 +104,7 @@ TEST(GeometricDegeneracy, InflatesTheRegistrationCovarianceAlongTheDegenerateDir
   const Eigen::Vector3d across(-std::sin(M_PI / 6), std::cos(M_PI / 6), 0.0);
   GeometricDegeneracy d;
   d.computed = true;
-  d.directions_map << along, across, kZ;
+  d.directions_map << along, across;
   d.degenerate_directions = 1;
   const Matrix6d registration = Matrix6d::Identity() * 1e-6;
   const Matrix6d inflated = inflatedAlongDegenerateDirections(registration, d, 2.0);
