@@ -19,8 +19,7 @@ fdi:
 geometric_degeneracy:
   degenerate_std_m: 1
   enabled: false
-  min_information_per_point: 0.02
-  min_matched_points: 50
+  min_facing_points: 30
 ground_height_only: true
 initial_guess: prior
 lever_arm_body_to_lidar_m:

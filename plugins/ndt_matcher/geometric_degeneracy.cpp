@@ -42,18 +42,17 @@ GeometricDegeneracy geometricDegeneracy(const NdtVoxelMap& map, const PointCloud
     information += it->second;
     ++out.matched_points;
   }
-  if (out.matched_points < params.min_matched_points) return out;
-  information /= out.matched_points;
+  if (out.matched_points == 0) return out;
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen(information.topLeftCorner<2, 2>());
   if (eigen.info() != Eigen::Success) return out;
   out.computed = true;
-  out.information_per_point = eigen.eigenvalues();
+  out.facing_points = eigen.eigenvalues();
   out.directions_map.setZero();
   out.directions_map.topRows<2>() = eigen.eigenvectors();
   out.directions_vehicle = vehicle_in_map.transpose() * out.directions_map;
-  out.vertical_information_per_point = information(2, 2);
+  out.vertical_facing_points = information(2, 2);
   while (out.degenerate_directions < 2 &&
-         out.information_per_point(out.degenerate_directions) < params.min_information_per_point)
+         out.facing_points(out.degenerate_directions) < params.min_facing_points)
     ++out.degenerate_directions;
   return out;
 }
@@ -71,13 +70,13 @@ Matrix6d inflatedAlongDegenerateDirections(const Matrix6d& covariance,
 
 std::string describe(const GeometricDegeneracy& d) {
   if (!d.computed) return "geometry: not computed";
-  const Eigen::Vector2d& i = d.information_per_point;
+  const Eigen::Vector2d& f = d.facing_points;
   const Eigen::Vector3d w = d.directions_vehicle.col(0);
-  char text[160];
+  char text[200];
   std::snprintf(text, sizeof(text),
-                "geometry: info %.4f %.4f up %.4f per point, weakest (%.2f %.2f %.2f) vehicle, %d "
-                "degenerate",
-                i(0), i(1), d.vertical_information_per_point, w(0), w(1), w(2),
+                "geometry: facing %.1f %.1f up %.1f of %d points, weakest (%.2f %.2f %.2f) "
+                "vehicle, %d degenerate",
+                f(0), f(1), d.vertical_facing_points, d.matched_points, w(0), w(1), w(2),
                 d.degenerate_directions);
   return text;
 }

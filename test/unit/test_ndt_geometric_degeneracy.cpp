@@ -38,11 +38,13 @@ PointCloudXYZ makeRoom(uint32_t seed) {
 }
 
 /** The scene in a 1 m map at `pose` and the measure of the same points registered there. */
-GeometricDegeneracy measure(const PointCloudXYZ& scene, const Eigen::Isometry3d& pose) {
+GeometricDegeneracy measure(const PointCloudXYZ& scene, const Eigen::Isometry3d& pose,
+                            double min_facing_points = 30.0) {
   NdtVoxelMap map;
   map.addScan(scene, pose);
   GeometricDegeneracyParams params;
   params.enabled = true;
+  params.min_facing_points = min_facing_points;
   return geometricDegeneracy(map, scene, pose, pose.linear(), params);
 }
 
@@ -61,21 +63,35 @@ TEST(GeometricDegeneracy, ARoomHasNoDegenerateDirection) {
   const GeometricDegeneracy d = measure(makeRoom(3), Eigen::Isometry3d::Identity());
   ASSERT_TRUE(d.computed);
   EXPECT_EQ(d.degenerate_directions, 0);
-  // Surface shares: x-facing walls 48 m^2, y-facing 60 m^2, floor 80 m^2 of 188 m^2.
-  EXPECT_GT(d.information_per_point(0), 0.1);  // corner voxels are not planar
-  EXPECT_LT(d.information_per_point.sum() + d.vertical_information_per_point, 1.0 + 1e-9);
+  // x-facing walls: 48 m^2 of 20 points/m^2 (960 points), less the voxels they share with
+  // the floor and the other walls (not planar).
+  EXPECT_GT(d.facing_points(0), 400.0);
+  EXPECT_LT(d.facing_points(1), 60 * 20 + 1.0);  // the y-facing walls' 1200 points at most
+  EXPECT_LE(d.facing_points.sum() + d.vertical_facing_points, d.matched_points + 1e-6);
 }
 
-TEST(GeometricDegeneracy, TooFewMatchedPointsAreNotJudged) {
-  NdtVoxelMap map;
-  map.addScan(makeCorridor(1), Eigen::Isometry3d::Identity());
-  GeometricDegeneracyParams params;
-  params.min_matched_points = 1000000;
-  const GeometricDegeneracy d = geometricDegeneracy(
-      map, makeCorridor(2), Eigen::Isometry3d::Identity(), Eigen::Matrix3d::Identity(), params);
+TEST(GeometricDegeneracy, CountsTheFewPointsFacingAlongACorridor) {
+  // A 2 x 2 m panel across the corridor (80 points facing x, 4 voxels) at its far end.
+  PointCloudXYZ scene = makeCorridor(4);
+  SurfaceSampler s(9, 0.01);
+  s.rectangle({15.25, -1.0, 0.0}, 2 * kY, 2 * kZ, 20, &scene);
+  const GeometricDegeneracy d = measure(scene, Eigen::Isometry3d::Identity());
+  ASSERT_TRUE(d.computed);
+  EXPECT_GT(d.facing_points(0), 40.0);  // each voxel's 20 random points: planarity ~0.7
+  EXPECT_LT(d.facing_points(0), 81.0);
+  EXPECT_NEAR(std::abs(d.directions_map.col(0).x()), 1.0, 1e-3);
+  EXPECT_EQ(d.degenerate_directions, 0);  // 30 facing points are enough
+  EXPECT_EQ(measure(scene, Eigen::Isometry3d::Identity(), 100.0).degenerate_directions, 1);
+}
+
+TEST(GeometricDegeneracy, NoMatchedPointIsNotJudged) {
+  const NdtVoxelMap empty;
+  const GeometricDegeneracy d =
+      geometricDegeneracy(empty, makeCorridor(2), Eigen::Isometry3d::Identity(),
+                          Eigen::Matrix3d::Identity(), GeometricDegeneracyParams());
   EXPECT_FALSE(d.computed);
+  EXPECT_EQ(d.matched_points, 0);
   EXPECT_EQ(d.degenerate_directions, 0);
-  EXPECT_GT(d.matched_points, 1000);
 }
 
 /** A corridor rotated by a yaw in the map, the vehicle aligned with it. */
@@ -87,9 +103,9 @@ TEST_P(RotatedCorridor, FlagsTheAlongCorridorTranslationOnly) {
   const GeometricDegeneracy d = measure(makeCorridor(7), pose);
   ASSERT_TRUE(d.computed);
   EXPECT_EQ(d.degenerate_directions, 1);
-  EXPECT_LT(d.information_per_point(0), 1e-3);
-  EXPECT_GT(d.information_per_point(1), 0.2);        // the walls
-  EXPECT_GT(d.vertical_information_per_point, 0.2);  // the floor
+  EXPECT_LT(d.facing_points(0), 10.0);
+  EXPECT_GT(d.facing_points(1), 2000.0);        // the walls: 2 x 160 m^2 of 20 points/m^2
+  EXPECT_GT(d.vertical_facing_points, 2000.0);  // the floor
   const double yaw = yaw_deg * M_PI / 180.0;
   const Eigen::Vector3d along_map(std::cos(yaw), std::sin(yaw), 0.0);
   EXPECT_NEAR(std::abs(d.directions_map.col(0).dot(along_map)), 1.0, 1e-4);
