@@ -25,6 +25,7 @@ filter:
   gate_pose: true
   gate_vehicle_speed: true
   gnss_correlated_error_fraction: 0
+  gnss_correlated_error_noise_scaled: false
   gnss_correlated_error_time_constant_s: 20
   gnss_covariance_scale: 1
   gnss_default_horizontal_sigma_m: 2

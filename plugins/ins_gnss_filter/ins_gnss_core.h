@@ -219,7 +219,11 @@ class InsGnssCore {
   bool gnssPositionCovariance(const GnssFix& fix, Eigen::Matrix3d& covariance_ned) const;
   /** With gnss_correlated_error_fraction > 0: that share of the fix's variance becomes the
    *  correlated error state's steady-state variance; returns the white rest (the fix's R). */
-  Eigen::Matrix3d splitCorrelatedGnssError(const Eigen::Matrix3d& covariance_ned);
+  Eigen::Matrix3d splitCorrelatedGnssError(const Eigen::Matrix3d& covariance_ned,
+                                           GnssFixStatus status);
+  /** The learnt variance scales of a fix of this status per NED axis (1 when not adaptive). */
+  Eigen::Vector3d gnssPositionNoiseScales(GnssFixStatus status) const;
+  static size_t gnssStatusClass(GnssFixStatus status);
   Eigen::Matrix3d gnssVelocityCovariance(const GnssVelocity& velocity) const;
   void tryAlignment();
   void recordDecision(const UpdateDecision& decision);

@@ -30,6 +30,11 @@ Measurement rowsOf(const Measurement& m, int first, int count, UpdateKind kind) 
 
 }  // namespace
 
+size_t InsGnssCore::gnssStatusClass(GnssFixStatus status) {
+  return static_cast<size_t>(
+      std::clamp(static_cast<int>(status), 0, static_cast<int>(kFixStatusClasses) - 1));
+}
+
 void InsGnssCore::processGnssFix(const GnssFix& fix) {
   ++counters_.fixes_received;
   if (!fix.isValid()) {
@@ -231,11 +236,22 @@ bool InsGnssCore::gnssPositionCovariance(const GnssFix& fix, Eigen::Matrix3d& co
   return known;
 }
 
-Eigen::Matrix3d InsGnssCore::splitCorrelatedGnssError(const Eigen::Matrix3d& cov_ned) {
+Eigen::Matrix3d InsGnssCore::splitCorrelatedGnssError(const Eigen::Matrix3d& cov_ned,
+                                                      GnssFixStatus status) {
   const double fraction = params_.gnss_correlated_error_fraction;
   if (!(fraction > 0.0)) return cov_ned;
-  ekf_.setGnssErrorVariance(fraction * cov_ned.diagonal());
+  const Eigen::Vector3d scales = params_.gnss_correlated_error_noise_scaled
+                                     ? gnssPositionNoiseScales(status)
+                                     : Eigen::Vector3d::Ones();
+  ekf_.setGnssErrorVariance(correlatedGnssErrorVariance(cov_ned, fraction, scales));
   return (1.0 - fraction) * cov_ned;
+}
+
+Eigen::Vector3d InsGnssCore::gnssPositionNoiseScales(GnssFixStatus status) const {
+  if (!params_.gnss_noise_scale_adaptive) return Eigen::Vector3d::Ones();
+  const PositionNoiseScales& scales = gnss_position_noise_scales_[gnssStatusClass(status)];
+  if (params_.gnss_position_test == "joint") return Eigen::Vector3d::Constant(scales.joint.scale());
+  return {scales.horizontal.scale(), scales.horizontal.scale(), scales.vertical.scale()};
 }
 
 Eigen::Matrix3d InsGnssCore::gnssVelocityCovariance(const GnssVelocity& velocity) const {
@@ -262,7 +278,7 @@ void InsGnssCore::applyMeasurement(const Pending& p) {
     case Pending::Type::kGnssFix: {
       Eigen::Matrix3d cov_ned;
       if (!gnssPositionCovariance(p.fix, cov_ned)) ++counters_.fixes_default_covariance;
-      cov_ned = splitCorrelatedGnssError(cov_ned);
+      cov_ned = splitCorrelatedGnssError(cov_ned, p.fix.status);
       const GeodeticRad fix =
           geodeticRadFromDeg(p.fix.latitude_deg, p.fix.longitude_deg, p.fix.height_m);
       fuseGnssPosition(gnssPositionMeasurement(at, fix, cov_ned, lever_arm_imu_to_gnss_frd_m_), p.t,
@@ -305,9 +321,7 @@ void InsGnssCore::applyMeasurement(const Pending& p) {
 }
 
 void InsGnssCore::fuseGnssPosition(const Measurement& m, Time t, GnssFixStatus status) {
-  const int status_class =
-      std::clamp(static_cast<int>(status), 0, static_cast<int>(kFixStatusClasses) - 1);
-  PositionNoiseScales& scales = gnss_position_noise_scales_[static_cast<size_t>(status_class)];
+  PositionNoiseScales& scales = gnss_position_noise_scales_[gnssStatusClass(status)];
   if (params_.gnss_position_test == "joint") {
     fuseWithNoiseScale(m, t, params_.gate_gnss_position, scales.joint);
     return;

@@ -69,6 +69,15 @@ struct InsGnssParams {
    */
   double gnss_correlated_error_fraction = 0.0;
   double gnss_correlated_error_time_constant_s = 20.0;  ///< [s]
+  /**
+   * The learnt GNSS noise scale (gnss_noise_scale_adaptive) applies to the correlated share
+   * too: its steady-state variance is gnss_correlated_error_fraction x reported variance x
+   * scale, the receiver's error split as the fraction says whatever its size. false: the scale
+   * inflates the white share only, so under a large scale (a run of biased fixes) nearly all
+   * of the error is fused as white and a constant bias averages down into a confidently
+   * wrong position.
+   */
+  bool gnss_correlated_error_noise_scaled = false;
   bool use_gnss_velocity = true;
   double gnss_velocity_default_sigma_mps = 0.2;  ///< horizontal, when no covariance is given
   /** NMEA-derived velocities (RMC) carry no vertical component (up = 0): weak by default. */
@@ -209,6 +218,7 @@ struct InsGnssParams {
     v.number("gnss_correlated_error_fraction", gnss_correlated_error_fraction, 0.0, 0.95);
     v.number("gnss_correlated_error_time_constant_s", gnss_correlated_error_time_constant_s, 0.1,
              3600.0);
+    v.boolean("gnss_correlated_error_noise_scaled", gnss_correlated_error_noise_scaled);
     v.boolean("use_gnss_velocity", use_gnss_velocity);
     v.number("gnss_velocity_default_sigma_mps", gnss_velocity_default_sigma_mps, 1e-4, 100.0);
     v.number("gnss_velocity_default_vertical_sigma_mps", gnss_velocity_default_vertical_sigma_mps,

@@ -56,6 +56,11 @@ Eigen::Vector3d nedDifference_m(const GeodeticRad& from, const GeodeticRad& to) 
           -(to.height_m - from.height_m)};
 }
 
+Eigen::Vector3d correlatedGnssErrorVariance(const Eigen::Matrix3d& covariance_ned, double fraction,
+                                            const Eigen::Vector3d& noise_scales) {
+  return fraction * covariance_ned.diagonal().cwiseProduct(noise_scales);
+}
+
 Measurement gnssPositionMeasurement(const InsState& s, const GeodeticRad& fix,
                                     const Eigen::Matrix3d& covariance_ned_m2,
                                     const Eigen::Vector3d& lever_arm_frd_m) {

@@ -19,6 +19,11 @@ struct VehicleMounting {
   Eigen::Vector3d lever_arm_imu_to_constraint_point_frd_m = Eigen::Vector3d::Zero();
 };
 
+/** The correlated GNSS error's steady-state variance per NED axis [m²]: `fraction` of a fix's
+ *  variance (diagonal of covariance_ned) times the receiver noise scale learnt per axis. */
+Eigen::Vector3d correlatedGnssErrorVariance(const Eigen::Matrix3d& covariance_ned, double fraction,
+                                            const Eigen::Vector3d& noise_scales);
+
 /** Antenna position fix: nu = fix - (r_imu + C l) in NED metres; H_r = I, H_phi = -[C l x]. */
 Measurement gnssPositionMeasurement(const InsState& state, const GeodeticRad& fix,
                                     const Eigen::Matrix3d& covariance_ned_m2,
