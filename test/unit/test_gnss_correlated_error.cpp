@@ -7,6 +7,7 @@
 
 #include <error_state_ekf.h>
 #include <ins_state.h>
+#include <measurement_models.h>
 #include <kinematic_trajectory.h>
 
 #include <gtest/gtest.h>
@@ -91,11 +92,38 @@ TEST(GnssCorrelatedErrorTest, PositionCovarianceEqualsTheTwoStateFilterOfTheSame
   EXPECT_GT(p(0, 0), 0.3 * kCorrelatedVar);
 }
 
+struct VarianceCase {
+  const char* name;
+  Eigen::Vector3d scales;
+  Eigen::Vector3d expected;  ///< [m²] for fraction 0.25 of diag(0.16, 0.36, 1.0)
+};
+
+class CorrelatedGnssErrorVarianceTest : public ::testing::TestWithParam<VarianceCase> {};
+
+TEST_P(CorrelatedGnssErrorVarianceTest, IsTheFractionOfTheScaledReportedVariance) {
+  const Eigen::Matrix3d reported = Eigen::Vector3d(0.16, 0.36, 1.0).asDiagonal();
+  const Eigen::Vector3d v = ins::correlatedGnssErrorVariance(reported, 0.25, GetParam().scales);
+  EXPECT_TRUE(v.isApprox(GetParam().expected, 1e-12)) << v.transpose();
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Scales, CorrelatedGnssErrorVarianceTest,
+    ::testing::Values(VarianceCase{"unscaled", Eigen::Vector3d::Ones(), {0.04, 0.09, 0.25}},
+                      VarianceCase{
+                          "horizontal_54_vertical_2", {54.0, 54.0, 2.0}, {2.16, 4.86, 0.5}}),
+    [](const ::testing::TestParamInfo<VarianceCase>& info) {
+      return std::string(info.param.name);
+    });
+
 /** Position NEES of a drive whose fixes carry Gauss-Markov multipath (the simulator's model). */
 struct NeesCase {
   const char* name;
   double correlated_fraction;
   double min_nees, max_nees;  ///< bounds on the mean 3-dof position NEES
+  /** The receiver reports its sigma divided by this (an overconfident receiver): > 1 turns on
+   *  the learnt noise scale (gnss_noise_scale_adaptive). */
+  double underreporting = 1.0;
+  bool noise_scaled = false;  ///< gnss_correlated_error_noise_scaled
 };
 
 class GnssCorrelatedErrorNeesTest : public ::testing::TestWithParam<NeesCase> {};
@@ -110,8 +138,8 @@ TEST_P(GnssCorrelatedErrorNeesTest, PositionNeesOverSeeds) {
   gnss.multipath_sigma_horizontal_m = 0.2;
   gnss.multipath_sigma_vertical_m = 0.4;
   gnss.multipath_time_constant_s = kTau;
-  gnss.reported_sigma_horizontal_m = std::sqrt(0.3 * 0.3 + 0.2 * 0.2);
-  gnss.reported_sigma_vertical_m = std::sqrt(0.6 * 0.6 + 0.4 * 0.4);
+  gnss.reported_sigma_horizontal_m = std::sqrt(0.3 * 0.3 + 0.2 * 0.2) / c.underreporting;
+  gnss.reported_sigma_vertical_m = std::sqrt(0.6 * 0.6 + 0.4 * 0.4) / c.underreporting;
   double nees_sum = 0.0;
   int epochs = 0;
   for (uint64_t seed = 1; seed <= 8; ++seed) {  // two laps of 900 m at 10 m/s each
@@ -119,6 +147,8 @@ TEST_P(GnssCorrelatedErrorNeesTest, PositionNeesOverSeeds) {
     ins::InsGnssParams params = ins_test::tacticalParams();
     params.gnss_correlated_error_fraction = c.correlated_fraction;
     params.gnss_correlated_error_time_constant_s = kTau;
+    params.gnss_noise_scale_adaptive = c.underreporting > 1.0;
+    params.gnss_correlated_error_noise_scaled = c.noise_scaled;
     ins::InsGnssCore core(params);
     core.setDatum(ins_test::kDatum);
     core.initializeFromReference(loop.at(0.0).navState());
@@ -144,7 +174,16 @@ TEST_P(GnssCorrelatedErrorNeesTest, PositionNeesOverSeeds) {
 
 INSTANTIATE_TEST_SUITE_P(Models, GnssCorrelatedErrorNeesTest,
                          ::testing::Values(NeesCase{"white", 0.0, 6.0, 1e9},
-                                           NeesCase{"correlated", 0.04 / 0.13, 1.5, 4.5}),
+                                           NeesCase{"correlated", 0.04 / 0.13, 1.5, 4.5},
+                                           // A receiver reporting a third of its sigma: the
+                                           // learnt scale (about 9) inflating the white share
+                                           // only leaves the correlated one a ninth of its
+                                           // size, fused nearly as white; scaling both
+                                           // shares restores the model.
+                                           NeesCase{"underreported_white_share_scaled", 0.04 / 0.13,
+                                                    6.0, 1e9, 3.0, false},
+                                           NeesCase{"underreported_both_shares_scaled", 0.04 / 0.13,
+                                                    1.5, 4.5, 3.0, true}),
                          [](const ::testing::TestParamInfo<NeesCase>& info) {
                            return std::string(info.param.name);
                          });
