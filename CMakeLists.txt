@@ -117,6 +117,7 @@ add_library(ins_ndt_fdie_io SHARED
   src/io/bag_writer.cpp
   src/io/pcd_file.cpp
   src/io/pointcloud2_decoding.cpp
+  src/io/rawlog_conversions.cpp
   src/io/rawlog_lookahead_stream.cpp
   src/io/rawlog_object_check.cpp
   src/io/rawlog_source.cpp
