@@ -131,8 +131,9 @@ class PipelinePart {
             std::shared_ptr<const TimedEvent> event);
   /** Sends m stamped with this part's generation. */
   void sendMessage(PartMessage m);
-  /** Starts `generation` afresh and tells the remote observers. */
-  void restart(uint32_t generation);
+  /** Starts `generation` afresh and tells the remote observers; told by another part, the
+   *  own inputs of the old run are dropped until they jump back too. */
+  void restart(uint32_t generation, bool told_by_another_part);
 
   PipelineConfig config_;
   std::vector<std::string> hosted_;

@@ -79,8 +79,7 @@ void PipelinePart::push(SensorMessage msg) {
       return stats_.countSkip(msg.stream, "before_restart");
     awaiting_jump_from_.reset();
   } else if (std::isfinite(t) && t < last_own_.stamp - time_jump_s_ && !finishing_) {
-    restart(generation_ + 1);
-    awaiting_jump_from_.reset();  // this input is the jump
+    restart(generation_ + 1, /*told_by_another_part=*/false);  // this input is the jump
   }
   if (finishing_) return stats_.countSkip(msg.stream, "after_finish");
   buffer_.push(std::move(msg));
@@ -88,7 +87,7 @@ void PipelinePart::push(SensorMessage msg) {
   step();
 }
 
-void PipelinePart::restart(uint32_t generation) {
+void PipelinePart::restart(uint32_t generation, bool told_by_another_part) {
   const Time last_input = last_own_.stamp;
   generation_ = generation;
   pipeline_.reset();
@@ -105,7 +104,7 @@ void PipelinePart::restart(uint32_t generation) {
   for (const std::string& plugin : remote_observed_hosted_)
     sendMessage({plugin, done_, {}, nullptr, false, std::nullopt});
   awaiting_jump_from_.reset();
-  if (observes_sensors_ && std::isfinite(last_input) && last_input > CauseKey{}.stamp)
+  if (told_by_another_part && observes_sensors_ && last_input > CauseKey{}.stamp)
     awaiting_jump_from_ = last_input;
 }
 
@@ -120,7 +119,7 @@ void PipelinePart::receive(const PartMessage& m) {
     ++stale_messages_;
     return;
   }
-  if (m.generation > generation_) restart(m.generation);
+  if (m.generation > generation_) restart(m.generation, /*told_by_another_part=*/true);
   if (m.datum) {
     if (pipeline_) {
       Datum shared = pipeline_->context().datum;  // a handle: sets the plugins' datum
